@@ -1,0 +1,68 @@
+//! Flies the paper's scenario (Table 3 initial state, sinusoidal
+//! disturbances, helix, 20 s at 1 kHz, RK4 physics) with the proposed
+//! controller in both modes and prints the position error along the way
+//! and the final estimates.
+//!
+//! `cargo run --release --example paper_closed_loop`
+
+use nalgebra::Vector3;
+use quadsmc_core::integrator::step_plant;
+use quadsmc_core::pc::ESTIMATE_NAMES;
+use quadsmc_core::{
+    Actuator, Controller, Helix, Mixer, PaperSinusoids, Params, PcMode, Plant, ProposedController,
+    State, Trajectory,
+};
+
+fn main() {
+    for mode in [PcMode::Robust, PcMode::AsPrinted] {
+        fly(mode);
+    }
+}
+
+fn fly(mode: PcMode) {
+    let params = Params::<f64>::paper();
+    let plant = Plant::new(&params);
+    let actuator = Actuator::Ideal(Mixer::new(&params));
+    let trajectory = Helix::paper();
+    let disturbance = PaperSinusoids::paper();
+    let mut pc = ProposedController::paper(&params, mode);
+    let mut state = State {
+        pos: Vector3::new(0.5, 0.5, 0.0),
+        att: Vector3::new(0.05, 0.05, 0.05),
+        vel: Vector3::new(0.0, 0.0, 0.01),
+        rate: Vector3::zeros(),
+    };
+    let dt = 1e-3;
+    let steps = 20_000;
+    let report_at = [1_000, 2_000, 5_000, 10_000, 20_000];
+    println!("PC, mode {mode:?}");
+    for k in 0..=steps {
+        let t = f64::from(k) * dt;
+        let reference = trajectory.reference(t);
+        if report_at.contains(&k) || k == 0 {
+            let e = (state.pos - reference.pos).norm();
+            println!("  t = {t:5.1} s   |e_pos| = {e:.4} m");
+        }
+        if !state.is_finite() || state.att.x.abs().max(state.att.y.abs()) > 1.5 {
+            println!(
+                "  diverged at t = {t:.3} s (state {})",
+                if state.is_finite() {
+                    "past 86 deg tilt"
+                } else {
+                    "NaN"
+                }
+            );
+            return;
+        }
+        if k == steps {
+            break;
+        }
+        let out = pc.update(t, &state, &reference, dt);
+        let act = actuator.apply(&out.inputs);
+        state = step_plant(&plant, &disturbance, &act, t, &state, dt, 1);
+    }
+    println!("  final estimates:");
+    for (name, value) in ESTIMATE_NAMES.iter().zip(pc.estimates()) {
+        println!("    {name:>10} = {value:+.5}");
+    }
+}

@@ -1,0 +1,90 @@
+//! What every controller of the crate shares: the [`Controller`] trait and
+//! the [`ControlOutput`] that shows the inputs together with the internals.
+
+use nalgebra::{Vector3, Vector4};
+
+use crate::state::{Reference, State};
+use crate::Real;
+
+/// Room for the estimates of any controller of the crate (PC has 24).
+pub const MAX_ESTIMATES: usize = 24;
+
+/// Which limits shaped an output.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct LimitFlags {
+    /// The thrust vector was tilted back to the tilt limit.
+    pub tilt: bool,
+    /// The thrust was held at a thrust limit.
+    pub thrust: bool,
+    /// u2, u3, u4 held at their limits.
+    pub torque: [bool; 3],
+    /// Some adaptation was paused because its output was saturated.
+    pub adaptation_frozen: bool,
+    /// The state, reference or dt was not usable (NaN, infinite, dt ≤ 0):
+    /// the output is the safe one of [`ControlOutput::safe`].
+    pub invalid_input: bool,
+}
+
+/// A controller's output: the inputs and everything needed to log and
+/// measure how they were made.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ControlOutput<T: Real> {
+    /// [u1, u2, u3, u4]: thrust (N), roll and pitch inputs (N), yaw torque (N·m).
+    pub inputs: Vector4<T>,
+    /// The attitude the inner loop tracks, [φd, θd, ψd] (rad).
+    pub attitude_ref: Vector3<T>,
+    /// Position sliding surfaces (or backstepping errors) [s_x, s_y, s_z].
+    pub s_pos: Vector3<T>,
+    /// Attitude sliding surfaces (or backstepping errors) [s_φ, s_θ, s_ψ].
+    pub s_att: Vector3<T>,
+    /// The controller's estimates, named by [`Controller::estimate_names`];
+    /// entries past the names' count are zero.
+    pub estimates: [T; MAX_ESTIMATES],
+    /// Which limits were active.
+    pub limits: LimitFlags,
+}
+
+impl<T: Real> ControlOutput<T> {
+    /// The documented safe output for unusable input: the hover thrust
+    /// `weight` = m·g, zero attitude inputs, level attitude reference, the
+    /// given estimates (unchanged), and `invalid_input` set.
+    pub fn safe(weight: T, estimates: [T; MAX_ESTIMATES]) -> Self {
+        Self {
+            inputs: Vector4::new(weight, T::zero(), T::zero(), T::zero()),
+            attitude_ref: Vector3::zeros(),
+            s_pos: Vector3::zeros(),
+            s_att: Vector3::zeros(),
+            estimates,
+            limits: LimitFlags {
+                invalid_input: true,
+                ..LimitFlags::default()
+            },
+        }
+    }
+}
+
+/// A trajectory-tracking controller run at a fixed rate.
+pub trait Controller<T: Real> {
+    /// One control step at time `t` (s) with the measured `state`, the
+    /// `reference` and the control period `dt` (s) over which adaptation
+    /// states are integrated. Never panics: unusable input gives
+    /// [`ControlOutput::safe`] and leaves the controller's state unchanged.
+    fn update(
+        &mut self,
+        t: T,
+        state: &State<T>,
+        reference: &Reference<T>,
+        dt: T,
+    ) -> ControlOutput<T>;
+
+    /// Back to the state right after construction.
+    fn reset(&mut self);
+
+    /// The names of the entries of [`ControlOutput::estimates`], in order.
+    fn estimate_names(&self) -> &'static [&'static str];
+}
+
+/// True when the controller can use the inputs of one step.
+pub fn inputs_usable<T: Real>(state: &State<T>, reference: &Reference<T>, dt: T) -> bool {
+    state.is_finite() && reference.is_finite() && dt.is_finite() && dt > T::zero()
+}

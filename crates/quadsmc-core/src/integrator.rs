@@ -1,0 +1,69 @@
+//! Fixed-step fourth-order Runge–Kutta integration, and the closed-loop
+//! physics step that holds the inputs over one control period.
+
+use nalgebra::SVector;
+
+use crate::disturbance::Disturbance;
+use crate::mixer::Actuation;
+use crate::plant::Plant;
+use crate::state::State;
+use crate::{lit, Real};
+
+/// One classical RK4 step of `ẋ = f(t, x)` from `(t, x)` with step `h`:
+///
+/// ```text
+/// k1 = f(t, x),            k2 = f(t + h/2, x + h/2·k1)
+/// k3 = f(t + h/2, x + h/2·k2),  k4 = f(t + h, x + h·k3)
+/// x⁺ = x + h/6·(k1 + 2k2 + 2k3 + k4)
+/// ```
+pub fn rk4<T: Real, const N: usize>(
+    mut f: impl FnMut(T, &SVector<T, N>) -> SVector<T, N>,
+    t: T,
+    x: &SVector<T, N>,
+    h: T,
+) -> SVector<T, N> {
+    let half: T = h * lit(0.5);
+    let two: T = lit(2.0);
+    let sixth: T = h / lit(6.0);
+    let k1 = f(t, x);
+    let k2 = f(t + half, &(x + k1 * half));
+    let k3 = f(t + half, &(x + k2 * half));
+    let k4 = f(t + h, &(x + k3 * h));
+    x + (k1 + (k2 + k3) * two + k4) * sixth
+}
+
+/// Advances the plant over one control period `period` in `substeps` RK4
+/// steps, holding the actuation (inputs and Ω) constant — the zero-order
+/// hold of a digital controller — while the disturbance varies with time.
+/// `substeps = 0` is taken as 1.
+pub fn step_plant<T: Real, D: Disturbance<T> + ?Sized>(
+    plant: &Plant<T>,
+    disturbance: &D,
+    actuation: &Actuation<T>,
+    t: T,
+    state: &State<T>,
+    period: T,
+    substeps: u32,
+) -> State<T> {
+    let n = substeps.max(1);
+    let h = period / lit(f64::from(n));
+    let mut x = state.to_vector();
+    let mut time = t;
+    for _ in 0..n {
+        x = rk4(
+            |tau, xi| {
+                plant.derivative(
+                    &State::from_vector(xi),
+                    &actuation.inputs,
+                    actuation.omega_r,
+                    &disturbance.delta(tau),
+                )
+            },
+            time,
+            &x,
+            h,
+        );
+        time += h;
+    }
+    State::from_vector(&x)
+}

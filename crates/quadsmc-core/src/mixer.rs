@@ -1,0 +1,156 @@
+//! Rotor speeds from the inputs and back (plus configuration), the residual
+//! rotor speed Ω, and the actuator models the simulator chooses from.
+
+use nalgebra::Vector4;
+
+use crate::params::Params;
+use crate::Real;
+
+/// The plus-configuration mixer: rotor 1 on +x, 2 on +y, 3 on −x, 4 on −y;
+/// rotors 1 and 3 spin one way, 2 and 4 the other. With wᵢ = Ωᵢ²:
+///
+/// ```text
+/// u1 = b(w1 + w2 + w3 + w4)
+/// u2 = b(w4 − w2)            (enters the model as (l/Ix)·u2)
+/// u3 = b(w1 − w3)            (enters the model as (l/Iy)·u3)
+/// u4 = d(−w1 + w2 − w3 + w4)
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Mixer<T: Real> {
+    /// Thrust factor b (N·s²).
+    pub thrust_factor: T,
+    /// Drag factor d (N·m·s²).
+    pub drag_factor: T,
+    /// Lowest rotor speed (rad/s).
+    pub omega_min: T,
+    /// Highest rotor speed (rad/s).
+    pub omega_max: T,
+}
+
+/// Rotor speeds for a set of inputs.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RotorSpeeds<T: Real> {
+    /// Ω1..Ω4 (rad/s).
+    pub speeds: Vector4<T>,
+    /// True when a rotor had to be held at a speed limit.
+    pub clipped: bool,
+}
+
+/// The residual rotor speed of the gyroscopic terms, Ω = Ω1 − Ω2 + Ω3 − Ω4.
+pub fn residual<T: Real>(speeds: &Vector4<T>) -> T {
+    speeds.x - speeds.y + speeds.z - speeds.w
+}
+
+impl<T: Real> Mixer<T> {
+    /// The mixer of a parameter set.
+    pub fn new(params: &Params<T>) -> Self {
+        Self {
+            thrust_factor: params.thrust_factor,
+            drag_factor: params.drag_factor,
+            omega_min: params.omega_min,
+            omega_max: params.omega_max,
+        }
+    }
+
+    /// The squared rotor speeds wᵢ = Ωᵢ² that produce `u` exactly (the
+    /// inverse of the map above); some may be negative when `u` is not
+    /// reachable:
+    ///
+    /// ```text
+    /// w1 = (u1/b − u4/d)/4 + u3/(2b),  w3 = (u1/b − u4/d)/4 − u3/(2b)
+    /// w2 = (u1/b + u4/d)/4 − u2/(2b),  w4 = (u1/b + u4/d)/4 + u2/(2b)
+    /// ```
+    pub fn squared_speeds(&self, u: &Vector4<T>) -> Vector4<T> {
+        let (b, d) = (self.thrust_factor, self.drag_factor);
+        let two = T::one() + T::one();
+        let four = two + two;
+        let odd = (u.x / b - u.w / d) / four;
+        let even = (u.x / b + u.w / d) / four;
+        Vector4::new(
+            odd + u.z / (two * b),
+            even - u.y / (two * b),
+            odd - u.z / (two * b),
+            even + u.y / (two * b),
+        )
+    }
+
+    /// The rotor speeds for `u`, each held inside `[omega_min, omega_max]`;
+    /// `clipped` says whether any was.
+    pub fn rotor_speeds(&self, u: &Vector4<T>) -> RotorSpeeds<T> {
+        let lo = self.omega_min * self.omega_min;
+        let hi = self.omega_max * self.omega_max;
+        let w = self.squared_speeds(u);
+        let clipped = w.iter().any(|&wi| !(wi >= lo && wi <= hi));
+        let speeds = w.map(|wi| wi.clamp(lo, hi).sqrt());
+        RotorSpeeds { speeds, clipped }
+    }
+
+    /// The speeds an unlimited motor set would run at for `u`: wᵢ floored
+    /// at zero only, so the gyroscopic Ω of an ideal actuator is defined.
+    pub fn unlimited_speeds(&self, u: &Vector4<T>) -> Vector4<T> {
+        self.squared_speeds(u).map(|wi| wi.max(T::zero()).sqrt())
+    }
+
+    /// The inputs a set of rotor speeds produces (the forward map above).
+    pub fn inputs(&self, speeds: &Vector4<T>) -> Vector4<T> {
+        let (b, d) = (self.thrust_factor, self.drag_factor);
+        let w = speeds.component_mul(speeds);
+        Vector4::new(
+            b * (w.x + w.y + w.z + w.w),
+            b * (w.w - w.y),
+            b * (w.x - w.z),
+            d * (-w.x + w.y - w.z + w.w),
+        )
+    }
+}
+
+/// What the actuators deliver to the plant for a commanded input.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Actuation<T: Real> {
+    /// The inputs [u1, u2, u3, u4] the plant receives.
+    pub inputs: Vector4<T>,
+    /// Rotor speeds Ω1..Ω4 (rad/s).
+    pub rotor_speeds: Vector4<T>,
+    /// Residual rotor speed Ω (rad/s).
+    pub omega_r: T,
+    /// True when the rotor limits changed the inputs.
+    pub clipped: bool,
+}
+
+/// The actuator model between the controller and the plant.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Actuator<T: Real> {
+    /// The paper's assumption: the plant receives the commanded inputs
+    /// unchanged; rotor speeds (and Ω) are those of an unlimited mixer.
+    Ideal(Mixer<T>),
+    /// Rotor speeds held inside their limits; the plant receives the inputs
+    /// those speeds produce.
+    Limited(Mixer<T>),
+}
+
+impl<T: Real> Actuator<T> {
+    /// The actuation for a commanded input.
+    pub fn apply(&self, u: &Vector4<T>) -> Actuation<T> {
+        match self {
+            Actuator::Ideal(mixer) => {
+                let rotor_speeds = mixer.unlimited_speeds(u);
+                Actuation {
+                    inputs: *u,
+                    rotor_speeds,
+                    omega_r: residual(&rotor_speeds),
+                    clipped: false,
+                }
+            }
+            Actuator::Limited(mixer) => {
+                let RotorSpeeds { speeds, clipped } = mixer.rotor_speeds(u);
+                Actuation {
+                    inputs: mixer.inputs(&speeds),
+                    rotor_speeds: speeds,
+                    omega_r: residual(&speeds),
+                    clipped,
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,666 @@
+//! The proposed controller (PC): adaptive sliding mode with dual prediction
+//! of parameters (d̂ᵢ, âᵢ, μ̂) and lumped disturbances (Δ̂ᵢ).
+//!
+//! Position loop → force demand (uₓ, u_y, u_z) → u1, φd, θd
+//! ([`attitude_command`]) → command filter (φd, φ̇d, φ̈d) → attitude loop →
+//! u2, u3, u4.
+//!
+//! Two modes ([`PcMode`]): `AsPrinted` runs the paper's formulas verbatim,
+//! without any bound, so their failures can be seen; `Robust` (the default)
+//! uses the exact inverse `θd = atan2(…)`, `u1 = ‖(uₓ, u_y, u_z)‖`, tilt,
+//! thrust and torque limits, projection of every estimate into a box, and
+//! pauses a channel's adaptation while its output is saturated.
+
+use nalgebra::{Vector2, Vector3, Vector4};
+
+use crate::attitude_command::{self, Limits};
+use crate::command_filter::CommandFilter;
+use crate::controller::{inputs_usable, ControlOutput, Controller, LimitFlags, MAX_ESTIMATES};
+use crate::mixer::{residual, Mixer};
+use crate::params::Params;
+use crate::state::{Reference, State};
+use crate::{lit, Real};
+
+/// Which version of the laws runs.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum PcMode {
+    /// Exact attitude inverse, limits, projection, adaptation paused under
+    /// saturation.
+    #[default]
+    Robust,
+    /// The paper's formulas as printed, no limits and no bounds.
+    AsPrinted,
+}
+
+/// Gains of PC. Table 3 gives c, γ, β and η; λ and the filter bandwidth
+/// are ours (see each field).
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct PcGains<T: Real> {
+    /// [c_φ, c_θ, c_ψ] = [15, 18, 10] (Table 3), rate of ṡ = −c·s (1/s).
+    pub c_att: Vector3<T>,
+    /// [c_x, c_y, c_z] = [20, 40, 10] (Table 3) (1/s).
+    pub c_pos: Vector3<T>,
+    /// [λ_φ, λ_θ, λ_ψ] (1/s), not in Table 3. We take 10: on s = 0 the angle
+    /// error decays as e^{−λt}, and 10 rad/s keeps the attitude loop ten
+    /// times faster than the position slope λ_pos, the usual separation of
+    /// a cascade.
+    pub lambda_att: Vector3<T>,
+    /// [λ_x, λ_y, λ_z] (1/s), not in Table 3. We take 1: a 1 s position
+    /// time constant on the surface, a tenth of the attitude slope.
+    pub lambda_pos: Vector3<T>,
+    /// [γ1, γ2, γ3, γ4] = 2 (Table 3), the rates of d̂1..d̂4 (all three axes).
+    pub gamma: Vector4<T>,
+    /// [β1, β2, β3] = [10, 10, 12] (Table 3), the rates of Δ̂1..Δ̂3.
+    pub beta: Vector3<T>,
+    /// [η1, η2, η3] = 3 (Table 3), the rates of μ̂, â9..â11 and Δ̂4..Δ̂6.
+    pub eta: Vector3<T>,
+    /// Natural frequency ω of the roll/pitch command filter (rad/s), not in
+    /// the paper. We take 50: five times the attitude slope λ_att, so the
+    /// filter adds little lag, and ω·h = 0.05 at 1 kHz.
+    pub filter_omega: T,
+}
+
+impl<T: Real> PcGains<T> {
+    /// Table 3's gains with our λ and filter bandwidth.
+    pub fn paper() -> Self {
+        Self {
+            c_att: Vector3::new(lit(15.0), lit(18.0), lit(10.0)),
+            c_pos: Vector3::new(lit(20.0), lit(40.0), lit(10.0)),
+            lambda_att: Vector3::repeat(lit(10.0)),
+            lambda_pos: Vector3::repeat(lit(1.0)),
+            gamma: Vector4::repeat(lit(2.0)),
+            beta: Vector3::new(lit(10.0), lit(10.0), lit(12.0)),
+            eta: Vector3::repeat(lit(3.0)),
+            filter_omega: lit(50.0),
+        }
+    }
+}
+
+impl<T: Real> Default for PcGains<T> {
+    fn default() -> Self {
+        Self::paper()
+    }
+}
+
+/// The boxes the robust mode projects the estimates into. Parameter boxes
+/// are centred on the nominal values of the controller's model.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct PcBounds<T: Real> {
+    /// d̂1..d̂3 of each axis stay within `nominal ± param_rel·(|nominal| + 0.01/b)`
+    /// (b the axis' input gain): ±100 % of the model by default, with a
+    /// floor for coefficients whose nominal value is 0 or tiny (a7, Jr/l).
+    pub param_rel: T,
+    /// d̂4 ≈ 1/b stays within [lo, hi]·(1/b_nominal) = [0.5, 2]: it must keep
+    /// its sign, or the input gain flips.
+    pub d4_ratio: Vector2<T>,
+    /// |Δ̂1|, |Δ̂2| ≤ 5 N, |Δ̂3| ≤ 5 N·m: five times the paper's disturbance.
+    pub delta_att_max: T,
+    /// |Δ̂4..6| ≤ 5 m/s².
+    pub delta_pos_max: T,
+    /// â9..â11 ∈ [0, 1] 1/s (nominal k/m = 0.006).
+    pub a_pos_max: T,
+    /// μ̂ ∈ [0, 2] 1/s: μ̂̇ = η1·e² only grows, so it needs a ceiling.
+    pub mu_max: T,
+}
+
+impl<T: Real> Default for PcBounds<T> {
+    fn default() -> Self {
+        Self {
+            param_rel: T::one(),
+            d4_ratio: Vector2::new(lit(0.5), lit(2.0)),
+            delta_att_max: lit(5.0),
+            delta_pos_max: lit(5.0),
+            a_pos_max: T::one(),
+            mu_max: lit(2.0),
+        }
+    }
+}
+
+/// One attitude axis: roll shown, pitch and yaw alike.
+///
+/// ```text
+/// s_φ = ė_φ + λ_φ·e_φ
+/// u2  = −d̂1·θ̇ψ̇ + d̂2·θ̇Ω + d̂3·φ̇ − d̂4·(−φ̈d + λ_φ·ė_φ + c_φ·s_φ) − Δ̂1
+/// ```
+///
+/// with regressors r = (r1, r2, r3) = (θ̇ψ̇, θ̇Ω, φ̇) for roll, (φ̇ψ̇, φ̇Ω, θ̇)
+/// for pitch and (φ̇θ̇, 0, ψ̇) for yaw (yaw has no gyroscopic term, so its
+/// d̂2 never moves).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AttitudeChannel<T: Real> {
+    /// [d̂1, d̂2, d̂3, d̂4] ≈ [a1/b1, a2/b1, a3/b1, 1/b1] for roll.
+    pub d_hat: Vector4<T>,
+    /// Δ̂ of the axis.
+    pub delta_hat: T,
+}
+
+/// An attitude axis' surface and input.
+struct AttitudeLaw<T: Real> {
+    s: T,
+    /// w = −φ̈d + λ·ė + c·s, the term d̂4 multiplies.
+    w: T,
+    u: T,
+}
+
+impl<T: Real> AttitudeChannel<T> {
+    /// The surface and the input `u` above, for error `e`, its rate `e_dot`,
+    /// the reference's acceleration `acc_d` and regressors `r`.
+    fn control(&self, e: T, e_dot: T, acc_d: T, r: &Vector3<T>, lambda: T, c: T) -> AttitudeLaw<T> {
+        let s = e_dot + lambda * e;
+        let w = -acc_d + lambda * e_dot + c * s;
+        let d = &self.d_hat;
+        let u = -d.x * r.x + d.y * r.y + d.z * r.z - d.w * w - self.delta_hat;
+        AttitudeLaw { s, w, u }
+    }
+
+    /// The adaptation laws, one Euler step of `dt`:
+    ///
+    /// ```text
+    /// d̂̇1 = γ1·s·r1,  d̂̇2 = −γ2·s·r2,  d̂̇3 = −γ3·s·r3,
+    /// d̂̇4 = γ4·s·(−φ̈d + λ·ė + c·s),  Δ̂̇ = β·s
+    /// ```
+    ///
+    /// With `bounds = Some((lo, hi, Δ_max))` each estimate is projected
+    /// (clamped) into its box.
+    fn adapt(
+        &mut self,
+        law: &AttitudeLaw<T>,
+        r: &Vector3<T>,
+        gamma: &Vector4<T>,
+        beta: T,
+        dt: T,
+        bounds: Option<&AxisBounds<T>>,
+    ) {
+        let s = law.s;
+        let rates = Vector4::new(
+            gamma.x * s * r.x,
+            -gamma.y * s * r.y,
+            -gamma.z * s * r.z,
+            gamma.w * s * law.w,
+        );
+        self.d_hat += rates * dt;
+        self.delta_hat += beta * s * dt;
+        if let Some(b) = bounds {
+            self.d_hat = self
+                .d_hat
+                .zip_zip_map(&b.lo, &b.hi, |d, lo, hi| d.clamp(lo, hi));
+            self.delta_hat = self.delta_hat.clamp(-b.delta_max, b.delta_max);
+        }
+    }
+}
+
+/// The projection box of one attitude axis.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct AxisBounds<T: Real> {
+    lo: Vector4<T>,
+    hi: Vector4<T>,
+    delta_max: T,
+}
+
+/// One position axis: z shown, x and y alike (without g).
+///
+/// μ̂ enters as an adaptive slope of the surface — the paper defines the
+/// virtual velocity ż_d^vir = −μ̂_z·e_z + ż_d but never uses it in u1; we
+/// read the surface as s_z = ż − ż_d^vir + λ_z·e_z:
+///
+/// ```text
+/// s_z = ė_z + (λ_z + μ̂_z)·e_z
+/// u1·cosφcosθ = u_z = m·(â11·ż + g − Δ̂6 + z̈d − (λ_z + μ̂_z)·ė_z − μ̂̇_z·e_z − c_z·s_z)
+/// uₓ = m·(â9·ẋ − Δ̂4 + ẍd − (λₓ + μ̂ₓ)·ėₓ − μ̂̇ₓ·eₓ − cₓ·sₓ)
+/// ```
+///
+/// With μ̂ = 0 this is the paper's law; the μ̂̇·e term keeps ṡ = −c·s exact
+/// while μ̂ moves.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PositionChannel<T: Real> {
+    /// â (a9, a10 or a11), the drag per unit mass.
+    pub a_hat: T,
+    /// μ̂, the adaptive slope.
+    pub mu_hat: T,
+    /// Δ̂ (Δ4, Δ5 or Δ6).
+    pub delta_hat: T,
+}
+
+/// Error, rate and reference of one position axis.
+struct AxisError<T: Real> {
+    e: T,
+    e_dot: T,
+    vel: T,
+    acc_d: T,
+}
+
+impl<T: Real> PositionChannel<T> {
+    /// μ̂̇ = η1·e² (one Euler step, clamped to [0, μ_max] when `mu_max` is
+    /// given), then the surface s and the demanded acceleration v, the
+    /// bracket of the law above without g: u = m·v (+ m·g on z).
+    fn demand(
+        &mut self,
+        x: &AxisError<T>,
+        lambda: T,
+        c: T,
+        eta1: T,
+        dt: T,
+        mu_max: Option<T>,
+    ) -> (T, T) {
+        let mut mu = self.mu_hat + eta1 * x.e * x.e * dt;
+        if let Some(max) = mu_max {
+            mu = mu.clamp(T::zero(), max);
+        }
+        let mu_rate = (mu - self.mu_hat) / dt;
+        self.mu_hat = mu;
+        let slope = lambda + mu;
+        let s = x.e_dot + slope * x.e;
+        let v =
+            self.a_hat * x.vel - self.delta_hat + x.acc_d - slope * x.e_dot - mu_rate * x.e - c * s;
+        (v, s)
+    }
+
+    /// â̇ = −η2·ẋ·s, Δ̂̇ = η3·s (one Euler step), clamped to
+    /// `[0, a_max]` and `[−Δ_max, Δ_max]` when `bounds` is given.
+    fn adapt(&mut self, s: T, vel: T, eta2: T, eta3: T, dt: T, bounds: Option<(T, T)>) {
+        self.a_hat -= eta2 * vel * s * dt;
+        self.delta_hat += eta3 * s * dt;
+        if let Some((a_max, delta_max)) = bounds {
+            self.a_hat = self.a_hat.clamp(T::zero(), a_max);
+            self.delta_hat = self.delta_hat.clamp(-delta_max, delta_max);
+        }
+    }
+}
+
+/// Names of PC's estimates, in the order of [`ControlOutput::estimates`].
+pub const ESTIMATE_NAMES: [&str; MAX_ESTIMATES] = [
+    "d1_phi",
+    "d2_phi",
+    "d3_phi",
+    "d4_phi",
+    "d1_theta",
+    "d2_theta",
+    "d3_theta",
+    "d4_theta",
+    "d1_psi",
+    "d2_psi",
+    "d3_psi",
+    "d4_psi",
+    "delta1_hat",
+    "delta2_hat",
+    "delta3_hat",
+    "delta4_hat",
+    "delta5_hat",
+    "delta6_hat",
+    "a9_hat",
+    "a10_hat",
+    "a11_hat",
+    "mu_x_hat",
+    "mu_y_hat",
+    "mu_z_hat",
+];
+
+/// The proposed controller. See the module documentation.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ProposedController<T: Real> {
+    mass: T,
+    g: T,
+    mixer: Mixer<T>,
+    gains: PcGains<T>,
+    bounds: PcBounds<T>,
+    limits: Limits<T>,
+    mode: PcMode,
+    /// Estimates at construction (the nominal model, Δ̂ = 0, μ̂ = 0).
+    initial_att: [AttitudeChannel<T>; 3],
+    initial_pos: [PositionChannel<T>; 3],
+    axis_bounds: [AxisBounds<T>; 3],
+    roll: AttitudeChannel<T>,
+    pitch: AttitudeChannel<T>,
+    yaw: AttitudeChannel<T>,
+    x: PositionChannel<T>,
+    y: PositionChannel<T>,
+    z: PositionChannel<T>,
+    roll_filter: CommandFilter<T>,
+    pitch_filter: CommandFilter<T>,
+    /// Ω of the last command, from the controller's own mixer model (a
+    /// flight controller knows the rotor speeds it commands).
+    omega_r: T,
+}
+
+impl<T: Real> ProposedController<T> {
+    /// PC for the controller's model `params` (which may differ from the
+    /// plant's). Initial estimates come from that model: d̂ = (a/b, …, 1/b),
+    /// â = k/m, Δ̂ = 0, μ̂ = 0.
+    pub fn new(
+        params: &Params<T>,
+        gains: PcGains<T>,
+        bounds: PcBounds<T>,
+        limits: Limits<T>,
+        mode: PcMode,
+    ) -> Self {
+        let c = params.coeffs();
+        let axis = |a_couple: T, a_gyro: T, a_drag: T, b: T| AttitudeChannel {
+            d_hat: Vector4::new(a_couple / b, a_gyro / b, a_drag / b, T::one() / b),
+            delta_hat: T::zero(),
+        };
+        let att = [
+            axis(c.a1, c.a2, c.a3, c.b1),
+            axis(c.a4, c.a5, c.a6, c.b2),
+            axis(c.a7, T::zero(), c.a8, c.b3),
+        ];
+        let drag = |a_hat| PositionChannel {
+            a_hat,
+            mu_hat: T::zero(),
+            delta_hat: T::zero(),
+        };
+        let pos = [drag(c.a9), drag(c.a10), drag(c.a11)];
+        let box_of = |ch: &AttitudeChannel<T>| {
+            let inv_b = ch.d_hat.w;
+            let floor = inv_b * lit(0.01);
+            let width = ch.d_hat.map(|d| bounds.param_rel * (d.abs() + floor));
+            let mut lo = ch.d_hat - width;
+            let mut hi = ch.d_hat + width;
+            lo.w = inv_b * bounds.d4_ratio.x;
+            hi.w = inv_b * bounds.d4_ratio.y;
+            AxisBounds {
+                lo,
+                hi,
+                delta_max: bounds.delta_att_max,
+            }
+        };
+        let [roll, pitch, yaw] = att;
+        let [x, y, z] = pos;
+        Self {
+            mass: params.mass,
+            g: params.g,
+            mixer: Mixer::new(params),
+            gains,
+            bounds,
+            limits,
+            mode,
+            initial_att: att,
+            initial_pos: pos,
+            axis_bounds: [box_of(&roll), box_of(&pitch), box_of(&yaw)],
+            roll,
+            pitch,
+            yaw,
+            x,
+            y,
+            z,
+            roll_filter: CommandFilter::new(gains.filter_omega),
+            pitch_filter: CommandFilter::new(gains.filter_omega),
+            omega_r: T::zero(),
+        }
+    }
+
+    /// PC with the paper's gains, default bounds and limits, in `mode`.
+    pub fn paper(params: &Params<T>, mode: PcMode) -> Self {
+        Self::new(
+            params,
+            PcGains::paper(),
+            PcBounds::default(),
+            Limits::for_params(params),
+            mode,
+        )
+    }
+
+    /// The mode the controller runs in.
+    pub fn mode(&self) -> PcMode {
+        self.mode
+    }
+
+    /// The gains.
+    pub fn gains(&self) -> &PcGains<T> {
+        &self.gains
+    }
+
+    /// The output limits.
+    pub fn limits(&self) -> &Limits<T> {
+        &self.limits
+    }
+
+    /// The current estimates in the order of [`ESTIMATE_NAMES`].
+    pub fn estimates(&self) -> [T; MAX_ESTIMATES] {
+        let [a, b, c] = [self.roll, self.pitch, self.yaw].map(|ch| ch.d_hat);
+        let (x, y, z) = (self.x, self.y, self.z);
+        [
+            a.x,
+            a.y,
+            a.z,
+            a.w,
+            b.x,
+            b.y,
+            b.z,
+            b.w,
+            c.x,
+            c.y,
+            c.z,
+            c.w,
+            self.roll.delta_hat,
+            self.pitch.delta_hat,
+            self.yaw.delta_hat,
+            x.delta_hat,
+            y.delta_hat,
+            z.delta_hat,
+            x.a_hat,
+            y.a_hat,
+            z.a_hat,
+            x.mu_hat,
+            y.mu_hat,
+            z.mu_hat,
+        ]
+    }
+
+    /// The projection box `(lo, hi)` of each estimate, in the order of
+    /// [`ESTIMATE_NAMES`]; the robust mode keeps every estimate inside.
+    pub fn estimate_bounds(&self) -> [(T, T); MAX_ESTIMATES] {
+        let [a, b, c] = self.axis_bounds;
+        let d = |ab: &AxisBounds<T>| {
+            [
+                (ab.lo.x, ab.hi.x),
+                (ab.lo.y, ab.hi.y),
+                (ab.lo.z, ab.hi.z),
+                (ab.lo.w, ab.hi.w),
+            ]
+        };
+        let [a1, a2, a3, a4] = d(&a);
+        let [b1, b2, b3, b4] = d(&b);
+        let [c1, c2, c3, c4] = d(&c);
+        let da = (-self.bounds.delta_att_max, self.bounds.delta_att_max);
+        let dp = (-self.bounds.delta_pos_max, self.bounds.delta_pos_max);
+        let ap = (T::zero(), self.bounds.a_pos_max);
+        let mu = (T::zero(), self.bounds.mu_max);
+        [
+            a1, a2, a3, a4, b1, b2, b3, b4, c1, c2, c3, c4, da, da, da, dp, dp, dp, ap, ap, ap, mu,
+            mu, mu,
+        ]
+    }
+}
+
+/// One attitude axis' inputs for a step.
+struct AxisStep<T: Real> {
+    /// e = angle − reference.
+    e: T,
+    /// ė.
+    e_dot: T,
+    /// The reference's second derivative.
+    acc_d: T,
+    /// Regressors (r1, r2, r3).
+    r: Vector3<T>,
+    lambda: T,
+    c: T,
+    beta: T,
+    /// |u| limit.
+    limit: T,
+}
+
+/// Control and adaptation of one attitude axis; returns (u, s, saturated).
+/// With `bounds` (robust mode) the input is held at ±limit and adaptation
+/// pauses while it is.
+fn attitude_axis<T: Real>(
+    ch: &mut AttitudeChannel<T>,
+    x: &AxisStep<T>,
+    gamma: &Vector4<T>,
+    dt: T,
+    bounds: Option<&AxisBounds<T>>,
+) -> (T, T, bool) {
+    let law = ch.control(x.e, x.e_dot, x.acc_d, &x.r, x.lambda, x.c);
+    let saturated = bounds.is_some() && law.u.abs() > x.limit;
+    if saturated {
+        return (law.u.clamp(-x.limit, x.limit), law.s, true);
+    }
+    ch.adapt(&law, &x.r, gamma, x.beta, dt, bounds);
+    (law.u, law.s, false)
+}
+
+impl<T: Real> Controller<T> for ProposedController<T> {
+    fn update(
+        &mut self,
+        _t: T,
+        state: &State<T>,
+        reference: &Reference<T>,
+        dt: T,
+    ) -> ControlOutput<T> {
+        if !inputs_usable(state, reference, dt) {
+            return ControlOutput::safe(self.mass * self.g, self.estimates());
+        }
+        let robust = self.mode == PcMode::Robust;
+        let g = self.gains;
+
+        // Position loop: the force demand f = (uₓ, u_y, u_z).
+        let e = state.pos - reference.pos;
+        let e_dot = state.vel - reference.vel;
+        let (v, a) = (state.vel, reference.acc);
+        let ex = AxisError {
+            e: e.x,
+            e_dot: e_dot.x,
+            vel: v.x,
+            acc_d: a.x,
+        };
+        let ey = AxisError {
+            e: e.y,
+            e_dot: e_dot.y,
+            vel: v.y,
+            acc_d: a.y,
+        };
+        let ez = AxisError {
+            e: e.z,
+            e_dot: e_dot.z,
+            vel: v.z,
+            acc_d: a.z,
+        };
+        let mu_max = robust.then_some(self.bounds.mu_max);
+        let (lp, cp, eta) = (g.lambda_pos, g.c_pos, g.eta);
+        let (vx, sx) = self.x.demand(&ex, lp.x, cp.x, eta.x, dt, mu_max);
+        let (vy, sy) = self.y.demand(&ey, lp.y, cp.y, eta.x, dt, mu_max);
+        let (vz, sz) = self.z.demand(&ez, lp.z, cp.z, eta.x, dt, mu_max);
+        let force = Vector3::new(vx, vy, vz + self.g) * self.mass;
+        let cmd = if robust {
+            attitude_command::robust(&force, reference.yaw, &self.limits)
+        } else {
+            attitude_command::as_printed(&force, reference.yaw, state.att.x, state.att.y)
+        };
+
+        // Position adaptation, paused on an axis whose output is saturated.
+        let pos_bounds = robust.then_some((self.bounds.a_pos_max, self.bounds.delta_pos_max));
+        let lateral_saturated = robust && (cmd.tilt_limited || cmd.thrust_limited);
+        let vertical_saturated = robust && cmd.thrust_limited;
+        if !lateral_saturated {
+            self.x.adapt(sx, ex.vel, eta.y, eta.z, dt, pos_bounds);
+            self.y.adapt(sy, ey.vel, eta.y, eta.z, dt, pos_bounds);
+        }
+        if !vertical_saturated {
+            self.z.adapt(sz, ez.vel, eta.y, eta.z, dt, pos_bounds);
+        }
+
+        // Attitude loop on the filtered roll/pitch commands and ψd.
+        let phi_d = self.roll_filter.update(cmd.roll, dt);
+        let theta_d = self.pitch_filter.update(cmd.pitch, dt);
+        let (att, om) = (state.att, self.omega_r);
+        let (p, q, r) = (state.rate.x, state.rate.y, state.rate.z);
+        let (la, ca, tm) = (g.lambda_att, g.c_att, self.limits.torque_max);
+        let roll = AxisStep {
+            e: att.x - phi_d.value,
+            e_dot: p - phi_d.rate,
+            acc_d: phi_d.acc,
+            r: Vector3::new(q * r, q * om, p),
+            lambda: la.x,
+            c: ca.x,
+            beta: g.beta.x,
+            limit: tm.x,
+        };
+        let pitch = AxisStep {
+            e: att.y - theta_d.value,
+            e_dot: q - theta_d.rate,
+            acc_d: theta_d.acc,
+            r: Vector3::new(p * r, p * om, q),
+            lambda: la.y,
+            c: ca.y,
+            beta: g.beta.y,
+            limit: tm.y,
+        };
+        let yaw = AxisStep {
+            e: att.z - reference.yaw,
+            e_dot: r - reference.yaw_rate,
+            acc_d: reference.yaw_acc,
+            r: Vector3::new(p * q, T::zero(), r),
+            lambda: la.z,
+            c: ca.z,
+            beta: g.beta.z,
+            limit: tm.z,
+        };
+        let [roll_box, pitch_box, yaw_box] = &self.axis_bounds;
+        let (u2, s_phi, sat_phi) = attitude_axis(
+            &mut self.roll,
+            &roll,
+            &g.gamma,
+            dt,
+            robust.then_some(roll_box),
+        );
+        let (u3, s_theta, sat_theta) = attitude_axis(
+            &mut self.pitch,
+            &pitch,
+            &g.gamma,
+            dt,
+            robust.then_some(pitch_box),
+        );
+        let (u4, s_psi, sat_psi) =
+            attitude_axis(&mut self.yaw, &yaw, &g.gamma, dt, robust.then_some(yaw_box));
+
+        let inputs = Vector4::new(cmd.thrust, u2, u3, u4);
+        self.omega_r = residual(&self.mixer.unlimited_speeds(&inputs));
+        let torque = [sat_phi, sat_theta, sat_psi];
+        ControlOutput {
+            inputs,
+            attitude_ref: Vector3::new(phi_d.value, theta_d.value, reference.yaw),
+            s_pos: Vector3::new(sx, sy, sz),
+            s_att: Vector3::new(s_phi, s_theta, s_psi),
+            estimates: self.estimates(),
+            limits: LimitFlags {
+                tilt: cmd.tilt_limited,
+                thrust: cmd.thrust_limited,
+                torque,
+                adaptation_frozen: lateral_saturated
+                    || vertical_saturated
+                    || torque.contains(&true),
+                invalid_input: false,
+            },
+        }
+    }
+
+    fn reset(&mut self) {
+        let [roll, pitch, yaw] = self.initial_att;
+        let [x, y, z] = self.initial_pos;
+        self.roll = roll;
+        self.pitch = pitch;
+        self.yaw = yaw;
+        self.x = x;
+        self.y = y;
+        self.z = z;
+        self.roll_filter.reset();
+        self.pitch_filter.reset();
+        self.omega_r = T::zero();
+    }
+
+    fn estimate_names(&self) -> &'static [&'static str] {
+        &ESTIMATE_NAMES
+    }
+}

@@ -1,0 +1,95 @@
+//! Reference trajectories, each with analytic derivatives.
+
+use nalgebra::Vector3;
+
+use crate::state::Reference;
+use crate::{lit, Real};
+
+/// A desired trajectory: position with three derivatives and yaw with two.
+pub trait Trajectory<T: Real> {
+    /// The reference at time `t` (s).
+    fn reference(&self, t: T) -> Reference<T>;
+}
+
+/// A helix with a sinusoidal yaw (the paper's simulation):
+///
+/// ```text
+/// x_d = R·sin(ωt + φ₀),  y_d = R·cos(ωt + φ₀),  z_d = z₀ + v_z·t,
+/// ψ_d = A·sin(ω_ψ·t)
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Helix<T: Real> {
+    /// R (m).
+    pub radius: T,
+    /// ω (rad/s).
+    pub omega: T,
+    /// φ₀ (rad).
+    pub phase: T,
+    /// z₀ (m).
+    pub z0: T,
+    /// v_z (m/s).
+    pub climb_rate: T,
+    /// A (rad).
+    pub yaw_amplitude: T,
+    /// ω_ψ (rad/s).
+    pub yaw_omega: T,
+}
+
+impl<T: Real> Helix<T> {
+    /// The paper's helix: x_d = 5 sin(0.5t + 4), y_d = 5 cos(0.5t + 4),
+    /// z_d = 0.2t + 1, ψ_d = 0.01 sin t.
+    pub fn paper() -> Self {
+        Self {
+            radius: lit(5.0),
+            omega: lit(0.5),
+            phase: lit(4.0),
+            z0: lit(1.0),
+            climb_rate: lit(0.2),
+            yaw_amplitude: lit(0.01),
+            yaw_omega: lit(1.0),
+        }
+    }
+}
+
+impl<T: Real> Trajectory<T> for Helix<T> {
+    fn reference(&self, t: T) -> Reference<T> {
+        let (r, w) = (self.radius, self.omega);
+        let (s, c) = (w * t + self.phase).sin_cos();
+        let (sy, cy) = (self.yaw_omega * t).sin_cos();
+        let (a, wy) = (self.yaw_amplitude, self.yaw_omega);
+        Reference {
+            pos: Vector3::new(r * s, r * c, self.z0 + self.climb_rate * t),
+            vel: Vector3::new(r * w * c, -r * w * s, self.climb_rate),
+            acc: Vector3::new(-r * w * w * s, -r * w * w * c, T::zero()),
+            jerk: Vector3::new(-r * w * w * w * c, r * w * w * w * s, T::zero()),
+            yaw: a * sy,
+            yaw_rate: a * wy * cy,
+            yaw_acc: -a * wy * wy * sy,
+        }
+    }
+}
+
+/// Hold a position and a heading.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Hover<T: Real> {
+    /// The position to hold (m).
+    pub pos: Vector3<T>,
+    /// The heading to hold (rad).
+    pub yaw: T,
+}
+
+impl<T: Real> Trajectory<T> for Hover<T> {
+    fn reference(&self, _t: T) -> Reference<T> {
+        Reference {
+            pos: self.pos,
+            vel: Vector3::zeros(),
+            acc: Vector3::zeros(),
+            jerk: Vector3::zeros(),
+            yaw: self.yaw,
+            yaw_rate: T::zero(),
+            yaw_acc: T::zero(),
+        }
+    }
+}
