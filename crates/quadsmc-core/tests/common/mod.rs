@@ -1,0 +1,64 @@
+//! A minimal closed loop for the core's tests (the simulator crate has the
+//! full runner).
+#![allow(dead_code)]
+
+use nalgebra::Vector3;
+use quadsmc_core::integrator::step_plant;
+use quadsmc_core::{
+    Actuator, ControlOutput, Controller, Disturbance, Mixer, Params, Plant, Real, State, Trajectory,
+};
+
+/// Table 3's initial state.
+pub fn paper_initial_state<T: Real>() -> State<T> {
+    let c = |x: f64| nalgebra::convert::<f64, T>(x);
+    State {
+        pos: Vector3::new(c(0.5), c(0.5), c(0.0)),
+        att: Vector3::repeat(c(0.05)),
+        vel: Vector3::new(c(0.0), c(0.0), c(0.01)),
+        rate: Vector3::zeros(),
+    }
+}
+
+/// One sample of a closed-loop run.
+pub struct Sample<T: Real> {
+    pub t: T,
+    pub state: State<T>,
+    pub pos_error: T,
+    pub output: ControlOutput<T>,
+}
+
+/// Flies `controller` for `steps` control periods of `dt` with the ideal
+/// actuator and one RK4 step per period, calling `visit` after each step.
+pub fn fly<T: Real, C: Controller<T>>(
+    params: &Params<T>,
+    controller: &mut C,
+    trajectory: &impl Trajectory<T>,
+    disturbance: &impl Disturbance<T>,
+    initial: State<T>,
+    dt: T,
+    steps: usize,
+    mut visit: impl FnMut(&Sample<T>),
+) -> State<T> {
+    let plant = Plant::new(params);
+    let actuator = Actuator::Ideal(Mixer::new(params));
+    let mut state = initial;
+    let mut t = T::zero();
+    for _ in 0..steps {
+        let reference = trajectory.reference(t);
+        let output = controller.update(t, &state, &reference, dt);
+        let act = actuator.apply(&output.inputs);
+        state = step_plant(&plant, disturbance, &act, t, &state, dt, 1);
+        t += dt;
+        let pos_error = (state.pos - trajectory.reference(t).pos).norm();
+        visit(&Sample {
+            t,
+            state,
+            pos_error,
+            output,
+        });
+        if !state.is_finite() {
+            break;
+        }
+    }
+    state
+}

@@ -1,0 +1,220 @@
+//! The proposed controller in closed loop on the paper's scenario and on
+//! analytic cases.
+#![allow(clippy::indexing_slicing, clippy::unwrap_used)]
+
+mod common;
+
+use common::{fly, paper_initial_state};
+use nalgebra::Vector3;
+use quadsmc_core::pc::ESTIMATE_NAMES;
+use quadsmc_core::{
+    Constant, Controller, Helix, Hover, Lumped, NoDisturbance, PaperSinusoids, Params, PcMode,
+    ProposedController, Real, State, Trajectory,
+};
+
+const DT: f64 = 1e-3;
+const STEPS: usize = 20_000;
+
+/// Positions every 10 ms of the robust PC on the paper scenario, and the
+/// worst position error after 10 s.
+fn paper_run<T: Real>() -> (Vec<Vector3<f64>>, f64, ProposedController<T>) {
+    let params = Params::<T>::paper();
+    let mut pc = ProposedController::paper(&params, PcMode::Robust);
+    let bounds = pc.estimate_bounds();
+    let mut positions = Vec::new();
+    let mut late_error = 0.0_f64;
+    let mut k = 0;
+    let to64 = |x: T| nalgebra::try_convert::<T, f64>(x).unwrap_or(f64::NAN);
+    fly(
+        &params,
+        &mut pc,
+        &Helix::paper(),
+        &PaperSinusoids::paper(),
+        paper_initial_state(),
+        nalgebra::convert(DT),
+        STEPS,
+        |s| {
+            k += 1;
+            assert!(!s.output.limits.invalid_input);
+            for ((value, (lo, hi)), name) in
+                s.output.estimates.iter().zip(bounds).zip(ESTIMATE_NAMES)
+            {
+                assert!(
+                    *value >= lo && *value <= hi,
+                    "{name} = {value:?} left [{lo:?}, {hi:?}] at t = {:?}",
+                    s.t
+                );
+            }
+            if k % 10 == 0 {
+                positions.push(s.state.pos.map(to64));
+            }
+            if to64(s.t) >= 10.0 {
+                late_error = late_error.max(to64(s.pos_error));
+            }
+        },
+    );
+    (positions, late_error, pc)
+}
+
+/// Bound: after 10 s the helix is tracked and what is left is the
+/// disturbance the estimators have not yet followed — Δ̂4..6 track the
+/// 1 rad/s sinusoids through a first-order-like loop of rate ~η3, leaving
+/// errors of a few cm (measured: 0.041 m). 0.1 m is that with margin.
+#[test]
+fn robust_pc_tracks_the_paper_helix_and_keeps_estimates_in_bounds_f64() {
+    let (_, late_error, _) = paper_run::<f64>();
+    assert!(
+        late_error < 0.1,
+        "max position error after 10 s: {late_error} m"
+    );
+}
+
+#[test]
+fn robust_pc_tracks_the_paper_helix_and_keeps_estimates_in_bounds_f32() {
+    let (_, late_error, _) = paper_run::<f32>();
+    assert!(
+        late_error < 0.1,
+        "max position error after 10 s: {late_error} m"
+    );
+}
+
+/// f32 follows f64: single precision rounds each step at ~10⁻⁷ relative
+/// and the loop contracts, so the paths stay close; the largest gap
+/// (measured: 6.8 mm) opens in the saturated transient, where the tilt
+/// limit switches on and off a step earlier or later. 2 cm bounds it.
+#[test]
+fn f32_agrees_with_f64_on_the_paper_scenario() {
+    let (p64, _, _) = paper_run::<f64>();
+    let (p32, _, _) = paper_run::<f32>();
+    assert_eq!(p64.len(), p32.len());
+    let worst = p64
+        .iter()
+        .zip(&p32)
+        .map(|(a, b)| (a - b).norm())
+        .fold(0.0, f64::max);
+    assert!(worst < 2e-2, "f32 and f64 paths differ by {worst} m");
+}
+
+/// As printed, the first lateral demand (a 5.8 m error times c·(λ + μ̂)
+/// with c = 20..40) is about 26 g while u1 ≈ m·g, so the argument of
+/// φd = arcsin((sinψd·uₓ − cosψd·u_y)/u1) is far outside [−1, 1]: the very
+/// first command is NaN and the state is NaN after one step.
+#[test]
+fn as_printed_pc_fails_at_the_first_step_of_the_paper_scenario() {
+    let params = Params::<f64>::paper();
+    let mut pc = ProposedController::paper(&params, PcMode::AsPrinted);
+    let mut first = None;
+    let mut steps = 0;
+    let end = fly(
+        &params,
+        &mut pc,
+        &Helix::paper(),
+        &PaperSinusoids::paper(),
+        paper_initial_state(),
+        DT,
+        STEPS,
+        |s| {
+            steps += 1;
+            first.get_or_insert(s.output);
+        },
+    );
+    let first = first.unwrap();
+    assert!(
+        first.attitude_ref.x.is_nan(),
+        "φd = {}",
+        first.attitude_ref.x
+    );
+    assert!(!end.is_finite());
+    assert_eq!(steps, 1);
+}
+
+/// Hover under a constant Δ: in steady state the regressors vanish
+/// (rates and velocities are zero), so each Δ̂ must carry the whole of its
+/// Δ for s → 0.
+#[test]
+fn disturbance_estimates_converge_to_a_constant_disturbance() {
+    let params = Params::<f64>::paper();
+    let truth = Lumped::from_array([0.5, -0.3, 0.2, 0.4, -0.2, 0.3]);
+    let target = Vector3::new(0.0, 0.0, 1.0);
+    let start = State {
+        pos: target,
+        ..State::zero()
+    };
+    for mode in [PcMode::Robust, PcMode::AsPrinted] {
+        let mut pc = ProposedController::paper(&params, mode);
+        let end = fly(
+            &params,
+            &mut pc,
+            &Hover {
+                pos: target,
+                yaw: 0.0,
+            },
+            &Constant(truth),
+            start,
+            DT,
+            40_000,
+            |_| {},
+        );
+        let est = pc.estimates();
+        let delta_hat = &est[12..18];
+        for (i, (got, want)) in delta_hat.iter().zip(truth.to_array()).enumerate() {
+            assert!(
+                (got - want).abs() < 0.01,
+                "{mode:?}: Δ̂{} = {got}, Δ{} = {want}",
+                i + 1,
+                i + 1
+            );
+        }
+        assert!((end.pos - target).norm() < 1e-3);
+    }
+}
+
+#[test]
+fn unusable_input_gives_the_safe_output_and_changes_nothing() {
+    let params = Params::<f64>::paper();
+    let mut pc = ProposedController::paper(&params, PcMode::Robust);
+    let reference = Helix::paper().reference(0.0);
+    let before = pc.estimates();
+    let mut bad = paper_initial_state::<f64>();
+    bad.att.y = f64::NAN;
+    for (state, dt) in [
+        (bad, DT),
+        (paper_initial_state(), 0.0),
+        (paper_initial_state(), f64::INFINITY),
+    ] {
+        let out = pc.update(0.0, &state, &reference, dt);
+        assert!(out.limits.invalid_input);
+        assert_eq!(
+            out.inputs,
+            nalgebra::Vector4::new(params.weight(), 0.0, 0.0, 0.0)
+        );
+        assert_eq!(pc.estimates(), before);
+    }
+    let mut nan_ref = reference;
+    nan_ref.yaw_acc = f64::NAN;
+    assert!(
+        pc.update(0.0, &paper_initial_state(), &nan_ref, DT)
+            .limits
+            .invalid_input
+    );
+}
+
+#[test]
+fn reset_returns_to_the_constructed_controller() {
+    let params = Params::<f64>::paper();
+    let fresh = ProposedController::paper(&params, PcMode::Robust);
+    let mut pc = fresh;
+    fly(
+        &params,
+        &mut pc,
+        &Helix::paper(),
+        &NoDisturbance,
+        paper_initial_state(),
+        DT,
+        500,
+        |_| {},
+    );
+    assert_ne!(pc, fresh);
+    pc.reset();
+    assert_eq!(pc, fresh);
+}
