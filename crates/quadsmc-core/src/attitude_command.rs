@@ -127,3 +127,71 @@ pub fn as_printed<T: Real>(force: &Vector3<T>, yaw_d: T, phi: T, theta: T) -> At
         thrust_limited: false,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::plant::lateral_forces;
+
+    fn limits() -> Limits<f64> {
+        Limits::for_params(&Params::paper())
+    }
+
+    /// The model's forces for the command: uₓ, u_y from [`lateral_forces`]
+    /// and the vertical cosφ·cosθ·u1.
+    fn realised(cmd: &AttitudeCommand<f64>, yaw: f64) -> Vector3<f64> {
+        let att = Vector3::new(cmd.roll, cmd.pitch, yaw);
+        let h = lateral_forces(&att, cmd.thrust);
+        Vector3::new(h.x, h.y, cmd.roll.cos() * cmd.pitch.cos() * cmd.thrust)
+    }
+
+    #[test]
+    fn robust_command_is_the_exact_inverse_inside_the_limits() {
+        for (f, yaw) in [
+            (Vector3::new(3.0, -2.0, 20.0), 0.3),
+            (Vector3::new(-5.0, 4.0, 25.0), -1.2),
+            (Vector3::new(0.0, 0.0, 19.62), 2.0),
+        ] {
+            let cmd = robust(&f, yaw, &limits());
+            assert!(!cmd.tilt_limited && !cmd.thrust_limited);
+            assert!((realised(&cmd, yaw) - f).norm() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn robust_command_holds_the_tilt_and_keeps_the_direction() {
+        let f = Vector3::new(400.0, -300.0, 20.0);
+        let cmd = robust(&f, 0.4, &limits());
+        assert!(cmd.tilt_limited);
+        let r = realised(&cmd, 0.4);
+        let tilt = (r.x.hypot(r.y)).atan2(r.z);
+        assert!((tilt - limits().tilt_max).abs() < 1e-12);
+        assert!((r.y.atan2(r.x) - f.y.atan2(f.x)).abs() < 1e-12);
+        assert!((r.z - 20.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn robust_command_holds_the_thrust_limits() {
+        let l = limits();
+        let up = robust(&Vector3::new(0.0, 0.0, 1e3), 0.0, &l);
+        assert!(up.thrust_limited && (up.thrust - l.thrust_max).abs() < 1e-12);
+        let down = robust(&Vector3::new(1.0, 0.0, -50.0), 0.0, &l);
+        assert!(down.thrust_limited && down.thrust >= l.thrust_min);
+        let near_max = robust(&Vector3::new(30.0, 0.0, 38.0), 0.0, &l);
+        assert!(near_max.thrust <= l.thrust_max + 1e-12);
+    }
+
+    /// The paper's θd = arctan(·/(u1·cosφd)) with u1 = u_z/(cosφ·cosθ)
+    /// inverts sinθ, not tanθ: once the vehicle flies at the exact pitch,
+    /// the printed formula asks for another one and the realised uₓ misses
+    /// the demand.
+    #[test]
+    fn printed_pitch_formula_is_not_the_inverse() {
+        let f = Vector3::new(8.0, 0.0, 19.62);
+        let exact = robust(&f, 0.0, &limits());
+        let printed = as_printed(&f, 0.0, 0.0, exact.pitch);
+        assert!((printed.pitch - exact.pitch).abs() > 0.01);
+        let realised_x = printed.pitch.sin() * printed.roll.cos() * printed.thrust;
+        assert!((realised_x - f.x).abs() > 0.1);
+    }
+}

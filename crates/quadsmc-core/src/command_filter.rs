@@ -77,3 +77,48 @@ impl<T: Real> CommandFilter<T> {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn step_response_rises_without_overshoot_and_settles() {
+        let mut f = CommandFilter::new(50.0);
+        f.update(0.0, 1e-3);
+        let mut last: f64 = 0.0;
+        for _ in 0..1000 {
+            let y = f.update(1.0, 1e-3);
+            assert!(y.value >= last && y.value <= 1.0);
+            last = y.value;
+        }
+        assert!((last - 1.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn exact_discretisation_matches_the_analytic_step_response() {
+        // x(t) = 1 − (1 + ωt)·e^{−ωt}, ẋ = ω²t·e^{−ωt}, at any step size.
+        for h in [1e-3, 1e-2, 0.1] {
+            let mut f = CommandFilter::new(20.0);
+            f.update(0.0, h);
+            let mut t: f64 = 0.0;
+            for _ in 0..5 {
+                let y = f.update(1.0, h);
+                t += h;
+                let e = (-20.0 * t).exp();
+                assert!((y.value - (1.0 - (1.0 + 20.0 * t) * e)).abs() < 1e-12);
+                assert!((y.rate - 400.0 * t * e).abs() < 1e-10);
+            }
+        }
+    }
+
+    #[test]
+    fn starts_at_the_first_input_and_reset_forgets() {
+        let mut f = CommandFilter::new(50.0);
+        let y = f.update(0.3, 1e-3);
+        assert_eq!((y.value, y.rate, y.acc), (0.3, 0.0, 0.0));
+        f.update(1.0, 1e-3);
+        f.reset();
+        assert_eq!(f.update(-0.2, 1e-3).value, -0.2);
+    }
+}

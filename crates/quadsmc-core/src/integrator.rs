@@ -67,3 +67,33 @@ pub fn step_plant<T: Real, D: Disturbance<T> + ?Sized>(
     }
     State::from_vector(&x)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Vector1;
+
+    fn decay_error(h: f64) -> f64 {
+        let mut x = Vector1::new(1.0);
+        let n = (1.0 / h).round() as usize;
+        for k in 0..n {
+            x = rk4(|_, x| -x, k as f64 * h, &x, h);
+        }
+        (x.x - (-1.0f64).exp()).abs()
+    }
+
+    #[test]
+    fn rk4_is_fourth_order_on_exponential_decay() {
+        let (coarse, fine) = (decay_error(0.1), decay_error(0.05));
+        assert!(coarse < 1e-6);
+        let order = (coarse / fine).log2();
+        assert!((order - 4.0).abs() < 0.1, "observed order {order}");
+    }
+
+    #[test]
+    fn rk4_integrates_time_dependent_fields_exactly_for_cubics() {
+        // ẋ = 3t², exact for RK4 (Simpson's rule).
+        let x = rk4(|t, _| Vector1::new(3.0 * t * t), 1.0, &Vector1::new(1.0), 0.5);
+        assert!((x.x - 1.5f64.powi(3)).abs() < 1e-14);
+    }
+}

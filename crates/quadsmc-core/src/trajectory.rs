@@ -93,3 +93,27 @@ impl<T: Real> Trajectory<T> for Hover<T> {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn helix_derivatives_match_finite_differences() {
+        let helix = Helix::<f64>::paper();
+        let h = 1e-5;
+        for t in [0.0, 1.3, 7.7, 19.0] {
+            let (a, b, m) = (helix.reference(t - h), helix.reference(t + h), helix.reference(t));
+            let d = |x: f64, y: f64| (y - x) / (2.0 * h);
+            assert!(((b.pos - a.pos) / (2.0 * h) - m.vel).norm() < 1e-8);
+            assert!(((b.vel - a.vel) / (2.0 * h) - m.acc).norm() < 1e-8);
+            assert!(((b.acc - a.acc) / (2.0 * h) - m.jerk).norm() < 1e-8);
+            assert!((d(a.yaw, b.yaw) - m.yaw_rate).abs() < 1e-8);
+            assert!((d(a.yaw_rate, b.yaw_rate) - m.yaw_acc).abs() < 1e-8);
+        }
+        let r0 = helix.reference(0.0);
+        assert!((r0.pos.x - 5.0 * 4.0f64.sin()).abs() < 1e-15);
+        assert!((r0.pos.y - 5.0 * 4.0f64.cos()).abs() < 1e-15);
+        assert_eq!(r0.pos.z, 1.0);
+    }
+}

@@ -29,6 +29,7 @@ pub struct Sample<T: Real> {
 
 /// Flies `controller` for `steps` control periods of `dt` with the ideal
 /// actuator and one RK4 step per period, calling `visit` after each step.
+#[allow(clippy::too_many_arguments)]
 pub fn fly<T: Real, C: Controller<T>>(
     params: &Params<T>,
     controller: &mut C,
