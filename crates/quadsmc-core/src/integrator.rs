@@ -93,7 +93,12 @@ mod tests {
     #[test]
     fn rk4_integrates_time_dependent_fields_exactly_for_cubics() {
         // ẋ = 3t², exact for RK4 (Simpson's rule).
-        let x = rk4(|t, _| Vector1::new(3.0 * t * t), 1.0, &Vector1::new(1.0), 0.5);
+        let x = rk4(
+            |t, _| Vector1::new(3.0 * t * t),
+            1.0,
+            &Vector1::new(1.0),
+            0.5,
+        );
         assert!((x.x - 1.5f64.powi(3)).abs() < 1e-14);
     }
 }

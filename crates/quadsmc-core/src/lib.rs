@@ -4,8 +4,9 @@
 //! via Sliding Mode with Parameter Prediction and Disturbance Rejection*:
 //! the nonlinear plant with drag, gyroscopic effect and lumped disturbances
 //! Δ1..Δ6, a plus-configuration mixer, trajectories, disturbance models, a
-//! fixed-step RK4 integrator and the proposed dual-prediction adaptive
-//! sliding-mode controller (PC).
+//! fixed-step RK4 integrator, the proposed dual-prediction adaptive
+//! sliding-mode controller (PC) and the paper's three baselines (SBC, BSMC,
+//! ASMC).
 //!
 //! `#![no_std]`, no heap, no panics; every type is generic over
 //! `T: RealField + Copy` with fixed-size nalgebra vectors, and the f32/f64
@@ -21,6 +22,9 @@
 //! | s_φ, u2, d̂̇1..d̂̇4, Δ̂̇1 | [`pc::AttitudeChannel`] |
 //! | s_z, u1 (uₓ, u_y), μ̂̇, â̇11, Δ̂̇6 | [`pc::PositionChannel`] |
 //! | φd, θd | [`attitude_command`] |
+//! | SBC: z1, α, z2, ż2 = −z1 − k2·z2 | [`sbc::Sbc`] |
+//! | BSMC: SBC − k_s·sign(z2) | [`bsmc::Bsmc`] |
+//! | ASMC: s, −c·s − k̂·sign(s), k̂̇ = γ_k·\|s\| | [`asmc::Asmc`] |
 //! | helix x_d, y_d, z_d, ψ_d | [`trajectory::Helix`] |
 //! | Δ1..3 = cos(0.5t+0.1), Δ4..6 = sin(t+0.1) | [`disturbance::PaperSinusoids`] |
 #![no_std]
@@ -31,25 +35,33 @@ compile_error!("quadsmc-core needs float math: enable the `std` (default) or the
 #[cfg(feature = "std")]
 extern crate std;
 
+pub mod asmc;
 pub mod attitude_command;
+mod axes;
+pub mod bsmc;
 pub mod command_filter;
 pub mod controller;
 pub mod disturbance;
 pub mod integrator;
 pub mod mixer;
+mod nominal;
 pub mod params;
 pub mod pc;
 pub mod plant;
+pub mod sbc;
 pub mod state;
 pub mod trajectory;
 
+pub use asmc::{Asmc, AsmcGains};
 pub use attitude_command::Limits;
+pub use bsmc::{Bsmc, BsmcGains};
 pub use controller::{ControlOutput, Controller, LimitFlags, MAX_ESTIMATES};
 pub use disturbance::{Constant, Disturbance, NoDisturbance, PaperSinusoids, Step};
 pub use mixer::{Actuation, Actuator, Mixer};
 pub use params::{Coeffs, ParamError, Params};
 pub use pc::{PcBounds, PcGains, PcMode, ProposedController};
 pub use plant::Plant;
+pub use sbc::{Sbc, SbcGains};
 pub use state::{Lumped, Reference, State};
 pub use trajectory::{Helix, Hover, Trajectory};
 
@@ -67,6 +79,18 @@ pub(crate) fn lit<T: Real>(x: f64) -> T {
 pub type ProposedController32 = ProposedController<f32>;
 /// Double-precision proposed controller, as used by the simulator.
 pub type ProposedController64 = ProposedController<f64>;
+/// Single-precision standard backstepping controller.
+pub type Sbc32 = Sbc<f32>;
+/// Double-precision standard backstepping controller.
+pub type Sbc64 = Sbc<f64>;
+/// Single-precision backstepping sliding-mode controller.
+pub type Bsmc32 = Bsmc<f32>;
+/// Double-precision backstepping sliding-mode controller.
+pub type Bsmc64 = Bsmc<f64>;
+/// Single-precision adaptive sliding-mode controller.
+pub type Asmc32 = Asmc<f32>;
+/// Double-precision adaptive sliding-mode controller.
+pub type Asmc64 = Asmc<f64>;
 /// Single-precision state.
 pub type State32 = State<f32>;
 /// Double-precision state.

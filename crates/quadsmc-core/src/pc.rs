@@ -14,6 +14,7 @@
 use nalgebra::{Vector2, Vector3, Vector4};
 
 use crate::attitude_command::{self, Limits};
+use crate::axes::{attitude_errors, attitude_regressors, position_errors, AxisError};
 use crate::command_filter::CommandFilter;
 use crate::controller::{inputs_usable, ControlOutput, Controller, LimitFlags, MAX_ESTIMATES};
 use crate::mixer::{residual, Mixer};
@@ -224,14 +225,6 @@ pub struct PositionChannel<T: Real> {
     pub delta_hat: T,
 }
 
-/// Error, rate and reference of one position axis.
-struct AxisError<T: Real> {
-    e: T,
-    e_dot: T,
-    vel: T,
-    acc_d: T,
-}
-
 impl<T: Real> PositionChannel<T> {
     /// μ̂̇ = η1·e² (one Euler step, clamped to [0, μ_max] when `mu_max` is
     /// given), then the surface s and the demanded acceleration v, the
@@ -253,8 +246,10 @@ impl<T: Real> PositionChannel<T> {
         self.mu_hat = mu;
         let slope = lambda + mu;
         let s = x.e_dot + slope * x.e;
-        let v =
-            self.a_hat * x.vel - self.delta_hat + x.acc_d - slope * x.e_dot - mu_rate * x.e - c * s;
+        let v = self.a_hat * x.rate - self.delta_hat + x.acc_d
+            - slope * x.e_dot
+            - mu_rate * x.e
+            - c * s;
         (v, s)
     }
 
@@ -477,12 +472,8 @@ impl<T: Real> ProposedController<T> {
 
 /// One attitude axis' inputs for a step.
 struct AxisStep<T: Real> {
-    /// e = angle − reference.
-    e: T,
-    /// ė.
-    e_dot: T,
-    /// The reference's second derivative.
-    acc_d: T,
+    /// e = angle − reference, ė and the reference's second derivative.
+    err: AxisError<T>,
     /// Regressors (r1, r2, r3).
     r: Vector3<T>,
     lambda: T,
@@ -502,7 +493,8 @@ fn attitude_axis<T: Real>(
     dt: T,
     bounds: Option<&AxisBounds<T>>,
 ) -> (T, T, bool) {
-    let law = ch.control(x.e, x.e_dot, x.acc_d, &x.r, x.lambda, x.c);
+    let err = &x.err;
+    let law = ch.control(err.e, err.e_dot, err.acc_d, &x.r, x.lambda, x.c);
     let saturated = bounds.is_some() && law.u.abs() > x.limit;
     if saturated {
         return (law.u.clamp(-x.limit, x.limit), law.s, true);
@@ -526,27 +518,7 @@ impl<T: Real> Controller<T> for ProposedController<T> {
         let g = self.gains;
 
         // Position loop: the force demand f = (uₓ, u_y, u_z).
-        let e = state.pos - reference.pos;
-        let e_dot = state.vel - reference.vel;
-        let (v, a) = (state.vel, reference.acc);
-        let ex = AxisError {
-            e: e.x,
-            e_dot: e_dot.x,
-            vel: v.x,
-            acc_d: a.x,
-        };
-        let ey = AxisError {
-            e: e.y,
-            e_dot: e_dot.y,
-            vel: v.y,
-            acc_d: a.y,
-        };
-        let ez = AxisError {
-            e: e.z,
-            e_dot: e_dot.z,
-            vel: v.z,
-            acc_d: a.z,
-        };
+        let [ex, ey, ez] = position_errors(state, reference);
         let mu_max = robust.then_some(self.bounds.mu_max);
         let (lp, cp, eta) = (g.lambda_pos, g.c_pos, g.eta);
         let (vx, sx) = self.x.demand(&ex, lp.x, cp.x, eta.x, dt, mu_max);
@@ -564,44 +536,38 @@ impl<T: Real> Controller<T> for ProposedController<T> {
         let lateral_saturated = robust && (cmd.tilt_limited || cmd.thrust_limited);
         let vertical_saturated = robust && cmd.thrust_limited;
         if !lateral_saturated {
-            self.x.adapt(sx, ex.vel, eta.y, eta.z, dt, pos_bounds);
-            self.y.adapt(sy, ey.vel, eta.y, eta.z, dt, pos_bounds);
+            self.x.adapt(sx, ex.rate, eta.y, eta.z, dt, pos_bounds);
+            self.y.adapt(sy, ey.rate, eta.y, eta.z, dt, pos_bounds);
         }
         if !vertical_saturated {
-            self.z.adapt(sz, ez.vel, eta.y, eta.z, dt, pos_bounds);
+            self.z.adapt(sz, ez.rate, eta.y, eta.z, dt, pos_bounds);
         }
 
         // Attitude loop on the filtered roll/pitch commands and ψd.
         let phi_d = self.roll_filter.update(cmd.roll, dt);
         let theta_d = self.pitch_filter.update(cmd.pitch, dt);
-        let (att, om) = (state.att, self.omega_r);
-        let (p, q, r) = (state.rate.x, state.rate.y, state.rate.z);
+        let [e_phi, e_theta, e_psi] = attitude_errors(state, &phi_d, &theta_d, reference);
+        let [r_phi, r_theta, r_psi] = attitude_regressors(&state.rate, self.omega_r);
         let (la, ca, tm) = (g.lambda_att, g.c_att, self.limits.torque_max);
         let roll = AxisStep {
-            e: att.x - phi_d.value,
-            e_dot: p - phi_d.rate,
-            acc_d: phi_d.acc,
-            r: Vector3::new(q * r, q * om, p),
+            err: e_phi,
+            r: r_phi,
             lambda: la.x,
             c: ca.x,
             beta: g.beta.x,
             limit: tm.x,
         };
         let pitch = AxisStep {
-            e: att.y - theta_d.value,
-            e_dot: q - theta_d.rate,
-            acc_d: theta_d.acc,
-            r: Vector3::new(p * r, p * om, q),
+            err: e_theta,
+            r: r_theta,
             lambda: la.y,
             c: ca.y,
             beta: g.beta.y,
             limit: tm.y,
         };
         let yaw = AxisStep {
-            e: att.z - reference.yaw,
-            e_dot: r - reference.yaw_rate,
-            acc_d: reference.yaw_acc,
-            r: Vector3::new(p * q, T::zero(), r),
+            err: e_psi,
+            r: r_psi,
             lambda: la.z,
             c: ca.z,
             beta: g.beta.z,

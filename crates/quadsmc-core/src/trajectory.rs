@@ -103,7 +103,11 @@ mod tests {
         let helix = Helix::<f64>::paper();
         let h = 1e-5;
         for t in [0.0, 1.3, 7.7, 19.0] {
-            let (a, b, m) = (helix.reference(t - h), helix.reference(t + h), helix.reference(t));
+            let (a, b, m) = (
+                helix.reference(t - h),
+                helix.reference(t + h),
+                helix.reference(t),
+            );
             let d = |x: f64, y: f64| (y - x) / (2.0 * h);
             assert!(((b.pos - a.pos) / (2.0 * h) - m.vel).norm() < 1e-8);
             assert!(((b.vel - a.vel) / (2.0 * h) - m.acc).norm() < 1e-8);
