@@ -8,7 +8,7 @@ TARGET_MCU := thumbv7em-none-eabihf
 
 ## Build, fly the paper's scenario and print the result.
 paper:
-	$(CARGO) run --release -p quadsmc-core --example paper_closed_loop
+	$(CARGO) run --release -p quadsmc-sim --bin quadsmc -- compare paper --out out/paper
 
 ## Everything CI checks, set-up included.
 test: setup-rust lint unit nostd doc

@@ -1,0 +1,192 @@
+//! The paper's comparison: the four controllers on one scenario, measured
+//! the same way, printed next to the claims of the paper's Table 4.
+
+use std::collections::BTreeMap;
+use std::fmt::Write;
+
+use serde::Serialize;
+
+use crate::controllers::{simulate, ControllerKind};
+use crate::runner::Run;
+use crate::scenario::Scenario;
+use crate::summary::{summarize, Summary};
+
+/// The paper's Table 4, per controller in [`ControllerKind::ALL`] order
+/// (SBC, BSMC, ASMC, PC): settling time, attitude overshoot, chattering,
+/// disturbance rejection, adaptation.
+pub const PAPER_CLAIMS: [(&str, [&str; 4]); 5] = [
+    (
+        "settling time (5 %)",
+        [">10 s (oscill.)", "~4-6 s", "~4-6 s", "~1 s"],
+    ),
+    (
+        "attitude overshoot",
+        ["very high", "high", "moderate", "very low"],
+    ),
+    (
+        "input chattering",
+        ["low", "severe", "moderate", "negligible"],
+    ),
+    (
+        "disturbance rejection",
+        ["poor", "good", "good", "excellent"],
+    ),
+    (
+        "parameter adaptation",
+        ["no", "no", "gains only", "params + dist."],
+    ),
+];
+
+/// `quadsmc compare --json`: the scenario's name and each controller's summary.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Comparison {
+    /// Scenario name.
+    pub scenario: String,
+    /// Summary per controller name.
+    pub controllers: BTreeMap<String, Summary>,
+}
+
+/// Flies all four controllers, two at a time on separate threads.
+pub fn run_all(scenario: &Scenario) -> Vec<Run> {
+    std::thread::scope(|scope| {
+        let handles: Vec<_> = ControllerKind::ALL
+            .into_iter()
+            .map(|kind| scope.spawn(move || simulate(scenario, kind)))
+            .collect();
+        handles.into_iter().filter_map(|h| h.join().ok()).collect()
+    })
+}
+
+/// The comparison of already flown runs.
+pub fn comparison(scenario: &Scenario, runs: &[Run]) -> Comparison {
+    Comparison {
+        scenario: scenario.name.clone(),
+        controllers: runs
+            .iter()
+            .map(|r| {
+                (
+                    r.controller.name().to_string(),
+                    summarize(r, &scenario.metrics),
+                )
+            })
+            .collect(),
+    }
+}
+
+fn seconds(x: Option<f64>) -> String {
+    x.map_or_else(|| "never".to_string(), |v| format!("{v:.2} s"))
+}
+
+/// The measured Table 4 with the paper's claim under each number.
+pub fn table(c: &Comparison) -> String {
+    let summaries: Vec<Option<&Summary>> = ControllerKind::ALL
+        .iter()
+        .map(|k| c.controllers.get(k.name()))
+        .collect();
+    let cell = |f: &dyn Fn(&Summary) -> String| -> Vec<String> {
+        summaries
+            .iter()
+            .map(|s| s.map_or_else(|| "-".to_string(), f))
+            .collect()
+    };
+    let band = summaries
+        .iter()
+        .flatten()
+        .map(|s| s.band_m)
+        .next()
+        .unwrap_or(0.1);
+    let rows: Vec<(String, Vec<String>, Option<usize>)> = vec![
+        (
+            "status".into(),
+            cell(&|s| match s.diverged_at_s {
+                Some(t) => format!("diverged {t:.2} s"),
+                None => "completed".into(),
+            }),
+            None,
+        ),
+        (
+            "settling time (5 %)".into(),
+            cell(&|s| seconds(s.settling_time_s)),
+            Some(0),
+        ),
+        (
+            format!("settling time ({band} m band)"),
+            cell(&|s| seconds(s.settling_time_band_s)),
+            None,
+        ),
+        (
+            "RMS position error [m]".into(),
+            cell(&|s| format!("{:.4}", s.rms_position_error_m)),
+            None,
+        ),
+        (
+            "max position error [m]".into(),
+            cell(&|s| format!("{:.4}", s.max_position_error_m)),
+            None,
+        ),
+        (
+            "attitude overshoot [rad]".into(),
+            cell(&|s| format!("{:.4}", s.attitude_overshoot_rad)),
+            Some(1),
+        ),
+        (
+            "attitude error peak [rad]".into(),
+            cell(&|s| format!("{:.4}", s.attitude_error_peak_rad)),
+            None,
+        ),
+        (
+            "chattering index [-]".into(),
+            cell(&|s| format!("{:.4}", s.chattering_index)),
+            Some(2),
+        ),
+        (
+            "u2 total variation [N/s]".into(),
+            cell(&|s| format!("{:.1}", s.input_total_variation[1])),
+            None,
+        ),
+        (
+            "disturbance rejection [m]".into(),
+            cell(&|s| format!("{:.4}", s.disturbance_rejection_rms_m)),
+            Some(3),
+        ),
+        (
+            "control effort".into(),
+            cell(&|s| format!("{:.1}", s.control_effort)),
+            None,
+        ),
+        (
+            "estimates adapted".into(),
+            cell(&|s| match s.final_estimates.len() {
+                0 => "none".into(),
+                n => format!("{n}"),
+            }),
+            Some(4),
+        ),
+    ];
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "Table 4, scenario `{}`: measured, with the paper's claim below in (brackets)",
+        c.scenario
+    );
+    let _ = writeln!(
+        out,
+        "{:<30}{:>18}{:>18}{:>18}{:>18}",
+        "metric", "SBC", "BSMC", "ASMC", "PC"
+    );
+    for (name, cells, claim) in rows {
+        let _ = write!(out, "{name:<30}");
+        for v in &cells {
+            let _ = write!(out, "{v:>18}");
+        }
+        let _ = writeln!(out);
+        if let Some((_, claims)) = claim.and_then(|i| PAPER_CLAIMS.get(i)) {
+            let _ = write!(out, "{:<30}", "");
+            for v in claims {
+                let _ = write!(out, "{:>18}", format!("({v})"));
+            }
+            let _ = writeln!(out);
+        }
+    }
+    out
+}

@@ -1,0 +1,245 @@
+//! The closed loop: a fixed-rate controller with zero-order hold, the
+//! actuator model, and RK4 plant sub-steps; it records a trace and the
+//! full-rate signals the metrics need.
+
+use std::f64::consts::FRAC_PI_2;
+
+use quadsmc_core::integrator::step_plant;
+use quadsmc_core::{Actuator, Controller, Disturbance, Mixer, Plant, Trajectory};
+
+use crate::controllers::ControllerKind;
+use crate::scenario::{ActuatorKind, Scenario};
+use crate::trace::Trace;
+
+/// Why a run stopped early.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DivergenceReason {
+    /// A state component became NaN or infinite.
+    NotFinite,
+    /// The position error passed the scenario's bound.
+    PositionErrorBound,
+    /// Roll or pitch passed ±90°, where the Euler-angle model is singular.
+    AttitudePast90,
+}
+
+impl DivergenceReason {
+    /// A short name for files and JSON.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::NotFinite => "nan",
+            Self::PositionErrorBound => "error-bound",
+            Self::AttitudePast90 => "attitude-past-90deg",
+        }
+    }
+}
+
+/// How a run ended.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Status {
+    /// Flew the whole duration.
+    Completed,
+    /// Stopped at `t` (s).
+    Diverged {
+        /// Time of the divergence (s).
+        t: f64,
+        /// What went wrong.
+        reason: DivergenceReason,
+    },
+}
+
+/// Full-rate signals for the metrics (one sample per control step, whatever
+/// the trace's decimation).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Signals {
+    /// Time (s).
+    pub t: Vec<f64>,
+    /// Position error ‖ξ − ξ_d‖ (m).
+    pub pos_error: Vec<f64>,
+    /// Attitude errors Θ − Θ_d (rad), per axis.
+    pub att_error: [Vec<f64>; 3],
+    /// Commanded inputs u1..u4.
+    pub inputs: [Vec<f64>; 4],
+}
+
+/// One flown scenario.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Run {
+    /// Who flew.
+    pub controller: ControllerKind,
+    /// How it ended.
+    pub status: Status,
+    /// The logged trace.
+    pub trace: Trace,
+    /// Full-rate signals for the metrics.
+    pub signals: Signals,
+    /// The controller's estimate names and final values.
+    pub final_estimates: Vec<(&'static str, f64)>,
+    /// The hover thrust m·g of the vehicle (N).
+    pub weight: f64,
+}
+
+/// The trace's headers for a controller with the given estimate names.
+fn headers(estimates: &[&str]) -> Vec<String> {
+    let fixed = [
+        "t [s]",
+        "x [m]",
+        "y [m]",
+        "z [m]",
+        "phi [rad]",
+        "theta [rad]",
+        "psi [rad]",
+        "vx [m/s]",
+        "vy [m/s]",
+        "vz [m/s]",
+        "phi_dot [rad/s]",
+        "theta_dot [rad/s]",
+        "psi_dot [rad/s]",
+        "x_d [m]",
+        "y_d [m]",
+        "z_d [m]",
+        "phi_d [rad]",
+        "theta_d [rad]",
+        "psi_d [rad]",
+        "vx_d [m/s]",
+        "vy_d [m/s]",
+        "vz_d [m/s]",
+        "psi_dot_d [rad/s]",
+        "u1 [N]",
+        "u2 [N]",
+        "u3 [N]",
+        "u4 [N m]",
+        "omega1 [rad/s]",
+        "omega2 [rad/s]",
+        "omega3 [rad/s]",
+        "omega4 [rad/s]",
+        "omega_r [rad/s]",
+        "s_x [m/s]",
+        "s_y [m/s]",
+        "s_z [m/s]",
+        "s_phi [rad/s]",
+        "s_theta [rad/s]",
+        "s_psi [rad/s]",
+        "delta1 [N]",
+        "delta2 [N]",
+        "delta3 [N m]",
+        "delta4 [m/s2]",
+        "delta5 [m/s2]",
+        "delta6 [m/s2]",
+        "tilt_limited [-]",
+        "thrust_limited [-]",
+        "adaptation_frozen [-]",
+    ];
+    fixed
+        .iter()
+        .map(|h| h.to_string())
+        .chain(estimates.iter().map(|e| format!("{e} [-]")))
+        .collect()
+}
+
+/// Flies `scenario` with `controller` and records everything.
+pub fn fly<C: Controller<f64>>(
+    scenario: &Scenario,
+    kind: ControllerKind,
+    mut controller: C,
+) -> Run {
+    let plant = Plant::new(&scenario.params);
+    let mixer = Mixer::new(&scenario.params);
+    let actuator = match scenario.actuator {
+        ActuatorKind::Ideal => Actuator::Ideal(mixer),
+        ActuatorKind::Mixer => Actuator::Limited(mixer),
+    };
+    let dt = 1.0 / scenario.control_rate;
+    let steps = (scenario.duration * scenario.control_rate).round() as usize;
+    let names = controller.estimate_names();
+    let mut trace = Trace::with_capacity(headers(names), steps / scenario.log_every + 2);
+    let mut signals = Signals::default();
+    let mut row: Vec<f64> = Vec::with_capacity(trace.headers.len());
+    let mut state = scenario.initial;
+    let mut status = Status::Completed;
+    let mut last_estimates = [0.0; quadsmc_core::MAX_ESTIMATES];
+
+    for k in 0..=steps {
+        let t = k as f64 * dt;
+        let reference = scenario.trajectory.reference(t);
+        if let Some(reason) = divergence(&state, &reference.pos, scenario.position_error_max) {
+            status = Status::Diverged { t, reason };
+            break;
+        }
+        let out = controller.update(t, &state, &reference, dt);
+        let act = actuator.apply(&out.inputs);
+        let delta = scenario.disturbance.delta(t);
+        last_estimates = out.estimates;
+
+        signals.t.push(t);
+        signals.pos_error.push((state.pos - reference.pos).norm());
+        for ((sig, a), r) in signals
+            .att_error
+            .iter_mut()
+            .zip(state.att.iter())
+            .zip(out.attitude_ref.iter())
+        {
+            sig.push(a - r);
+        }
+        for (sig, u) in signals.inputs.iter_mut().zip(out.inputs.iter()) {
+            sig.push(*u);
+        }
+        if k % scenario.log_every == 0 {
+            row.clear();
+            row.push(t);
+            row.extend(state.to_vector().iter());
+            row.extend(reference.pos.iter());
+            row.extend(out.attitude_ref.iter());
+            row.extend(reference.vel.iter());
+            row.push(reference.yaw_rate);
+            row.extend(out.inputs.iter());
+            row.extend(act.rotor_speeds.iter());
+            row.push(act.omega_r);
+            row.extend(out.s_pos.iter());
+            row.extend(out.s_att.iter());
+            row.extend(delta.to_array());
+            let flag = |b: bool| if b { 1.0 } else { 0.0 };
+            row.push(flag(out.limits.tilt));
+            row.push(flag(out.limits.thrust));
+            row.push(flag(out.limits.adaptation_frozen));
+            row.extend(out.estimates.iter().take(names.len()));
+            trace.push(&row);
+        }
+        if k == steps {
+            break;
+        }
+        state = step_plant(
+            &plant,
+            &scenario.disturbance,
+            &act,
+            t,
+            &state,
+            dt,
+            scenario.substeps,
+        );
+    }
+    Run {
+        controller: kind,
+        status,
+        trace,
+        signals,
+        final_estimates: names.iter().copied().zip(last_estimates).collect(),
+        weight: scenario.params.weight(),
+    }
+}
+
+/// Whether the state has left the domain where the run means anything.
+fn divergence(
+    state: &quadsmc_core::State<f64>,
+    reference: &nalgebra::Vector3<f64>,
+    error_max: f64,
+) -> Option<DivergenceReason> {
+    if !state.is_finite() {
+        Some(DivergenceReason::NotFinite)
+    } else if state.att.x.abs() >= FRAC_PI_2 || state.att.y.abs() >= FRAC_PI_2 {
+        Some(DivergenceReason::AttitudePast90)
+    } else if (state.pos - reference).norm() > error_max {
+        Some(DivergenceReason::PositionErrorBound)
+    } else {
+        None
+    }
+}

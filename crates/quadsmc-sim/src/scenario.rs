@@ -1,0 +1,662 @@
+//! Scenarios: what to fly, read from TOML. The file is parsed into raw
+//! serde structs (`deny_unknown_fields`) and then validated into
+//! [`Scenario`]; every error names the field path and the bad value.
+
+use std::path::Path;
+
+use nalgebra::Vector3;
+use quadsmc_core::{
+    Disturbance, Helix, Hover, Limits, Lumped, PaperSinusoids, Params, PcGains, PcMode, Reference,
+    State, Trajectory,
+};
+use serde::Deserialize;
+
+use crate::controllers::ControllerKind;
+
+/// The built-in scenarios, by name, with their TOML text.
+pub const BUILT_IN: [(&str, &str); 1] = [("paper", include_str!("../../../scenarios/paper.toml"))];
+
+/// Why a scenario could not be used.
+#[derive(Debug, thiserror::Error)]
+pub enum ScenarioError {
+    /// The file could not be read.
+    #[error("cannot read scenario file `{path}`: {source}")]
+    Io {
+        /// The file.
+        path: String,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// Not valid TOML, or not the schema: unknown key, wrong type, missing field.
+    #[error("field `{field}`: {message}")]
+    Parse {
+        /// Dotted path of the field (`.` for the document).
+        field: String,
+        /// What the parser said, with the value it saw.
+        message: String,
+    },
+    /// Parsed, but a value is out of its domain.
+    #[error("field `{field}` = {value}: {reason}")]
+    Invalid {
+        /// Dotted path of the field.
+        field: String,
+        /// The value as written.
+        value: String,
+        /// What it must be.
+        reason: String,
+    },
+    /// Neither a built-in name nor an existing file.
+    #[error("unknown scenario `{0}`: not a built-in ({1}) nor a file")]
+    Unknown(String, String),
+}
+
+fn invalid(field: &str, value: impl std::fmt::Display, reason: &str) -> ScenarioError {
+    ScenarioError::Invalid {
+        field: field.to_string(),
+        value: value.to_string(),
+        reason: reason.to_string(),
+    }
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawScenario {
+    name: Option<String>,
+    description: Option<String>,
+    duration: f64,
+    control_rate: f64,
+    physics_rate: Option<f64>,
+    log_every: Option<i64>,
+    seed: Option<u64>,
+    vehicle: Option<RawVehicle>,
+    controller: Option<RawController>,
+    trajectory: Option<RawTrajectory>,
+    #[serde(default)]
+    disturbance: Vec<RawDisturbance>,
+    initial: Option<RawInitial>,
+    actuator: Option<RawActuator>,
+    limits: Option<RawLimits>,
+    metrics: Option<RawMetrics>,
+    divergence: Option<RawDivergence>,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawVehicle {
+    preset: Option<String>,
+    mass: Option<f64>,
+    arm_length: Option<f64>,
+    ix: Option<f64>,
+    iy: Option<f64>,
+    iz: Option<f64>,
+    jr: Option<f64>,
+    k_phi: Option<f64>,
+    k_theta: Option<f64>,
+    k_psi: Option<f64>,
+    k_x: Option<f64>,
+    k_y: Option<f64>,
+    k_z: Option<f64>,
+    g: Option<f64>,
+    thrust_factor: Option<f64>,
+    drag_factor: Option<f64>,
+    omega_min: Option<f64>,
+    omega_max: Option<f64>,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawController {
+    name: Option<String>,
+    mode: Option<String>,
+    pc: Option<RawPcGains>,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawPcGains {
+    c_att: Option<[f64; 3]>,
+    c_pos: Option<[f64; 3]>,
+    lambda_att: Option<[f64; 3]>,
+    lambda_pos: Option<[f64; 3]>,
+    gamma: Option<[f64; 4]>,
+    beta: Option<[f64; 3]>,
+    eta: Option<[f64; 3]>,
+    filter_omega: Option<f64>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+enum RawTrajectory {
+    Helix {
+        radius: Option<f64>,
+        omega: Option<f64>,
+        phase: Option<f64>,
+        z0: Option<f64>,
+        climb_rate: Option<f64>,
+        yaw_amplitude: Option<f64>,
+        yaw_omega: Option<f64>,
+    },
+    Hover {
+        position: [f64; 3],
+        yaw: Option<f64>,
+    },
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+enum RawDisturbance {
+    PaperSinusoids { scale: Option<f64> },
+    Constant { values: [f64; 6] },
+    Step { t: f64, values: [f64; 6] },
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawInitial {
+    position: Option<[f64; 3]>,
+    attitude: Option<[f64; 3]>,
+    velocity: Option<[f64; 3]>,
+    rates: Option<[f64; 3]>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawActuator {
+    kind: String,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawLimits {
+    tilt_max_deg: Option<f64>,
+    thrust_min: Option<f64>,
+    thrust_max: Option<f64>,
+    torque_max: Option<[f64; 3]>,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawMetrics {
+    transient_s: Option<f64>,
+    steady_state_s: Option<f64>,
+    band_m: Option<f64>,
+    chattering_cutoff_hz: Option<f64>,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawDivergence {
+    position_error_max: Option<f64>,
+}
+
+/// The reference trajectory of a scenario.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum TrajectorySpec {
+    /// The paper's helix family.
+    Helix(Helix<f64>),
+    /// Hold a point.
+    Hover(Hover<f64>),
+}
+
+impl Trajectory<f64> for TrajectorySpec {
+    fn reference(&self, t: f64) -> Reference<f64> {
+        match self {
+            TrajectorySpec::Helix(h) => h.reference(t),
+            TrajectorySpec::Hover(h) => h.reference(t),
+        }
+    }
+}
+
+/// One disturbance term; a scenario's disturbance is the sum of its terms.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum DisturbanceSpec {
+    /// Δ1..3 = k·cos(0.5t + 0.1), Δ4..6 = k·sin(t + 0.1).
+    PaperSinusoids(PaperSinusoids<f64>),
+    /// Constant Δ.
+    Constant(Lumped<f64>),
+    /// Δ from time `t` on.
+    Step(quadsmc_core::Step<f64>),
+}
+
+/// The sum of a scenario's disturbance terms.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct DisturbanceSum(pub Vec<DisturbanceSpec>);
+
+impl Disturbance<f64> for DisturbanceSum {
+    fn delta(&self, t: f64) -> Lumped<f64> {
+        let mut sum = Lumped::zero();
+        for term in &self.0 {
+            let d = match term {
+                DisturbanceSpec::PaperSinusoids(p) => p.delta(t),
+                DisturbanceSpec::Constant(c) => *c,
+                DisturbanceSpec::Step(s) => s.delta(t),
+            };
+            sum.att += d.att;
+            sum.pos += d.pos;
+        }
+        sum
+    }
+}
+
+/// The actuator model between controller and plant.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ActuatorKind {
+    /// Inputs pass unchanged (the paper's assumption).
+    Ideal,
+    /// Rotor speeds within the vehicle's limits.
+    Mixer,
+}
+
+/// Windows and thresholds of the metrics.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MetricSettings {
+    /// End of the transient: RMS/max error and chattering are measured after it (s).
+    pub transient_s: f64,
+    /// Start of the steady state for the disturbance-rejection error (s).
+    pub steady_state_s: f64,
+    /// The fixed band of the second settling time (m).
+    pub band_m: f64,
+    /// Chattering: the share of input power above this frequency (Hz).
+    pub chattering_cutoff_hz: f64,
+}
+
+/// A validated scenario.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scenario {
+    /// Short name.
+    pub name: String,
+    /// One line on what it is.
+    pub description: String,
+    /// Simulated time (s).
+    pub duration: f64,
+    /// Control rate (Hz).
+    pub control_rate: f64,
+    /// RK4 plant steps per control period.
+    pub substeps: u32,
+    /// Keep every n-th control step in the trace.
+    pub log_every: usize,
+    /// Seed of the scenario's random parts.
+    pub seed: u64,
+    /// The vehicle.
+    pub params: Params<f64>,
+    /// The controller `run` flies by default.
+    pub controller: ControllerKind,
+    /// PC's mode.
+    pub mode: PcMode,
+    /// PC's gains.
+    pub pc_gains: PcGains<f64>,
+    /// What to follow.
+    pub trajectory: TrajectorySpec,
+    /// What pushes the vehicle off.
+    pub disturbance: DisturbanceSum,
+    /// Where it starts.
+    pub initial: State<f64>,
+    /// Ideal or limited actuators.
+    pub actuator: ActuatorKind,
+    /// Output limits shared by every controller.
+    pub limits: Limits<f64>,
+    /// Metric windows.
+    pub metrics: MetricSettings,
+    /// A run diverges when the position error exceeds this (m).
+    pub position_error_max: f64,
+}
+
+impl Scenario {
+    /// A built-in scenario by name, or else a TOML file by path.
+    pub fn load(name_or_path: &str) -> Result<Self, ScenarioError> {
+        if let Some((_, text)) = BUILT_IN.iter().find(|(n, _)| *n == name_or_path) {
+            return Self::from_toml(text);
+        }
+        let path = Path::new(name_or_path);
+        if !path.exists() {
+            let names: Vec<&str> = BUILT_IN.iter().map(|(n, _)| *n).collect();
+            return Err(ScenarioError::Unknown(
+                name_or_path.to_string(),
+                names.join(", "),
+            ));
+        }
+        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
+            path: name_or_path.to_string(),
+            source,
+        })?;
+        Self::from_toml(&text)
+    }
+
+    /// Parses and validates TOML text.
+    pub fn from_toml(text: &str) -> Result<Self, ScenarioError> {
+        let de = toml::Deserializer::parse(text).map_err(|e| ScenarioError::Parse {
+            field: ".".to_string(),
+            message: e.message().to_string(),
+        })?;
+        let raw: RawScenario = serde_path_to_error::deserialize(de).map_err(|e| {
+            let field = e.path().to_string();
+            ScenarioError::Parse {
+                field,
+                message: e.into_inner().message().to_string(),
+            }
+        })?;
+        raw.validate()
+    }
+}
+
+fn finite(field: &str, x: f64) -> Result<f64, ScenarioError> {
+    if x.is_finite() {
+        Ok(x)
+    } else {
+        Err(invalid(field, x, "must be finite"))
+    }
+}
+
+fn positive(field: &str, x: f64) -> Result<f64, ScenarioError> {
+    if finite(field, x)? > 0.0 {
+        Ok(x)
+    } else {
+        Err(invalid(field, x, "must be > 0"))
+    }
+}
+
+fn vector(field: &str, v: [f64; 3]) -> Result<Vector3<f64>, ScenarioError> {
+    for x in v {
+        finite(field, x)?;
+    }
+    Ok(Vector3::from(v))
+}
+
+fn positive_vector(field: &str, v: [f64; 3]) -> Result<Vector3<f64>, ScenarioError> {
+    for x in v {
+        positive(field, x)?;
+    }
+    Ok(Vector3::from(v))
+}
+
+impl RawVehicle {
+    fn validate(self) -> Result<Params<f64>, ScenarioError> {
+        let mut p = match self.preset.as_deref() {
+            None | Some("paper") => Params::paper(),
+            Some(other) => {
+                return Err(invalid(
+                    "vehicle.preset",
+                    format!("\"{other}\""),
+                    "must be \"paper\"",
+                ))
+            }
+        };
+        let fields = [
+            (self.mass, &mut p.mass),
+            (self.arm_length, &mut p.arm_length),
+            (self.ix, &mut p.ix),
+            (self.iy, &mut p.iy),
+            (self.iz, &mut p.iz),
+            (self.jr, &mut p.jr),
+            (self.k_phi, &mut p.k_phi),
+            (self.k_theta, &mut p.k_theta),
+            (self.k_psi, &mut p.k_psi),
+            (self.k_x, &mut p.k_x),
+            (self.k_y, &mut p.k_y),
+            (self.k_z, &mut p.k_z),
+            (self.g, &mut p.g),
+            (self.thrust_factor, &mut p.thrust_factor),
+            (self.drag_factor, &mut p.drag_factor),
+            (self.omega_min, &mut p.omega_min),
+            (self.omega_max, &mut p.omega_max),
+        ];
+        for (given, slot) in fields {
+            if let Some(v) = given {
+                *slot = v;
+            }
+        }
+        p.validate().map_err(|e| {
+            let value = field_value(&p, e.field);
+            invalid(&format!("vehicle.{}", e.field), value, &e.to_string())
+        })?;
+        Ok(p)
+    }
+}
+
+/// The value of a named parameter, for error messages.
+fn field_value(p: &Params<f64>, field: &str) -> f64 {
+    match field {
+        "mass" => p.mass,
+        "arm_length" => p.arm_length,
+        "ix" => p.ix,
+        "iy" => p.iy,
+        "iz" => p.iz,
+        "jr" => p.jr,
+        "k_phi" => p.k_phi,
+        "k_theta" => p.k_theta,
+        "k_psi" => p.k_psi,
+        "k_x" => p.k_x,
+        "k_y" => p.k_y,
+        "k_z" => p.k_z,
+        "g" => p.g,
+        "thrust_factor" => p.thrust_factor,
+        "drag_factor" => p.drag_factor,
+        "omega_min" => p.omega_min,
+        _ => p.omega_max,
+    }
+}
+
+impl RawPcGains {
+    fn validate(self) -> Result<PcGains<f64>, ScenarioError> {
+        let mut g = PcGains::paper();
+        let triples = [
+            ("controller.pc.c_att", self.c_att, &mut g.c_att),
+            ("controller.pc.c_pos", self.c_pos, &mut g.c_pos),
+            (
+                "controller.pc.lambda_att",
+                self.lambda_att,
+                &mut g.lambda_att,
+            ),
+            (
+                "controller.pc.lambda_pos",
+                self.lambda_pos,
+                &mut g.lambda_pos,
+            ),
+            ("controller.pc.beta", self.beta, &mut g.beta),
+            ("controller.pc.eta", self.eta, &mut g.eta),
+        ];
+        for (field, given, slot) in triples {
+            if let Some(v) = given {
+                *slot = positive_vector(field, v)?;
+            }
+        }
+        if let Some(v) = self.gamma {
+            for x in v {
+                positive("controller.pc.gamma", x)?;
+            }
+            g.gamma = v.into();
+        }
+        if let Some(w) = self.filter_omega {
+            g.filter_omega = positive("controller.pc.filter_omega", w)?;
+        }
+        Ok(g)
+    }
+}
+
+impl RawScenario {
+    fn validate(self) -> Result<Scenario, ScenarioError> {
+        let duration = positive("duration", self.duration)?;
+        let control_rate = positive("control_rate", self.control_rate)?;
+        if !(100.0..=100_000.0).contains(&control_rate) {
+            return Err(invalid(
+                "control_rate",
+                control_rate,
+                "must be within [100, 100000] Hz",
+            ));
+        }
+        let physics_rate = positive("physics_rate", self.physics_rate.unwrap_or(control_rate))?;
+        let ratio = physics_rate / control_rate;
+        if ratio < 1.0 || (ratio - ratio.round()).abs() > 1e-9 || ratio > 1000.0 {
+            return Err(invalid(
+                "physics_rate",
+                physics_rate,
+                "must be control_rate times a whole number in 1..=1000",
+            ));
+        }
+        let log_every = self.log_every.unwrap_or(1);
+        if log_every < 1 {
+            return Err(invalid("log_every", log_every, "must be >= 1"));
+        }
+        let params = self.vehicle.unwrap_or_default().validate()?;
+        let controller = self.controller.unwrap_or_default();
+        let kind = match controller.name.as_deref() {
+            None => ControllerKind::Pc,
+            Some(name) => name.parse().map_err(|_| {
+                invalid(
+                    "controller.name",
+                    format!("\"{name}\""),
+                    "must be one of pc, sbc, bsmc, asmc",
+                )
+            })?,
+        };
+        let mode = match controller.mode.as_deref() {
+            None | Some("robust") => PcMode::Robust,
+            Some("as-printed") => PcMode::AsPrinted,
+            Some(other) => {
+                return Err(invalid(
+                    "controller.mode",
+                    format!("\"{other}\""),
+                    "must be \"robust\" or \"as-printed\"",
+                ))
+            }
+        };
+        let pc_gains = controller.pc.unwrap_or_default().validate()?;
+        let trajectory = match self.trajectory {
+            None => TrajectorySpec::Helix(Helix::paper()),
+            Some(RawTrajectory::Helix {
+                radius,
+                omega,
+                phase,
+                z0,
+                climb_rate,
+                yaw_amplitude,
+                yaw_omega,
+            }) => {
+                let p = Helix::paper();
+                let pick =
+                    |field: &str, v: Option<f64>, default: f64| finite(field, v.unwrap_or(default));
+                TrajectorySpec::Helix(Helix {
+                    radius: pick("trajectory.radius", radius, p.radius)?,
+                    omega: pick("trajectory.omega", omega, p.omega)?,
+                    phase: pick("trajectory.phase", phase, p.phase)?,
+                    z0: pick("trajectory.z0", z0, p.z0)?,
+                    climb_rate: pick("trajectory.climb_rate", climb_rate, p.climb_rate)?,
+                    yaw_amplitude: pick(
+                        "trajectory.yaw_amplitude",
+                        yaw_amplitude,
+                        p.yaw_amplitude,
+                    )?,
+                    yaw_omega: pick("trajectory.yaw_omega", yaw_omega, p.yaw_omega)?,
+                })
+            }
+            Some(RawTrajectory::Hover { position, yaw }) => TrajectorySpec::Hover(Hover {
+                pos: vector("trajectory.position", position)?,
+                yaw: finite("trajectory.yaw", yaw.unwrap_or(0.0))?,
+            }),
+        };
+        let mut terms = Vec::with_capacity(self.disturbance.len());
+        for (i, d) in self.disturbance.into_iter().enumerate() {
+            let field = |name: &str| format!("disturbance[{i}].{name}");
+            let lumped = |name: &str, v: [f64; 6]| -> Result<Lumped<f64>, ScenarioError> {
+                for x in v {
+                    finite(&field(name), x)?;
+                }
+                Ok(Lumped::from_array(v))
+            };
+            terms.push(match d {
+                RawDisturbance::PaperSinusoids { scale } => {
+                    DisturbanceSpec::PaperSinusoids(PaperSinusoids {
+                        scale: finite(&field("scale"), scale.unwrap_or(1.0))?,
+                    })
+                }
+                RawDisturbance::Constant { values } => {
+                    DisturbanceSpec::Constant(lumped("values", values)?)
+                }
+                RawDisturbance::Step { t, values } => DisturbanceSpec::Step(quadsmc_core::Step {
+                    t_step: finite(&field("t"), t)?,
+                    value: lumped("values", values)?,
+                }),
+            });
+        }
+        let init = self.initial.unwrap_or_default();
+        let zero = [0.0; 3];
+        let initial = State {
+            pos: vector("initial.position", init.position.unwrap_or(zero))?,
+            att: vector("initial.attitude", init.attitude.unwrap_or(zero))?,
+            vel: vector("initial.velocity", init.velocity.unwrap_or(zero))?,
+            rate: vector("initial.rates", init.rates.unwrap_or(zero))?,
+        };
+        let actuator = match self.actuator.as_ref().map(|a| a.kind.as_str()) {
+            None | Some("ideal") => ActuatorKind::Ideal,
+            Some("mixer") => ActuatorKind::Mixer,
+            Some(other) => {
+                return Err(invalid(
+                    "actuator.kind",
+                    format!("\"{other}\""),
+                    "must be \"ideal\" or \"mixer\"",
+                ))
+            }
+        };
+        let raw_limits = self.limits.unwrap_or_default();
+        let mut limits = Limits::for_params(&params);
+        if let Some(deg) = raw_limits.tilt_max_deg {
+            if positive("limits.tilt_max_deg", deg)? >= 90.0 {
+                return Err(invalid("limits.tilt_max_deg", deg, "must be < 90"));
+            }
+            limits.tilt_max = deg.to_radians();
+        }
+        if let Some(v) = raw_limits.thrust_min {
+            limits.thrust_min = positive("limits.thrust_min", v)?;
+        }
+        if let Some(v) = raw_limits.thrust_max {
+            limits.thrust_max = positive("limits.thrust_max", v)?;
+        }
+        if limits.thrust_max <= limits.thrust_min {
+            return Err(invalid(
+                "limits.thrust_max",
+                limits.thrust_max,
+                "must exceed limits.thrust_min",
+            ));
+        }
+        if let Some(v) = raw_limits.torque_max {
+            limits.torque_max = positive_vector("limits.torque_max", v)?;
+        }
+        let m = self.metrics.unwrap_or_default();
+        let metrics = MetricSettings {
+            transient_s: finite("metrics.transient_s", m.transient_s.unwrap_or(5.0))?,
+            steady_state_s: finite("metrics.steady_state_s", m.steady_state_s.unwrap_or(10.0))?,
+            band_m: positive("metrics.band_m", m.band_m.unwrap_or(0.1))?,
+            chattering_cutoff_hz: positive(
+                "metrics.chattering_cutoff_hz",
+                m.chattering_cutoff_hz.unwrap_or(50.0),
+            )?,
+        };
+        let position_error_max = positive(
+            "divergence.position_error_max",
+            self.divergence
+                .unwrap_or_default()
+                .position_error_max
+                .unwrap_or(100.0),
+        )?;
+        Ok(Scenario {
+            name: self.name.unwrap_or_else(|| "unnamed".to_string()),
+            description: self.description.unwrap_or_default(),
+            duration,
+            control_rate,
+            substeps: ratio.round() as u32,
+            log_every: log_every as usize,
+            seed: self.seed.unwrap_or(0),
+            params,
+            controller: kind,
+            mode,
+            pc_gains,
+            trajectory,
+            disturbance: DisturbanceSum(terms),
+            initial,
+            actuator,
+            limits,
+            metrics,
+            position_error_max,
+        })
+    }
+}

@@ -1,0 +1,130 @@
+//! The numbers of a run: status and the metrics of [`crate::metrics`]
+//! applied to the run's full-rate signals, with the windows of the
+//! scenario's [`MetricSettings`].
+
+use std::collections::BTreeMap;
+
+use serde::Serialize;
+
+use crate::metrics;
+use crate::runner::{Run, Status};
+use crate::scenario::MetricSettings;
+
+/// Status and metrics of one run (the keys of `quadsmc run --json`).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Summary {
+    /// `completed` or `diverged`.
+    pub status: &'static str,
+    /// True when the run stopped early.
+    pub diverged: bool,
+    /// When it stopped (s), if it did.
+    pub diverged_at_s: Option<f64>,
+    /// Why it stopped, if it did.
+    pub divergence_reason: Option<&'static str>,
+    /// First time after which ‖e_pos‖ stays within 5 % of its initial value (s).
+    pub settling_time_s: Option<f64>,
+    /// First time after which ‖e_pos‖ stays within the fixed band `band_m` (s).
+    pub settling_time_band_s: Option<f64>,
+    /// The band of `settling_time_band_s` (m).
+    pub band_m: f64,
+    /// RMS of ‖e_pos‖ over t ≥ transient_s (m).
+    pub rms_position_error_m: f64,
+    /// Max of ‖e_pos‖ over t ≥ transient_s (m).
+    pub max_position_error_m: f64,
+    /// Largest overshoot past zero of eφ, eθ, eψ (rad), see [`metrics::overshoot`].
+    pub attitude_overshoot_rad: f64,
+    /// Largest |eφ|, |eθ|, |eψ| over the whole run (rad).
+    pub attitude_error_peak_rad: f64,
+    /// Largest share, over u1..u4, of input power above the cut-off frequency,
+    /// over t ≥ transient_s (0 = smooth, 1 = all chatter).
+    pub chattering_index: f64,
+    /// Total variation per second of u1..u4 over t ≥ transient_s (N/s, N/s, N/s, N·m/s).
+    pub input_total_variation: [f64; 4],
+    /// RMS of ‖e_pos‖ over t ≥ steady_state_s, where only the disturbance drives it (m).
+    pub disturbance_rejection_rms_m: f64,
+    /// ∫ (u1 − m·g)² + u2² + u3² + u4² dt over the run (mixed units, relative use).
+    pub control_effort: f64,
+    /// ‖e_pos‖ at the last sample (m).
+    pub final_position_error_m: f64,
+    /// The controller's estimates at the end.
+    pub final_estimates: BTreeMap<String, f64>,
+}
+
+/// The summary of a run.
+pub fn summarize(run: &Run, settings: &MetricSettings) -> Summary {
+    let s = &run.signals;
+    let t = &s.t;
+    let after = |t0: f64| -> Vec<f64> { t.iter().copied().filter(|&x| x >= t0).collect() };
+    let window = |x: &[f64], t0: f64| -> Vec<f64> {
+        t.iter()
+            .zip(x)
+            .filter(|(ti, _)| **ti >= t0)
+            .map(|(_, v)| *v)
+            .collect()
+    };
+    let transient_t = after(settings.transient_s);
+    let rate = if t.len() > 1 {
+        (t.len() - 1) as f64
+            / (t.last().copied().unwrap_or(0.0) - t.first().copied().unwrap_or(0.0))
+    } else {
+        0.0
+    };
+    let chattering_index = s
+        .inputs
+        .iter()
+        .map(|u| {
+            metrics::high_frequency_share(
+                &window(u, settings.transient_s),
+                rate,
+                settings.chattering_cutoff_hz,
+            )
+        })
+        .fold(0.0, f64::max);
+    let input_total_variation = s
+        .inputs
+        .clone()
+        .map(|u| metrics::total_variation_rate(&transient_t, &window(&u, settings.transient_s)));
+    let [u1, u2, u3, u4] = &s.inputs;
+    let effort_signal: Vec<f64> = u1
+        .iter()
+        .zip(u2)
+        .zip(u3)
+        .zip(u4)
+        .map(|(((a, b), c), d)| ((a - run.weight).powi(2) + b * b + c * c + d * d).sqrt())
+        .collect();
+    let (status, diverged_at_s, divergence_reason) = match run.status {
+        Status::Completed => ("completed", None, None),
+        Status::Diverged { t, reason } => ("diverged", Some(t), Some(reason.name())),
+    };
+    Summary {
+        status,
+        diverged: diverged_at_s.is_some(),
+        diverged_at_s,
+        divergence_reason,
+        settling_time_s: metrics::settling_time_relative(t, &s.pos_error, 0.05),
+        settling_time_band_s: metrics::settling_time(t, &s.pos_error, settings.band_m),
+        band_m: settings.band_m,
+        rms_position_error_m: metrics::rms_after(t, &s.pos_error, settings.transient_s),
+        max_position_error_m: metrics::max_abs_after(t, &s.pos_error, settings.transient_s),
+        attitude_overshoot_rad: s
+            .att_error
+            .iter()
+            .map(|e| metrics::overshoot(e))
+            .fold(0.0, f64::max),
+        attitude_error_peak_rad: s
+            .att_error
+            .iter()
+            .map(|e| metrics::max_abs_after(t, e, f64::NEG_INFINITY))
+            .fold(0.0, f64::max),
+        chattering_index,
+        input_total_variation,
+        disturbance_rejection_rms_m: metrics::rms_after(t, &s.pos_error, settings.steady_state_s),
+        control_effort: metrics::integral_of_square(t, &effort_signal),
+        final_position_error_m: s.pos_error.last().copied().unwrap_or(f64::NAN),
+        final_estimates: run
+            .final_estimates
+            .iter()
+            .map(|(n, v)| (n.to_string(), *v))
+            .collect(),
+    }
+}

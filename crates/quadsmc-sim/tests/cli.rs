@@ -1,0 +1,132 @@
+//! The `quadsmc` command line: exit codes and messages.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use std::process::Command;
+
+fn quadsmc(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_quadsmc"))
+        .args(args)
+        .output()
+        .expect("runs");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn scratch(name: &str, text: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("quadsmc-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+#[test]
+fn run_prints_json_metrics_and_writes_the_trace() {
+    let csv = std::env::temp_dir().join(format!("quadsmc-run-{}.csv", std::process::id()));
+    let (code, out, _) = quadsmc(&[
+        "run",
+        "paper",
+        "--duration",
+        "1",
+        "--json",
+        "--out",
+        csv.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["status"], "completed");
+    assert_eq!(v["diverged"], false);
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert!(text.starts_with("t [s],x [m],y [m],z [m],phi [rad],theta [rad],psi [rad],vx [m/s]"));
+    assert_eq!(text.lines().count(), 1 + 1001);
+}
+
+#[test]
+fn compare_json_has_the_four_controllers_and_the_contract_keys() {
+    let (code, out, _) = quadsmc(&["compare", "paper", "--json"]);
+    assert_eq!(code, 0);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["scenario"], "paper");
+    for name in ["sbc", "bsmc", "asmc", "pc"] {
+        let c = &v["controllers"][name];
+        for key in [
+            "status",
+            "diverged",
+            "settling_time_s",
+            "rms_position_error_m",
+            "max_position_error_m",
+            "attitude_overshoot_rad",
+            "chattering_index",
+            "disturbance_rejection_rms_m",
+            "control_effort",
+        ] {
+            assert!(c.get(key).is_some(), "{name} lacks {key}");
+        }
+    }
+}
+
+#[test]
+fn bad_input_exits_2_with_the_field_and_value() {
+    let (code, _, err) = quadsmc(&["run", "paper", "--controller", "pid"]);
+    assert_eq!(code, 2);
+    assert_eq!(
+        err.trim(),
+        "quadsmc: --controller: unknown controller `pid`: must be one of pc, sbc, bsmc, asmc"
+    );
+    let (code, _, err) = quadsmc(&["run", "paper", "--duration", "-3"]);
+    assert_eq!(
+        (code, err.trim()),
+        (2, "quadsmc: --duration = -3: must be a finite number > 0")
+    );
+    let (code, _, err) = quadsmc(&["run", "nowhere.toml"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("unknown scenario `nowhere.toml`"), "{err}");
+    let bad = scratch(
+        "bad.toml",
+        &include_str!("../../../scenarios/paper.toml")
+            .replace("preset = \"paper\"", "preset = \"paper\"\nmass = 0.0"),
+    );
+    let (code, _, err) = quadsmc(&["validate", bad.to_str().unwrap()]);
+    assert_eq!(
+        (code, err.trim()),
+        (
+            2,
+            "quadsmc: field `vehicle.mass` = 0: parameter `mass` must be > 0"
+        )
+    );
+}
+
+#[test]
+fn a_diverging_run_exits_1() {
+    let printed = scratch(
+        "printed.toml",
+        &include_str!("../../../scenarios/paper.toml")
+            .replace("mode = \"robust\"", "mode = \"as-printed\""),
+    );
+    let (code, _, err) = quadsmc(&["run", printed.to_str().unwrap(), "--json"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("diverged at t = 0.00"), "{err}");
+}
+
+#[test]
+fn scenarios_and_validate_succeed_on_good_input() {
+    let (code, out, _) = quadsmc(&["scenarios"]);
+    assert_eq!(code, 0);
+    assert!(out.starts_with("paper "));
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/paper.toml");
+    let (code, out, _) = quadsmc(&["validate", path]);
+    assert_eq!(code, 0, "{out}");
+    assert!(out.contains("ok (scenario `paper`"));
+    for sub in [
+        vec!["--help"],
+        vec!["run", "--help"],
+        vec!["compare", "--help"],
+        vec!["scenarios", "--help"],
+        vec!["validate", "--help"],
+    ] {
+        assert_eq!(quadsmc(&sub).0, 0, "{sub:?}");
+    }
+}

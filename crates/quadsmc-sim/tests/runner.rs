@@ -1,0 +1,118 @@
+//! The paper scenario through the runner for each controller, and a golden
+//! trace that makes any change to the numerics visible.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+use quadsmc_sim::{simulate, summarize, ControllerKind, Scenario, Status};
+
+/// Bounds measured on the paper scenario (robust settings, `quadsmc
+/// compare paper`), with margin; they guard against regressions, they are
+/// not the paper's claims. Measured: settling (5 %) 3.4–3.5 s for all four,
+/// max error after 5 s 0.045 (PC) to 0.078 m (SBC), chattering index
+/// 0.0004 (PC, SBC), 0.38 (ASMC), 0.76 (BSMC).
+#[test]
+fn every_controller_flies_the_paper_scenario_without_diverging() {
+    let scenario = Scenario::load("paper").unwrap();
+    for kind in ControllerKind::ALL {
+        let run = simulate(&scenario, kind);
+        assert_eq!(run.status, Status::Completed, "{kind}");
+        let s = summarize(&run, &scenario.metrics);
+        let settling = s.settling_time_s.expect("settles");
+        assert!(settling < 5.0, "{kind}: settling {settling} s");
+        assert!(
+            s.max_position_error_m < 0.15,
+            "{kind}: max error {}",
+            s.max_position_error_m
+        );
+        assert_eq!(run.trace.len(), 20_001);
+        assert_eq!(run.signals.t.len(), 20_001);
+    }
+}
+
+/// PC is smooth and the sign-switching BSMC chatters: the paper's claim
+/// that does reproduce.
+#[test]
+fn bsmc_chatters_and_pc_does_not() {
+    let scenario = Scenario::load("paper").unwrap();
+    let pc = summarize(&simulate(&scenario, ControllerKind::Pc), &scenario.metrics);
+    let bsmc = summarize(
+        &simulate(&scenario, ControllerKind::Bsmc),
+        &scenario.metrics,
+    );
+    assert!(pc.chattering_index < 0.01, "{}", pc.chattering_index);
+    assert!(bsmc.chattering_index > 0.3, "{}", bsmc.chattering_index);
+    assert!(bsmc.input_total_variation[1] > 1000.0 * pc.input_total_variation[1]);
+}
+
+/// The as-printed PC fails at once on the paper scenario (see the core's
+/// test of the same name): the runner reports NaN at the second step.
+#[test]
+fn as_printed_pc_diverges_with_nan() {
+    let text = include_str!("../../../scenarios/paper.toml")
+        .replace("mode = \"robust\"", "mode = \"as-printed\"");
+    let scenario = Scenario::from_toml(&text).unwrap();
+    let run = simulate(&scenario, ControllerKind::Pc);
+    match run.status {
+        Status::Diverged { t, reason } => {
+            assert_eq!(reason.name(), "nan");
+            assert!(t <= 0.002, "{t}");
+        }
+        Status::Completed => panic!("as printed should diverge"),
+    }
+}
+
+/// The trace is decimated, the metrics are not.
+#[test]
+fn log_decimation_thins_the_trace_only() {
+    let text = include_str!("../../../scenarios/paper.toml")
+        .replace("log_every = 1 ", "log_every = 10 ")
+        .replace("duration = 20.0", "duration = 2.0");
+    let thin = Scenario::from_toml(&text).unwrap();
+    let full = Scenario {
+        log_every: 1,
+        ..thin.clone()
+    };
+    let (a, b) = (
+        simulate(&thin, ControllerKind::Pc),
+        simulate(&full, ControllerKind::Pc),
+    );
+    assert_eq!(a.trace.len(), 201);
+    assert_eq!(b.trace.len(), 2001);
+    assert_eq!(summarize(&a, &thin.metrics), summarize(&b, &full.metrics));
+}
+
+/// 50 ms of the paper scenario with PC, every 5th step, against a stored
+/// CSV. Set `QUADSMC_UPDATE_GOLDEN=1` to rewrite it after an intended
+/// change of the numerics, and say why in the commit.
+#[test]
+fn short_paper_run_matches_the_golden_trace() {
+    let text = include_str!("../../../scenarios/paper.toml")
+        .replace("log_every = 1 ", "log_every = 5 ")
+        .replace("duration = 20.0", "duration = 0.05");
+    let scenario = Scenario::from_toml(&text).unwrap();
+    let run = simulate(&scenario, ControllerKind::Pc);
+    let mut csv = Vec::new();
+    run.trace.write_csv(&mut csv).unwrap();
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/golden/paper_pc_50ms.csv"
+    );
+    if std::env::var_os("QUADSMC_UPDATE_GOLDEN").is_some() {
+        std::fs::write(path, &csv).unwrap();
+    }
+    let golden = std::fs::read_to_string(path).unwrap();
+    let fresh = String::from_utf8(csv).unwrap();
+    let (g, f): (Vec<&str>, Vec<&str>) = (golden.lines().collect(), fresh.lines().collect());
+    assert_eq!(g.len(), f.len());
+    assert_eq!(g[0], f[0], "header changed");
+    for (row, (gl, fl)) in g.iter().zip(&f).enumerate().skip(1) {
+        for (col, (gv, fv)) in gl.split(',').zip(fl.split(',')).enumerate() {
+            let (gv, fv): (f64, f64) = (gv.parse().unwrap(), fv.parse().unwrap());
+            let tol = 1e-9 * gv.abs().max(1.0);
+            assert!(
+                (gv - fv).abs() <= tol,
+                "row {row}, column `{}`: golden {gv}, now {fv}",
+                g[0].split(',').nth(col).unwrap_or("?")
+            );
+        }
+    }
+}

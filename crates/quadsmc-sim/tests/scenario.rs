@@ -1,0 +1,145 @@
+//! Scenario files: the built-in paper scenario is Table 3, and every
+//! malformed file fails with the field path and the value.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use quadsmc_sim::scenario::{ActuatorKind, TrajectorySpec};
+use quadsmc_sim::{ControllerKind, Scenario};
+
+const PAPER: &str = include_str!("../../../scenarios/paper.toml");
+
+#[test]
+fn built_in_paper_scenario_is_table_3() {
+    let s = Scenario::load("paper").expect("built-in");
+    assert_eq!(s, Scenario::from_toml(PAPER).expect("file"));
+    assert_eq!(
+        (s.duration, s.control_rate, s.substeps, s.log_every),
+        (20.0, 1000.0, 1, 1)
+    );
+    assert_eq!(s.params, quadsmc_core::Params::paper());
+    assert_eq!(s.initial.pos, nalgebra::Vector3::new(0.5, 0.5, 0.0));
+    assert_eq!(s.initial.att, nalgebra::Vector3::repeat(0.05));
+    assert_eq!(s.initial.vel, nalgebra::Vector3::new(0.0, 0.0, 0.01));
+    assert_eq!(
+        s.trajectory,
+        TrajectorySpec::Helix(quadsmc_core::Helix::paper())
+    );
+    assert_eq!(s.controller, ControllerKind::Pc);
+    assert_eq!(s.actuator, ActuatorKind::Ideal);
+    assert_eq!(s.pc_gains, quadsmc_core::PcGains::paper());
+}
+
+/// The paper scenario with one line replaced (or appended when `old` is empty).
+fn edited(old: &str, new: &str) -> String {
+    if old.is_empty() {
+        format!("{PAPER}\n{new}\n")
+    } else {
+        assert!(PAPER.contains(old), "{old}");
+        PAPER.replacen(old, new, 1)
+    }
+}
+
+fn error_of(text: &str) -> String {
+    Scenario::from_toml(text)
+        .expect_err("must be rejected")
+        .to_string()
+}
+
+#[test]
+fn malformed_scenarios_name_the_field_and_the_value() {
+    let cases = [
+        (
+            edited("duration = 20.0", "duration = -1.0"),
+            "field `duration` = -1: must be > 0",
+        ),
+        (
+            edited("duration = 20.0", "duration = 0.0"),
+            "field `duration` = 0: must be > 0",
+        ),
+        (
+            edited("duration = 20.0", "duration = nan"),
+            "field `duration` = NaN: must be finite",
+        ),
+        (
+            edited("control_rate = 1000.0", "control_rate = 0.0"),
+            "field `control_rate` = 0: must be > 0",
+        ),
+        (
+            edited("physics_rate = 1000.0", "physics_rate = 1500.0"),
+            "field `physics_rate` = 1500: must be control_rate times a whole number in 1..=1000",
+        ),
+        (
+            edited("log_every = 1 ", "log_every = 0 "),
+            "field `log_every` = 0: must be >= 1",
+        ),
+        (
+            edited("preset = \"paper\"", "preset = \"paper\"\nmass = -2.0"),
+            "field `vehicle.mass` = -2: parameter `mass` must be > 0",
+        ),
+        (
+            edited("preset = \"paper\"", "preset = \"crazyflie\""),
+            "field `vehicle.preset` = \"crazyflie\": must be \"paper\"",
+        ),
+        (
+            edited("name = \"pc\"", "name = \"pid\""),
+            "field `controller.name` = \"pid\": must be one of pc, sbc, bsmc, asmc",
+        ),
+        (
+            edited("mode = \"robust\"", "mode = \"fast\""),
+            "field `controller.mode` = \"fast\": must be \"robust\" or \"as-printed\"",
+        ),
+        (
+            edited("kind = \"ideal\"", "kind = \"perfect\""),
+            "field `actuator.kind` = \"perfect\": must be \"ideal\" or \"mixer\"",
+        ),
+        (
+            edited("scale = 1.0", "scale = inf"),
+            "field `disturbance[0].scale` = inf: must be finite",
+        ),
+        (
+            edited("", "[limits]\ntilt_max_deg = 95.0"),
+            "field `limits.tilt_max_deg` = 95: must be < 90",
+        ),
+        (
+            edited("", "[controller.pc]\nc_att = [15.0, -1.0, 10.0]"),
+            "field `controller.pc.c_att` = -1: must be > 0",
+        ),
+    ];
+    for (text, want) in cases {
+        assert_eq!(error_of(&text), want);
+    }
+}
+
+#[test]
+fn schema_errors_name_the_field_path() {
+    let unknown = error_of(&edited(
+        "preset = \"paper\"",
+        "preset = \"paper\"\nmasss = 2.0",
+    ));
+    assert!(
+        unknown.starts_with("field `vehicle.masss`: unknown field `masss`"),
+        "{unknown}"
+    );
+    let wrong_type = error_of(&edited("duration = 20.0", "duration = \"long\""));
+    assert!(
+        wrong_type.starts_with("field `duration`: invalid type: string \"long\""),
+        "{wrong_type}"
+    );
+    let short = error_of(&edited(
+        "position = [0.5, 0.5, 0.0]",
+        "position = [0.5, 0.5]",
+    ));
+    assert!(short.starts_with("field `initial.position`"), "{short}");
+    let top = error_of(&edited("", "colour = \"red\""));
+    assert!(top.contains("unknown field `colour`"), "{top}");
+    let not_toml = error_of("duration = = 3");
+    assert!(not_toml.starts_with("field `.`"), "{not_toml}");
+}
+
+#[test]
+fn unknown_names_and_missing_files_are_errors() {
+    let e = Scenario::load("no-such-scenario").unwrap_err().to_string();
+    assert_eq!(
+        e,
+        "unknown scenario `no-such-scenario`: not a built-in (paper) nor a file"
+    );
+}
