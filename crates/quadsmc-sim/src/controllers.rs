@@ -3,7 +3,7 @@
 use std::fmt;
 use std::str::FromStr;
 
-use quadsmc_core::ProposedController;
+use quadsmc_core::{Asmc, AsmcGains, Bsmc, BsmcGains, PcBounds, ProposedController, Sbc, SbcGains};
 
 use crate::runner::{fly, Run};
 use crate::scenario::Scenario;
@@ -58,35 +58,36 @@ impl FromStr for ControllerKind {
 }
 
 /// Flies `scenario` with the controller `kind`, built from the scenario's
-/// vehicle (as the controller's model), gains and limits.
+/// vehicle (as the controller's model), gains and limits. The baselines'
+/// gains are matched to the scenario's PC gains (k1 = λ, k2 = c, ASMC's
+/// rates = PC's disturbance rates; see `SbcGains::matched`), so a change of
+/// PC's gains moves all four together.
 pub fn simulate(scenario: &Scenario, kind: ControllerKind) -> Run {
     let p = &scenario.params;
     let limits = scenario.limits;
+    let pc_gains = scenario.pc_gains;
+    let bounds = PcBounds::default();
     match kind {
         ControllerKind::Pc => {
-            let pc = ProposedController::new(
-                p,
-                scenario.pc_gains,
-                Default::default(),
-                limits,
-                scenario.mode,
-            );
+            let pc = ProposedController::new(p, pc_gains, bounds, limits, scenario.mode);
             fly(scenario, kind, pc)
         }
         ControllerKind::Sbc => fly(
             scenario,
             kind,
-            quadsmc_core::Sbc::new(p, Default::default(), limits),
+            Sbc::new(p, SbcGains::matched(&pc_gains), limits),
         ),
-        ControllerKind::Bsmc => fly(
-            scenario,
-            kind,
-            quadsmc_core::Bsmc::new(p, Default::default(), limits),
-        ),
+        ControllerKind::Bsmc => {
+            let gains = BsmcGains {
+                backstepping: SbcGains::matched(&pc_gains),
+                ..BsmcGains::paper()
+            };
+            fly(scenario, kind, Bsmc::new(p, gains, limits))
+        }
         ControllerKind::Asmc => fly(
             scenario,
             kind,
-            quadsmc_core::Asmc::new(p, Default::default(), limits),
+            Asmc::new(p, AsmcGains::matched(&pc_gains, &bounds), limits),
         ),
     }
 }
