@@ -166,7 +166,7 @@ pub fn table(c: &Comparison) -> String {
     let mut out = String::new();
     let _ = writeln!(
         out,
-        "Table 4, scenario `{}`: measured, with the paper's claim below in (brackets)",
+        "Table 4, scenario `{}`: measured, with the paper's claim below (in parentheses)",
         c.scenario
     );
     let _ = writeln!(
