@@ -95,8 +95,8 @@ fn f32_agrees_with_f64_on_the_paper_scenario() {
     assert!(worst < 2e-2, "f32 and f64 paths differ by {worst} m");
 }
 
-/// As printed, the first lateral demand (a 5.8 m error times c·(λ + μ̂)
-/// with c = 20..40) is about 26 g while u1 ≈ m·g, so the argument of
+/// As printed, the first lateral demand (a 5.8 m error through c = 20..40,
+/// λ + μ̂ and the μ̂̇·e term) is tens of g while u1 ≈ m·g, so the argument of
 /// φd = arcsin((sinψd·uₓ − cosψd·u_y)/u1) is far outside [−1, 1]: the very
 /// first command is NaN and the state is NaN after one step.
 #[test]
