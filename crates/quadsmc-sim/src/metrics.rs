@@ -12,10 +12,10 @@ use rustfft::FftPlanner;
 
 /// Settling time of `err` into the absolute band `band`.
 ///
-/// Definition: the earliest sample time tₖ such that |err[j]| ≤ band for
+/// Definition: the earliest sample time tₖ such that |err\[j\]| ≤ band for
 /// every j ≥ k.
 ///
-/// - If every sample is inside the band, the result is t[0].
+/// - If every sample is inside the band, the result is t\[0\].
 /// - `None` if the last sample is outside the band (the signal has not
 ///   settled by the end of the record), if the input is empty, or if `t`
 ///   and `err` have different lengths.
@@ -33,7 +33,7 @@ pub fn settling_time(t: &[f64], err: &[f64], band: f64) -> Option<f64> {
 
 /// Settling time of `err` into a band relative to its initial value.
 ///
-/// Definition: `settling_time(t, err, band)` with band = fraction·|err[0]|.
+/// Definition: `settling_time(t, err, band)` with band = fraction·|err\[0\]|.
 /// With fraction = 0.05 this is the time to settle "to within 5 % of the
 /// initial error".
 ///
@@ -45,8 +45,8 @@ pub fn settling_time_relative(t: &[f64], err: &[f64], fraction: f64) -> Option<f
 
 /// Root mean square of `x` over the samples taken at or after `t0`.
 ///
-/// Definition: with S = { k : t[k] ≥ t0 } and |S| its size,
-/// rms = √( (1/|S|)·Σ_{k∈S} x[k]² ).
+/// Definition: with S = { k : t\[k\] ≥ t0 } and |S| its size,
+/// rms = √( (1/|S|)·Σ_{k∈S} x\[k\]² ).
 ///
 /// Every sample weighs the same, whatever the spacing of `t`.
 /// 0.0 when S is empty or `t` and `x` have different lengths.
@@ -56,8 +56,8 @@ pub fn rms_after(t: &[f64], x: &[f64], t0: f64) -> f64 {
 
 /// Root mean square of `x` over the samples taken between `t0` and `t1`.
 ///
-/// Definition: with S = { k : t0 ≤ t[k] ≤ t1 } and |S| its size,
-/// rms = √( (1/|S|)·Σ_{k∈S} x[k]² ).
+/// Definition: with S = { k : t0 ≤ t\[k\] ≤ t1 } and |S| its size,
+/// rms = √( (1/|S|)·Σ_{k∈S} x\[k\]² ).
 ///
 /// Every sample weighs the same, whatever the spacing of `t`.
 /// 0.0 when S is empty or `t` and `x` have different lengths.
@@ -81,9 +81,9 @@ pub fn rms_between(t: &[f64], x: &[f64], t0: f64, t1: f64) -> f64 {
 
 /// Largest magnitude of `x` over the samples taken at or after `t0`.
 ///
-/// Definition: max_{k : t[k] ≥ t0} |x[k]|.
+/// Definition: max_{k : t\[k\] ≥ t0} |x\[k\]|.
 ///
-/// 0.0 when no sample has t[k] ≥ t0 or `t` and `x` have different lengths.
+/// 0.0 when no sample has t\[k\] ≥ t0 or `t` and `x` have different lengths.
 pub fn max_abs_after(t: &[f64], x: &[f64], t0: f64) -> f64 {
     if t.len() != x.len() {
         return 0.0;
@@ -98,10 +98,10 @@ pub fn max_abs_after(t: &[f64], x: &[f64], t0: f64) -> f64 {
 /// Overshoot of an error signal that should decay to zero.
 ///
 /// Definition: let s = sign of the first non-zero sample (the initial sign)
-/// and c = the first index with s·x[c] < 0 (the first zero crossing). Then
-/// overshoot = max(0, max_{k ≥ c} (−s·x[k])), that is, the largest excursion
-/// on the side of zero opposite to the initial sign. For x[0] > 0 this is
-/// max(0, −min_{k ≥ c} x[k]).
+/// and c = the first index with s·x\[c\] < 0 (the first zero crossing). Then
+/// overshoot = max(0, max_{k ≥ c} (−s·x\[k\])), that is, the largest excursion
+/// on the side of zero opposite to the initial sign. For x\[0\] > 0 this is
+/// max(0, −min_{k ≥ c} x\[k\]).
 ///
 /// 0.0 if `x` is empty, all zero, or never crosses zero.
 pub fn overshoot(x: &[f64]) -> f64 {
@@ -120,7 +120,7 @@ pub fn overshoot(x: &[f64]) -> f64 {
 
 /// Total variation of `u` per unit time, a measure of chattering.
 ///
-/// Definition: TV rate = Σ_{k=0}^{N−2} |u[k+1] − u[k]| / (t[N−1] − t[0]),
+/// Definition: TV rate = Σ_{k=0}^{N−2} |u\[k+1\] − u\[k\]| / (t\[N−1\] − t\[0\]),
 /// in units of `u` per second.
 ///
 /// 0.0 for fewer than 2 samples, a non-positive duration, or `t` and `u` of
@@ -149,7 +149,7 @@ pub fn total_variation_rate(t: &[f64], u: &[f64]) -> f64 {
 /// `u` must be sampled uniformly at `sample_rate_hz` (fₛ). Definition, with
 /// N = number of samples and ū = mean of u:
 ///
-/// - X = DFT of (u − ū) over the whole record, Xₖ = Σₙ (u[n] − ū)·e^{−2πi·kn/N};
+/// - X = DFT of (u − ū) over the whole record, Xₖ = Σₙ (u\[n\] − ū)·e^{−2πi·kn/N};
 /// - Pₖ = |Xₖ|² on the one-sided bins k = 1, …, ⌊N/2⌋, at fₖ = k·fₛ/N;
 /// - share = Σ_{fₖ > cutoff} Pₖ / Σₖ Pₖ, a number in [0, 1].
 ///
@@ -181,7 +181,7 @@ pub fn high_frequency_share(u: &[f64], sample_rate_hz: f64, cutoff_hz: f64) -> f
 
 /// Integral of the square of `u` over time, by the trapezoid rule.
 ///
-/// Definition: ∫ u² dt ≈ Σ_{k=0}^{N−2} (t[k+1] − t[k])·(u[k]² + u[k+1]²)/2.
+/// Definition: ∫ u² dt ≈ Σ_{k=0}^{N−2} (t\[k+1\] − t\[k\])·(u\[k\]² + u\[k+1\]²)/2.
 ///
 /// 0.0 for fewer than 2 samples or `t` and `u` of different lengths.
 pub fn integral_of_square(t: &[f64], u: &[f64]) -> f64 {
