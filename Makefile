@@ -4,18 +4,33 @@ SHELL := /bin/bash
 CARGO ?= cargo
 TARGET_MCU := thumbv7em-none-eabihf
 
-.PHONY: paper test setup-rust lint unit nostd doc
+VENV := .venv
+PY := $(VENV)/bin/python
 
-## Build, fly the paper's scenario and print the result.
-paper:
+.PHONY: paper test setup-rust python lint unit nostd doc pytest
+
+## Build, fly the paper's scenario with all four controllers, print the
+## measured Table 4, write CSV traces and PNG figures to out/paper/.
+paper: python
 	$(CARGO) run --release -p quadsmc-sim --bin quadsmc -- compare paper --out out/paper
+	MPLBACKEND=Agg $(PY) -m quadsmc.paper out/paper
 
 ## Everything CI checks, set-up included.
-test: setup-rust lint unit nostd doc
+test: setup-rust lint unit nostd doc pytest
 
 setup-rust:
 	rustup component add rustfmt clippy
 	rustup target add $(TARGET_MCU)
+
+## A venv with the Python package built by maturin (release, editable).
+python:
+	test -x $(PY) || python3 -m venv $(VENV)
+	$(PY) -m pip install -q maturin numpy matplotlib pytest nbclient nbformat ipykernel
+	cd crates/quadsmc-py && ../../$(VENV)/bin/maturin develop --release -q
+
+pytest: python
+	$(CARGO) build --release -p quadsmc-sim --bin quadsmc
+	MPLBACKEND=Agg $(PY) -m pytest tests/python -q
 
 lint:
 	$(CARGO) fmt --all -- --check

@@ -322,6 +322,18 @@ impl Scenario {
         Self::from_toml(&text)
     }
 
+    /// Parses and validates a scenario written as JSON, with the same schema
+    /// as the TOML files (the form a Python dict takes on its way in).
+    pub fn from_json(text: &str) -> Result<Self, ScenarioError> {
+        let mut de = serde_json::Deserializer::from_str(text);
+        let raw: RawScenario =
+            serde_path_to_error::deserialize(&mut de).map_err(|e| ScenarioError::Parse {
+                field: e.path().to_string(),
+                message: e.into_inner().to_string(),
+            })?;
+        raw.validate()
+    }
+
     /// Parses and validates TOML text.
     pub fn from_toml(text: &str) -> Result<Self, ScenarioError> {
         let de = toml::Deserializer::parse(text).map_err(|e| ScenarioError::Parse {

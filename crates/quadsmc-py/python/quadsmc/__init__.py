@@ -1,0 +1,142 @@
+"""quadsmc: quadrotor trajectory tracking with adaptive sliding-mode control.
+
+Thin Python layer over the Rust core and simulator: every number comes from
+the same code that runs in the CLI and on the microcontroller.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tomllib
+from dataclasses import dataclass, field
+from typing import Any, Mapping
+
+import numpy as np
+
+from . import _quadsmc
+from .errors import InputError, QuadsmcError, ScenarioError
+
+__all__ = [
+    "Result", "simulate", "compare", "paper_params", "plant_derivative", "reference",
+    "scenarios", "ProposedController", "Sbc", "Bsmc", "Asmc",
+    "QuadsmcError", "ScenarioError", "InputError",
+]
+
+paper_params = _quadsmc.paper_params
+plant_derivative = _quadsmc.plant_derivative
+reference = _quadsmc.reference
+scenarios = _quadsmc.scenarios
+
+
+@dataclass(frozen=True)
+class Result:
+    """One flown scenario. Arrays follow the state order
+    ``[x, y, z, phi, theta, psi, vx, vy, vz, phi_dot, theta_dot, psi_dot]``;
+    ``reference`` has NaN for phi_dot_d and theta_dot_d (not logged)."""
+
+    controller: str
+    t: np.ndarray
+    state: np.ndarray
+    reference: np.ndarray
+    inputs: np.ndarray
+    rotor_speeds: np.ndarray
+    omega_r: np.ndarray
+    disturbance: np.ndarray
+    estimates: dict[str, np.ndarray] = field(default_factory=dict)
+    sliding: dict[str, np.ndarray] = field(default_factory=dict)
+    metrics: dict[str, Any] = field(default_factory=dict)
+    status: str = "completed"
+
+    def to_pandas(self):
+        """The trace as a pandas DataFrame indexed by time (needs pandas)."""
+        import pandas as pd
+
+        names = ["x", "y", "z", "phi", "theta", "psi", "vx", "vy", "vz", "phi_dot", "theta_dot", "psi_dot"]
+        columns: dict[str, np.ndarray] = {n: self.state[:, i] for i, n in enumerate(names)}
+        columns.update({f"{n}_d": self.reference[:, i] for i, n in enumerate(names)})
+        columns.update({f"u{i + 1}": self.inputs[:, i] for i in range(4)})
+        columns.update({f"omega{i + 1}": self.rotor_speeds[:, i] for i in range(4)})
+        columns.update({f"delta{i + 1}": self.disturbance[:, i] for i in range(6)})
+        columns.update(self.sliding)
+        columns.update(self.estimates)
+        return pd.DataFrame(columns, index=pd.Index(self.t, name="t"))
+
+
+def _merge(base: dict, overrides: Mapping) -> dict:
+    out = dict(base)
+    for key, value in overrides.items():
+        if isinstance(value, Mapping) and isinstance(out.get(key), dict):
+            out[key] = _merge(out[key], value)
+        else:
+            out[key] = value
+    return out
+
+
+def _source(scenario: str | os.PathLike | Mapping, overrides: Mapping) -> tuple[str, bool]:
+    """(text, is_json) for the Rust side: a built-in name or a path as is, a
+    dict (or any scenario with overrides) as JSON."""
+    if isinstance(scenario, Mapping):
+        return json.dumps(_merge(dict(scenario), overrides)), True
+    if not isinstance(scenario, (str, os.PathLike)):
+        raise ScenarioError(f"scenario: {scenario!r} is not a name, a path or a dict")
+    name = os.fspath(scenario)
+    if not overrides:
+        return name, False
+    text = _quadsmc._builtin_scenario(name)
+    if text is None:
+        try:
+            with open(name, encoding="utf-8") as f:
+                text = f.read()
+        except OSError as e:
+            raise ScenarioError(f"unknown scenario `{name}`: {e}") from None
+    try:
+        base = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as e:
+        raise ScenarioError(f"field `.`: {e}") from None
+    return json.dumps(_merge(base, overrides)), True
+
+
+def simulate(scenario: str | os.PathLike | Mapping = "paper", controller: str | None = "pc",
+             duration: float | None = None, **overrides: Any) -> Result:
+    """Fly a scenario (built-in name, TOML path, or a dict with the TOML
+    schema) with one controller. Keyword overrides replace top-level keys of
+    the scenario (tables are merged), e.g. ``vehicle={"mass": 2.5}``."""
+    source, is_json = _source(scenario, overrides)
+    d = _quadsmc._simulate(source, is_json, controller, duration)
+    return Result(**d)
+
+
+def compare(scenario: str | os.PathLike | Mapping = "paper", **overrides: Any) -> dict:
+    """All four controllers on one scenario: the structure of
+    ``quadsmc compare --json``."""
+    source, is_json = _source(scenario, overrides)
+    return json.loads(_quadsmc._compare(source, is_json))
+
+
+class ProposedController(_quadsmc.StepController):
+    """The proposed dual-prediction adaptive SMC, one step at a time."""
+
+    def __new__(cls, params: Mapping | None = None, gains: Mapping | None = None, mode: str = "robust"):
+        return super().__new__(cls, "pc", params, gains, mode)
+
+
+class Sbc(_quadsmc.StepController):
+    """Standard backstepping (gains matched to PC's)."""
+
+    def __new__(cls, params: Mapping | None = None, gains: Mapping | None = None, mode: str = "robust"):
+        return super().__new__(cls, "sbc", params, gains, mode)
+
+
+class Bsmc(_quadsmc.StepController):
+    """Backstepping sliding mode (gains matched to PC's)."""
+
+    def __new__(cls, params: Mapping | None = None, gains: Mapping | None = None, mode: str = "robust"):
+        return super().__new__(cls, "bsmc", params, gains, mode)
+
+
+class Asmc(_quadsmc.StepController):
+    """Adaptive sliding mode (gains matched to PC's)."""
+
+    def __new__(cls, params: Mapping | None = None, gains: Mapping | None = None, mode: str = "robust"):
+        return super().__new__(cls, "asmc", params, gains, mode)

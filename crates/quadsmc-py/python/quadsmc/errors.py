@@ -1,0 +1,13 @@
+"""The exceptions quadsmc raises."""
+
+
+class QuadsmcError(Exception):
+    """Base of every quadsmc error."""
+
+
+class ScenarioError(QuadsmcError, ValueError):
+    """A scenario (name, file or dict) that cannot be used; the message names the field and the value."""
+
+
+class InputError(QuadsmcError, ValueError):
+    """An argument of the wrong shape, a NaN where none is allowed, or an unknown name."""

@@ -1,0 +1,577 @@
+//! Python bindings of quadsmc: thin wrappers over `quadsmc-core` and
+//! `quadsmc-sim`, with no numerics of their own. The pure-Python side
+//! (`python/quadsmc/`) builds the public API on these functions.
+
+use nalgebra::{Vector3, Vector4};
+use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1};
+use pyo3::exceptions::PyException;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+use quadsmc_core::{
+    Asmc, AsmcGains, Bsmc, BsmcGains, ControlOutput, Controller, Lumped, Params, PcBounds, Plant,
+    ProposedController, Reference, Sbc, SbcGains, State, Trajectory,
+};
+use quadsmc_sim::compare::{comparison, run_all};
+use quadsmc_sim::scenario::BUILT_IN;
+use quadsmc_sim::{simulate, summarize, ControllerKind, Run, Scenario};
+
+/// Raises `quadsmc.errors.<name>` with `message`.
+fn error(py: Python<'_>, name: &str, message: impl std::fmt::Display) -> PyErr {
+    let class = py.import("quadsmc.errors").and_then(|m| m.getattr(name));
+    match class {
+        Ok(class) => PyErr::from_type(
+            class
+                .cast_into()
+                .unwrap_or_else(|_| py.get_type::<PyException>()),
+            message.to_string(),
+        ),
+        Err(e) => e,
+    }
+}
+
+fn scenario_error(py: Python<'_>, e: impl std::fmt::Display) -> PyErr {
+    error(py, "ScenarioError", e)
+}
+
+fn input_error(py: Python<'_>, e: impl std::fmt::Display) -> PyErr {
+    error(py, "InputError", e)
+}
+
+/// A scenario from a built-in name, a file path, or JSON text (`is_json`).
+fn load(py: Python<'_>, source: &str, is_json: bool, duration: Option<f64>) -> PyResult<Scenario> {
+    let mut s = if is_json {
+        Scenario::from_json(source)
+    } else {
+        Scenario::load(source)
+    }
+    .map_err(|e| scenario_error(py, e))?;
+    if let Some(d) = duration {
+        if !(d.is_finite() && d > 0.0) {
+            return Err(scenario_error(
+                py,
+                format!("field `duration` = {d}: must be a finite number > 0"),
+            ));
+        }
+        s.duration = d;
+    }
+    Ok(s)
+}
+
+fn kind(py: Python<'_>, name: Option<&str>, default: ControllerKind) -> PyResult<ControllerKind> {
+    match name {
+        None => Ok(default),
+        Some(n) => n.parse().map_err(|e| input_error(py, e)),
+    }
+}
+
+fn json_to_py<'py>(py: Python<'py>, text: &str) -> PyResult<Bound<'py, PyAny>> {
+    py.import("json")?.call_method1("loads", (text,))
+}
+
+/// A column-major block of trace columns as an (N, k) array.
+fn block<'py>(py: Python<'py>, run: &Run, names: &[&str]) -> PyResult<Bound<'py, PyAny>> {
+    let n = run.trace.len();
+    let mut data = Vec::with_capacity(n * names.len());
+    let columns: Vec<Option<&[f64]>> = names.iter().map(|name| run.trace.column(name)).collect();
+    for row in 0..n {
+        for column in &columns {
+            data.push(column.and_then(|c| c.get(row)).copied().unwrap_or(f64::NAN));
+        }
+    }
+    Ok(PyArray1::from_vec(py, data)
+        .reshape([n, names.len()])?
+        .into_any())
+}
+
+fn column<'py>(py: Python<'py>, run: &Run, name: &str) -> Bound<'py, PyAny> {
+    let values = run
+        .trace
+        .column(name)
+        .map(<[f64]>::to_vec)
+        .unwrap_or_default();
+    PyArray1::from_vec(py, values).into_any()
+}
+
+/// The run as a dict of numpy arrays plus the metrics (same keys as the
+/// CLI's JSON, through the same serialiser).
+fn run_to_dict<'py>(
+    py: Python<'py>,
+    scenario: &Scenario,
+    run: &Run,
+) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    let state = [
+        "x",
+        "y",
+        "z",
+        "phi",
+        "theta",
+        "psi",
+        "vx",
+        "vy",
+        "vz",
+        "phi_dot",
+        "theta_dot",
+        "psi_dot",
+    ];
+    let reference = [
+        "x_d",
+        "y_d",
+        "z_d",
+        "phi_d",
+        "theta_d",
+        "psi_d",
+        "vx_d",
+        "vy_d",
+        "vz_d",
+        "-",
+        "-",
+        "psi_dot_d",
+    ];
+    d.set_item("controller", run.controller.name())?;
+    d.set_item("t", column(py, run, "t"))?;
+    d.set_item("state", block(py, run, &state)?)?;
+    d.set_item("reference", block(py, run, &reference)?)?;
+    d.set_item("inputs", block(py, run, &["u1", "u2", "u3", "u4"])?)?;
+    d.set_item(
+        "rotor_speeds",
+        block(py, run, &["omega1", "omega2", "omega3", "omega4"])?,
+    )?;
+    d.set_item("omega_r", column(py, run, "omega_r"))?;
+    d.set_item(
+        "disturbance",
+        block(
+            py,
+            run,
+            &["delta1", "delta2", "delta3", "delta4", "delta5", "delta6"],
+        )?,
+    )?;
+    let estimates = PyDict::new(py);
+    for (name, _) in &run.final_estimates {
+        estimates.set_item(*name, column(py, run, name))?;
+    }
+    d.set_item("estimates", estimates)?;
+    let sliding = PyDict::new(py);
+    for name in ["s_x", "s_y", "s_z", "s_phi", "s_theta", "s_psi"] {
+        sliding.set_item(name, column(py, run, name))?;
+    }
+    d.set_item("sliding", sliding)?;
+    let summary = summarize(run, &scenario.metrics);
+    let text = serde_json::to_string(&summary).map_err(|e| input_error(py, e))?;
+    d.set_item("metrics", json_to_py(py, &text)?)?;
+    d.set_item("status", summary.status)?;
+    Ok(d)
+}
+
+/// Flies a scenario; returns a dict of arrays (wrapped by `quadsmc.Result`).
+#[pyfunction]
+#[pyo3(signature = (source, is_json, controller=None, duration=None))]
+fn _simulate<'py>(
+    py: Python<'py>,
+    source: &str,
+    is_json: bool,
+    controller: Option<&str>,
+    duration: Option<f64>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let scenario = load(py, source, is_json, duration)?;
+    let kind = kind(py, controller, scenario.controller)?;
+    let run = py.detach(|| simulate(&scenario, kind));
+    run_to_dict(py, &scenario, &run)
+}
+
+/// The four-controller comparison as the JSON text of `quadsmc compare --json`.
+#[pyfunction]
+fn _compare(py: Python<'_>, source: &str, is_json: bool) -> PyResult<String> {
+    let scenario = load(py, source, is_json, None)?;
+    let c = py.detach(|| comparison(&scenario, &run_all(&scenario)));
+    serde_json::to_string(&c).map_err(|e| input_error(py, e))
+}
+
+/// The TOML text of a built-in scenario, or None.
+#[pyfunction]
+fn _builtin_scenario(name: &str) -> Option<&'static str> {
+    BUILT_IN.iter().find(|(n, _)| *n == name).map(|(_, t)| *t)
+}
+
+/// The built-in scenario names.
+#[pyfunction]
+fn scenarios() -> Vec<&'static str> {
+    BUILT_IN.iter().map(|(n, _)| *n).collect()
+}
+
+fn params_to_dict<'py>(py: Python<'py>, p: &Params<f64>) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    let items = [
+        ("m", p.mass),
+        ("l", p.arm_length),
+        ("ix", p.ix),
+        ("iy", p.iy),
+        ("iz", p.iz),
+        ("jr", p.jr),
+        ("k_phi", p.k_phi),
+        ("k_theta", p.k_theta),
+        ("k_psi", p.k_psi),
+        ("k_x", p.k_x),
+        ("k_y", p.k_y),
+        ("k_z", p.k_z),
+        ("g", p.g),
+        ("thrust_factor", p.thrust_factor),
+        ("drag_factor", p.drag_factor),
+        ("omega_min", p.omega_min),
+        ("omega_max", p.omega_max),
+    ];
+    for (k, v) in items {
+        d.set_item(k, v)?;
+    }
+    Ok(d)
+}
+
+/// Table 3's parameters (with the documented choices for what it omits).
+#[pyfunction]
+fn paper_params(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
+    params_to_dict(py, &Params::paper())
+}
+
+/// Parameters from a dict like `paper_params()` (missing keys keep the
+/// paper's values), validated.
+fn params_from_dict(py: Python<'_>, d: Option<&Bound<'_, PyDict>>) -> PyResult<Params<f64>> {
+    let mut p = Params::paper();
+    let Some(d) = d else { return Ok(p) };
+    for (key, value) in d.iter() {
+        let key: String = key.extract()?;
+        let v: f64 = value
+            .extract()
+            .map_err(|_| input_error(py, format!("params[{key:?}]: must be a number")))?;
+        let slot = match key.as_str() {
+            "m" => &mut p.mass,
+            "l" => &mut p.arm_length,
+            "ix" => &mut p.ix,
+            "iy" => &mut p.iy,
+            "iz" => &mut p.iz,
+            "jr" => &mut p.jr,
+            "k_phi" => &mut p.k_phi,
+            "k_theta" => &mut p.k_theta,
+            "k_psi" => &mut p.k_psi,
+            "k_x" => &mut p.k_x,
+            "k_y" => &mut p.k_y,
+            "k_z" => &mut p.k_z,
+            "g" => &mut p.g,
+            "thrust_factor" => &mut p.thrust_factor,
+            "drag_factor" => &mut p.drag_factor,
+            "omega_min" => &mut p.omega_min,
+            "omega_max" => &mut p.omega_max,
+            _ => return Err(input_error(py, format!("params: unknown key {key:?}"))),
+        };
+        *slot = v;
+    }
+    p.validate().map_err(|e| input_error(py, e))?;
+    Ok(p)
+}
+
+fn fixed<const N: usize>(
+    py: Python<'_>,
+    name: &str,
+    a: &PyReadonlyArray1<'_, f64>,
+) -> PyResult<[f64; N]> {
+    let s = a
+        .as_slice()
+        .map_err(|e| input_error(py, format!("{name}: {e}")))?;
+    let v: [f64; N] = s.try_into().map_err(|_| {
+        input_error(
+            py,
+            format!("{name}: shape ({},) given, ({N},) expected", s.len()),
+        )
+    })?;
+    if let Some(bad) = v.iter().find(|x| !x.is_finite()) {
+        return Err(input_error(
+            py,
+            format!("{name}: contains {bad}, must be finite"),
+        ));
+    }
+    Ok(v)
+}
+
+/// The plant's state derivative (12,) for a state (12,), inputs (4,), the
+/// residual rotor speed and Δ1..Δ6 (6,).
+#[pyfunction]
+#[pyo3(signature = (state, inputs, omega_r=0.0, disturbance=None, params=None))]
+fn plant_derivative<'py>(
+    py: Python<'py>,
+    state: PyReadonlyArray1<'py, f64>,
+    inputs: PyReadonlyArray1<'py, f64>,
+    omega_r: f64,
+    disturbance: Option<PyReadonlyArray1<'py, f64>>,
+    params: Option<Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let x = State::from_vector(&fixed::<12>(py, "state", &state)?.into());
+    let u = Vector4::from(fixed::<4>(py, "inputs", &inputs)?);
+    if !omega_r.is_finite() {
+        return Err(input_error(
+            py,
+            format!("omega_r: {omega_r}, must be finite"),
+        ));
+    }
+    let delta = match disturbance {
+        Some(d) => Lumped::from_array(fixed::<6>(py, "disturbance", &d)?),
+        None => Lumped::zero(),
+    };
+    let plant = Plant::new(&params_from_dict(py, params.as_ref())?);
+    let d = plant.derivative(&x, &u, omega_r, &delta);
+    Ok(PyArray1::from_vec(py, d.iter().copied().collect()))
+}
+
+fn vec3(
+    py: Python<'_>,
+    d: &Bound<'_, PyDict>,
+    key: &str,
+    required: bool,
+) -> PyResult<Vector3<f64>> {
+    match d.get_item(key)? {
+        Some(v) => {
+            let a: [f64; 3] = v
+                .extract()
+                .map_err(|_| input_error(py, format!("reference[{key:?}]: must be 3 numbers")))?;
+            Ok(Vector3::from(a))
+        }
+        None if required => Err(input_error(py, format!("reference: missing key {key:?}"))),
+        None => Ok(Vector3::zeros()),
+    }
+}
+
+fn scalar(py: Python<'_>, d: &Bound<'_, PyDict>, key: &str) -> PyResult<f64> {
+    match d.get_item(key)? {
+        Some(v) => v
+            .extract()
+            .map_err(|_| input_error(py, format!("reference[{key:?}]: must be a number"))),
+        None => Ok(0.0),
+    }
+}
+
+/// A reference from a dict with keys pos, vel, acc (3 numbers each), and
+/// optional jerk, yaw, yaw_rate, yaw_acc.
+fn reference_from_dict(py: Python<'_>, d: &Bound<'_, PyDict>) -> PyResult<Reference<f64>> {
+    for key in d.keys() {
+        let k: String = key.extract()?;
+        if !["pos", "vel", "acc", "jerk", "yaw", "yaw_rate", "yaw_acc"].contains(&k.as_str()) {
+            return Err(input_error(py, format!("reference: unknown key {k:?}")));
+        }
+    }
+    Ok(Reference {
+        pos: vec3(py, d, "pos", true)?,
+        vel: vec3(py, d, "vel", true)?,
+        acc: vec3(py, d, "acc", true)?,
+        jerk: vec3(py, d, "jerk", false)?,
+        yaw: scalar(py, d, "yaw")?,
+        yaw_rate: scalar(py, d, "yaw_rate")?,
+        yaw_acc: scalar(py, d, "yaw_acc")?,
+    })
+}
+
+fn reference_to_dict<'py>(py: Python<'py>, r: &Reference<f64>) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    let v = |x: &Vector3<f64>| vec![x.x, x.y, x.z];
+    d.set_item("pos", v(&r.pos))?;
+    d.set_item("vel", v(&r.vel))?;
+    d.set_item("acc", v(&r.acc))?;
+    d.set_item("jerk", v(&r.jerk))?;
+    d.set_item("yaw", r.yaw)?;
+    d.set_item("yaw_rate", r.yaw_rate)?;
+    d.set_item("yaw_acc", r.yaw_acc)?;
+    Ok(d)
+}
+
+/// The reference of a scenario's trajectory at time `t`, as a dict for
+/// `update()`.
+#[pyfunction]
+#[pyo3(signature = (t, scenario="paper"))]
+fn reference<'py>(py: Python<'py>, t: f64, scenario: &str) -> PyResult<Bound<'py, PyDict>> {
+    let s = load(py, scenario, false, None)?;
+    reference_to_dict(py, &s.trajectory.reference(t))
+}
+
+fn output_to_dict<'py>(
+    py: Python<'py>,
+    out: &ControlOutput<f64>,
+    names: &[&str],
+) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item(
+        "inputs",
+        PyArray1::from_vec(py, out.inputs.iter().copied().collect()),
+    )?;
+    d.set_item(
+        "attitude_ref",
+        PyArray1::from_vec(py, out.attitude_ref.iter().copied().collect()),
+    )?;
+    d.set_item(
+        "s_pos",
+        PyArray1::from_vec(py, out.s_pos.iter().copied().collect()),
+    )?;
+    d.set_item(
+        "s_att",
+        PyArray1::from_vec(py, out.s_att.iter().copied().collect()),
+    )?;
+    let est = PyDict::new(py);
+    for (name, value) in names.iter().zip(out.estimates) {
+        est.set_item(*name, value)?;
+    }
+    d.set_item("estimates", est)?;
+    let l = PyDict::new(py);
+    l.set_item("tilt", out.limits.tilt)?;
+    l.set_item("thrust", out.limits.thrust)?;
+    l.set_item("torque", PyList::new(py, out.limits.torque)?)?;
+    l.set_item("adaptation_frozen", out.limits.adaptation_frozen)?;
+    l.set_item("invalid_input", out.limits.invalid_input)?;
+    d.set_item("limits", l)?;
+    Ok(d)
+}
+
+/// Everything a controller is built from: the model, PC-style gains (the
+/// baselines match theirs to them) and limits, validated through the
+/// scenario schema so errors name the field.
+fn controller_parts(
+    py: Python<'_>,
+    params: Option<&Bound<'_, PyDict>>,
+    gains: Option<&Bound<'_, PyDict>>,
+    mode: &str,
+) -> PyResult<Scenario> {
+    let params = params_from_dict(py, params)?;
+    let json = py.import("json")?;
+    let gains_text: String = match gains {
+        Some(g) => json.call_method1("dumps", (g,))?.extract()?,
+        None => "{}".to_string(),
+    };
+    let text = format!(
+        "{{\"duration\": 1.0, \"control_rate\": 1000.0, \"controller\": {{\"mode\": {}, \"pc\": {gains_text}}}}}",
+        serde_json::to_string(mode).map_err(|e| input_error(py, e))?
+    );
+    let mut s = Scenario::from_json(&text).map_err(|e| scenario_error(py, e))?;
+    s.params = params;
+    s.limits = quadsmc_core::Limits::for_params(&params);
+    Ok(s)
+}
+
+/// One of the four core controllers (held by value: one per Python object,
+/// so the size difference between variants costs nothing).
+#[allow(clippy::large_enum_variant)]
+enum AnyController {
+    Pc(ProposedController<f64>),
+    Sbc(Sbc<f64>),
+    Bsmc(Bsmc<f64>),
+    Asmc(Asmc<f64>),
+}
+
+impl AnyController {
+    /// The controller `kind` on the parts of `s`, with the baselines' gains
+    /// matched to PC's as in the simulator.
+    fn build(kind: ControllerKind, s: &Scenario) -> Self {
+        let matched = SbcGains::matched(&s.pc_gains);
+        match kind {
+            ControllerKind::Pc => Self::Pc(ProposedController::new(
+                &s.params,
+                s.pc_gains,
+                PcBounds::default(),
+                s.limits,
+                s.mode,
+            )),
+            ControllerKind::Sbc => Self::Sbc(Sbc::new(&s.params, matched, s.limits)),
+            ControllerKind::Bsmc => Self::Bsmc(Bsmc::new(
+                &s.params,
+                BsmcGains {
+                    backstepping: matched,
+                    ..BsmcGains::paper()
+                },
+                s.limits,
+            )),
+            ControllerKind::Asmc => Self::Asmc(Asmc::new(
+                &s.params,
+                AsmcGains::matched(&s.pc_gains, &PcBounds::default()),
+                s.limits,
+            )),
+        }
+    }
+
+    fn as_controller(&mut self) -> &mut dyn Controller<f64> {
+        match self {
+            Self::Pc(c) => c,
+            Self::Sbc(c) => c,
+            Self::Bsmc(c) => c,
+            Self::Asmc(c) => c,
+        }
+    }
+}
+
+/// A step-level controller for custom loops; the Python classes
+/// `ProposedController`, `Sbc`, `Bsmc` and `Asmc` choose the kind.
+#[pyclass(module = "quadsmc._quadsmc", subclass, unsendable)]
+struct StepController {
+    inner: AnyController,
+}
+
+#[pymethods]
+impl StepController {
+    #[new]
+    #[pyo3(signature = (kind, params=None, gains=None, mode="robust"))]
+    fn new(
+        py: Python<'_>,
+        kind: &str,
+        params: Option<Bound<'_, PyDict>>,
+        gains: Option<Bound<'_, PyDict>>,
+        mode: &str,
+    ) -> PyResult<Self> {
+        let kind: ControllerKind = kind.parse().map_err(|e| input_error(py, e))?;
+        let s = controller_parts(py, params.as_ref(), gains.as_ref(), mode)?;
+        Ok(Self {
+            inner: AnyController::build(kind, &s),
+        })
+    }
+
+    /// One control step: `state` (12,), `reference` dict (see
+    /// `quadsmc.reference`), period `dt` (s); returns the inputs and internals.
+    fn update(
+        &mut self,
+        py: Python<'_>,
+        t: f64,
+        state: PyReadonlyArray1<'_, f64>,
+        reference: Bound<'_, PyDict>,
+        dt: f64,
+    ) -> PyResult<Py<PyDict>> {
+        let s = state
+            .as_slice()
+            .map_err(|e| input_error(py, format!("state: {e}")))?;
+        let v: [f64; 12] = s.try_into().map_err(|_| {
+            input_error(
+                py,
+                format!("state: shape ({},) given, (12,) expected", s.len()),
+            )
+        })?;
+        let r = reference_from_dict(py, &reference)?;
+        let c = self.inner.as_controller();
+        let out = c.update(t, &State::from_vector(&v.into()), &r, dt);
+        Ok(output_to_dict(py, &out, c.estimate_names())?.unbind())
+    }
+
+    /// Back to the constructed state.
+    fn reset(&mut self) {
+        self.inner.as_controller().reset();
+    }
+
+    /// Names of the estimates in `update()["estimates"]`.
+    #[getter]
+    fn estimate_names(&mut self) -> Vec<&'static str> {
+        self.inner.as_controller().estimate_names().to_vec()
+    }
+}
+
+#[pymodule]
+fn _quadsmc(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(_simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(_compare, m)?)?;
+    m.add_function(wrap_pyfunction!(_builtin_scenario, m)?)?;
+    m.add_function(wrap_pyfunction!(scenarios, m)?)?;
+    m.add_function(wrap_pyfunction!(paper_params, m)?)?;
+    m.add_function(wrap_pyfunction!(plant_derivative, m)?)?;
+    m.add_function(wrap_pyfunction!(reference, m)?)?;
+    m.add_class::<StepController>()?;
+    Ok(())
+}

@@ -1,0 +1,141 @@
+"""The Python API: shapes, agreement with the CLI, analytic plant cases, errors."""
+
+import json
+import math
+import os
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import quadsmc
+
+ROOT = Path(__file__).resolve().parents[2]
+PAPER_TOML = ROOT / "scenarios" / "paper.toml"
+
+
+@pytest.fixture(scope="module")
+def paper_pc():
+    return quadsmc.simulate("paper", "pc")
+
+
+def test_result_shapes_and_dtypes(paper_pc):
+    r = paper_pc
+    n = 20_001
+    assert r.t.shape == (n,) and r.t.dtype == np.float64
+    assert r.state.shape == (n, 12) and r.reference.shape == (n, 12)
+    assert r.inputs.shape == (n, 4) and r.rotor_speeds.shape == (n, 4)
+    assert r.disturbance.shape == (n, 6)
+    assert set(r.sliding) == {"s_x", "s_y", "s_z", "s_phi", "s_theta", "s_psi"}
+    assert len(r.estimates) == 24 and all(v.shape == (n,) for v in r.estimates.values())
+    assert r.status == "completed"
+    np.testing.assert_allclose(r.state[0, :3], [0.5, 0.5, 0.0])
+    np.testing.assert_allclose(r.reference[0, :3], [5 * math.sin(4), 5 * math.cos(4), 1.0])
+
+
+def cli(*args):
+    exe = ROOT / "target" / "release" / "quadsmc"
+    cmd = [str(exe), *args] if exe.exists() else ["cargo", "run", "-q", "--release", "-p", "quadsmc-sim", "--bin", "quadsmc", "--", *args]
+    return subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, check=False)
+
+
+def test_simulate_metrics_equal_the_cli_json(paper_pc):
+    out = cli("run", "paper", "--controller", "pc", "--json")
+    assert out.returncode == 0, out.stderr
+    assert json.loads(out.stdout) == paper_pc.metrics
+
+
+def test_compare_has_the_cli_structure():
+    c = quadsmc.compare("paper")
+    out = cli("compare", "paper", "--json")
+    assert out.returncode == 0, out.stderr
+    assert c == json.loads(out.stdout)
+    assert set(c["controllers"]) == {"sbc", "bsmc", "asmc", "pc"}
+
+
+def test_dict_scenario_equals_the_toml_one():
+    import tomllib
+
+    as_dict = tomllib.loads(PAPER_TOML.read_text())
+    a = quadsmc.simulate(as_dict, "bsmc", duration=1.0)
+    b = quadsmc.simulate(str(PAPER_TOML), "bsmc", duration=1.0)
+    np.testing.assert_array_equal(a.state, b.state)
+    assert a.metrics == b.metrics
+
+
+def test_overrides_merge_into_the_scenario():
+    heavy = quadsmc.simulate("paper", "pc", duration=1.0, vehicle={"mass": 2.5})
+    base = quadsmc.simulate("paper", "pc", duration=1.0)
+    assert not np.array_equal(heavy.state, base.state)
+
+
+def test_paper_params_are_table_3():
+    p = quadsmc.paper_params()
+    for key in ["m", "l", "ix", "iy", "iz", "jr", "k_phi", "k_theta", "k_psi", "k_x", "k_y", "k_z", "g", "thrust_factor", "drag_factor"]:
+        assert key in p
+    assert (p["m"], p["l"], p["ix"], p["iy"], p["iz"], p["k_x"]) == (2.0, 0.2, 1.25, 1.25, 2.5, 0.012)
+
+
+def test_plant_derivative_hand_computed_case():
+    p = quadsmc.paper_params()
+    state = np.array([0, 0, 0, 0.1, 0.2, 0.3, 1.0, -2.0, 0.5, 0.4, -0.5, 0.6])
+    u = np.array([25.0, 1.0, -2.0, 0.3])
+    om, d = 100.0, np.array([0.1, 0.2, 0.3, 0.4, 0.5, 0.6])
+    f = quadsmc.plant_derivative(state, u, om, d)
+    phi, th, ps = state[3:6]
+    dp, dq, dr = state[9:12]
+    m, l, ix, iy, iz, jr, k = p["m"], p["l"], p["ix"], p["iy"], p["iz"], p["jr"], 0.012
+    expect_acc = [
+        (math.cos(phi) * math.sin(th) * math.cos(ps) + math.sin(phi) * math.sin(ps)) * u[0] / m - k / m * 1.0 + 0.4,
+        (math.cos(phi) * math.sin(th) * math.sin(ps) - math.sin(phi) * math.cos(ps)) * u[0] / m - k / m * -2.0 + 0.5,
+        math.cos(phi) * math.cos(th) * u[0] / m - p["g"] - k / m * 0.5 + 0.6,
+        dq * dr * (iy - iz) / ix - jr / ix * dq * om + l / ix * (u[1] + 0.1) - k / ix * dp,
+        dp * dr * (iz - ix) / iy + jr / iy * dp * om + l / iy * (u[2] + 0.2) - k / iy * dq,
+        dp * dq * (ix - iy) / iz + (u[3] + 0.3) / iz - k / iz * dr,
+    ]
+    np.testing.assert_allclose(f[:6], state[6:], rtol=0, atol=0)
+    np.testing.assert_allclose(f[6:], expect_acc, rtol=1e-12, atol=1e-12)
+
+
+def test_step_controllers_update_and_reset():
+    state = np.array([0.5, 0.5, 0.0, 0.05, 0.05, 0.05, 0, 0, 0.01, 0, 0, 0])
+    ref = quadsmc.reference(0.0)
+    for cls in [quadsmc.ProposedController, quadsmc.Sbc, quadsmc.Bsmc, quadsmc.Asmc]:
+        c = cls()
+        first = c.update(0.0, state, ref, 1e-3)
+        assert first["inputs"].shape == (4,) and np.all(np.isfinite(first["inputs"]))
+        c.update(0.001, state, ref, 1e-3)
+        c.reset()
+        again = c.update(0.0, state, ref, 1e-3)
+        np.testing.assert_array_equal(first["inputs"], again["inputs"])
+        assert set(again["estimates"]) == set(c.estimate_names)
+    nan_state = state.copy()
+    nan_state[4] = np.nan
+    out = quadsmc.ProposedController().update(0.0, nan_state, ref, 1e-3)
+    assert out["limits"]["invalid_input"]
+    np.testing.assert_allclose(out["inputs"], [2.0 * 9.81, 0, 0, 0])
+
+
+def test_errors_are_typed_and_name_the_field():
+    with pytest.raises(quadsmc.ScenarioError, match=r"field `vehicle.mass` = -1: parameter `mass` must be > 0"):
+        quadsmc.simulate("paper", vehicle={"mass": -1.0})
+    with pytest.raises(ValueError, match=r"field `duration` = 0"):
+        quadsmc.simulate("paper", duration=0.0)
+    with pytest.raises(quadsmc.ScenarioError, match=r"unknown scenario `nope`"):
+        quadsmc.simulate("nope")
+    with pytest.raises(quadsmc.ScenarioError, match=r"unknown field `colour`"):
+        quadsmc.simulate({"duration": 1.0, "control_rate": 1000.0, "colour": "red"})
+    with pytest.raises(quadsmc.InputError, match=r"unknown controller `pid`"):
+        quadsmc.simulate("paper", "pid", duration=0.1)
+    with pytest.raises(quadsmc.InputError, match=r"state: shape \(3,\) given, \(12,\) expected"):
+        quadsmc.plant_derivative(np.zeros(3), np.zeros(4))
+    with pytest.raises(quadsmc.InputError, match=r"inputs: contains NaN, must be finite"):
+        quadsmc.plant_derivative(np.zeros(12), np.array([1.0, np.nan, 0, 0]))
+    with pytest.raises(quadsmc.InputError, match=r'params: unknown key "mass"'):
+        quadsmc.plant_derivative(np.zeros(12), np.zeros(4), params={"mass": 2.0})
+    with pytest.raises(quadsmc.InputError, match=r'reference: missing key "acc"'):
+        quadsmc.ProposedController().update(0.0, np.zeros(12), {"pos": [0, 0, 0], "vel": [0, 0, 0]}, 1e-3)
+    with pytest.raises(quadsmc.ScenarioError, match=r"field `controller.pc.c_att`"):
+        quadsmc.Sbc(gains={"c_att": [1.0, 2.0]})
+    assert issubclass(quadsmc.ScenarioError, quadsmc.QuadsmcError)
