@@ -7,11 +7,9 @@ use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1};
 use pyo3::exceptions::PyException;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
-use quadsmc_core::{
-    Asmc, AsmcGains, Bsmc, BsmcGains, ControlOutput, Controller, Lumped, Params, PcBounds, Plant,
-    ProposedController, Reference, Sbc, SbcGains, State, Trajectory,
-};
+use quadsmc_core::{ControlOutput, Lumped, Params, Plant, Reference, State, Trajectory};
 use quadsmc_sim::compare::{comparison, run_all};
+use quadsmc_sim::controllers::AnyController;
 use quadsmc_sim::scenario::BUILT_IN;
 use quadsmc_sim::{simulate, summarize, ControllerKind, Run, Scenario};
 
@@ -449,56 +447,6 @@ fn controller_parts(
     s.params = params;
     s.limits = quadsmc_core::Limits::for_params(&params);
     Ok(s)
-}
-
-/// One of the four core controllers (held by value: one per Python object,
-/// so the size difference between variants costs nothing).
-#[allow(clippy::large_enum_variant)]
-enum AnyController {
-    Pc(ProposedController<f64>),
-    Sbc(Sbc<f64>),
-    Bsmc(Bsmc<f64>),
-    Asmc(Asmc<f64>),
-}
-
-impl AnyController {
-    /// The controller `kind` on the parts of `s`, with the baselines' gains
-    /// matched to PC's as in the simulator.
-    fn build(kind: ControllerKind, s: &Scenario) -> Self {
-        let matched = SbcGains::matched(&s.pc_gains);
-        match kind {
-            ControllerKind::Pc => Self::Pc(ProposedController::new(
-                &s.params,
-                s.pc_gains,
-                PcBounds::default(),
-                s.limits,
-                s.mode,
-            )),
-            ControllerKind::Sbc => Self::Sbc(Sbc::new(&s.params, matched, s.limits)),
-            ControllerKind::Bsmc => Self::Bsmc(Bsmc::new(
-                &s.params,
-                BsmcGains {
-                    backstepping: matched,
-                    ..BsmcGains::paper()
-                },
-                s.limits,
-            )),
-            ControllerKind::Asmc => Self::Asmc(Asmc::new(
-                &s.params,
-                AsmcGains::matched(&s.pc_gains, &PcBounds::default()),
-                s.limits,
-            )),
-        }
-    }
-
-    fn as_controller(&mut self) -> &mut dyn Controller<f64> {
-        match self {
-            Self::Pc(c) => c,
-            Self::Sbc(c) => c,
-            Self::Bsmc(c) => c,
-            Self::Asmc(c) => c,
-        }
-    }
 }
 
 /// A step-level controller for custom loops; the Python classes

@@ -3,7 +3,9 @@
 use std::fmt;
 use std::str::FromStr;
 
-use quadsmc_core::{Asmc, AsmcGains, Bsmc, BsmcGains, PcBounds, ProposedController, Sbc, SbcGains};
+use quadsmc_core::{
+    Asmc, AsmcGains, Bsmc, BsmcGains, Controller, PcBounds, ProposedController, Sbc, SbcGains,
+};
 
 use crate::runner::{fly, Run};
 use crate::scenario::Scenario;
@@ -57,37 +59,71 @@ impl FromStr for ControllerKind {
     }
 }
 
-/// Flies `scenario` with the controller `kind`, built from the scenario's
-/// vehicle (as the controller's model), gains and limits. The baselines'
-/// gains are matched to the scenario's PC gains (k1 = λ, k2 = c, ASMC's
-/// rates = PC's disturbance rates; see `SbcGains::matched`), so a change of
-/// PC's gains moves all four together.
+/// One of the four controllers, built for a scenario.
+#[allow(clippy::large_enum_variant)] // held by value, one per run
+#[derive(Clone, Debug)]
+pub enum AnyController {
+    /// The proposed controller.
+    Pc(ProposedController<f64>),
+    /// Standard backstepping.
+    Sbc(Sbc<f64>),
+    /// Backstepping sliding mode.
+    Bsmc(Bsmc<f64>),
+    /// Adaptive sliding mode.
+    Asmc(Asmc<f64>),
+}
+
+impl AnyController {
+    /// The controller `kind` with the scenario's vehicle (as the
+    /// controller's model), gains and limits. The baselines' gains are
+    /// matched to the scenario's PC gains (k1 = λ, k2 = c, ASMC's rates =
+    /// PC's disturbance rates; see `SbcGains::matched`), so a change of PC's
+    /// gains moves all four together.
+    pub fn build(kind: ControllerKind, scenario: &Scenario) -> Self {
+        let (p, limits, pc_gains) = (&scenario.params, scenario.limits, scenario.pc_gains);
+        let bounds = PcBounds::default();
+        let matched = SbcGains::matched(&pc_gains);
+        match kind {
+            ControllerKind::Pc => Self::Pc(ProposedController::new(
+                p,
+                pc_gains,
+                bounds,
+                limits,
+                scenario.mode,
+            )),
+            ControllerKind::Sbc => Self::Sbc(Sbc::new(p, matched, limits)),
+            ControllerKind::Bsmc => Self::Bsmc(Bsmc::new(
+                p,
+                BsmcGains {
+                    backstepping: matched,
+                    ..BsmcGains::paper()
+                },
+                limits,
+            )),
+            ControllerKind::Asmc => {
+                Self::Asmc(Asmc::new(p, AsmcGains::matched(&pc_gains, &bounds), limits))
+            }
+        }
+    }
+
+    /// The controller behind the enum, for step-by-step use.
+    pub fn as_controller(&mut self) -> &mut dyn Controller<f64> {
+        match self {
+            Self::Pc(c) => c,
+            Self::Sbc(c) => c,
+            Self::Bsmc(c) => c,
+            Self::Asmc(c) => c,
+        }
+    }
+}
+
+/// Flies `scenario` with the controller `kind` (see [`AnyController::build`]);
+/// the loop is monomorphised per controller, with no dispatch per step.
 pub fn simulate(scenario: &Scenario, kind: ControllerKind) -> Run {
-    let p = &scenario.params;
-    let limits = scenario.limits;
-    let pc_gains = scenario.pc_gains;
-    let bounds = PcBounds::default();
-    match kind {
-        ControllerKind::Pc => {
-            let pc = ProposedController::new(p, pc_gains, bounds, limits, scenario.mode);
-            fly(scenario, kind, pc)
-        }
-        ControllerKind::Sbc => fly(
-            scenario,
-            kind,
-            Sbc::new(p, SbcGains::matched(&pc_gains), limits),
-        ),
-        ControllerKind::Bsmc => {
-            let gains = BsmcGains {
-                backstepping: SbcGains::matched(&pc_gains),
-                ..BsmcGains::paper()
-            };
-            fly(scenario, kind, Bsmc::new(p, gains, limits))
-        }
-        ControllerKind::Asmc => fly(
-            scenario,
-            kind,
-            Asmc::new(p, AsmcGains::matched(&pc_gains, &bounds), limits),
-        ),
+    match AnyController::build(kind, scenario) {
+        AnyController::Pc(c) => fly(scenario, kind, c),
+        AnyController::Sbc(c) => fly(scenario, kind, c),
+        AnyController::Bsmc(c) => fly(scenario, kind, c),
+        AnyController::Asmc(c) => fly(scenario, kind, c),
     }
 }

@@ -13,7 +13,7 @@ pub mod scenario;
 pub mod summary;
 pub mod trace;
 
-pub use controllers::{simulate, ControllerKind};
+pub use controllers::{simulate, AnyController, ControllerKind};
 pub use runner::{Run, Status};
 pub use scenario::{Scenario, ScenarioError};
 pub use summary::{summarize, Summary};

@@ -54,15 +54,12 @@ pub struct Summary {
 pub fn summarize(run: &Run, settings: &MetricSettings) -> Summary {
     let s = &run.signals;
     let t = &s.t;
-    let after = |t0: f64| -> Vec<f64> { t.iter().copied().filter(|&x| x >= t0).collect() };
-    let window = |x: &[f64], t0: f64| -> Vec<f64> {
-        t.iter()
-            .zip(x)
-            .filter(|(ti, _)| **ti >= t0)
-            .map(|(_, v)| *v)
-            .collect()
-    };
-    let transient_t = after(settings.transient_s);
+    // Samples are in time order: the window t ≥ transient_s starts at k0.
+    let k0 = t.partition_point(|&x| x < settings.transient_s);
+    fn from(x: &[f64], k0: usize) -> &[f64] {
+        x.get(k0..).unwrap_or(&[])
+    }
+    let transient_t = from(t, k0);
     let rate = if t.len() > 1 {
         (t.len() - 1) as f64
             / (t.last().copied().unwrap_or(0.0) - t.first().copied().unwrap_or(0.0))
@@ -72,18 +69,12 @@ pub fn summarize(run: &Run, settings: &MetricSettings) -> Summary {
     let chattering_index = s
         .inputs
         .iter()
-        .map(|u| {
-            metrics::high_frequency_share(
-                &window(u, settings.transient_s),
-                rate,
-                settings.chattering_cutoff_hz,
-            )
-        })
+        .map(|u| metrics::high_frequency_share(from(u, k0), rate, settings.chattering_cutoff_hz))
         .fold(0.0, f64::max);
     let input_total_variation = s
         .inputs
-        .clone()
-        .map(|u| metrics::total_variation_rate(&transient_t, &window(&u, settings.transient_s)));
+        .each_ref()
+        .map(|u| metrics::total_variation_rate(transient_t, from(u, k0)));
     let [u1, u2, u3, u4] = &s.inputs;
     let effort_signal: Vec<f64> = u1
         .iter()
