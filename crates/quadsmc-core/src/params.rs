@@ -226,6 +226,43 @@ impl<T: Real> Params<T> {
         Ok(())
     }
 
+    /// Every parameter with its field name, in declaration order.
+    pub fn fields(&self) -> [(&'static str, T); 17] {
+        let mut copy = *self;
+        copy.fields_mut().map(|(name, value)| (name, *value))
+    }
+
+    /// Every parameter, mutable, with its field name, in declaration order.
+    pub fn fields_mut(&mut self) -> [(&'static str, &mut T); 17] {
+        [
+            ("mass", &mut self.mass),
+            ("arm_length", &mut self.arm_length),
+            ("ix", &mut self.ix),
+            ("iy", &mut self.iy),
+            ("iz", &mut self.iz),
+            ("jr", &mut self.jr),
+            ("k_phi", &mut self.k_phi),
+            ("k_theta", &mut self.k_theta),
+            ("k_psi", &mut self.k_psi),
+            ("k_x", &mut self.k_x),
+            ("k_y", &mut self.k_y),
+            ("k_z", &mut self.k_z),
+            ("g", &mut self.g),
+            ("thrust_factor", &mut self.thrust_factor),
+            ("drag_factor", &mut self.drag_factor),
+            ("omega_min", &mut self.omega_min),
+            ("omega_max", &mut self.omega_max),
+        ]
+    }
+
+    /// The parameter of a field name, if there is one.
+    pub fn get(&self, name: &str) -> Option<T> {
+        self.fields()
+            .into_iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, v)| v)
+    }
+
     /// The weight m·g (N), the thrust that holds a level hover.
     pub fn weight(&self) -> T {
         self.mass * self.g

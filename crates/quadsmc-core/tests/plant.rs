@@ -147,3 +147,18 @@ fn validate_names_the_bad_parameter() {
     assert_eq!(empty.validate().unwrap_err().field, "omega_max");
     assert!(Params::<f64>::paper().validate().is_ok());
 }
+
+#[test]
+fn parameters_are_reachable_by_field_name() {
+    let mut p = Params::<f64>::paper();
+    assert_eq!(p.get("mass"), Some(2.0));
+    assert_eq!(p.get("omega_max"), Some(700.0));
+    assert_eq!(p.get("nope"), None);
+    for (name, slot) in p.fields_mut() {
+        if name == "iz" {
+            *slot = 3.0;
+        }
+    }
+    assert_eq!(p.iz, 3.0);
+    assert!(p.fields().iter().all(|(n, v)| p.get(n) == Some(*v)));
+}

@@ -197,29 +197,20 @@ fn scenarios() -> Vec<&'static str> {
     BUILT_IN.iter().map(|(n, _)| *n).collect()
 }
 
+/// The Python name of a parameter: `m` and `l` as in the paper, the
+/// core's field name otherwise.
+fn python_name(field: &'static str) -> &'static str {
+    match field {
+        "mass" => "m",
+        "arm_length" => "l",
+        other => other,
+    }
+}
+
 fn params_to_dict<'py>(py: Python<'py>, p: &Params<f64>) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
-    let items = [
-        ("m", p.mass),
-        ("l", p.arm_length),
-        ("ix", p.ix),
-        ("iy", p.iy),
-        ("iz", p.iz),
-        ("jr", p.jr),
-        ("k_phi", p.k_phi),
-        ("k_theta", p.k_theta),
-        ("k_psi", p.k_psi),
-        ("k_x", p.k_x),
-        ("k_y", p.k_y),
-        ("k_z", p.k_z),
-        ("g", p.g),
-        ("thrust_factor", p.thrust_factor),
-        ("drag_factor", p.drag_factor),
-        ("omega_min", p.omega_min),
-        ("omega_max", p.omega_max),
-    ];
-    for (k, v) in items {
-        d.set_item(k, v)?;
+    for (field, value) in p.fields() {
+        d.set_item(python_name(field), value)?;
     }
     Ok(d)
 }
@@ -240,26 +231,12 @@ fn params_from_dict(py: Python<'_>, d: Option<&Bound<'_, PyDict>>) -> PyResult<P
         let v: f64 = value
             .extract()
             .map_err(|_| input_error(py, format!("params[{key:?}]: must be a number")))?;
-        let slot = match key.as_str() {
-            "m" => &mut p.mass,
-            "l" => &mut p.arm_length,
-            "ix" => &mut p.ix,
-            "iy" => &mut p.iy,
-            "iz" => &mut p.iz,
-            "jr" => &mut p.jr,
-            "k_phi" => &mut p.k_phi,
-            "k_theta" => &mut p.k_theta,
-            "k_psi" => &mut p.k_psi,
-            "k_x" => &mut p.k_x,
-            "k_y" => &mut p.k_y,
-            "k_z" => &mut p.k_z,
-            "g" => &mut p.g,
-            "thrust_factor" => &mut p.thrust_factor,
-            "drag_factor" => &mut p.drag_factor,
-            "omega_min" => &mut p.omega_min,
-            "omega_max" => &mut p.omega_max,
-            _ => return Err(input_error(py, format!("params: unknown key {key:?}"))),
-        };
+        let slot = p
+            .fields_mut()
+            .into_iter()
+            .find(|(field, _)| python_name(field) == key)
+            .map(|(_, slot)| slot)
+            .ok_or_else(|| input_error(py, format!("params: unknown key {key:?}")))?;
         *slot = v;
     }
     p.validate().map_err(|e| input_error(py, e))?;

@@ -418,33 +418,10 @@ impl RawVehicle {
             }
         }
         p.validate().map_err(|e| {
-            let value = field_value(&p, e.field);
+            let value = p.get(e.field).unwrap_or(f64::NAN);
             invalid(&format!("vehicle.{}", e.field), value, &e.to_string())
         })?;
         Ok(p)
-    }
-}
-
-/// The value of a named parameter, for error messages.
-fn field_value(p: &Params<f64>, field: &str) -> f64 {
-    match field {
-        "mass" => p.mass,
-        "arm_length" => p.arm_length,
-        "ix" => p.ix,
-        "iy" => p.iy,
-        "iz" => p.iz,
-        "jr" => p.jr,
-        "k_phi" => p.k_phi,
-        "k_theta" => p.k_theta,
-        "k_psi" => p.k_psi,
-        "k_x" => p.k_x,
-        "k_y" => p.k_y,
-        "k_z" => p.k_z,
-        "g" => p.g,
-        "thrust_factor" => p.thrust_factor,
-        "drag_factor" => p.drag_factor,
-        "omega_min" => p.omega_min,
-        _ => p.omega_max,
     }
 }
 
