@@ -57,50 +57,79 @@ pub struct AttitudeCommand<T: Real> {
     pub thrust_limited: bool,
 }
 
-/// The exact inverse of uₓ, u_y with limits (the default of every
-/// controller). With `f = (uₓ, u_y, u_z)`:
-///
-/// 1. u_z is held in [thrust_min, thrust_max];
-/// 2. the horizontal part h = (uₓ, u_y) is shortened, direction kept, to
-///    ‖h‖ ≤ min(u_z·tan(tilt_max), √(thrust_max² − u_z²));
-/// 3. `u1 = ‖(h, u_z)‖`,
-///    `φd = arcsin((sinψd·uₓ − cosψd·u_y)/u1)`,
-///    `θd = atan2(cosψd·uₓ + sinψd·u_y, u_z)`.
-///
-/// Then `cosφd·cosθd·u1 = u_z` and the uₓ, u_y of the model equal h
-/// exactly; the paper's `θd = arctan(·/(u1·cosφd))` does not (see
-/// [`as_printed`]).
-pub fn robust<T: Real>(force: &Vector3<T>, yaw_d: T, limits: &Limits<T>) -> AttitudeCommand<T> {
-    let uz = force.z.clamp(limits.thrust_min, limits.thrust_max);
-    let mut thrust_limited = uz != force.z;
-    let tilt_room = uz * limits.tilt_max.tan();
-    let thrust_room = (limits.thrust_max * limits.thrust_max - uz * uz)
-        .max(T::zero())
-        .sqrt();
-    let h_max = tilt_room.min(thrust_room);
-    let h = Vector2::new(force.x, force.y);
-    let norm = h.norm();
-    let mut tilt_limited = false;
-    let h = if norm > h_max {
-        tilt_limited = tilt_room <= thrust_room;
-        thrust_limited |= thrust_room < tilt_room;
-        h * (h_max / norm)
-    } else {
-        h
-    };
-    let thrust = (h.norm_squared() + uz * uz).sqrt();
-    let (s_psi, c_psi) = yaw_d.sin_cos();
-    let roll = ((s_psi * h.x - c_psi * h.y) / thrust)
-        .clamp(-T::one(), T::one())
-        .asin();
-    let pitch = (c_psi * h.x + s_psi * h.y).atan2(uz);
-    AttitudeCommand {
-        thrust,
-        roll,
-        pitch,
-        tilt_limited,
-        thrust_limited,
+/// [`Limits`] made ready for the control step: tan(tilt_max) is computed
+/// once here rather than at every step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PreparedLimits<T: Real> {
+    limits: Limits<T>,
+    tan_tilt_max: T,
+}
+
+impl<T: Real> PreparedLimits<T> {
+    /// Prepares `limits`.
+    pub fn new(limits: Limits<T>) -> Self {
+        Self {
+            tan_tilt_max: limits.tilt_max.tan(),
+            limits,
+        }
     }
+
+    /// The limits.
+    pub fn limits(&self) -> &Limits<T> {
+        &self.limits
+    }
+
+    /// The exact inverse of uₓ, u_y with limits (the default of every
+    /// controller). With `f = (uₓ, u_y, u_z)`:
+    ///
+    /// 1. u_z is held in [thrust_min, thrust_max];
+    /// 2. the horizontal part h = (uₓ, u_y) is shortened, direction kept, to
+    ///    ‖h‖ ≤ min(u_z·tan(tilt_max), √(thrust_max² − u_z²));
+    /// 3. `u1 = ‖(h, u_z)‖`,
+    ///    `φd = arcsin((sinψd·uₓ − cosψd·u_y)/u1)`, computed as
+    ///    `atan2(sinψd·uₓ − cosψd·u_y, √((cosψd·uₓ + sinψd·u_y)² + u_z²))`
+    ///    (the same angle, never outside the arcsin's domain),
+    ///    `θd = atan2(cosψd·uₓ + sinψd·u_y, u_z)`.
+    ///
+    /// Then `cosφd·cosθd·u1 = u_z` and the uₓ, u_y of the model equal h
+    /// exactly; the paper's `θd = arctan(·/(u1·cosφd))` does not (see
+    /// [`as_printed`]).
+    pub fn robust(&self, force: &Vector3<T>, yaw_d: T) -> AttitudeCommand<T> {
+        let limits = &self.limits;
+        let uz = force.z.clamp(limits.thrust_min, limits.thrust_max);
+        let mut thrust_limited = uz != force.z;
+        let tilt_room = uz * self.tan_tilt_max;
+        let thrust_room = (limits.thrust_max * limits.thrust_max - uz * uz)
+            .max(T::zero())
+            .sqrt();
+        let h_max = tilt_room.min(thrust_room);
+        let h = Vector2::new(force.x, force.y);
+        let norm = h.norm();
+        let mut tilt_limited = false;
+        let h = if norm > h_max {
+            tilt_limited = tilt_room <= thrust_room;
+            thrust_limited |= thrust_room < tilt_room;
+            h * (h_max / norm)
+        } else {
+            h
+        };
+        let (s_psi, c_psi) = yaw_d.sin_cos();
+        let across = s_psi * h.x - c_psi * h.y;
+        let along = c_psi * h.x + s_psi * h.y;
+        let tilt_plane = (along * along + uz * uz).sqrt();
+        AttitudeCommand {
+            thrust: (across * across + tilt_plane * tilt_plane).sqrt(),
+            roll: across.atan2(tilt_plane),
+            pitch: along.atan2(uz),
+            tilt_limited,
+            thrust_limited,
+        }
+    }
+}
+
+/// [`PreparedLimits::robust`] for limits used once.
+pub fn robust<T: Real>(force: &Vector3<T>, yaw_d: T, limits: &Limits<T>) -> AttitudeCommand<T> {
+    PreparedLimits::new(*limits).robust(force, yaw_d)
 }
 
 /// The paper's formulas verbatim, without limits:

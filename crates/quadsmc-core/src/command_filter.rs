@@ -26,6 +26,10 @@ pub struct CommandFilter<T: Real> {
     x: T,
     v: T,
     started: bool,
+    /// The last step size and its e^{−ωh}, so a fixed-rate loop computes
+    /// the exponential once.
+    h: T,
+    decay: T,
 }
 
 /// A filtered command with its derivatives.
@@ -47,6 +51,8 @@ impl<T: Real> CommandFilter<T> {
             x: T::zero(),
             v: T::zero(),
             started: false,
+            h: T::zero(),
+            decay: T::one(),
         }
     }
 
@@ -65,7 +71,11 @@ impl<T: Real> CommandFilter<T> {
         } else {
             let e = self.x - u;
             let k = self.v + w * e;
-            let decay = (-w * h).exp();
+            if h != self.h {
+                self.h = h;
+                self.decay = (-w * h).exp();
+            }
+            let decay = self.decay;
             self.x = u + (e + k * h) * decay;
             self.v = (self.v - w * k * h) * decay;
         }

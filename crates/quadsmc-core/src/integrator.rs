@@ -6,7 +6,7 @@ use nalgebra::SVector;
 use crate::disturbance::Disturbance;
 use crate::mixer::Actuation;
 use crate::plant::Plant;
-use crate::state::State;
+use crate::state::{Lumped, State};
 use crate::{lit, Real};
 
 /// One classical RK4 step of `ẋ = f(t, x)` from `(t, x)` with step `h`:
@@ -50,13 +50,23 @@ pub fn step_plant<T: Real, D: Disturbance<T> + ?Sized>(
     let mut x = state.to_vector();
     let mut time = t;
     for _ in 0..n {
+        // RK4 asks for Δ twice at the mid-point: evaluate it once per time.
+        let mut memo: Option<(T, Lumped<T>)> = None;
         x = rk4(
             |tau, xi| {
+                let delta = match memo {
+                    Some((when, d)) if when == tau => d,
+                    _ => {
+                        let d = disturbance.delta(tau);
+                        memo = Some((tau, d));
+                        d
+                    }
+                };
                 plant.derivative(
                     &State::from_vector(xi),
                     &actuation.inputs,
                     actuation.omega_r,
-                    &disturbance.delta(tau),
+                    &delta,
                 )
             },
             time,

@@ -8,7 +8,7 @@
 
 use nalgebra::{Vector3, Vector4};
 
-use crate::attitude_command::{self, Limits};
+use crate::attitude_command::{Limits, PreparedLimits};
 use crate::axes::{attitude_errors, attitude_regressors, position_errors, AxisError};
 use crate::command_filter::CommandFilter;
 use crate::controller::{ControlOutput, LimitFlags, MAX_ESTIMATES};
@@ -162,7 +162,7 @@ pub(crate) struct NominalCascade<T: Real> {
     /// Roll, pitch and yaw models.
     att: [AttitudeModel<T>; 3],
     mixer: Mixer<T>,
-    limits: Limits<T>,
+    limits: PreparedLimits<T>,
     roll_filter: CommandFilter<T>,
     pitch_filter: CommandFilter<T>,
     /// Ω of the last command, from the controller's own mixer model.
@@ -188,7 +188,7 @@ impl<T: Real> NominalCascade<T> {
                 model(c.a7, T::zero(), c.a8, c.b3),
             ],
             mixer: Mixer::new(params),
-            limits,
+            limits: PreparedLimits::new(limits),
             roll_filter: CommandFilter::new(filter_omega),
             pitch_filter: CommandFilter::new(filter_omega),
             omega_r: T::zero(),
@@ -202,7 +202,7 @@ impl<T: Real> NominalCascade<T> {
 
     /// The output limits.
     pub(crate) fn limits(&self) -> &Limits<T> {
-        &self.limits
+        self.limits.limits()
     }
 
     /// Back to the constructed state (filters restart, Ω = 0).
@@ -242,7 +242,7 @@ impl<T: Real> NominalCascade<T> {
         let (vy, sy) = demand(&ey, &gy, d.y);
         let (vz, sz) = demand(&ez, &gz, d.z);
         let force = Vector3::new(vx, vy, vz + self.g) * self.mass;
-        let cmd = attitude_command::robust(&force, reference.yaw, &self.limits);
+        let cmd = self.limits.robust(&force, reference.yaw);
 
         let phi_d = self.roll_filter.update(cmd.roll, dt);
         let theta_d = self.pitch_filter.update(cmd.pitch, dt);
@@ -250,7 +250,7 @@ impl<T: Real> NominalCascade<T> {
         let [r_phi, r_theta, r_psi] = attitude_regressors(&state.rate, self.omega_r);
         let [m_phi, m_theta, m_psi] = &self.att;
         let [g_phi, g_theta, g_psi] = gains.att.axes();
-        let tm = self.limits.torque_max;
+        let tm = self.limits.limits().torque_max;
         let (u2, s_phi, sat_phi) = attitude_input(m_phi, &e_phi, &r_phi, &g_phi, design, tm.x);
         let (u3, s_theta, sat_theta) =
             attitude_input(m_theta, &e_theta, &r_theta, &g_theta, design, tm.y);

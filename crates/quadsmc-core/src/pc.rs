@@ -13,7 +13,7 @@
 
 use nalgebra::{Vector2, Vector3, Vector4};
 
-use crate::attitude_command::{self, Limits};
+use crate::attitude_command::{self, Limits, PreparedLimits};
 use crate::axes::{attitude_errors, attitude_regressors, position_errors, AxisError};
 use crate::command_filter::CommandFilter;
 use crate::controller::{inputs_usable, ControlOutput, Controller, LimitFlags, MAX_ESTIMATES};
@@ -301,7 +301,7 @@ pub struct ProposedController<T: Real> {
     mixer: Mixer<T>,
     gains: PcGains<T>,
     bounds: PcBounds<T>,
-    limits: Limits<T>,
+    limits: PreparedLimits<T>,
     mode: PcMode,
     /// Estimates at construction (the nominal model, Δ̂ = 0, μ̂ = 0).
     initial_att: [AttitudeChannel<T>; 3],
@@ -369,7 +369,7 @@ impl<T: Real> ProposedController<T> {
             mixer: Mixer::new(params),
             gains,
             bounds,
-            limits,
+            limits: PreparedLimits::new(limits),
             mode,
             initial_att: att,
             initial_pos: pos,
@@ -409,7 +409,7 @@ impl<T: Real> ProposedController<T> {
 
     /// The output limits.
     pub fn limits(&self) -> &Limits<T> {
-        &self.limits
+        self.limits.limits()
     }
 
     /// The current estimates in the order of [`ESTIMATE_NAMES`].
@@ -526,7 +526,7 @@ impl<T: Real> Controller<T> for ProposedController<T> {
         let (vz, sz) = self.z.demand(&ez, lp.z, cp.z, eta.x, dt, mu_max);
         let force = Vector3::new(vx, vy, vz + self.g) * self.mass;
         let cmd = if robust {
-            attitude_command::robust(&force, reference.yaw, &self.limits)
+            self.limits.robust(&force, reference.yaw)
         } else {
             attitude_command::as_printed(&force, reference.yaw, state.att.x, state.att.y)
         };
@@ -548,7 +548,7 @@ impl<T: Real> Controller<T> for ProposedController<T> {
         let theta_d = self.pitch_filter.update(cmd.pitch, dt);
         let [e_phi, e_theta, e_psi] = attitude_errors(state, &phi_d, &theta_d, reference);
         let [r_phi, r_theta, r_psi] = attitude_regressors(&state.rate, self.omega_r);
-        let (la, ca, tm) = (g.lambda_att, g.c_att, self.limits.torque_max);
+        let (la, ca, tm) = (g.lambda_att, g.c_att, self.limits.limits().torque_max);
         let roll = AxisStep {
             err: e_phi,
             r: r_phi,

@@ -26,12 +26,19 @@ pub struct Plant<T: Real> {
 /// u_y = (cosφ sinθ sinψ − sinφ cosψ)·u1
 /// ```
 pub fn lateral_forces<T: Real>(att: &Vector3<T>, u1: T) -> Vector2<T> {
+    thrust_forces(att, u1).xy()
+}
+
+/// [`lateral_forces`] and the vertical force cosφ·cosθ·u1, from one
+/// sin/cos of each angle.
+fn thrust_forces<T: Real>(att: &Vector3<T>, u1: T) -> Vector3<T> {
     let (s_phi, c_phi) = att.x.sin_cos();
-    let s_theta = att.y.sin();
+    let (s_theta, c_theta) = att.y.sin_cos();
     let (s_psi, c_psi) = att.z.sin_cos();
-    Vector2::new(
+    Vector3::new(
         (c_phi * s_theta * c_psi + s_phi * s_psi) * u1,
         (c_phi * s_theta * s_psi - s_phi * c_psi) * u1,
+        c_phi * c_theta * u1,
     )
 }
 
@@ -71,11 +78,10 @@ impl<T: Real> Plant<T> {
         let theta_dd = c.a4 * p * r - c.a5 * p * omega_r - c.a6 * q + c.b2 * (u.z + delta.att.y);
         let psi_dd = c.a7 * p * q - c.a8 * r + c.b3 * (u.w + delta.att.z);
 
-        let lateral = lateral_forces(&state.att, u.x);
-        let vertical = state.att.x.cos() * state.att.y.cos() * u.x;
-        let x_dd = -c.a9 * v.x + lateral.x / self.mass + delta.pos.x;
-        let y_dd = -c.a10 * v.y + lateral.y / self.mass + delta.pos.y;
-        let z_dd = -c.a11 * v.z + vertical / self.mass - self.g + delta.pos.z;
+        let f = thrust_forces(&state.att, u.x);
+        let x_dd = -c.a9 * v.x + f.x / self.mass + delta.pos.x;
+        let y_dd = -c.a10 * v.y + f.y / self.mass + delta.pos.y;
+        let z_dd = -c.a11 * v.z + f.z / self.mass - self.g + delta.pos.z;
 
         SVector::from([
             v.x, v.y, v.z, p, q, r, x_dd, y_dd, z_dd, phi_dd, theta_dd, psi_dd,
