@@ -7,7 +7,7 @@ TARGET_MCU := thumbv7em-none-eabihf
 VENV := .venv
 PY := $(VENV)/bin/python
 
-.PHONY: paper test setup-rust python lint unit nostd doc pytest
+.PHONY: paper test setup-rust python lint unit nostd doc pytest bench bench-report
 
 ## Build, fly the paper's scenario with all four controllers, print the
 ## measured Table 4, write CSV traces and PNG figures to out/paper/.
@@ -38,6 +38,15 @@ lint:
 
 unit:
 	$(CARGO) test --workspace --release
+	$(CARGO) bench -p quadsmc-benches --no-run
+
+## Criterion benches (medians in target/criterion).
+bench:
+	$(CARGO) bench -p quadsmc-benches
+
+## Regenerate BENCHMARKS.md (criterion, Python overhead, Monte Carlo scaling).
+bench-report: python
+	$(PY) benches/scripts/report.py
 
 nostd:
 	$(CARGO) build -p quadsmc-core --no-default-features --features libm --target $(TARGET_MCU) --release

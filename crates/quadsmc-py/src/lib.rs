@@ -10,6 +10,7 @@ use pyo3::types::{PyDict, PyList};
 use quadsmc_core::{ControlOutput, Lumped, Params, Plant, Reference, State, Trajectory};
 use quadsmc_sim::compare::{comparison, run_all};
 use quadsmc_sim::controllers::AnyController;
+use quadsmc_sim::montecarlo::{parse_list, Column, MonteCarlo, MonteCarloError};
 use quadsmc_sim::scenario::BUILT_IN;
 use quadsmc_sim::{simulate, summarize, ControllerKind, Run, Scenario};
 
@@ -66,98 +67,35 @@ fn json_to_py<'py>(py: Python<'py>, text: &str) -> PyResult<Bound<'py, PyAny>> {
     py.import("json")?.call_method1("loads", (text,))
 }
 
-/// A column-major block of trace columns as an (N, k) array.
-fn block<'py>(py: Python<'py>, run: &Run, names: &[&str]) -> PyResult<Bound<'py, PyAny>> {
-    let n = run.trace.len();
-    let mut data = Vec::with_capacity(n * names.len());
-    let columns: Vec<Option<&[f64]>> = names.iter().map(|name| run.trace.column(name)).collect();
-    for row in 0..n {
-        for column in &columns {
-            data.push(column.and_then(|c| c.get(row)).copied().unwrap_or(f64::NAN));
-        }
-    }
-    Ok(PyArray1::from_vec(py, data)
-        .reshape([n, names.len()])?
-        .into_any())
-}
-
-fn column<'py>(py: Python<'py>, run: &Run, name: &str) -> Bound<'py, PyAny> {
-    let values = run
-        .trace
-        .column(name)
-        .map(<[f64]>::to_vec)
-        .unwrap_or_default();
-    PyArray1::from_vec(py, values).into_any()
-}
-
-/// The run as a dict of numpy arrays plus the metrics (same keys as the
-/// CLI's JSON, through the same serialiser).
+/// The run for `quadsmc.Result`: the trace as one (N, W) array (moved,
+/// not copied) with its column names (units stripped), and the metrics
+/// (same keys as the CLI's JSON, through the same serialiser). The Python
+/// side slices the columns into named arrays.
 fn run_to_dict<'py>(
     py: Python<'py>,
     scenario: &Scenario,
-    run: &Run,
+    run: Run,
 ) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
-    let state = [
-        "x",
-        "y",
-        "z",
-        "phi",
-        "theta",
-        "psi",
-        "vx",
-        "vy",
-        "vz",
-        "phi_dot",
-        "theta_dot",
-        "psi_dot",
-    ];
-    let reference = [
-        "x_d",
-        "y_d",
-        "z_d",
-        "phi_d",
-        "theta_d",
-        "psi_d",
-        "vx_d",
-        "vy_d",
-        "vz_d",
-        "-",
-        "-",
-        "psi_dot_d",
-    ];
-    d.set_item("controller", run.controller.name())?;
-    d.set_item("t", column(py, run, "t"))?;
-    d.set_item("state", block(py, run, &state)?)?;
-    d.set_item("reference", block(py, run, &reference)?)?;
-    d.set_item("inputs", block(py, run, &["u1", "u2", "u3", "u4"])?)?;
-    d.set_item(
-        "rotor_speeds",
-        block(py, run, &["omega1", "omega2", "omega3", "omega4"])?,
-    )?;
-    d.set_item("omega_r", column(py, run, "omega_r"))?;
-    d.set_item(
-        "disturbance",
-        block(
-            py,
-            run,
-            &["delta1", "delta2", "delta3", "delta4", "delta5", "delta6"],
-        )?,
-    )?;
-    let estimates = PyDict::new(py);
-    for (name, _) in &run.final_estimates {
-        estimates.set_item(*name, column(py, run, name))?;
-    }
-    d.set_item("estimates", estimates)?;
-    let sliding = PyDict::new(py);
-    for name in ["s_x", "s_y", "s_z", "s_phi", "s_theta", "s_psi"] {
-        sliding.set_item(name, column(py, run, name))?;
-    }
-    d.set_item("sliding", sliding)?;
-    let summary = summarize(run, &scenario.metrics);
+    let summary = summarize(&run, &scenario.metrics);
     let text = serde_json::to_string(&summary).map_err(|e| input_error(py, e))?;
     d.set_item("metrics", json_to_py(py, &text)?)?;
     d.set_item("status", summary.status)?;
+    d.set_item("controller", run.controller.name())?;
+    let names: Vec<&str> = run.final_estimates.iter().map(|(n, _)| *n).collect();
+    d.set_item("estimate_names", names)?;
+    let rows = run.trace.len();
+    let (headers, data) = run.trace.into_parts();
+    let width = headers.len();
+    let names: Vec<&str> = headers
+        .iter()
+        .map(|h| h.split(' ').next().unwrap_or(h))
+        .collect();
+    d.set_item("columns", names)?;
+    d.set_item(
+        "trace",
+        PyArray1::from_vec(py, data).reshape([rows, width])?,
+    )?;
     Ok(d)
 }
 
@@ -174,7 +112,7 @@ fn _simulate<'py>(
     let scenario = load(py, source, is_json, duration)?;
     let kind = kind(py, controller, scenario.controller)?;
     let run = py.detach(|| simulate(&scenario, kind));
-    run_to_dict(py, &scenario, &run)
+    run_to_dict(py, &scenario, run)
 }
 
 /// The four-controller comparison as the JSON text of `quadsmc compare --json`.
@@ -183,6 +121,57 @@ fn _compare(py: Python<'_>, source: &str, is_json: bool) -> PyResult<String> {
     let scenario = load(py, source, is_json, None)?;
     let c = py.detach(|| comparison(&scenario, &run_all(&scenario)));
     serde_json::to_string(&c).map_err(|e| input_error(py, e))
+}
+
+/// A Monte Carlo batch (see `quadsmc_sim::montecarlo`): a dict with one
+/// entry per CSV column (numpy arrays; `status` and `divergence_reason` as
+/// lists of str) and `summary`, the distribution as a dict. The runs fly
+/// without the GIL.
+#[pyfunction]
+#[pyo3(signature = (source, is_json, runs, controller=None, vary="", seed=None, threads=None, duration=None))]
+#[allow(clippy::too_many_arguments)] // one per keyword of quadsmc.montecarlo
+fn _montecarlo<'py>(
+    py: Python<'py>,
+    source: &str,
+    is_json: bool,
+    runs: i64,
+    controller: Option<&str>,
+    vary: &str,
+    seed: Option<u64>,
+    threads: Option<i64>,
+    duration: Option<f64>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let count = |name: &str, n: i64| {
+        usize::try_from(n).map_err(|_| input_error(py, format!("{name} = {n}: must be at least 1")))
+    };
+    let runs = count("runs", runs)?;
+    let threads = threads.map(|t| count("threads", t)).transpose()?;
+    let scenario = load(py, source, is_json, duration)?;
+    let kind = kind(py, controller, scenario.controller)?;
+    let variations = parse_list(vary).map_err(|e| scenario_error(py, e))?;
+    let seed = seed.unwrap_or(scenario.seed);
+    let batch = MonteCarlo::new(&scenario, kind, variations, runs, seed).map_err(|e| match e {
+        MonteCarloError::Runs(_) => input_error(py, e),
+        other => scenario_error(py, other),
+    })?;
+    let result = py
+        .detach(|| batch.run(threads, &|| ()))
+        .map_err(|e| input_error(py, e))?;
+    let d = PyDict::new(py);
+    for (name, column) in result.columns() {
+        match column {
+            // numpy's usual integer type; an index is far below 2⁶³.
+            Column::Index(v) => {
+                let v: Vec<i64> = v.into_iter().map(|i| i as i64).collect();
+                d.set_item(name, PyArray1::from_vec(py, v))?
+            }
+            Column::Number(v) => d.set_item(name, PyArray1::from_vec(py, v))?,
+            Column::Text(v) => d.set_item(name, PyList::new(py, v)?)?,
+        }
+    }
+    let text = serde_json::to_string(&result.distribution()).map_err(|e| input_error(py, e))?;
+    d.set_item("summary", json_to_py(py, &text)?)?;
+    Ok(d)
 }
 
 /// The TOML text of a built-in scenario, or None.
@@ -492,6 +481,7 @@ impl StepController {
 fn _quadsmc(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(_simulate, m)?)?;
     m.add_function(wrap_pyfunction!(_compare, m)?)?;
+    m.add_function(wrap_pyfunction!(_montecarlo, m)?)?;
     m.add_function(wrap_pyfunction!(_builtin_scenario, m)?)?;
     m.add_function(wrap_pyfunction!(scenarios, m)?)?;
     m.add_function(wrap_pyfunction!(paper_params, m)?)?;

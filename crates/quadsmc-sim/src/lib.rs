@@ -8,12 +8,14 @@
 pub mod compare;
 pub mod controllers;
 pub mod metrics;
+pub mod montecarlo;
 pub mod runner;
 pub mod scenario;
 pub mod summary;
 pub mod trace;
 
 pub use controllers::{simulate, AnyController, ControllerKind};
+pub use montecarlo::{Batch, Distribution, MonteCarlo, MonteCarloError, Variation};
 pub use runner::{Run, Status};
 pub use scenario::{Scenario, ScenarioError};
 pub use summary::{summarize, Summary};

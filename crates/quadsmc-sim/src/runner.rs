@@ -61,6 +61,19 @@ pub struct Signals {
     pub inputs: [Vec<f64>; 4],
 }
 
+impl Signals {
+    /// Empty signals with room for `n` samples, so the loop never allocates.
+    pub fn with_capacity(n: usize) -> Self {
+        let v = || Vec::with_capacity(n);
+        Self {
+            t: v(),
+            pos_error: v(),
+            att_error: [v(), v(), v()],
+            inputs: [v(), v(), v(), v()],
+        }
+    }
+}
+
 /// One flown scenario.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Run {
@@ -142,8 +155,8 @@ pub fn fly<C: Controller<f64>>(
     kind: ControllerKind,
     mut controller: C,
 ) -> Run {
-    let plant = Plant::new(&scenario.params);
-    let mixer = Mixer::new(&scenario.params);
+    let plant = Plant::new(scenario.plant());
+    let mixer = Mixer::new(scenario.plant());
     let actuator = match scenario.actuator {
         ActuatorKind::Ideal => Actuator::Ideal(mixer),
         ActuatorKind::Mixer => Actuator::Limited(mixer),
@@ -152,7 +165,7 @@ pub fn fly<C: Controller<f64>>(
     let steps = (scenario.duration * scenario.control_rate).round() as usize;
     let names = controller.estimate_names();
     let mut trace = Trace::with_capacity(headers(names), steps / scenario.log_every + 2);
-    let mut signals = Signals::default();
+    let mut signals = Signals::with_capacity(steps + 1);
     let mut row: Vec<f64> = Vec::with_capacity(trace.headers.len());
     let mut state = scenario.initial;
     let mut status = Status::Completed;
@@ -167,7 +180,6 @@ pub fn fly<C: Controller<f64>>(
         }
         let out = controller.update(t, &state, &reference, dt);
         let act = actuator.apply(&out.inputs);
-        let delta = scenario.disturbance.delta(t);
         last_estimates = out.estimates;
 
         signals.t.push(t);
@@ -196,7 +208,7 @@ pub fn fly<C: Controller<f64>>(
             row.push(act.omega_r);
             row.extend(out.s_pos.iter());
             row.extend(out.s_att.iter());
-            row.extend(delta.to_array());
+            row.extend(scenario.disturbance.delta(t).to_array());
             let flag = |b: bool| if b { 1.0 } else { 0.0 };
             row.push(flag(out.limits.tilt));
             row.push(flag(out.limits.thrust));
@@ -223,7 +235,7 @@ pub fn fly<C: Controller<f64>>(
         trace,
         signals,
         final_estimates: names.iter().copied().zip(last_estimates).collect(),
-        weight: scenario.params.weight(),
+        weight: scenario.plant().weight(),
     }
 }
 

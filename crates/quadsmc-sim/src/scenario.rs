@@ -277,8 +277,14 @@ pub struct Scenario {
     pub log_every: usize,
     /// Seed of the scenario's random parts.
     pub seed: u64,
-    /// The vehicle.
+    /// The vehicle, as the controller models it (and as the plant flies
+    /// it, unless `plant_params` says otherwise).
     pub params: Params<f64>,
+    /// The vehicle the plant actually flies, when it differs from the
+    /// controller's model `params` (model mismatch, as in Monte Carlo
+    /// batches); `None` in every scenario read from a file. See
+    /// [`Scenario::plant`].
+    pub plant_params: Option<Params<f64>>,
     /// The controller `run` flies by default.
     pub controller: ControllerKind,
     /// PC's mode.
@@ -302,6 +308,12 @@ pub struct Scenario {
 }
 
 impl Scenario {
+    /// The parameters of the flown vehicle (plant, actuator and hover
+    /// weight): `plant_params` when set, else the model `params`.
+    pub fn plant(&self) -> &Params<f64> {
+        self.plant_params.as_ref().unwrap_or(&self.params)
+    }
+
     /// A built-in scenario by name, or else a TOML file by path.
     pub fn load(name_or_path: &str) -> Result<Self, ScenarioError> {
         if let Some((_, text)) = BUILT_IN.iter().find(|(n, _)| *n == name_or_path) {
@@ -636,6 +648,7 @@ impl RawScenario {
             log_every: log_every as usize,
             seed: self.seed.unwrap_or(0),
             params,
+            plant_params: None,
             controller: kind,
             mode,
             pc_gains,

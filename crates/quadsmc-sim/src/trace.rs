@@ -1,35 +1,37 @@
-//! The columnar trace of a run and its CSV file.
+//! The trace of a run and its CSV file.
 
 use std::io::Write;
 
-/// Named columns of equal length, one row per logged control step.
+/// Named columns of equal length, one row per logged control step, stored
+/// row after row in one buffer: logging a step is one copy of its row.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Trace {
     /// Column headers with units, e.g. `x [m]`.
     pub headers: Vec<String>,
-    /// The columns, in the order of `headers`.
-    pub columns: Vec<Vec<f64>>,
+    /// The rows, each `headers.len()` values long, one after the other.
+    data: Vec<f64>,
 }
 
 impl Trace {
     /// An empty trace with the given headers and room for `rows` rows.
     pub fn with_capacity(headers: Vec<String>, rows: usize) -> Self {
-        let columns = headers.iter().map(|_| Vec::with_capacity(rows)).collect();
-        Self { headers, columns }
+        let data = Vec::with_capacity(rows * headers.len());
+        Self { headers, data }
     }
 
-    /// Appends one row; `row` must have one value per column (extra values
-    /// are ignored, missing ones leave the column short — callers build
-    /// rows from the same layout as the headers).
+    /// Appends one row. A row longer than the headers is cut, a shorter one
+    /// is padded with NaN, so the layout never shifts.
     pub fn push(&mut self, row: &[f64]) {
-        for (column, value) in self.columns.iter_mut().zip(row) {
-            column.push(*value);
-        }
+        let width = self.headers.len();
+        let given = row.get(..width).unwrap_or(row);
+        self.data.extend_from_slice(given);
+        self.data
+            .extend(std::iter::repeat_n(f64::NAN, width - given.len()));
     }
 
     /// Number of rows.
     pub fn len(&self) -> usize {
-        self.columns.first().map_or(0, Vec::len)
+        self.data.len().checked_div(self.headers.len()).unwrap_or(0)
     }
 
     /// True when no row was logged.
@@ -37,30 +39,39 @@ impl Trace {
         self.len() == 0
     }
 
-    /// The column whose header starts with `name` followed by a space or the end.
-    pub fn column(&self, name: &str) -> Option<&[f64]> {
-        self.headers
-            .iter()
-            .position(|h| {
-                h == name
-                    || h.strip_prefix(name)
-                        .is_some_and(|rest| rest.starts_with(' '))
-            })
-            .and_then(|i| self.columns.get(i))
-            .map(Vec::as_slice)
+    /// The rows, in time order.
+    pub fn rows(&self) -> impl Iterator<Item = &[f64]> {
+        self.data.chunks_exact(self.headers.len().max(1))
+    }
+
+    /// The position of the column whose header is `name` or starts with
+    /// `name` followed by a space (`"x"` finds `"x [m]"`).
+    pub fn index(&self, name: &str) -> Option<usize> {
+        self.headers.iter().position(|h| {
+            h == name
+                || h.strip_prefix(name)
+                    .is_some_and(|rest| rest.starts_with(' '))
+        })
+    }
+
+    /// A copy of the column named as in [`Trace::index`].
+    pub fn column(&self, name: &str) -> Option<Vec<f64>> {
+        let i = self.index(name)?;
+        Some(self.rows().filter_map(|row| row.get(i).copied()).collect())
+    }
+
+    /// The headers and the row-after-row buffer, for handing the trace to
+    /// another owner (numpy) without a copy.
+    pub fn into_parts(self) -> (Vec<String>, Vec<f64>) {
+        (self.headers, self.data)
     }
 
     /// Writes the trace as CSV: the header row, then one row per sample.
     pub fn write_csv<W: Write>(&self, out: W) -> Result<(), csv::Error> {
         let mut w = csv::Writer::from_writer(out);
         w.write_record(&self.headers)?;
-        let mut record = Vec::with_capacity(self.columns.len());
-        for row in 0..self.len() {
-            record.clear();
-            for column in &self.columns {
-                record.push(column.get(row).map_or_else(String::new, |v| v.to_string()));
-            }
-            w.write_record(&record)?;
+        for row in self.rows() {
+            w.serialize(row)?;
         }
         w.flush()?;
         Ok(())

@@ -10,7 +10,7 @@ import json
 import os
 import tomllib
 from dataclasses import dataclass, field
-from typing import Any, Mapping
+from typing import Any, Mapping, Sequence
 
 import numpy as np
 
@@ -18,7 +18,7 @@ from . import _quadsmc
 from .errors import InputError, QuadsmcError, ScenarioError
 
 __all__ = [
-    "Result", "simulate", "compare", "paper_params", "plant_derivative", "reference",
+    "Result", "simulate", "compare", "montecarlo", "paper_params", "plant_derivative", "reference",
     "scenarios", "ProposedController", "Sbc", "Bsmc", "Asmc",
     "QuadsmcError", "ScenarioError", "InputError",
 ]
@@ -103,8 +103,42 @@ def simulate(scenario: str | os.PathLike | Mapping = "paper", controller: str | 
     schema) with one controller. Keyword overrides replace top-level keys of
     the scenario (tables are merged), e.g. ``vehicle={"mass": 2.5}``."""
     source, is_json = _source(scenario, overrides)
-    d = _quadsmc._simulate(source, is_json, controller, duration)
-    return Result(**d)
+    return _result(_quadsmc._simulate(source, is_json, controller, duration))
+
+
+_STATE = ["x", "y", "z", "phi", "theta", "psi", "vx", "vy", "vz", "phi_dot", "theta_dot", "psi_dot"]
+# phi_dot_d and theta_dot_d are not logged: those reference columns are NaN.
+_REFERENCE = ["x_d", "y_d", "z_d", "phi_d", "theta_d", "psi_d", "vx_d", "vy_d", "vz_d", None, None, "psi_dot_d"]
+_SLIDING = ["s_x", "s_y", "s_z", "s_phi", "s_theta", "s_psi"]
+
+
+def _result(d: dict) -> Result:
+    """Named views into the (N, W) trace the Rust side hands over."""
+    trace: np.ndarray = d["trace"]
+    index = {name: i for i, name in enumerate(d["columns"])}
+
+    def block(names: list) -> np.ndarray:
+        out = np.full((trace.shape[0], len(names)), np.nan)
+        for j, name in enumerate(names):
+            if name is not None:
+                out[:, j] = trace[:, index[name]]
+        return out
+
+    first = index["x"]
+    return Result(
+        controller=d["controller"],
+        t=trace[:, index["t"]],
+        state=trace[:, first:first + 12],
+        reference=block(_REFERENCE),
+        inputs=block(["u1", "u2", "u3", "u4"]),
+        rotor_speeds=block(["omega1", "omega2", "omega3", "omega4"]),
+        omega_r=trace[:, index["omega_r"]],
+        disturbance=block([f"delta{i}" for i in range(1, 7)]),
+        estimates={n: trace[:, index[n]] for n in d["estimate_names"]},
+        sliding={n: trace[:, index[n]] for n in _SLIDING},
+        metrics=d["metrics"],
+        status=d["status"],
+    )
 
 
 def compare(scenario: str | os.PathLike | Mapping = "paper", **overrides: Any) -> dict:
@@ -112,6 +146,32 @@ def compare(scenario: str | os.PathLike | Mapping = "paper", **overrides: Any) -
     ``quadsmc compare --json``."""
     source, is_json = _source(scenario, overrides)
     return json.loads(_quadsmc._compare(source, is_json))
+
+
+def montecarlo(scenario: str | os.PathLike | Mapping = "paper", runs: int = 100,
+               controller: str | None = "pc", vary: str | Sequence[str] | None = None,
+               seed: int | None = None, threads: int | None = None,
+               duration: float | None = None, **overrides: Any) -> dict[str, Any]:
+    """Fly ``runs`` randomised copies of a scenario in parallel, as
+    ``quadsmc montecarlo``: the plant flies a drawn vehicle while the
+    controller keeps the nominal model. ``vary`` is a list of variations or
+    a comma-separated string of them: ``"mass=±20%"`` or ``"mass=1.8..2.2"``
+    for any vehicle parameter, ``"disturbance_scale=0..2"``,
+    ``"initial_position=±0.5"`` (m per axis). ``seed`` defaults to the
+    scenario's, ``threads`` to one per core; the rows do not depend on it.
+
+    Returns one numpy array per CSV column (``run``, the drawn values,
+    ``status``, ``divergence_reason``, ``diverged_at_s``, the metrics; NaN
+    where a run has no value) and ``"summary"``: median, 5th and 95th
+    percentile of each metric over the completed runs and the divergence
+    count. A bad variation raises ``ScenarioError``."""
+    if vary is None:
+        vary = ""
+    elif not isinstance(vary, str):
+        vary = ",".join(vary)
+    source, is_json = _source(scenario, overrides)
+    d = _quadsmc._montecarlo(source, is_json, runs, controller, vary, seed, threads, duration)
+    return {k: (v if k == "summary" else np.asarray(v)) for k, v in d.items()}
 
 
 class ProposedController(_quadsmc.StepController):

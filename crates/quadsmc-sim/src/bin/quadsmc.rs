@@ -1,13 +1,17 @@
 //! `quadsmc`: run the paper's scenario and others, compare the four
-//! controllers, list and check scenario files.
+//! controllers, fly Monte Carlo batches, list and check scenario files.
 //!
 //! Exit status: 0 on success, 1 when a run diverged, 2 on bad input.
 
+use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
+use std::time::Instant;
 
 use clap::{Parser, Subcommand};
+use indicatif::ProgressBar;
 use quadsmc_sim::compare::{comparison, run_all, table};
+use quadsmc_sim::montecarlo::{self, parse_list, MonteCarlo};
 use quadsmc_sim::scenario::BUILT_IN;
 use quadsmc_sim::{simulate, summarize, ControllerKind, Run, Scenario};
 
@@ -50,6 +54,40 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
         /// Print the comparison as JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Fly N randomised copies of a scenario in parallel: the plant's vehicle,
+    /// the disturbance and the initial position drawn per run, the controller
+    /// keeping the nominal model. Prints the distribution of each metric;
+    /// writes one row per run to DIR/montecarlo.csv.
+    Montecarlo {
+        /// A built-in scenario name or a TOML file.
+        scenario: String,
+        /// Number of runs.
+        #[arg(long)]
+        runs: usize,
+        /// pc, sbc, bsmc or asmc (default: the scenario's controller).
+        #[arg(long)]
+        controller: Option<String>,
+        /// Comma-separated variations: PARAM=±P% or PARAM=A..B for any vehicle
+        /// parameter (mass, ix, k_x, ...), disturbance_scale=A..B,
+        /// initial_position=±D (m per axis); `+-` may replace `±`.
+        #[arg(long, allow_hyphen_values = true)]
+        vary: Option<String>,
+        /// Seed of the draws (default: the scenario's seed).
+        #[arg(long)]
+        seed: Option<u64>,
+        /// Worker threads (default: one per core).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Override the scenario's duration (s).
+        #[arg(long, allow_hyphen_values = true)]
+        duration: Option<f64>,
+        /// Write montecarlo.csv into this directory.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Print the distribution as JSON.
         #[arg(long)]
         json: bool,
     },
@@ -102,6 +140,72 @@ fn write_trace(run: &Run, path: &PathBuf) -> Result<(), Failure> {
 
 fn to_json<T: serde::Serialize>(value: &T) -> Result<String, Failure> {
     serde_json::to_string_pretty(value).map_err(|e| Failure(2, format!("cannot encode JSON: {e}")))
+}
+
+/// `quadsmc montecarlo`: the batch, its CSV, the table or JSON, and exit 1
+/// when any run diverged.
+#[allow(clippy::too_many_arguments)] // one per command-line option
+fn montecarlo(
+    scenario: &str,
+    runs: usize,
+    controller: Option<String>,
+    vary: Option<String>,
+    seed: Option<u64>,
+    threads: Option<usize>,
+    duration: Option<f64>,
+    out: Option<PathBuf>,
+    json: bool,
+) -> Result<(), Failure> {
+    let scenario = load(scenario, duration)?;
+    let kind = match controller {
+        Some(name) => name
+            .parse::<ControllerKind>()
+            .map_err(|e| bad_input(format!("--controller: {e}")))?,
+        None => scenario.controller,
+    };
+    let variations = parse_list(vary.as_deref().unwrap_or("")).map_err(bad_input)?;
+    let seed = seed.unwrap_or(scenario.seed);
+    let batch = MonteCarlo::new(&scenario, kind, variations, runs, seed).map_err(bad_input)?;
+    let bar = if std::io::stderr().is_terminal() {
+        ProgressBar::new(runs as u64)
+    } else {
+        ProgressBar::hidden()
+    };
+    let start = Instant::now();
+    let result = batch.run(threads, &|| bar.inc(1)).map_err(bad_input)?;
+    let elapsed = start.elapsed().as_secs_f64();
+    bar.finish_and_clear();
+    if let Some(dir) = &out {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| Failure(2, format!("cannot create `{}`: {e}", dir.display())))?;
+        let path = dir.join("montecarlo.csv");
+        let file = std::fs::File::create(&path)
+            .map_err(|e| Failure(2, format!("cannot write `{}`: {e}", path.display())))?;
+        result
+            .write_csv(std::io::BufWriter::new(file))
+            .map_err(|e| Failure(2, format!("cannot write `{}`: {e}", path.display())))?;
+    }
+    let d = result.distribution();
+    if json {
+        println!("{}", to_json(&d)?);
+    } else {
+        print!("{}", montecarlo::table(&d));
+        println!(
+            "{runs} runs in {elapsed:.2} s ({:.1} runs/s)",
+            runs as f64 / elapsed.max(f64::MIN_POSITIVE)
+        );
+        if let Some(dir) = &out {
+            println!("rows written to {}", dir.join("montecarlo.csv").display());
+        }
+    }
+    if d.diverged == 0 {
+        Ok(())
+    } else {
+        Err(Failure(
+            1,
+            format!("{} of {runs} runs diverged", d.diverged),
+        ))
+    }
 }
 
 fn dispatch(command: Command) -> Result<(), Failure> {
@@ -182,6 +286,19 @@ fn dispatch(command: Command) -> Result<(), Failure> {
                 Err(Failure(1, format!("diverged: {}", diverged.join(", "))))
             }
         }
+        Command::Montecarlo {
+            scenario,
+            runs,
+            controller,
+            vary,
+            seed,
+            threads,
+            duration,
+            out,
+            json,
+        } => montecarlo(
+            &scenario, runs, controller, vary, seed, threads, duration, out, json,
+        ),
         Command::Scenarios => {
             for (name, text) in BUILT_IN {
                 let description = Scenario::from_toml(text)

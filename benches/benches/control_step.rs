@@ -1,0 +1,69 @@
+//! One control step of each controller, f32 and f64, on inputs recorded
+//! from the paper scenario (built outside the timed region).
+
+use std::hint::black_box;
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use quadsmc_benches::{paper_inputs, StepInput};
+use quadsmc_core::{Asmc, Bsmc, Controller, Params, PcMode, ProposedController, Real, Sbc};
+
+fn bench_controller<T: Real, C: Controller<T>>(
+    c: &mut Criterion,
+    name: &str,
+    mut controller: C,
+    inputs: &[StepInput<T>],
+) {
+    let dt: T = nalgebra::convert(1e-3);
+    let mut k = 0;
+    c.bench_function(name, |b| {
+        b.iter(|| {
+            let Some(x) = inputs.get(k % inputs.len()) else {
+                return;
+            };
+            k += 1;
+            black_box(controller.update(
+                black_box(x.t),
+                black_box(&x.state),
+                black_box(&x.reference),
+                black_box(dt),
+            ));
+        })
+    });
+}
+
+fn in_precision<T: Real>(c: &mut Criterion, suffix: &str) {
+    let inputs = paper_inputs::<T>(1024);
+    let p = Params::<T>::paper();
+    bench_controller(
+        c,
+        &format!("control_step/pc/{suffix}"),
+        ProposedController::paper(&p, PcMode::Robust),
+        &inputs,
+    );
+    bench_controller(
+        c,
+        &format!("control_step/sbc/{suffix}"),
+        Sbc::paper(&p),
+        &inputs,
+    );
+    bench_controller(
+        c,
+        &format!("control_step/bsmc/{suffix}"),
+        Bsmc::paper(&p),
+        &inputs,
+    );
+    bench_controller(
+        c,
+        &format!("control_step/asmc/{suffix}"),
+        Asmc::paper(&p),
+        &inputs,
+    );
+}
+
+fn control_step(c: &mut Criterion) {
+    in_precision::<f64>(c, "f64");
+    in_precision::<f32>(c, "f32");
+}
+
+criterion_group!(benches, control_step);
+criterion_main!(benches);

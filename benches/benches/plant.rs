@@ -1,0 +1,57 @@
+//! The plant derivative, one RK4 step and the mixer.
+
+use std::hint::black_box;
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use nalgebra::Vector4;
+use quadsmc_benches::paper_inputs;
+use quadsmc_core::integrator::step_plant;
+use quadsmc_core::{Actuator, Lumped, Mixer, PaperSinusoids, Params, Plant};
+
+fn plant(c: &mut Criterion) {
+    let params = Params::<f64>::paper();
+    let plant = Plant::new(&params);
+    let states: Vec<_> = paper_inputs::<f64>(1024)
+        .into_iter()
+        .map(|x| x.state)
+        .collect();
+    let u = Vector4::new(21.0, 1.5, -2.0, 0.3);
+    let delta = Lumped::from_array([0.3, -0.2, 0.1, 0.5, -0.4, 0.2]);
+    let mut k = 0;
+    c.bench_function("plant/derivative/f64", |b| {
+        b.iter(|| {
+            let s = &states[k % states.len()];
+            k += 1;
+            black_box(plant.derivative(
+                black_box(s),
+                black_box(&u),
+                black_box(120.0),
+                black_box(&delta),
+            ))
+        })
+    });
+    let act = Actuator::Ideal(Mixer::new(&params)).apply(&u);
+    let dist = PaperSinusoids::paper();
+    c.bench_function("plant/rk4_step/f64", |b| {
+        b.iter(|| {
+            let s = &states[k % states.len()];
+            k += 1;
+            black_box(step_plant(
+                &plant,
+                &dist,
+                black_box(&act),
+                black_box(1.0),
+                black_box(s),
+                1e-3,
+                1,
+            ))
+        })
+    });
+    let limited = Actuator::Limited(Mixer::new(&params));
+    c.bench_function("mixer/limited/f64", |b| {
+        b.iter(|| black_box(limited.apply(black_box(&u))))
+    });
+}
+
+criterion_group!(benches, plant);
+criterion_main!(benches);

@@ -1,0 +1,138 @@
+"""Regenerates BENCHMARKS.md: runs the criterion benches, the Python
+overhead script and a Monte Carlo scaling run, and writes every median with
+the machine it was measured on. `make bench-report` runs it.
+
+    .venv/bin/python benches/scripts/report.py [--quick]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+CRITERION = ROOT / "target" / "criterion"
+QUADSMC = ROOT / "target" / "release" / "quadsmc"
+STEPS = 20_001  # control steps of the 20 s paper scenario at 1 kHz
+
+# The budgets of the performance issue, by criterion id (ns).
+TARGETS = {"control_step/pc/f64": 60.0, "scenario/paper/pc": 5e6}
+
+HISTORY = """\
+Each change measured by `cargo bench -p quadsmc-benches` before and after, in
+one sitting (medians):
+
+| change | scenario/paper/pc | control_step/pc/f64 |
+|---|---|---|
+| first runner: one `Vec` per trace column, 71 pushes per step | 13.7 ms | 126 ns |
+| trace stored row after row, one copy per logged step | 9.8 ms | 126 ns |
+| one sin/cos per angle in the plant, tan(tilt_max) once per controller, the filter's e^(−ωh) cached, Δ once per RK4 stage time | 9.3 ms | 127 ns |
+| metric signals preallocated, Δ for the trace only on logged steps | 8.6 ms | 127 ns |
+| Python: the trace handed to numpy without a copy (`simulate` 26 → 13.6 ms) | — | — |
+"""
+
+
+def run(cmd: list[str], **kw) -> subprocess.CompletedProcess:
+    print("+", " ".join(cmd), file=sys.stderr)
+    return subprocess.run(cmd, cwd=ROOT, check=True, text=True, **kw)
+
+
+def criterion_medians() -> dict[str, float]:
+    out = {}
+    for bench in CRITERION.glob("**/new/benchmark.json"):
+        full_id = json.loads(bench.read_text())["full_id"]
+        est = json.loads((bench.parent / "estimates.json").read_text())
+        out[full_id] = est["median"]["point_estimate"]
+    return out
+
+
+def fmt_ns(ns: float) -> str:
+    if ns >= 1e6:
+        return f"{ns / 1e6:.2f} ms"
+    if ns >= 1e3:
+        return f"{ns / 1e3:.2f} µs"
+    return f"{ns:.1f} ns"
+
+
+def machine() -> str:
+    cpu = "unknown CPU"
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    rustc = subprocess.run(["rustc", "--version"], capture_output=True, text=True).stdout.strip()
+    return f"{cpu}, {os.cpu_count()} cores, {platform.system()} {platform.release()}, {rustc}, Python {platform.python_version()}"
+
+
+def montecarlo_scaling(runs: int) -> list[tuple[int, float]]:
+    rows = []
+    for threads in (1, 2):
+        samples = []
+        for _ in range(3):
+            start = time.perf_counter()
+            run([str(QUADSMC), "montecarlo", "paper", "--runs", str(runs), "--threads", str(threads),
+                 "--vary", "mass=±20%,disturbance_scale=0..2", "--out", str(ROOT / "target" / "mc-bench")],
+                stdout=subprocess.DEVNULL)
+            samples.append(time.perf_counter() - start)
+        rows.append((threads, statistics.median(samples)))
+    return rows
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="shorter criterion runs")
+    args = parser.parse_args()
+    timing = ["--warm-up-time", "1", "--measurement-time", "3"] if args.quick else []
+    run(["cargo", "bench", "-p", "quadsmc-benches", "--", *timing])
+    run(["cargo", "build", "--release", "-p", "quadsmc-sim", "--bin", "quadsmc"])
+    medians = criterion_medians()
+    py = json.loads(run([sys.executable, "benches/scripts/python_overhead.py"], capture_output=True).stdout)
+    mc = montecarlo_scaling(16)
+
+    lines = ["# Benchmarks", "", "Regenerate with `make bench-report` (about 5 minutes). Machine:", "", f"    {machine()}", "",
+             "Medians of criterion runs (`cargo bench -p quadsmc-benches`); these", "machines are shared, so compare numbers from one run only.", "",
+             "| benchmark | median | target |", "|---|---|---|"]
+    for full_id in sorted(medians):
+        target = TARGETS.get(full_id)
+        verdict = "" if target is None else (f"≤ {fmt_ns(target)}: " + ("met" if medians[full_id] <= target else "missed"))
+        lines.append(f"| `{full_id}` | {fmt_ns(medians[full_id])} | {verdict} |")
+    paper = medians.get("scenario/paper/pc")
+    summary = medians.get("summarize/paper/pc")
+    lines += [""]
+    if paper:
+        lines += [f"Closed-loop steps per second (PC, paper scenario, RK4, trace at every step): "
+                  f"{STEPS / (paper / 1e9) / 1e6:.2f} million.", ""]
+    pc32, pc64 = medians.get("control_step/pc/f32"), medians.get("control_step/pc/f64")
+    if pc32 and pc64:
+        lines += [f"PC step f32/f64 time ratio: {pc32 / pc64:.2f} (target: ≤ 1).", ""]
+    lines += ["## Python", "",
+              f"- `quadsmc.simulate(\"paper\")`: {py['python_simulate_paper_ms']:.2f} ms (median of 30), which includes the run and its metrics.",
+              f"- The Rust runner alone: {py['rust_runner_paper_ms']:.2f} ms; with the metrics (`summarize/paper/pc`) "
+              + (f"{py['rust_runner_paper_ms'] + summary / 1e6:.2f} ms, so Python costs "
+                 f"{py['python_simulate_paper_ms'] / (py['rust_runner_paper_ms'] + summary / 1e6):.2f}× the same work (target: ≤ 1.10×)." if summary else "n/a."),
+              f"- `ProposedController.update()` from Python: {py['python_update_us']:.2f} µs per call, against {fmt_ns(pc64 or float('nan'))} in Rust: the call, argument checks and dict building dominate.",
+              "", "## Monte Carlo", "",
+              "`quadsmc montecarlo paper --runs 16 --vary mass=±20%,disturbance_scale=0..2` (20 s runs, median of 3):", "",
+              "| threads | time | runs/s |", "|---|---|---|"]
+    for threads, secs in mc:
+        lines.append(f"| {threads} | {secs:.2f} s | {16 / secs:.1f} |")
+    if len(mc) == 2:
+        lines += ["", f"Speed-up 1 → 2 threads: {mc[0][1] / mc[1][1]:.2f}× (target ≥ 1.8×)."]
+    lines += ["", "## History", "", HISTORY]
+    (ROOT / "BENCHMARKS.md").write_text("\n".join(lines))
+    print("wrote BENCHMARKS.md", file=sys.stderr)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,71 @@
+//! Inputs for the benchmarks: states and references drawn from a real run of
+//! the paper's scenario, so the timed code sees the values it sees in flight.
+
+use quadsmc_core::{Real, Reference, State, Trajectory};
+use quadsmc_sim::{simulate, ControllerKind, Scenario};
+
+/// One recorded control-step input.
+#[derive(Clone, Copy, Debug)]
+pub struct StepInput<T: Real> {
+    /// Time (s).
+    pub t: T,
+    /// Measured state.
+    pub state: State<T>,
+    /// Reference at `t`.
+    pub reference: Reference<T>,
+}
+
+/// `count` inputs spread evenly over the paper scenario flown by PC
+/// (deterministic: the scenario has no random part), converted to `T`.
+pub fn paper_inputs<T: Real>(count: usize) -> Vec<StepInput<T>> {
+    let Ok(scenario) = Scenario::load("paper") else {
+        return Vec::new();
+    };
+    let run = simulate(&scenario, ControllerKind::Pc);
+    let trace = &run.trace;
+    let names = [
+        "x",
+        "y",
+        "z",
+        "phi",
+        "theta",
+        "psi",
+        "vx",
+        "vy",
+        "vz",
+        "phi_dot",
+        "theta_dot",
+        "psi_dot",
+    ];
+    let columns: Vec<Vec<f64>> = names.iter().filter_map(|n| trace.column(n)).collect();
+    let times = trace.column("t").unwrap_or_default();
+    let stride = (times.len() / count.max(1)).max(1);
+    let c = |x: f64| nalgebra::convert::<f64, T>(x);
+    (0..times.len())
+        .step_by(stride)
+        .take(count)
+        .map(|row| {
+            let v: Vec<T> = columns
+                .iter()
+                .map(|col| c(col.get(row).copied().unwrap_or(0.0)))
+                .collect();
+            let state = State::from_vector(&nalgebra::SVector::<T, 12>::from_iterator(v));
+            let t = times.get(row).copied().unwrap_or(0.0);
+            let r = scenario.trajectory.reference(t);
+            let v3 = |v: nalgebra::Vector3<f64>| v.map(c);
+            StepInput {
+                t: c(t),
+                state,
+                reference: Reference {
+                    pos: v3(r.pos),
+                    vel: v3(r.vel),
+                    acc: v3(r.acc),
+                    jerk: v3(r.jerk),
+                    yaw: c(r.yaw),
+                    yaw_rate: c(r.yaw_rate),
+                    yaw_acc: c(r.yaw_acc),
+                },
+            }
+        })
+        .collect()
+}

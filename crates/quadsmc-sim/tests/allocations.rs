@@ -1,0 +1,67 @@
+//! The closed loop allocates nothing per step: the runner sets up the trace
+//! and the metric signals with their final size before the first step.
+//! A counting allocator shows that a 2 s and a 4 s run make the same
+//! number of allocations, so the extra 2000 steps made none.
+#![allow(unsafe_code)] // a GlobalAlloc is unsafe to implement
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use quadsmc_sim::{simulate, ControllerKind, Scenario};
+
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+// SAFETY: every call is passed on unchanged to the system allocator; the
+// counter is only read, never used to decide anything.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        // SAFETY: same contract as our caller's.
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: same contract as our caller's.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        // SAFETY: same contract as our caller's.
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn allocations_of_a_run(scenario: &Scenario, kind: ControllerKind) -> usize {
+    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    let run = simulate(scenario, kind);
+    let after = ALLOCATIONS.load(Ordering::Relaxed);
+    drop(run);
+    after - before
+}
+
+#[test]
+fn the_loop_allocates_nothing_per_step() {
+    let Ok(paper) = Scenario::load("paper") else {
+        unreachable!("the built-in scenario loads")
+    };
+    for kind in ControllerKind::ALL {
+        let short = Scenario {
+            duration: 2.0,
+            ..paper.clone()
+        };
+        let long = Scenario {
+            duration: 4.0,
+            ..paper.clone()
+        };
+        let (a, b) = (
+            allocations_of_a_run(&short, kind),
+            allocations_of_a_run(&long, kind),
+        );
+        assert_eq!(a, b, "{kind}: {a} allocations for 2 s, {b} for 4 s");
+        assert!(a < 200, "{kind}: set-up made {a} allocations");
+    }
+}
