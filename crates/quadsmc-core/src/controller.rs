@@ -33,6 +33,9 @@ pub struct ControlOutput<T: Real> {
     pub inputs: Vector4<T>,
     /// The attitude the inner loop tracks, [φd, θd, ψd] (rad).
     pub attitude_ref: Vector3<T>,
+    /// Its rates [φ̇d, θ̇d, ψ̇d] (rad/s): the command filter's for roll and
+    /// pitch, the trajectory's for yaw.
+    pub attitude_rate_ref: Vector3<T>,
     /// Position sliding surfaces (or backstepping errors) [s_x, s_y, s_z].
     pub s_pos: Vector3<T>,
     /// Attitude sliding surfaces (or backstepping errors) [s_φ, s_θ, s_ψ].
@@ -52,6 +55,7 @@ impl<T: Real> ControlOutput<T> {
         Self {
             inputs: Vector4::new(weight, T::zero(), T::zero(), T::zero()),
             attitude_ref: Vector3::zeros(),
+            attitude_rate_ref: Vector3::zeros(),
             s_pos: Vector3::zeros(),
             s_att: Vector3::zeros(),
             estimates,

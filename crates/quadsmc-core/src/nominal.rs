@@ -263,6 +263,7 @@ impl<T: Real> NominalCascade<T> {
             output: ControlOutput {
                 inputs,
                 attitude_ref: Vector3::new(phi_d.value, theta_d.value, reference.yaw),
+                attitude_rate_ref: Vector3::new(phi_d.rate, theta_d.rate, reference.yaw_rate),
                 s_pos: Vector3::new(sx, sy, sz),
                 s_att: Vector3::new(s_phi, s_theta, s_psi),
                 estimates: [T::zero(); MAX_ESTIMATES],

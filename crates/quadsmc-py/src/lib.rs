@@ -364,6 +364,10 @@ fn output_to_dict<'py>(
         PyArray1::from_vec(py, out.inputs.iter().copied().collect()),
     )?;
     d.set_item(
+        "attitude_rate_ref",
+        PyArray1::from_vec(py, out.attitude_rate_ref.iter().copied().collect()),
+    )?;
+    d.set_item(
         "attitude_ref",
         PyArray1::from_vec(py, out.attitude_ref.iter().copied().collect()),
     )?;

@@ -116,6 +116,8 @@ fn headers(estimates: &[&str]) -> Vec<String> {
         "vx_d [m/s]",
         "vy_d [m/s]",
         "vz_d [m/s]",
+        "phi_dot_d [rad/s]",
+        "theta_dot_d [rad/s]",
         "psi_dot_d [rad/s]",
         "u1 [N]",
         "u2 [N]",
@@ -202,7 +204,7 @@ pub fn fly<C: Controller<f64>>(
             row.extend(reference.pos.iter());
             row.extend(out.attitude_ref.iter());
             row.extend(reference.vel.iter());
-            row.push(reference.yaw_rate);
+            row.extend(out.attitude_rate_ref.iter());
             row.extend(out.inputs.iter());
             row.extend(act.rotor_speeds.iter());
             row.push(act.omega_r);

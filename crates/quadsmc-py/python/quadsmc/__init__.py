@@ -33,7 +33,7 @@ scenarios = _quadsmc.scenarios
 class Result:
     """One flown scenario. Arrays follow the state order
     ``[x, y, z, phi, theta, psi, vx, vy, vz, phi_dot, theta_dot, psi_dot]``;
-    ``reference`` has NaN for phi_dot_d and theta_dot_d (not logged)."""
+    ``reference`` holds the filtered phi_d, theta_d and their rates."""
 
     controller: str
     t: np.ndarray
@@ -107,28 +107,26 @@ def simulate(scenario: str | os.PathLike | Mapping = "paper", controller: str | 
 
 
 _STATE = ["x", "y", "z", "phi", "theta", "psi", "vx", "vy", "vz", "phi_dot", "theta_dot", "psi_dot"]
-# phi_dot_d and theta_dot_d are not logged: those reference columns are NaN.
-_REFERENCE = ["x_d", "y_d", "z_d", "phi_d", "theta_d", "psi_d", "vx_d", "vy_d", "vz_d", None, None, "psi_dot_d"]
+_REFERENCE = ["x_d", "y_d", "z_d", "phi_d", "theta_d", "psi_d", "vx_d", "vy_d", "vz_d",
+              "phi_dot_d", "theta_dot_d", "psi_dot_d"]
 _SLIDING = ["s_x", "s_y", "s_z", "s_phi", "s_theta", "s_psi"]
 
 
 def _result(d: dict) -> Result:
-    """Named views into the (N, W) trace the Rust side hands over."""
+    """Named views (no copies) into the (N, W) trace the Rust side hands over."""
     trace: np.ndarray = d["trace"]
     index = {name: i for i, name in enumerate(d["columns"])}
 
     def block(names: list) -> np.ndarray:
-        out = np.full((trace.shape[0], len(names)), np.nan)
-        for j, name in enumerate(names):
-            if name is not None:
-                out[:, j] = trace[:, index[name]]
-        return out
+        first = index[names[0]]
+        if [index[n] for n in names] != list(range(first, first + len(names))):
+            raise QuadsmcError(f"trace columns {names} are not adjacent")
+        return trace[:, first:first + len(names)]
 
-    first = index["x"]
     return Result(
         controller=d["controller"],
         t=trace[:, index["t"]],
-        state=trace[:, first:first + 12],
+        state=block(_STATE),
         reference=block(_REFERENCE),
         inputs=block(["u1", "u2", "u3", "u4"]),
         rotor_speeds=block(["omega1", "omega2", "omega3", "omega4"]),
