@@ -7,7 +7,7 @@ TARGET_MCU := thumbv7em-none-eabihf
 VENV := .venv
 PY := $(VENV)/bin/python
 
-.PHONY: paper test setup-rust python lint unit nostd doc pytest bench bench-report
+.PHONY: paper test setup-rust python lint unit nostd doc pytest bench bench-report firmware
 
 ## Build, fly the paper's scenario with all four controllers, print the
 ## measured Table 4, write CSV traces and PNG figures to out/paper/.
@@ -16,7 +16,7 @@ paper: python
 	MPLBACKEND=Agg $(PY) -m quadsmc.paper out/paper
 
 ## Everything CI checks, set-up included.
-test: setup-rust lint unit nostd doc pytest
+test: setup-rust lint unit nostd firmware doc pytest
 
 setup-rust:
 	rustup component add rustfmt clippy
@@ -53,3 +53,14 @@ nostd:
 
 doc:
 	RUSTDOCFLAGS="-D warnings" $(CARGO) doc --workspace --no-deps
+
+## The core on an emulated Cortex-M4F (QEMU mps2-an386): fly the paper
+## scenario in f32, check the budgets (no __aeabi_d* symbols, PC step
+## <= 2500 instructions mean, controller flash < 32 KiB), print flash, RAM
+## per controller, instructions per step, stack high-water mark, and compare
+## the printed errors with the host's f32 run.
+firmware:
+	command -v qemu-system-arm >/dev/null || (apt-get update && apt-get install -y qemu-system-arm)
+	rustup target add $(TARGET_MCU)
+	rustup component add llvm-tools
+	examples/firmware-cortex-m4/check.sh

@@ -5,7 +5,7 @@
 use nalgebra::{Vector2, Vector3};
 
 use crate::params::Params;
-use crate::{lit, Real};
+use crate::{lit, math, Real};
 
 /// Output limits, the same for every controller so comparisons are fair.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -69,7 +69,7 @@ impl<T: Real> PreparedLimits<T> {
     /// Prepares `limits`.
     pub fn new(limits: Limits<T>) -> Self {
         Self {
-            tan_tilt_max: limits.tilt_max.tan(),
+            tan_tilt_max: math::tan(limits.tilt_max),
             limits,
         }
     }
@@ -113,14 +113,14 @@ impl<T: Real> PreparedLimits<T> {
         } else {
             h
         };
-        let (s_psi, c_psi) = yaw_d.sin_cos();
+        let (s_psi, c_psi) = math::sin_cos(yaw_d);
         let across = s_psi * h.x - c_psi * h.y;
         let along = c_psi * h.x + s_psi * h.y;
         let tilt_plane = (along * along + uz * uz).sqrt();
         AttitudeCommand {
             thrust: (across * across + tilt_plane * tilt_plane).sqrt(),
-            roll: across.atan2(tilt_plane),
-            pitch: along.atan2(uz),
+            roll: math::atan2(across, tilt_plane),
+            pitch: math::atan2(along, uz),
             tilt_limited,
             thrust_limited,
         }
@@ -144,10 +144,10 @@ pub fn robust<T: Real>(force: &Vector3<T>, yaw_d: T, limits: &Limits<T>) -> Atti
 /// inverse of the model's uₓ, u_y: `(cosψ·uₓ + sinψ·u_y)/(u1·cosφ) = sinθ`,
 /// not tanθ.
 pub fn as_printed<T: Real>(force: &Vector3<T>, yaw_d: T, phi: T, theta: T) -> AttitudeCommand<T> {
-    let thrust = force.z / (phi.cos() * theta.cos());
-    let (s_psi, c_psi) = yaw_d.sin_cos();
-    let roll = ((s_psi * force.x - c_psi * force.y) / thrust).asin();
-    let pitch = ((c_psi * force.x + s_psi * force.y) / (thrust * roll.cos())).atan();
+    let thrust = force.z / (math::cos(phi) * math::cos(theta));
+    let (s_psi, c_psi) = math::sin_cos(yaw_d);
+    let roll = math::asin((s_psi * force.x - c_psi * force.y) / thrust);
+    let pitch = math::atan((c_psi * force.x + s_psi * force.y) / (thrust * math::cos(roll)));
     AttitudeCommand {
         thrust,
         roll,

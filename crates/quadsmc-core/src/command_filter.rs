@@ -2,7 +2,7 @@
 //! the position loop into smooth references with the first and second
 //! derivatives the attitude laws need (φ̇d, φ̈d are not given by the paper).
 
-use crate::Real;
+use crate::{math, Real};
 
 /// Critically damped second-order filter
 ///
@@ -73,7 +73,7 @@ impl<T: Real> CommandFilter<T> {
             let k = self.v + w * e;
             if h != self.h {
                 self.h = h;
-                self.decay = (-w * h).exp();
+                self.decay = math::exp(-w * h);
             }
             let decay = self.decay;
             self.x = u + (e + k * h) * decay;

@@ -3,7 +3,7 @@
 use nalgebra::Vector3;
 
 use crate::state::Lumped;
-use crate::{lit, Real};
+use crate::{lit, math, Real};
 
 /// A lumped disturbance Δ1..Δ6 as a function of time.
 pub trait Disturbance<T: Real> {
@@ -39,8 +39,8 @@ impl<T: Real> PaperSinusoids<T> {
 
 impl<T: Real> Disturbance<T> for PaperSinusoids<T> {
     fn delta(&self, t: T) -> Lumped<T> {
-        let att = self.scale * (t * lit(0.5) + lit(0.1)).cos();
-        let pos = self.scale * (t + lit(0.1)).sin();
+        let att = self.scale * math::cos(t * lit(0.5) + lit(0.1));
+        let pos = self.scale * math::sin(t + lit(0.1));
         Lumped {
             att: Vector3::repeat(att),
             pos: Vector3::repeat(pos),

@@ -43,6 +43,7 @@ pub mod command_filter;
 pub mod controller;
 pub mod disturbance;
 pub mod integrator;
+pub mod math;
 pub mod mixer;
 mod nominal;
 pub mod params;
@@ -65,9 +66,11 @@ pub use sbc::{Sbc, SbcGains};
 pub use state::{Lumped, Reference, State};
 pub use trajectory::{Helix, Hover, Trajectory};
 
-/// The scalar bound every type of the crate is generic over.
-pub trait Real: nalgebra::RealField + Copy {}
-impl<T: nalgebra::RealField + Copy> Real for T {}
+/// The scalar bound every type of the crate is generic over: f32 or f64
+/// (the elementary functions come from [`math::Elementary`], f32-native for
+/// f32).
+pub trait Real: nalgebra::RealField + Copy + math::Elementary {}
+impl<T: nalgebra::RealField + Copy + math::Elementary> Real for T {}
 
 /// A literal of the paper (written in f64) in the working precision `T`.
 #[inline(always)]

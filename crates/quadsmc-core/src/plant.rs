@@ -4,7 +4,7 @@ use nalgebra::{SVector, Vector2, Vector3, Vector4};
 
 use crate::params::{Coeffs, Params};
 use crate::state::{Lumped, State};
-use crate::Real;
+use crate::{math, Real};
 
 /// The plant: the restructured model of the paper, with its coefficients
 /// precomputed from [`Params`].
@@ -32,9 +32,9 @@ pub fn lateral_forces<T: Real>(att: &Vector3<T>, u1: T) -> Vector2<T> {
 /// [`lateral_forces`] and the vertical force cosφ·cosθ·u1, from one
 /// sin/cos of each angle.
 fn thrust_forces<T: Real>(att: &Vector3<T>, u1: T) -> Vector3<T> {
-    let (s_phi, c_phi) = att.x.sin_cos();
-    let (s_theta, c_theta) = att.y.sin_cos();
-    let (s_psi, c_psi) = att.z.sin_cos();
+    let (s_phi, c_phi) = math::sin_cos(att.x);
+    let (s_theta, c_theta) = math::sin_cos(att.y);
+    let (s_psi, c_psi) = math::sin_cos(att.z);
     Vector3::new(
         (c_phi * s_theta * c_psi + s_phi * s_psi) * u1,
         (c_phi * s_theta * s_psi - s_phi * c_psi) * u1,

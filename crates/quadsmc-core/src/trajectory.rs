@@ -3,7 +3,7 @@
 use nalgebra::Vector3;
 
 use crate::state::Reference;
-use crate::{lit, Real};
+use crate::{lit, math, Real};
 
 /// A desired trajectory: position with three derivatives and yaw with two.
 pub trait Trajectory<T: Real> {
@@ -55,8 +55,8 @@ impl<T: Real> Helix<T> {
 impl<T: Real> Trajectory<T> for Helix<T> {
     fn reference(&self, t: T) -> Reference<T> {
         let (r, w) = (self.radius, self.omega);
-        let (s, c) = (w * t + self.phase).sin_cos();
-        let (sy, cy) = (self.yaw_omega * t).sin_cos();
+        let (s, c) = math::sin_cos(w * t + self.phase);
+        let (sy, cy) = math::sin_cos(self.yaw_omega * t);
         let (a, wy) = (self.yaw_amplitude, self.yaw_omega);
         Reference {
             pos: Vector3::new(r * s, r * c, self.z0 + self.climb_rate * t),
