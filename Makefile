@@ -7,7 +7,7 @@ TARGET_MCU := thumbv7em-none-eabihf
 VENV := .venv
 PY := $(VENV)/bin/python
 
-.PHONY: paper test setup-rust python lint unit nostd doc pytest bench bench-report firmware
+.PHONY: robustness paper test setup-rust python lint unit nostd doc pytest bench bench-report firmware
 
 ## Build, fly the paper's scenario with all four controllers, print the
 ## measured Table 4, write CSV traces and PNG figures to out/paper/.
@@ -16,7 +16,7 @@ paper: python
 	MPLBACKEND=Agg $(PY) -m quadsmc.paper out/paper
 
 ## Everything CI checks, set-up included.
-test: setup-rust lint unit nostd firmware doc pytest
+test: setup-rust lint unit nostd firmware doc pytest fuzz-short
 
 setup-rust:
 	rustup component add rustfmt clippy
@@ -64,3 +64,34 @@ firmware:
 	rustup target add $(TARGET_MCU)
 	rustup component add llvm-tools
 	examples/firmware-cortex-m4/check.sh
+
+## The four controllers on the robustness scenarios (wind, motor fault,
+## model mismatch, sensor noise and delay, gust): the markdown table of the
+## README's "Robustness" section, also written to out/robustness.md.
+robustness:
+	$(CARGO) build --release -p quadsmc-sim --bin quadsmc
+	mkdir -p out
+	target/release/quadsmc robustness --markdown | tee out/robustness.md
+
+.PHONY: fuzz fuzz-short
+
+## cargo-fuzz (fuzz/, its own package): each target for FUZZ_SECONDS.
+## Needs the nightly toolchain; installs cargo-fuzz when missing.
+FUZZ_SECONDS ?= 60
+FUZZ_TARGETS := controller_update scenario_parse
+
+fuzz:
+	cargo +nightly --version >/dev/null
+	cargo +nightly fuzz --version >/dev/null 2>&1 || cargo install cargo-fuzz --locked
+	mkdir -p fuzz/corpus/scenario_parse && cp scenarios/*.toml fuzz/corpus/scenario_parse/
+	for t in $(FUZZ_TARGETS); do \
+	  cargo +nightly fuzz run $$t -O fuzz/corpus/$$t -- -max_total_time=$(FUZZ_SECONDS) || exit 1; \
+	done
+
+## The short run of `make test`: 30 s each, only when nightly works.
+fuzz-short:
+	@if cargo +nightly --version >/dev/null 2>&1; then \
+	  $(MAKE) fuzz FUZZ_SECONDS=30; \
+	else \
+	  echo "fuzz-short: no nightly toolchain, skipped"; \
+	fi

@@ -8,6 +8,7 @@
 
 use nalgebra::Vector3;
 
+use crate::adaptation::{AdaptStep, Leakage};
 use crate::attitude_command::Limits;
 use crate::controller::{inputs_usable, ControlOutput, Controller, MAX_ESTIMATES};
 use crate::nominal::{CascadeGains, Design, LoopGains, NominalCascade};
@@ -39,6 +40,15 @@ pub struct AsmcGains<T: Real> {
     pub k_max_pos: Vector3<T>,
     /// Natural frequency of the roll/pitch command filter (rad/s); = PC's 50.
     pub filter_omega: T,
+    /// Leakage of every k̂ toward its initial 0: k̂̇ = γ_k·|s| − σ·k̂ (see
+    /// [`crate::adaptation`]); = PC's, default [`Leakage::None`]. It cures
+    /// the creep of k̂ to k_max: k̂ settles where γ_k·|s| = σ·k̂.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub leakage: Leakage<T>,
+    /// Dead zone δ: k̂ of a channel stops while |s| < δ (rad/s for
+    /// attitude, m/s for position); = PC's, 0 (the default) is off.
+    #[cfg_attr(feature = "serde", serde(default = "crate::adaptation::zero"))]
+    pub dead_zone: T,
 }
 
 impl<T: Real> AsmcGains<T> {
@@ -58,6 +68,8 @@ impl<T: Real> AsmcGains<T> {
             k_max_att: Vector3::repeat(bounds.delta_att_max),
             k_max_pos: Vector3::repeat(bounds.delta_pos_max),
             filter_omega: pc.filter_omega,
+            leakage: bounds.leakage,
+            dead_zone: bounds.dead_zone,
         }
     }
 
@@ -83,20 +95,24 @@ pub const ESTIMATE_NAMES: [&str; 6] = [
     "k_psi_hat",
 ];
 
-/// k̂̇ = γ_k·|s| for one loop, one Euler step of `dt`, projected into
-/// [0, k_max]; an axis whose output was saturated keeps its k̂.
+/// k̂̇ = γ_k·|s| for one loop, one Euler step with the leakage (toward
+/// k̂₀ = 0) and dead zone of `step`, projected into [0, k_max]; an axis
+/// whose output was saturated, or whose |s| is inside the dead zone, keeps
+/// its k̂.
 fn adapt<T: Real>(
     k_hat: &mut Vector3<T>,
     s: &Vector3<T>,
     gamma: &Vector3<T>,
     k_max: &Vector3<T>,
     frozen: [bool; 3],
-    dt: T,
+    step: &AdaptStep<T>,
 ) {
     let axes = k_hat.iter_mut().zip(s.iter()).zip(gamma.iter());
     for (((k, s), gamma), (k_max, frozen)) in axes.zip(k_max.iter().zip(frozen)) {
-        if !frozen {
-            *k = (*k + *gamma * s.abs() * dt).clamp(T::zero(), *k_max);
+        if !frozen && step.active(*s) {
+            *k = step
+                .advance(*k, *gamma * s.abs(), T::zero())
+                .clamp(T::zero(), *k_max);
         }
     }
 }
@@ -110,6 +126,9 @@ fn adapt<T: Real>(
 /// uₓ = m·(ẍ_d − λ·ė − c·s + a9·ẋ − k̂ₓ·sign(s))      (position)
 /// k̂̇ = γ_k·|s|,  k̂ ∈ [0, k_max],  k̂(0) = 0
 /// ```
+///
+/// Optionally k̂̇ = γ_k·|s| − σ·k̂ and a dead zone |s| < δ
+/// ([`AsmcGains::leakage`], [`AsmcGains::dead_zone`]).
 ///
 /// (u_z carries + m·g): PC's law at its initial estimates, with k̂·sign(s)
 /// in place of Δ̂. With ṡ = −c·s + b(Δ − k̂·sign(s)) and any k* ≥ |Δ|,
@@ -178,6 +197,7 @@ impl<T: Real> Controller<T> for Asmc<T> {
             return ControlOutput::safe(self.cascade.weight(), self.estimates());
         }
         let g = &self.gains;
+        let adapt_step = AdaptStep::new(g.leakage, g.dead_zone, dt);
         let gains = CascadeGains {
             pos: LoopGains {
                 k1: g.lambda_pos,
@@ -201,7 +221,7 @@ impl<T: Real> Controller<T> for Asmc<T> {
             &g.gamma_pos,
             &g.k_max_pos,
             step.pos_saturated,
-            dt,
+            &adapt_step,
         );
         adapt(
             &mut self.k_att_hat,
@@ -209,7 +229,7 @@ impl<T: Real> Controller<T> for Asmc<T> {
             &g.gamma_att,
             &g.k_max_att,
             torque,
-            dt,
+            &adapt_step,
         );
         out.estimates = self.estimates();
         out.limits.adaptation_frozen = step.pos_saturated.contains(&true) || torque.contains(&true);
@@ -224,5 +244,90 @@ impl<T: Real> Controller<T> for Asmc<T> {
 
     fn estimate_names(&self) -> &'static [&'static str] {
         &ESTIMATE_NAMES
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn asmc_with(leakage: Leakage<f64>, dead_zone: f64) -> Asmc<f64> {
+        let params = Params::<f64>::paper();
+        let gains = AsmcGains {
+            leakage,
+            dead_zone,
+            ..AsmcGains::paper()
+        };
+        Asmc::new(&params, gains, Limits::for_params(&params))
+    }
+
+    fn hover(state: &State<f64>) -> Reference<f64> {
+        Reference {
+            pos: state.pos,
+            vel: Vector3::zeros(),
+            acc: Vector3::zeros(),
+            jerk: Vector3::zeros(),
+            yaw: 0.0,
+            yaw_rate: 0.0,
+            yaw_acc: 0.0,
+        }
+    }
+
+    #[test]
+    fn sigma_modification_decays_k_hat_to_zero_at_rate_sigma() {
+        let (sigma, dt) = (0.5, 1e-3);
+        let mut asmc = asmc_with(Leakage::Sigma(sigma), 0.0);
+        asmc.k_pos_hat = Vector3::new(1.0, 2.0, 3.0);
+        asmc.k_att_hat = Vector3::new(0.5, 0.25, 4.0);
+        let start = asmc.estimates();
+        let state = State::zero();
+        let reference = hover(&state);
+        for k in 1..=2000 {
+            let out = asmc.update(0.0, &state, &reference, dt);
+            assert_eq!(out.s_pos, Vector3::zeros());
+            assert_eq!(out.s_att, Vector3::zeros());
+            let decay = (-sigma * dt * k as f64).exp();
+            for (now, k0) in out.estimates.iter().zip(start) {
+                assert!((now - k0 * decay).abs() <= 1e-12 * (1.0 + k0), "{now}");
+            }
+        }
+    }
+
+    #[test]
+    fn inside_the_dead_zone_k_hat_does_not_move() {
+        let mut state = State::zero();
+        let reference = hover(&state);
+        state.pos = Vector3::new(0.2, -0.1, 0.3);
+        state.rate = Vector3::new(0.1, 0.2, -0.3);
+        let mut frozen = asmc_with(Leakage::Sigma(1.0), 1e3);
+        frozen.k_pos_hat = Vector3::repeat(0.5);
+        let start = frozen.estimates();
+        let mut plain = asmc_with(Leakage::None, 0.0);
+        for _ in 0..100 {
+            frozen.update(0.0, &state, &reference, 1e-3);
+            plain.update(0.0, &state, &reference, 1e-3);
+        }
+        assert_eq!(frozen.estimates(), start);
+        assert!(plain.estimates().iter().take(6).any(|k| *k > 0.0));
+    }
+
+    #[test]
+    fn options_off_give_the_default_controller_bit_for_bit() {
+        let params = Params::<f64>::paper();
+        let mut default = Asmc::paper(&params);
+        let mut off = asmc_with(Leakage::None, 0.0);
+        let mut state = State::zero();
+        state.pos = Vector3::new(0.5, -0.3, 0.2);
+        for k in 0..2000 {
+            let t = k as f64 * 1e-3;
+            let reference = Reference {
+                pos: Vector3::new(t.sin(), t.cos(), 0.1 * t),
+                ..hover(&state)
+            };
+            let a = default.update(t, &state, &reference, 1e-3);
+            assert_eq!(a, off.update(t, &state, &reference, 1e-3), "step {k}");
+            state.pos += (reference.pos - state.pos) * 1e-3;
+            state.att = a.attitude_ref;
+        }
     }
 }

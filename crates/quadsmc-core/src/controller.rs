@@ -4,7 +4,7 @@
 use nalgebra::{Vector3, Vector4};
 
 use crate::state::{Reference, State};
-use crate::Real;
+use crate::{lit, Real};
 
 /// Room for the estimates of any controller of the crate (PC has 24).
 pub const MAX_ESTIMATES: usize = 24;
@@ -20,8 +20,10 @@ pub struct LimitFlags {
     pub torque: [bool; 3],
     /// Some adaptation was paused because its output was saturated.
     pub adaptation_frozen: bool,
-    /// The state, reference or dt was not usable (NaN, infinite, dt ≤ 0):
-    /// the output is the safe one of [`ControlOutput::safe`].
+    /// The state, reference or dt was not usable (see [`inputs_usable`]:
+    /// NaN, infinite, a component beyond [`MAX_INPUT_MAGNITUDE`], dt ≤ 0
+    /// or dt > [`MAX_DT`]): the output is the safe one of
+    /// [`ControlOutput::safe`].
     pub invalid_input: bool,
 }
 
@@ -88,7 +90,35 @@ pub trait Controller<T: Real> {
     fn estimate_names(&self) -> &'static [&'static str];
 }
 
-/// True when the controller can use the inputs of one step.
+/// The largest magnitude of a usable state or reference component, 10⁶
+/// in SI units (m, rad, m/s, rad/s, m/s², …): far beyond any flight, and
+/// small enough that no product of the laws overflows f32 (fuzzing found
+/// NaN outputs of f32 controllers for finite states near 10²³).
+pub const MAX_INPUT_MAGNITUDE: f64 = 1e6;
+
+/// The longest usable control period dt (s).
+pub const MAX_DT: f64 = 1.0;
+
+/// True when the controller can use the inputs of one step: every
+/// component of `state` and `reference` is finite with magnitude at most
+/// [`MAX_INPUT_MAGNITUDE`], and 0 < dt ≤ [`MAX_DT`]. Otherwise every
+/// controller returns [`ControlOutput::safe`] and keeps its state.
 pub fn inputs_usable<T: Real>(state: &State<T>, reference: &Reference<T>, dt: T) -> bool {
-    state.is_finite() && reference.is_finite() && dt.is_finite() && dt > T::zero()
+    let max: T = lit(MAX_INPUT_MAGNITUDE);
+    // `|x| ≤ max` is false for NaN and ±∞, so it checks finiteness too.
+    let ok = |v: &Vector3<T>| v.iter().all(|x| x.abs() <= max);
+    let (r, s) = (reference, state);
+    ok(&s.pos)
+        && ok(&s.att)
+        && ok(&s.vel)
+        && ok(&s.rate)
+        && ok(&r.pos)
+        && ok(&r.vel)
+        && ok(&r.acc)
+        && ok(&r.jerk)
+        && r.yaw.abs() <= max
+        && r.yaw_rate.abs() <= max
+        && r.yaw_acc.abs() <= max
+        && dt > T::zero()
+        && dt <= lit(MAX_DT)
 }

@@ -25,6 +25,7 @@
 //! | SBC: z1, α, z2, ż2 = −z1 − k2·z2 | [`sbc::Sbc`] |
 //! | BSMC: SBC − k_s·sign(z2) | [`bsmc::Bsmc`] |
 //! | ASMC: s, −c·s − k̂·sign(s), k̂̇ = γ_k·\|s\| | [`asmc::Asmc`] |
+//! | σ-modification θ̂̇ = ρ − σ(θ̂ − θ̂₀), dead zone \|s\| < δ (not in the paper) | [`adaptation`] |
 //! | helix x_d, y_d, z_d, ψ_d | [`trajectory::Helix`] |
 //! | Δ1..3 = cos(0.5t+0.1), Δ4..6 = sin(t+0.1) | [`disturbance::PaperSinusoids`] |
 #![no_std]
@@ -35,6 +36,7 @@ compile_error!("quadsmc-core needs float math: enable the `std` (default) or the
 #[cfg(feature = "std")]
 extern crate std;
 
+pub mod adaptation;
 pub mod asmc;
 pub mod attitude_command;
 mod axes;
@@ -42,6 +44,7 @@ pub mod bsmc;
 pub mod command_filter;
 pub mod controller;
 pub mod disturbance;
+pub mod faults;
 pub mod integrator;
 pub mod math;
 pub mod mixer;
@@ -52,12 +55,15 @@ pub mod plant;
 pub mod sbc;
 pub mod state;
 pub mod trajectory;
+pub mod wind;
 
+pub use adaptation::Leakage;
 pub use asmc::{Asmc, AsmcGains};
 pub use attitude_command::Limits;
 pub use bsmc::{Bsmc, BsmcGains};
 pub use controller::{ControlOutput, Controller, LimitFlags, MAX_ESTIMATES};
 pub use disturbance::{Constant, Disturbance, NoDisturbance, PaperSinusoids, Step};
+pub use faults::{Fault, Faults};
 pub use mixer::{Actuation, Actuator, Mixer};
 pub use params::{Coeffs, ParamError, Params};
 pub use pc::{PcBounds, PcGains, PcMode, ProposedController};
@@ -65,6 +71,7 @@ pub use plant::Plant;
 pub use sbc::{Sbc, SbcGains};
 pub use state::{Lumped, Reference, State};
 pub use trajectory::{Helix, Hover, Trajectory};
+pub use wind::{Dryden, Gust, Pcg32, Wind};
 
 /// The scalar bound every type of the crate is generic over: f32 or f64
 /// (the elementary functions come from [`math::Elementary`], f32-native for

@@ -13,6 +13,7 @@
 
 use nalgebra::{Vector2, Vector3, Vector4};
 
+use crate::adaptation::{AdaptStep, Leakage};
 use crate::attitude_command::{self, Limits, PreparedLimits};
 use crate::axes::{attitude_errors, attitude_regressors, position_errors, AxisError};
 use crate::command_filter::CommandFilter;
@@ -105,6 +106,17 @@ pub struct PcBounds<T: Real> {
     pub a_pos_max: T,
     /// μ̂ ∈ [0, 2] 1/s: μ̂̇ = η1·e² only grows, so it needs a ceiling.
     pub mu_max: T,
+    /// Leakage of every law (d̂, Δ̂, â, μ̂) toward its initial value (the
+    /// controller's model, Δ̂ = 0, μ̂ = 0): θ̂̇ = law − σ·(θ̂ − θ̂₀); see
+    /// [`crate::adaptation`]. Default [`Leakage::None`]; a σ of 0.01 to
+    /// 0.1 1/s is a typical start.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub leakage: Leakage<T>,
+    /// Dead zone δ: a channel's laws stop while its surface |s| < δ (rad/s
+    /// for attitude, m/s for position; μ̂ uses the surface before its
+    /// step). 0 (the default) is off. Pick δ above the noise level of s.
+    #[cfg_attr(feature = "serde", serde(default = "crate::adaptation::zero"))]
+    pub dead_zone: T,
 }
 
 impl<T: Real> Default for PcBounds<T> {
@@ -116,6 +128,8 @@ impl<T: Real> Default for PcBounds<T> {
             delta_pos_max: lit(5.0),
             a_pos_max: T::one(),
             mu_max: lit(2.0),
+            leakage: Leakage::None,
+            dead_zone: T::zero(),
         }
     }
 }
@@ -164,26 +178,36 @@ impl<T: Real> AttitudeChannel<T> {
     /// d̂̇4 = γ4·s·(−φ̈d + λ·ė + c·s),  Δ̂̇ = β·s
     /// ```
     ///
-    /// With `bounds = Some((lo, hi, Δ_max))` each estimate is projected
-    /// (clamped) into its box.
+    /// with the leakage and dead zone of `step` (relative to `initial`, see
+    /// [`crate::adaptation`]). With `bounds = Some((lo, hi, Δ_max))` each
+    /// estimate is projected (clamped) into its box.
+    #[allow(clippy::too_many_arguments)]
     fn adapt(
         &mut self,
         law: &AttitudeLaw<T>,
         r: &Vector3<T>,
         gamma: &Vector4<T>,
         beta: T,
-        dt: T,
+        step: &AdaptStep<T>,
+        initial: &AttitudeChannel<T>,
         bounds: Option<&AxisBounds<T>>,
     ) {
         let s = law.s;
+        if !step.active(s) {
+            return;
+        }
         let rates = Vector4::new(
             gamma.x * s * r.x,
             -gamma.y * s * r.y,
             -gamma.z * s * r.z,
             gamma.w * s * law.w,
         );
-        self.d_hat += rates * dt;
-        self.delta_hat += beta * s * dt;
+        self.d_hat = self
+            .d_hat
+            .zip_zip_map(&rates, &initial.d_hat, |d, rate, d0| {
+                step.advance(d, rate, d0)
+            });
+        self.delta_hat = step.advance(self.delta_hat, beta * s, initial.delta_hat);
         if let Some(b) = bounds {
             self.d_hat = self
                 .d_hat
@@ -226,19 +250,29 @@ pub struct PositionChannel<T: Real> {
 }
 
 impl<T: Real> PositionChannel<T> {
-    /// μ̂̇ = η1·e² (one Euler step, clamped to [0, μ_max] when `mu_max` is
-    /// given), then the surface s and the demanded acceleration v, the
-    /// bracket of the law above without g: u = m·v (+ m·g on z).
+    /// μ̂̇ = η1·e² (one Euler step with the leakage and dead zone of `step`,
+    /// the dead zone on the surface at the previous μ̂; clamped to
+    /// [0, μ_max] when `mu_max` is given), then the surface s and the
+    /// demanded acceleration v, the bracket of the law above without g:
+    /// u = m·v (+ m·g on z).
+    #[allow(clippy::too_many_arguments)]
     fn demand(
         &mut self,
         x: &AxisError<T>,
         lambda: T,
         c: T,
         eta1: T,
-        dt: T,
+        step: &AdaptStep<T>,
+        initial: &PositionChannel<T>,
         mu_max: Option<T>,
     ) -> (T, T) {
-        let mut mu = self.mu_hat + eta1 * x.e * x.e * dt;
+        let dt = step.dt();
+        let s_prev = x.e_dot + (lambda + self.mu_hat) * x.e;
+        let mut mu = if step.active(s_prev) {
+            step.advance(self.mu_hat, eta1 * x.e * x.e, initial.mu_hat)
+        } else {
+            self.mu_hat
+        };
         if let Some(max) = mu_max {
             mu = mu.clamp(T::zero(), max);
         }
@@ -253,11 +287,25 @@ impl<T: Real> PositionChannel<T> {
         (v, s)
     }
 
-    /// â̇ = −η2·ẋ·s, Δ̂̇ = η3·s (one Euler step), clamped to
-    /// `[0, a_max]` and `[−Δ_max, Δ_max]` when `bounds` is given.
-    fn adapt(&mut self, s: T, vel: T, eta2: T, eta3: T, dt: T, bounds: Option<(T, T)>) {
-        self.a_hat -= eta2 * vel * s * dt;
-        self.delta_hat += eta3 * s * dt;
+    /// â̇ = −η2·ẋ·s, Δ̂̇ = η3·s (one Euler step with the leakage and dead
+    /// zone of `step`), clamped to `[0, a_max]` and `[−Δ_max, Δ_max]` when
+    /// `bounds` is given.
+    #[allow(clippy::too_many_arguments)]
+    fn adapt(
+        &mut self,
+        s: T,
+        vel: T,
+        eta2: T,
+        eta3: T,
+        step: &AdaptStep<T>,
+        initial: &PositionChannel<T>,
+        bounds: Option<(T, T)>,
+    ) {
+        if !step.active(s) {
+            return;
+        }
+        self.a_hat = step.advance(self.a_hat, -(eta2 * vel * s), initial.a_hat);
+        self.delta_hat = step.advance(self.delta_hat, eta3 * s, initial.delta_hat);
         if let Some((a_max, delta_max)) = bounds {
             self.a_hat = self.a_hat.clamp(T::zero(), a_max);
             self.delta_hat = self.delta_hat.clamp(-delta_max, delta_max);
@@ -488,9 +536,10 @@ struct AxisStep<T: Real> {
 /// pauses while it is.
 fn attitude_axis<T: Real>(
     ch: &mut AttitudeChannel<T>,
+    initial: &AttitudeChannel<T>,
     x: &AxisStep<T>,
     gamma: &Vector4<T>,
-    dt: T,
+    step: &AdaptStep<T>,
     bounds: Option<&AxisBounds<T>>,
 ) -> (T, T, bool) {
     let err = &x.err;
@@ -499,7 +548,7 @@ fn attitude_axis<T: Real>(
     if saturated {
         return (law.u.clamp(-x.limit, x.limit), law.s, true);
     }
-    ch.adapt(&law, &x.r, gamma, x.beta, dt, bounds);
+    ch.adapt(&law, &x.r, gamma, x.beta, step, initial, bounds);
     (law.u, law.s, false)
 }
 
@@ -516,14 +565,23 @@ impl<T: Real> Controller<T> for ProposedController<T> {
         }
         let robust = self.mode == PcMode::Robust;
         let g = self.gains;
+        let step = AdaptStep::new(self.bounds.leakage, self.bounds.dead_zone, dt);
+        let [init_x, init_y, init_z] = self.initial_pos;
+        let [init_roll, init_pitch, init_yaw] = self.initial_att;
 
         // Position loop: the force demand f = (uₓ, u_y, u_z).
         let [ex, ey, ez] = position_errors(state, reference);
         let mu_max = robust.then_some(self.bounds.mu_max);
         let (lp, cp, eta) = (g.lambda_pos, g.c_pos, g.eta);
-        let (vx, sx) = self.x.demand(&ex, lp.x, cp.x, eta.x, dt, mu_max);
-        let (vy, sy) = self.y.demand(&ey, lp.y, cp.y, eta.x, dt, mu_max);
-        let (vz, sz) = self.z.demand(&ez, lp.z, cp.z, eta.x, dt, mu_max);
+        let (vx, sx) = self
+            .x
+            .demand(&ex, lp.x, cp.x, eta.x, &step, &init_x, mu_max);
+        let (vy, sy) = self
+            .y
+            .demand(&ey, lp.y, cp.y, eta.x, &step, &init_y, mu_max);
+        let (vz, sz) = self
+            .z
+            .demand(&ez, lp.z, cp.z, eta.x, &step, &init_z, mu_max);
         let force = Vector3::new(vx, vy, vz + self.g) * self.mass;
         let cmd = if robust {
             self.limits.robust(&force, reference.yaw)
@@ -536,11 +594,14 @@ impl<T: Real> Controller<T> for ProposedController<T> {
         let lateral_saturated = robust && (cmd.tilt_limited || cmd.thrust_limited);
         let vertical_saturated = robust && cmd.thrust_limited;
         if !lateral_saturated {
-            self.x.adapt(sx, ex.rate, eta.y, eta.z, dt, pos_bounds);
-            self.y.adapt(sy, ey.rate, eta.y, eta.z, dt, pos_bounds);
+            self.x
+                .adapt(sx, ex.rate, eta.y, eta.z, &step, &init_x, pos_bounds);
+            self.y
+                .adapt(sy, ey.rate, eta.y, eta.z, &step, &init_y, pos_bounds);
         }
         if !vertical_saturated {
-            self.z.adapt(sz, ez.rate, eta.y, eta.z, dt, pos_bounds);
+            self.z
+                .adapt(sz, ez.rate, eta.y, eta.z, &step, &init_z, pos_bounds);
         }
 
         // Attitude loop on the filtered roll/pitch commands and ψd.
@@ -576,20 +637,28 @@ impl<T: Real> Controller<T> for ProposedController<T> {
         let [roll_box, pitch_box, yaw_box] = &self.axis_bounds;
         let (u2, s_phi, sat_phi) = attitude_axis(
             &mut self.roll,
+            &init_roll,
             &roll,
             &g.gamma,
-            dt,
+            &step,
             robust.then_some(roll_box),
         );
         let (u3, s_theta, sat_theta) = attitude_axis(
             &mut self.pitch,
+            &init_pitch,
             &pitch,
             &g.gamma,
-            dt,
+            &step,
             robust.then_some(pitch_box),
         );
-        let (u4, s_psi, sat_psi) =
-            attitude_axis(&mut self.yaw, &yaw, &g.gamma, dt, robust.then_some(yaw_box));
+        let (u4, s_psi, sat_psi) = attitude_axis(
+            &mut self.yaw,
+            &init_yaw,
+            &yaw,
+            &g.gamma,
+            &step,
+            robust.then_some(yaw_box),
+        );
 
         let inputs = Vector4::new(cmd.thrust, u2, u3, u4);
         self.omega_r = residual(&self.mixer.unlimited_speeds(&inputs));
@@ -689,7 +758,9 @@ mod tests {
             let regressors = Vector3::new(q * r, q * omega_r, p);
             let law = ch.control(phi - phi_d, p - rate_d, acc_d, &regressors, lambda, c_phi);
             dissipated += c_phi * law.s * law.s * dt;
-            ch.adapt(&law, &regressors, &gamma, beta, dt, None);
+            let initial = ch;
+            let step = AdaptStep::new(Leakage::None, 0.0, dt);
+            ch.adapt(&law, &regressors, &gamma, beta, &step, &initial, None);
             // Plant with u held over the period, fine Euler sub-steps.
             let sub = 20;
             let h = dt / sub as f64;
@@ -715,5 +786,171 @@ mod tests {
         );
         // Never rises by more than the O(dt²) of a step (measured: 2·10⁻¹⁰).
         assert!(worst_rise < 1e-8, "V rose by {worst_rise}");
+    }
+
+    /// At rest exactly on a hover reference every surface is 0 (the
+    /// position offsets of Δ̂4, Δ̂5 are kept at 0 so that no tilt is
+    /// demanded).
+    fn at_rest() -> (State<f64>, Reference<f64>) {
+        let state = State {
+            pos: Vector3::new(1.0, -2.0, 3.0),
+            ..State::zero()
+        };
+        let reference = Reference {
+            pos: state.pos,
+            vel: Vector3::zeros(),
+            acc: Vector3::zeros(),
+            jerk: Vector3::zeros(),
+            yaw: 0.0,
+            yaw_rate: 0.0,
+            yaw_acc: 0.0,
+        };
+        (state, reference)
+    }
+
+    fn pc_with(leakage: Leakage<f64>, dead_zone: f64) -> ProposedController<f64> {
+        let params = Params::<f64>::paper();
+        let bounds = PcBounds {
+            leakage,
+            dead_zone,
+            ..PcBounds::default()
+        };
+        ProposedController::new(
+            &params,
+            PcGains::paper(),
+            bounds,
+            Limits::for_params(&params),
+            PcMode::Robust,
+        )
+    }
+
+    /// Moves every estimate except Δ̂4, Δ̂5 off its initial value, inside
+    /// its box.
+    fn offset_estimates(pc: &mut ProposedController<f64>) {
+        for ch in [&mut pc.roll, &mut pc.pitch, &mut pc.yaw] {
+            ch.d_hat += ch.d_hat.map(|d| 0.3 * d.abs());
+            ch.delta_hat = 0.2;
+        }
+        for ch in [&mut pc.x, &mut pc.y, &mut pc.z] {
+            ch.a_hat += 0.05;
+            ch.mu_hat = 0.4;
+        }
+        pc.z.delta_hat = -0.5;
+    }
+
+    #[test]
+    fn sigma_modification_decays_every_estimate_to_its_initial_value_at_rate_sigma() {
+        let sigma = 2.0;
+        let dt = 1e-3;
+        let mut pc = pc_with(Leakage::Sigma(sigma), 0.0);
+        let initial = pc.estimates();
+        offset_estimates(&mut pc);
+        let start = pc.estimates();
+        let (state, reference) = at_rest();
+        for k in 1..=1500 {
+            let out = pc.update(0.0, &state, &reference, dt);
+            assert_eq!(out.s_pos, Vector3::zeros());
+            assert_eq!(out.s_att, Vector3::zeros());
+            let decay = (-sigma * dt * k as f64).exp();
+            for ((now, x0), x_start) in out.estimates.iter().zip(initial).zip(start) {
+                let expected = x0 + (x_start - x0) * decay;
+                assert!(
+                    (now - expected).abs() <= 1e-12 * (1.0 + x_start.abs()),
+                    "step {k}: {now} vs {expected}"
+                );
+            }
+        }
+        // 1.5 s at σ = 2: e^{−3} ≈ 5 % of the offset is left.
+        let left = (pc.z.delta_hat / -0.5).abs();
+        assert!((left - (-3.0f64).exp()).abs() < 1e-12, "{left}");
+    }
+
+    #[test]
+    fn without_leakage_estimates_hold_on_the_surface() {
+        let mut pc = pc_with(Leakage::None, 0.0);
+        offset_estimates(&mut pc);
+        let start = pc.estimates();
+        let (state, reference) = at_rest();
+        for _ in 0..100 {
+            pc.update(0.0, &state, &reference, 1e-3);
+        }
+        assert_eq!(pc.estimates(), start);
+    }
+
+    /// Off the reference, at rest, tilted and spinning: every surface is
+    /// non-zero but below 10³.
+    fn off_reference() -> (State<f64>, Reference<f64>) {
+        let (mut state, reference) = at_rest();
+        state.pos += Vector3::new(0.3, -0.2, 0.1);
+        state.vel = Vector3::new(0.1, 0.5, 0.4);
+        state.att = Vector3::new(0.05, -0.04, 0.1);
+        state.rate = Vector3::new(0.3, -0.2, 0.1);
+        (state, reference)
+    }
+
+    #[test]
+    fn inside_the_dead_zone_no_estimate_moves() {
+        let (state, reference) = off_reference();
+        let mut pc = pc_with(Leakage::Sigma(5.0), 1e3);
+        offset_estimates(&mut pc);
+        let start = pc.estimates();
+        for _ in 0..200 {
+            let out = pc.update(0.0, &state, &reference, 1e-3);
+            assert!(out
+                .s_pos
+                .iter()
+                .chain(out.s_att.iter())
+                .all(|s| s.abs() < 1e3));
+        }
+        assert_eq!(pc.estimates(), start);
+        // Without the dead zone the same steps move them.
+        let mut moving = pc_with(Leakage::None, 0.0);
+        let before = moving.estimates();
+        for _ in 0..200 {
+            moving.update(0.0, &state, &reference, 1e-3);
+        }
+        let moved = moving
+            .estimates()
+            .iter()
+            .zip(before)
+            .filter(|(a, b)| *a != b)
+            .count();
+        assert!(moved >= 12, "only {moved} estimates moved");
+    }
+
+    #[test]
+    fn a_dead_zone_stops_only_the_channels_inside_it() {
+        let (state, reference) = off_reference();
+        let mut pc = pc_with(Leakage::None, 1e-9);
+        let before = pc.estimates();
+        let out = pc.update(0.0, &state, &reference, 1e-3);
+        // Every |s| here is far above 10⁻⁹: the same step as without it.
+        let mut plain = pc_with(Leakage::None, 0.0);
+        assert_eq!(plain.update(0.0, &state, &reference, 1e-3), out);
+        assert_ne!(pc.estimates(), before);
+    }
+
+    #[test]
+    fn options_off_give_the_default_controller_bit_for_bit() {
+        use crate::trajectory::{Helix, Trajectory};
+        let params = Params::<f64>::paper();
+        let helix = Helix::<f64>::paper();
+        let mut default = ProposedController::paper(&params, PcMode::Robust);
+        let mut off = pc_with(Leakage::None, 0.0);
+        let mut leaky = pc_with(Leakage::Sigma(1e-3), 0.0);
+        let (mut state, _) = off_reference();
+        let mut differs = false;
+        for k in 0..3000 {
+            let t = k as f64 * 1e-3;
+            let r = helix.reference(t);
+            let a = default.update(t, &state, &r, 1e-3);
+            let b = off.update(t, &state, &r, 1e-3);
+            assert_eq!(a, b, "step {k}");
+            differs |= leaky.update(t, &state, &r, 1e-3) != a;
+            // A crude moving state: follow the reference loosely.
+            state.pos += (r.pos - state.pos) * 1e-3;
+            state.att = a.attitude_ref;
+        }
+        assert!(differs, "σ = 10⁻³ should change the run");
     }
 }

@@ -5,10 +5,13 @@
 use std::f64::consts::FRAC_PI_2;
 
 use quadsmc_core::integrator::step_plant;
-use quadsmc_core::{Actuator, Controller, Disturbance, Mixer, Plant, Trajectory};
+use quadsmc_core::wind::drag_disturbance;
+use quadsmc_core::{
+    Actuator, Controller, Disturbance, Lumped, Mixer, Pcg32, Plant, State, Trajectory, Wind,
+};
 
 use crate::controllers::ControllerKind;
-use crate::scenario::{ActuatorKind, Scenario};
+use crate::scenario::{ActuatorKind, Scenario, SensorSpec};
 use crate::trace::Trace;
 
 /// Why a run stopped early.
@@ -89,6 +92,80 @@ pub struct Run {
     pub final_estimates: Vec<(&'static str, f64)>,
     /// The hover thrust m·g of the vehicle (N).
     pub weight: f64,
+}
+
+/// What the controller measures: the true state plus Gaussian noise
+/// (seeded, per component), delayed by `delay_steps` control periods
+/// through a ring buffer allocated once, before the loop. Until `k`
+/// samples exist the oldest available one (the first measurement) is
+/// returned.
+#[derive(Clone, Debug)]
+pub struct Sensors {
+    spec: SensorSpec,
+    rng: Pcg32,
+    ring: Vec<State<f64>>,
+    head: usize,
+    filled: usize,
+}
+
+impl Sensors {
+    /// Sensors for `spec`, seeded by `seed`.
+    pub fn new(spec: SensorSpec, seed: u64) -> Self {
+        Self {
+            spec,
+            rng: Pcg32::new(seed, 0x5345_4e53), // "SENS"
+            ring: vec![State::zero(); spec.delay_steps + 1],
+            head: 0,
+            filled: 0,
+        }
+    }
+
+    /// Samples the true state now and returns the measurement the
+    /// controller sees now (the sample of `delay_steps` calls ago).
+    pub fn measure(&mut self, truth: &State<f64>) -> State<f64> {
+        let s = self.spec;
+        let rng = &mut self.rng;
+        let mut noisy = |v: &nalgebra::Vector3<f64>, std: f64| {
+            if std > 0.0 {
+                v.map(|x| x + std * rng.gaussian::<f64>())
+            } else {
+                *v
+            }
+        };
+        let sample = State {
+            pos: noisy(&truth.pos, s.position_std),
+            att: noisy(&truth.att, s.attitude_std),
+            vel: noisy(&truth.vel, s.velocity_std),
+            rate: noisy(&truth.rate, s.rates_std),
+        };
+        let n = self.ring.len();
+        if self.filled == 0 {
+            self.ring.iter_mut().for_each(|slot| *slot = sample);
+        }
+        if let Some(slot) = self.ring.get_mut(self.head) {
+            *slot = sample;
+        }
+        self.filled = (self.filled + 1).min(n);
+        self.head = (self.head + 1) % n;
+        // The slot after the newest is the oldest: written n − 1 = k calls ago.
+        self.ring.get(self.head % n).copied().unwrap_or(sample)
+    }
+}
+
+/// The scenario's disturbance plus a wind term held over the control period.
+struct WithWind<'a, D> {
+    base: &'a D,
+    wind: Lumped<f64>,
+}
+
+impl<D: Disturbance<f64>> Disturbance<f64> for WithWind<'_, D> {
+    fn delta(&self, t: f64) -> Lumped<f64> {
+        let d = self.base.delta(t);
+        Lumped {
+            att: d.att + self.wind.att,
+            pos: d.pos + self.wind.pos,
+        }
+    }
 }
 
 /// The trace's headers for a controller with the given estimate names.
@@ -172,6 +249,10 @@ pub fn fly<C: Controller<f64>>(
     let mut state = scenario.initial;
     let mut status = Status::Completed;
     let mut last_estimates = [0.0; quadsmc_core::MAX_ESTIMATES];
+    let mut wind = scenario
+        .wind
+        .map(|w| Wind::new(w.mean, w.gust, w.turbulence, scenario.seed));
+    let mut sensors = scenario.sensors.map(|s| Sensors::new(s, scenario.seed));
 
     for k in 0..=steps {
         let t = k as f64 * dt;
@@ -180,8 +261,18 @@ pub fn fly<C: Controller<f64>>(
             status = Status::Diverged { t, reason };
             break;
         }
-        let out = controller.update(t, &state, &reference, dt);
+        let out = match sensors.as_mut() {
+            Some(sensors) => {
+                let measured = sensors.measure(&state);
+                controller.update(t, &measured, &reference, dt)
+            }
+            None => controller.update(t, &state, &reference, dt),
+        };
         let act = actuator.apply(&out.inputs);
+        let act = scenario.faults.apply(t, &mixer, &act);
+        let wind_delta = wind
+            .as_mut()
+            .map(|w| drag_disturbance(scenario.plant(), &w.step(dt)));
         last_estimates = out.estimates;
 
         signals.t.push(t);
@@ -210,7 +301,12 @@ pub fn fly<C: Controller<f64>>(
             row.push(act.omega_r);
             row.extend(out.s_pos.iter());
             row.extend(out.s_att.iter());
-            row.extend(scenario.disturbance.delta(t).to_array());
+            let mut delta = scenario.disturbance.delta(t);
+            if let Some(w) = &wind_delta {
+                delta.att += w.att;
+                delta.pos += w.pos;
+            }
+            row.extend(delta.to_array());
             let flag = |b: bool| if b { 1.0 } else { 0.0 };
             row.push(flag(out.limits.tilt));
             row.push(flag(out.limits.thrust));
@@ -221,15 +317,29 @@ pub fn fly<C: Controller<f64>>(
         if k == steps {
             break;
         }
-        state = step_plant(
-            &plant,
-            &scenario.disturbance,
-            &act,
-            t,
-            &state,
-            dt,
-            scenario.substeps,
-        );
+        state = match wind_delta {
+            Some(wind) => step_plant(
+                &plant,
+                &WithWind {
+                    base: &scenario.disturbance,
+                    wind,
+                },
+                &act,
+                t,
+                &state,
+                dt,
+                scenario.substeps,
+            ),
+            None => step_plant(
+                &plant,
+                &scenario.disturbance,
+                &act,
+                t,
+                &state,
+                dt,
+                scenario.substeps,
+            ),
+        };
     }
     Run {
         controller: kind,

@@ -6,15 +6,47 @@ use std::path::Path;
 
 use nalgebra::Vector3;
 use quadsmc_core::{
-    Disturbance, Helix, Hover, Limits, Lumped, PaperSinusoids, Params, PcGains, PcMode, Reference,
-    State, Trajectory,
+    Disturbance, Dryden, Fault, Faults, Gust, Helix, Hover, Limits, Lumped, PaperSinusoids, Params,
+    PcGains, PcMode, Reference, State, Trajectory,
 };
 use serde::Deserialize;
 
 use crate::controllers::ControllerKind;
 
 /// The built-in scenarios, by name, with their TOML text.
-pub const BUILT_IN: [(&str, &str); 1] = [("paper", include_str!("../../../scenarios/paper.toml"))];
+pub const BUILT_IN: [(&str, &str); 6] = [
+    ("paper", include_str!("../../../scenarios/paper.toml")),
+    (
+        "paper-wind",
+        include_str!("../../../scenarios/paper-wind.toml"),
+    ),
+    (
+        "paper-motor-fault",
+        include_str!("../../../scenarios/paper-motor-fault.toml"),
+    ),
+    (
+        "paper-heavy",
+        include_str!("../../../scenarios/paper-heavy.toml"),
+    ),
+    (
+        "paper-noisy",
+        include_str!("../../../scenarios/paper-noisy.toml"),
+    ),
+    (
+        "hover-gust",
+        include_str!("../../../scenarios/hover-gust.toml"),
+    ),
+];
+
+/// The robustness scenarios of `quadsmc robustness` (README "Robustness").
+pub const ROBUSTNESS: [&str; 6] = [
+    "paper",
+    "paper-wind",
+    "paper-motor-fault",
+    "paper-heavy",
+    "paper-noisy",
+    "hover-gust",
+];
 
 /// Why a scenario could not be used.
 #[derive(Debug, thiserror::Error)]
@@ -78,6 +110,58 @@ struct RawScenario {
     limits: Option<RawLimits>,
     metrics: Option<RawMetrics>,
     divergence: Option<RawDivergence>,
+    wind: Option<RawWind>,
+    #[serde(default)]
+    fault: Vec<RawFault>,
+    model_mismatch: Option<RawMismatch>,
+    sensors: Option<RawSensors>,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawWind {
+    mean: Option<[f64; 3]>,
+    turbulence: Option<String>,
+    sigma: Option<[f64; 3]>,
+    length: Option<[f64; 3]>,
+    airspeed: Option<f64>,
+    altitude: Option<f64>,
+    gust: Option<RawGust>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawGust {
+    t: f64,
+    velocity: [f64; 3],
+    rise: Option<f64>,
+    duration: Option<f64>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+enum RawFault {
+    LossOfEffectiveness { motor: i64, t: f64, fraction: f64 },
+    Stuck { motor: i64, t: f64, speed: f64 },
+    ThrustBias { t: f64, bias: f64 },
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawMismatch {
+    mass: Option<f64>,
+    inertia: Option<f64>,
+    drag: Option<f64>,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawSensors {
+    position_std: Option<f64>,
+    attitude_std: Option<f64>,
+    velocity_std: Option<f64>,
+    rates_std: Option<f64>,
+    delay_steps: Option<i64>,
 }
 
 #[derive(Debug, Default, Deserialize)]
@@ -247,6 +331,56 @@ pub enum ActuatorKind {
     Mixer,
 }
 
+/// The wind of a scenario (`[wind]`); see [`quadsmc_core::wind`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WindSpec {
+    /// Mean wind (m/s).
+    pub mean: Vector3<f64>,
+    /// A discrete gust on top of the mean.
+    pub gust: Option<Gust<f64>>,
+    /// Dryden turbulence.
+    pub turbulence: Option<Dryden<f64>>,
+}
+
+/// Sensor noise and delay (`[sensors]`): the controller sees
+/// `state(t − k·dt) + noise`, the metrics the true state.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SensorSpec {
+    /// Standard deviation of the position noise, per axis (m).
+    pub position_std: f64,
+    /// Standard deviation of the attitude noise, per angle (rad).
+    pub attitude_std: f64,
+    /// Standard deviation of the velocity noise, per axis (m/s).
+    pub velocity_std: f64,
+    /// Standard deviation of the angular-rate noise, per axis (rad/s).
+    pub rates_std: f64,
+    /// Measurement delay in control periods.
+    pub delay_steps: usize,
+}
+
+/// The largest `sensors.delay_steps`.
+pub const MAX_DELAY_STEPS: usize = 10_000;
+
+/// The Dryden low-altitude model of MIL-F-8785C for a turbulence level
+/// (W20 = 15, 30, 45 kt for light, moderate, severe) at `altitude` m
+/// (h in feet, at least 10 ft): σ_w = 0.1·W20,
+/// σ_u = σ_v = σ_w/(0.177 + 0.000823h)^0.4, L_w = h,
+/// L_u = L_v = h/(0.177 + 0.000823h)^1.2. Returns (σ, L) per inertial axis
+/// (x, y horizontal, z vertical), in m/s and m.
+pub fn dryden_low_altitude(w20_knots: f64, altitude: f64) -> (Vector3<f64>, Vector3<f64>) {
+    const FT: f64 = 0.3048;
+    const KT: f64 = 0.514_444;
+    let h = (altitude / FT).max(10.0);
+    let sigma_w = 0.1 * w20_knots * KT;
+    let q = 0.177 + 0.000823 * h;
+    let sigma_uv = sigma_w / q.powf(0.4);
+    let l_uv = h / q.powf(1.2) * FT;
+    (
+        Vector3::new(sigma_uv, sigma_uv, sigma_w),
+        Vector3::new(l_uv, l_uv, h * FT),
+    )
+}
+
 /// Windows and thresholds of the metrics.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MetricSettings {
@@ -305,6 +439,12 @@ pub struct Scenario {
     pub metrics: MetricSettings,
     /// A run diverges when the position error exceeds this (m).
     pub position_error_max: f64,
+    /// Wind (`None`: still air).
+    pub wind: Option<WindSpec>,
+    /// Actuator faults (applied to the plant's rotors).
+    pub faults: Faults<f64>,
+    /// Sensor noise and delay (`None`: the controller sees the true state).
+    pub sensors: Option<SensorSpec>,
 }
 
 impl Scenario {
@@ -639,6 +779,25 @@ impl RawScenario {
                 .position_error_max
                 .unwrap_or(100.0),
         )?;
+        let wind = match self.wind {
+            None => None,
+            Some(w) => Some(w.validate()?),
+        };
+        let mut faults = Faults::none();
+        for (i, f) in self.fault.into_iter().enumerate() {
+            let fault = f.validate(i, &params)?;
+            faults
+                .push(fault)
+                .map_err(|e| invalid("fault", i + 1, &format!("{e}")))?;
+        }
+        let plant_params = match self.model_mismatch {
+            None => None,
+            Some(m) => Some(m.validate(&params)?),
+        };
+        let sensors = match self.sensors {
+            None => None,
+            Some(s) => Some(s.validate()?),
+        };
         Ok(Scenario {
             name: self.name.unwrap_or_else(|| "unnamed".to_string()),
             description: self.description.unwrap_or_default(),
@@ -648,7 +807,7 @@ impl RawScenario {
             log_every: log_every as usize,
             seed: self.seed.unwrap_or(0),
             params,
-            plant_params: None,
+            plant_params,
             controller: kind,
             mode,
             pc_gains,
@@ -659,6 +818,207 @@ impl RawScenario {
             limits,
             metrics,
             position_error_max,
+            wind,
+            faults,
+            sensors,
+        })
+    }
+}
+
+fn non_negative(field: &str, x: f64) -> Result<f64, ScenarioError> {
+    if finite(field, x)? >= 0.0 {
+        Ok(x)
+    } else {
+        Err(invalid(field, x, "must be >= 0"))
+    }
+}
+
+impl RawWind {
+    fn validate(self) -> Result<WindSpec, ScenarioError> {
+        let mean = vector("wind.mean", self.mean.unwrap_or([0.0; 3]))?;
+        let airspeed = positive("wind.airspeed", self.airspeed.unwrap_or(5.0))?;
+        let altitude = positive("wind.altitude", self.altitude.unwrap_or(5.0))?;
+        let level = match self.turbulence.as_deref() {
+            None | Some("none") => None,
+            Some("light") => Some(15.0),
+            Some("moderate") => Some(30.0),
+            Some("severe") => Some(45.0),
+            Some(other) => {
+                return Err(invalid(
+                    "wind.turbulence",
+                    format!("\"{other}\""),
+                    "must be one of \"none\", \"light\", \"moderate\", \"severe\"",
+                ))
+            }
+        };
+        let turbulence = match (level, self.sigma, self.length) {
+            (Some(_), Some(s), _) => {
+                return Err(invalid(
+                    "wind.sigma",
+                    format!("{s:?}"),
+                    "give either wind.turbulence or wind.sigma and wind.length, not both",
+                ))
+            }
+            (Some(_), None, Some(l)) => {
+                return Err(invalid(
+                    "wind.length",
+                    format!("{l:?}"),
+                    "give either wind.turbulence or wind.sigma and wind.length, not both",
+                ))
+            }
+            (Some(w20), None, None) => {
+                let (sigma, length) = dryden_low_altitude(w20, altitude);
+                Some(Dryden {
+                    sigma,
+                    length,
+                    airspeed,
+                })
+            }
+            (None, Some(s), Some(l)) => {
+                for x in s {
+                    non_negative("wind.sigma", x)?;
+                }
+                Some(Dryden {
+                    sigma: Vector3::from(s),
+                    length: positive_vector("wind.length", l)?,
+                    airspeed,
+                })
+            }
+            (None, Some(s), None) => {
+                return Err(invalid(
+                    "wind.sigma",
+                    format!("{s:?}"),
+                    "needs wind.length too",
+                ))
+            }
+            (None, None, Some(l)) => {
+                return Err(invalid(
+                    "wind.length",
+                    format!("{l:?}"),
+                    "needs wind.sigma too",
+                ))
+            }
+            (None, None, None) => None,
+        };
+        let gust = match self.gust {
+            None => None,
+            Some(g) => Some(Gust {
+                start: finite("wind.gust.t", g.t)?,
+                rise: non_negative("wind.gust.rise", g.rise.unwrap_or(0.0))?,
+                duration: match g.duration {
+                    None => f64::INFINITY,
+                    Some(d) => positive("wind.gust.duration", d)?,
+                },
+                velocity: vector("wind.gust.velocity", g.velocity)?,
+            }),
+        };
+        Ok(WindSpec {
+            mean,
+            gust,
+            turbulence,
+        })
+    }
+}
+
+impl RawFault {
+    fn validate(self, i: usize, params: &Params<f64>) -> Result<Fault<f64>, ScenarioError> {
+        let field = |name: &str| format!("fault[{i}].{name}");
+        let motor = |m: i64| -> Result<usize, ScenarioError> {
+            if (1..=4).contains(&m) {
+                Ok((m - 1) as usize)
+            } else {
+                Err(invalid(&field("motor"), m, "must be 1, 2, 3 or 4"))
+            }
+        };
+        Ok(match self {
+            RawFault::LossOfEffectiveness {
+                motor: m,
+                t,
+                fraction,
+            } => {
+                let f = finite(&field("fraction"), fraction)?;
+                if !(0.0..=1.0).contains(&f) {
+                    return Err(invalid(&field("fraction"), f, "must be within [0, 1]"));
+                }
+                Fault::LossOfEffectiveness {
+                    motor: motor(m)?,
+                    fraction: f,
+                    t0: non_negative(&field("t"), t)?,
+                }
+            }
+            RawFault::Stuck { motor: m, t, speed } => {
+                let v = non_negative(&field("speed"), speed)?;
+                if v > params.omega_max {
+                    return Err(invalid(
+                        &field("speed"),
+                        v,
+                        &format!("must be <= vehicle.omega_max ({})", params.omega_max),
+                    ));
+                }
+                Fault::Stuck {
+                    motor: motor(m)?,
+                    speed: v,
+                    t0: non_negative(&field("t"), t)?,
+                }
+            }
+            RawFault::ThrustBias { t, bias } => Fault::ThrustBias {
+                bias: finite(&field("bias"), bias)?,
+                t0: non_negative(&field("t"), t)?,
+            },
+        })
+    }
+}
+
+impl RawMismatch {
+    fn validate(self, nominal: &Params<f64>) -> Result<Params<f64>, ScenarioError> {
+        let mass = positive("model_mismatch.mass", self.mass.unwrap_or(1.0))?;
+        let inertia = positive("model_mismatch.inertia", self.inertia.unwrap_or(1.0))?;
+        let drag = positive("model_mismatch.drag", self.drag.unwrap_or(1.0))?;
+        let mut p = *nominal;
+        p.mass *= mass;
+        p.ix *= inertia;
+        p.iy *= inertia;
+        p.iz *= inertia;
+        for k in [
+            &mut p.k_phi,
+            &mut p.k_theta,
+            &mut p.k_psi,
+            &mut p.k_x,
+            &mut p.k_y,
+            &mut p.k_z,
+        ] {
+            *k *= drag;
+        }
+        p.validate().map_err(|e| {
+            let value = p.get(e.field).unwrap_or(f64::NAN);
+            invalid(
+                &format!("model_mismatch (plant {})", e.field),
+                value,
+                &e.to_string(),
+            )
+        })?;
+        Ok(p)
+    }
+}
+
+impl RawSensors {
+    fn validate(self) -> Result<SensorSpec, ScenarioError> {
+        let std =
+            |name: &str, v: Option<f64>| non_negative(&format!("sensors.{name}"), v.unwrap_or(0.0));
+        let delay = self.delay_steps.unwrap_or(0);
+        if !(0..=MAX_DELAY_STEPS as i64).contains(&delay) {
+            return Err(invalid(
+                "sensors.delay_steps",
+                delay,
+                &format!("must be within 0..={MAX_DELAY_STEPS}"),
+            ));
+        }
+        Ok(SensorSpec {
+            position_std: std("position_std", self.position_std)?,
+            attitude_std: std("attitude_std", self.attitude_std)?,
+            velocity_std: std("velocity_std", self.velocity_std)?,
+            rates_std: std("rates_std", self.rates_std)?,
+            delay_steps: delay as usize,
         })
     }
 }

@@ -12,7 +12,7 @@ use clap::{Parser, Subcommand};
 use indicatif::ProgressBar;
 use quadsmc_sim::compare::{comparison, run_all, table};
 use quadsmc_sim::montecarlo::{self, parse_list, MonteCarlo};
-use quadsmc_sim::scenario::BUILT_IN;
+use quadsmc_sim::scenario::{BUILT_IN, ROBUSTNESS};
 use quadsmc_sim::{simulate, summarize, ControllerKind, Run, Scenario};
 
 #[derive(Parser)]
@@ -90,6 +90,15 @@ enum Command {
         /// Print the distribution as JSON.
         #[arg(long)]
         json: bool,
+    },
+    /// Fly all four controllers on each robustness scenario (paper,
+    /// paper-wind, paper-motor-fault, paper-heavy, paper-noisy, hover-gust)
+    /// and print status, settling time, RMS error, disturbance rejection and
+    /// chattering per controller and scenario.
+    Robustness {
+        /// Print a markdown table (as pasted in the README).
+        #[arg(long)]
+        markdown: bool,
     },
     /// List the built-in scenarios.
     Scenarios,
@@ -208,6 +217,74 @@ fn montecarlo(
     }
 }
 
+/// `quadsmc robustness`: the four controllers on every robustness scenario.
+fn robustness(markdown: bool) -> Result<(), Failure> {
+    let header = [
+        "scenario",
+        "controller",
+        "status",
+        "settling (5 %)",
+        "RMS error [m]",
+        "dist. rejection RMS [m]",
+        "chattering [-]",
+    ];
+    let mut rows: Vec<[String; 7]> = Vec::new();
+    for name in ROBUSTNESS {
+        let scenario = load(name, None)?;
+        let runs = run_all(&scenario);
+        let c = comparison(&scenario, &runs);
+        for kind in ControllerKind::ALL {
+            let Some(s) = c.controllers.get(kind.name()) else {
+                continue;
+            };
+            let status = match (s.diverged_at_s, s.divergence_reason) {
+                (Some(t), reason) => format!("diverged at {t:.2} s ({})", reason.unwrap_or("?")),
+                (None, _) => s.status.to_string(),
+            };
+            rows.push([
+                name.to_string(),
+                kind.name().to_string(),
+                status,
+                s.settling_time_s
+                    .map_or_else(|| "never".to_string(), |v| format!("{v:.2} s")),
+                format!("{:.4}", s.rms_position_error_m),
+                format!("{:.4}", s.disturbance_rejection_rms_m),
+                format!("{:.4}", s.chattering_index),
+            ]);
+        }
+    }
+    if markdown {
+        println!("| {} |", header.join(" | "));
+        println!("|{}", "---|".repeat(header.len()));
+        for r in &rows {
+            println!("| {} |", r.join(" | "));
+        }
+    } else {
+        let widths: Vec<usize> = (0..header.len())
+            .map(|i| {
+                rows.iter()
+                    .filter_map(|r| r.get(i).map(String::len))
+                    .chain(header.get(i).map(|h| h.len()))
+                    .max()
+                    .unwrap_or(0)
+            })
+            .collect();
+        let line = |cells: Vec<&str>| {
+            cells
+                .iter()
+                .zip(&widths)
+                .map(|(c, w)| format!("{c:<w$}"))
+                .collect::<Vec<_>>()
+                .join("  ")
+        };
+        println!("{}", line(header.to_vec()));
+        for r in &rows {
+            println!("{}", line(r.iter().map(String::as_str).collect()));
+        }
+    }
+    Ok(())
+}
+
 fn dispatch(command: Command) -> Result<(), Failure> {
     match command {
         Command::Run {
@@ -299,6 +376,7 @@ fn dispatch(command: Command) -> Result<(), Failure> {
         } => montecarlo(
             &scenario, runs, controller, vary, seed, threads, duration, out, json,
         ),
+        Command::Robustness { markdown } => robustness(markdown),
         Command::Scenarios => {
             for (name, text) in BUILT_IN {
                 let description = Scenario::from_toml(text)

@@ -1,0 +1,103 @@
+//! Robustness options of the adaptive laws, beside projection: leakage
+//! (σ-modification) and a dead zone. Every adaptive estimate of PC (d̂, Δ̂,
+//! â, μ̂) and ASMC (k̂) goes through one shared step (`AdaptStep::advance`).
+//!
+//! For an estimate θ̂ with nominal law θ̂̇ = ρ (ρ the controller's printed
+//! law, e.g. ρ = β·s for Δ̂) and initial value θ̂₀ (the controller's model):
+//!
+//! ```text
+//! σ-modification:  θ̂̇ = ρ − σ·(θ̂ − θ̂₀)         (leakage toward θ̂₀)
+//! dead zone:       θ̂̇ = 0   while |s| < δ       (s the channel's surface)
+//! ```
+//!
+//! One step of `dt` integrates the leak exactly and the law by Euler:
+//!
+//! ```text
+//! θ̂(k+1) = θ̂₀ + (θ̂(k) − θ̂₀)·e^{−σ·dt} + ρ·dt
+//! ```
+//!
+//! so with ρ ≡ 0 the estimate returns to θ̂₀ as e^{−σt} for any dt (no
+//! step-size limit as with an Euler leak, which overshoots for σ·dt > 2).
+//! With [`Leakage::None`] the step is θ̂ + ρ·dt, bit for bit the law
+//! without this module; with δ = 0 the dead zone is off (|s| < 0 never
+//! holds). Inside the dead zone neither the law nor the leak acts: the
+//! estimate is frozen. Projection (clamping into the box) follows the step.
+//!
+//! σ trades a bias (the estimate no longer converges to the true value
+//! when ρ does not vanish on average) for boundedness without a box; the
+//! dead zone stops the slow drift that measurement noise in s causes
+//! (θ̂̇ ∝ s averages to a nonzero value with noise correlated with the
+//! regressor), at the cost of a residual |s| up to δ.
+
+use crate::Real;
+
+/// Leakage of an adaptive law toward its initial value.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum Leakage<T> {
+    /// The printed law, no leakage (the default).
+    #[default]
+    None,
+    /// σ-modification θ̂̇ = ρ − σ·(θ̂ − θ̂₀), σ ≥ 0 in 1/s. A σ that is not
+    /// finite or not positive acts as no leakage.
+    Sigma(T),
+}
+
+/// The prepared robustness options of one control step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct AdaptStep<T: Real> {
+    dt: T,
+    /// e^{−σ·dt}, `None` without leakage.
+    decay: Option<T>,
+    /// δ; 0 (or NaN) is off.
+    dead_zone: T,
+}
+
+impl<T: Real> AdaptStep<T> {
+    /// The options for a step of `dt`.
+    pub(crate) fn new(leakage: Leakage<T>, dead_zone: T, dt: T) -> Self {
+        let decay = match leakage {
+            Leakage::Sigma(sigma) if sigma.is_finite() && sigma > T::zero() => {
+                Some((-sigma * dt).el_exp())
+            }
+            _ => None,
+        };
+        Self {
+            dt,
+            decay,
+            dead_zone,
+        }
+    }
+
+    /// The step's dt.
+    #[inline]
+    pub(crate) fn dt(&self) -> T {
+        self.dt
+    }
+
+    /// False while the channel's surface `s` is inside the dead zone
+    /// |s| < δ (adaptation off).
+    #[inline]
+    // Negated on purpose: a NaN δ (or s) leaves adaptation on, as without
+    // a dead zone.
+    #[allow(clippy::neg_cmp_op_on_partial_ord)]
+    pub(crate) fn active(&self, s: T) -> bool {
+        !(s.abs() < self.dead_zone)
+    }
+
+    /// One step of θ̂ with law `rate` and initial value `initial` (see the
+    /// module documentation); the caller checks [`Self::active`] first.
+    #[inline]
+    pub(crate) fn advance(&self, value: T, rate: T, initial: T) -> T {
+        match self.decay {
+            None => value + rate * self.dt,
+            Some(k) => initial + (value - initial) * k + rate * self.dt,
+        }
+    }
+}
+
+/// 0, the serde default of a dead zone (off).
+#[cfg(feature = "serde")]
+pub(crate) fn zero<T: Real>() -> T {
+    T::zero()
+}

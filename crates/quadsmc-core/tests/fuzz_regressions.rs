@@ -1,0 +1,132 @@
+//! Every input the fuzzer (`fuzz/`, `make fuzz`) found to break a property
+//! of the core, kept as a test, and the edge of the fix.
+#![allow(clippy::indexing_slicing, clippy::unwrap_used)]
+
+use nalgebra::{SVector, Vector3};
+use quadsmc_core::controller::{inputs_usable, MAX_DT, MAX_INPUT_MAGNITUDE};
+use quadsmc_core::{
+    Asmc, Bsmc, ControlOutput, Controller, Params, PcMode, ProposedController, Real, Reference,
+    Sbc, State,
+};
+
+fn c<T: Real>(x: f64) -> T {
+    nalgebra::convert(x)
+}
+
+fn split<T: Real>(v: &[f64; 28]) -> (State<T>, Reference<T>, T) {
+    let state = State::from_vector(&SVector::<T, 12>::from_fn(|i, _| c(v[i])));
+    let r = |i: usize| Vector3::new(c(v[i]), c(v[i + 1]), c(v[i + 2]));
+    let reference = Reference {
+        pos: r(12),
+        vel: r(15),
+        acc: r(18),
+        jerk: r(21),
+        yaw: c(v[24]),
+        yaw_rate: c(v[25]),
+        yaw_acc: c(v[26]),
+    };
+    (state, reference, c(v[27]))
+}
+
+fn finite<T: Real>(out: &ControlOutput<T>) -> bool {
+    out.inputs.iter().all(|v| v.is_finite())
+        && out.attitude_ref.iter().all(|v| v.is_finite())
+        && out.attitude_rate_ref.iter().all(|v| v.is_finite())
+        && out.s_pos.iter().all(|v| v.is_finite())
+        && out.s_att.iter().all(|v| v.is_finite())
+        && out.estimates.iter().all(|v| v.is_finite())
+}
+
+/// fuzz/artifacts/controller_update/crash-b51bfb38…: ASMC in f32 with
+/// finite components near −1.36·10²³ gave NaN u1..u3 (e² overflows f32).
+/// Fixed by bounding usable inputs at `MAX_INPUT_MAGNITUDE`: the safe
+/// output now.
+#[test]
+fn huge_finite_state_gives_the_safe_output_in_f32() {
+    let big = -1.357_078_412_698_828_7e23;
+    let tiny = -5.060_286_218_930_274e-35;
+    let v = [
+        big,
+        big,
+        big,
+        big,
+        big,
+        5.408_929_395_684_399e-39,
+        big,
+        big,
+        -7.481_712_172_156_178e-35,
+        -9.334_580_482_032_616e-16,
+        tiny,
+        tiny,
+        tiny,
+        tiny,
+        1.400_934_126_724_092_6e-40,
+        big,
+        big,
+        -5.074_299_741_672_133e-35,
+        tiny,
+        tiny,
+        tiny,
+        tiny,
+        -3.778_068_826_681_184e22,
+        big,
+        big,
+        -5.060_340_746_256_118e-35,
+        tiny,
+        8.643_621_738_658_524e-30,
+    ];
+    let p = Params::<f32>::paper();
+    let (s, r, dt) = split::<f32>(&v);
+    assert!(!inputs_usable(&s, &r, dt));
+    let mut asmc = Asmc::paper(&p);
+    let before = asmc;
+    let out = asmc.update(0.0, &s, &r, dt);
+    assert_eq!(out, ControlOutput::safe(p.mass * p.g, before.estimates()));
+    assert_eq!(asmc, before);
+}
+
+/// Every controller, in f32 and f64, at the edge of the usable range
+/// (every component ±`MAX_INPUT_MAGNITUDE`, in every sign pattern drawn
+/// below, and dt = `MAX_DT`): finite output.
+fn edge<T: Real>() {
+    let p = Params::<T>::paper();
+    let m = MAX_INPUT_MAGNITUDE;
+    for pattern in 0u32..64 {
+        let mut v = [0.0; 28];
+        for (i, slot) in v.iter_mut().enumerate().take(27) {
+            let bit = (pattern.wrapping_mul(2_654_435_761) >> (i % 31)) & 1;
+            *slot = if bit == 1 { m } else { -m };
+        }
+        for dt in [MAX_DT, 1e-3, 1e-9] {
+            v[27] = dt;
+            let (s, r, dt) = split::<T>(&v);
+            assert!(inputs_usable(&s, &r, dt));
+            let t = T::zero();
+            let mut pc = ProposedController::paper(&p, PcMode::Robust);
+            let mut sbc = Sbc::paper(&p);
+            let mut bsmc = Bsmc::paper(&p);
+            let mut asmc = Asmc::paper(&p);
+            for _ in 0..3 {
+                let outs = [
+                    pc.update(t, &s, &r, dt),
+                    sbc.update(t, &s, &r, dt),
+                    bsmc.update(t, &s, &r, dt),
+                    asmc.update(t, &s, &r, dt),
+                ];
+                for (k, out) in outs.iter().enumerate() {
+                    assert!(finite(out), "controller {k}, pattern {pattern}: {out:?}");
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn the_edge_of_the_usable_range_gives_finite_output_f32() {
+    edge::<f32>();
+}
+
+#[test]
+fn the_edge_of_the_usable_range_gives_finite_output_f64() {
+    edge::<f64>();
+}
