@@ -139,3 +139,20 @@ def test_errors_are_typed_and_name_the_field():
     with pytest.raises(quadsmc.ScenarioError, match=r"field `controller.pc.c_att`"):
         quadsmc.Sbc(gains={"c_att": [1.0, 2.0]})
     assert issubclass(quadsmc.ScenarioError, quadsmc.QuadsmcError)
+
+
+@pytest.mark.parametrize(
+    "overrides, message",
+    [
+        ({"colour": "red"}, r"unknown field `colour`"),
+        ({"duration": "long"}, r"field `duration` = 'long': must be a number"),
+        ({"vehicle": {"ix": "heavy"}}, r"field `vehicle.ix`: invalid type: string \"heavy\""),
+        ({"vehicle": {"mass": -2.0}}, r"field `vehicle.mass` = -2: parameter `mass` must be > 0"),
+        ({"control_rate": 0.0}, r"field `control_rate` = 0: must be > 0"),
+        ({"duration": -1.0}, r"field `duration` = -1: must be a finite number > 0"),
+        ({"initial": {"position": [0.0, float("nan"), 0.0]}}, r"field `initial.position\[1\]` = NaN: must be finite"),
+    ],
+)
+def test_every_malformed_scenario_names_the_field_and_value(overrides, message):
+    with pytest.raises(quadsmc.ScenarioError, match=message):
+        quadsmc.simulate("paper", "pc", **overrides)

@@ -7,6 +7,7 @@ the same code that runs in the CLI and on the microcontroller.
 from __future__ import annotations
 
 import json
+import math
 import os
 import tomllib
 from dataclasses import dataclass, field
@@ -73,11 +74,30 @@ def _merge(base: dict, overrides: Mapping) -> dict:
     return out
 
 
+def _to_json(value: Any) -> str:
+    """JSON for the Rust side. JSON has no NaN or infinity, so a non-finite
+    number is reported here, with its field path, as the Rust side words it."""
+
+    def check(v: Any, path: str) -> None:
+        if isinstance(v, float) and not math.isfinite(v):
+            shown = "NaN" if math.isnan(v) else ("inf" if v > 0 else "-inf")
+            raise ScenarioError(f"field `{path}` = {shown}: must be finite")
+        if isinstance(v, Mapping):
+            for k, item in v.items():
+                check(item, f"{path}.{k}" if path else str(k))
+        elif isinstance(v, (list, tuple)):
+            for i, item in enumerate(v):
+                check(item, f"{path}[{i}]")
+
+    check(value, "")
+    return json.dumps(value)
+
+
 def _source(scenario: str | os.PathLike | Mapping, overrides: Mapping) -> tuple[str, bool]:
     """(text, is_json) for the Rust side: a built-in name or a path as is, a
     dict (or any scenario with overrides) as JSON."""
     if isinstance(scenario, Mapping):
-        return json.dumps(_merge(dict(scenario), overrides)), True
+        return _to_json(_merge(dict(scenario), overrides)), True
     if not isinstance(scenario, (str, os.PathLike)):
         raise ScenarioError(f"scenario: {scenario!r} is not a name, a path or a dict")
     name = os.fspath(scenario)
@@ -94,7 +114,7 @@ def _source(scenario: str | os.PathLike | Mapping, overrides: Mapping) -> tuple[
         base = tomllib.loads(text)
     except tomllib.TOMLDecodeError as e:
         raise ScenarioError(f"field `.`: {e}") from None
-    return json.dumps(_merge(base, overrides)), True
+    return _to_json(_merge(base, overrides)), True
 
 
 def simulate(scenario: str | os.PathLike | Mapping = "paper", controller: str | None = "pc",
@@ -102,6 +122,8 @@ def simulate(scenario: str | os.PathLike | Mapping = "paper", controller: str | 
     """Fly a scenario (built-in name, TOML path, or a dict with the TOML
     schema) with one controller. Keyword overrides replace top-level keys of
     the scenario (tables are merged), e.g. ``vehicle={"mass": 2.5}``."""
+    if duration is not None and (isinstance(duration, bool) or not isinstance(duration, (int, float))):
+        raise ScenarioError(f"field `duration` = {duration!r}: must be a number")
     source, is_json = _source(scenario, overrides)
     return _result(_quadsmc._simulate(source, is_json, controller, duration))
 
