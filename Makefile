@@ -83,7 +83,8 @@ FUZZ_TARGETS := controller_update scenario_parse
 fuzz:
 	cargo +nightly --version >/dev/null
 	cargo +nightly fuzz --version >/dev/null 2>&1 || cargo install cargo-fuzz --locked
-	mkdir -p fuzz/corpus/scenario_parse && cp scenarios/*.toml fuzz/corpus/scenario_parse/
+	mkdir -p $(addprefix fuzz/corpus/,$(FUZZ_TARGETS))
+	cp scenarios/*.toml fuzz/corpus/scenario_parse/
 	for t in $(FUZZ_TARGETS); do \
 	  cargo +nightly fuzz run $$t -O fuzz/corpus/$$t -- -max_total_time=$(FUZZ_SECONDS) || exit 1; \
 	done
