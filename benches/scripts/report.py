@@ -36,6 +36,8 @@ one sitting (medians):
 | one sin/cos per angle in the plant, tan(tilt_max) once per controller, the filter's e^(−ωh) cached, Δ once per RK4 stage time | 9.3 ms | 127 ns |
 | metric signals preallocated, Δ for the trace only on logged steps | 8.6 ms | 127 ns |
 | Python: the trace handed to numpy without a copy (`simulate` 26 → 13.6 ms) | — | — |
+| every `Result` array a view into the one trace array (Python `simulate` 13.0 → 11.1 ms: 1.23× → 1.04× the Rust run plus metrics) | — | — |
+| f32-native math for the firmware, and the input range check the fuzzer asked for (PC f32 89 → 103 ns) | 8.5 ms | 131 ns |
 """
 
 
