@@ -47,6 +47,8 @@ pub enum Leakage<T> {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct AdaptStep<T: Real> {
     dt: T,
+    /// 1/dt, so the laws multiply rather than divide on their path.
+    inv_dt: T,
     /// e^{−σ·dt}, `None` without leakage.
     decay: Option<T>,
     /// δ; 0 (or NaN) is off.
@@ -64,15 +66,16 @@ impl<T: Real> AdaptStep<T> {
         };
         Self {
             dt,
+            inv_dt: T::one() / dt,
             decay,
             dead_zone,
         }
     }
 
-    /// The step's dt.
+    /// The mean rate over the step of an estimate that moved by `change`.
     #[inline]
-    pub(crate) fn dt(&self) -> T {
-        self.dt
+    pub(crate) fn rate(&self, change: T) -> T {
+        change * self.inv_dt
     }
 
     /// False while the channel's surface `s` is inside the dead zone

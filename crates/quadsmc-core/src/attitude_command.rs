@@ -98,18 +98,19 @@ impl<T: Real> PreparedLimits<T> {
         let limits = &self.limits;
         let uz = force.z.clamp(limits.thrust_min, limits.thrust_max);
         let mut thrust_limited = uz != force.z;
+        // The limit test in squares: the square roots are taken only when
+        // h is shortened, off the common path.
         let tilt_room = uz * self.tan_tilt_max;
-        let thrust_room = (limits.thrust_max * limits.thrust_max - uz * uz)
-            .max(T::zero())
-            .sqrt();
-        let h_max = tilt_room.min(thrust_room);
+        let thrust_room_sq = (limits.thrust_max * limits.thrust_max - uz * uz).max(T::zero());
+        let tilt_room_sq = tilt_room * tilt_room;
         let h = Vector2::new(force.x, force.y);
-        let norm = h.norm();
+        let norm_sq = h.norm_squared();
         let mut tilt_limited = false;
-        let h = if norm > h_max {
-            tilt_limited = tilt_room <= thrust_room;
-            thrust_limited |= thrust_room < tilt_room;
-            h * (h_max / norm)
+        let h = if norm_sq > tilt_room_sq.min(thrust_room_sq) {
+            tilt_limited = tilt_room_sq <= thrust_room_sq;
+            thrust_limited |= !tilt_limited;
+            let h_max = tilt_room.min(thrust_room_sq.sqrt());
+            h * (h_max / norm_sq.sqrt())
         } else {
             h
         };
@@ -118,7 +119,7 @@ impl<T: Real> PreparedLimits<T> {
         let along = c_psi * h.x + s_psi * h.y;
         let tilt_plane = (along * along + uz * uz).sqrt();
         AttitudeCommand {
-            thrust: (across * across + tilt_plane * tilt_plane).sqrt(),
+            thrust: (h.norm_squared() + uz * uz).sqrt(),
             roll: math::atan2(across, tilt_plane),
             pitch: math::atan2(along, uz),
             tilt_limited,

@@ -1,7 +1,13 @@
 //! The elementary functions the core calls, per precision.
 //!
-//! * **f64** calls nalgebra's `RealField` methods (std or the `libm` crate):
-//!   host results in double precision are exactly those of the platform.
+//! * **f64** uses this crate's kernels for `sin`, `cos`, `sin_cos`, `atan`
+//!   and `atan2` ([`f64_native`]: polynomials fitted by
+//!   `scripts/fit_f64_kernels.py`, Cody–Waite reduction, Estrin
+//!   evaluation), and nalgebra's `RealField` methods (std or the `libm`
+//!   crate) for `tan`, `asin`, `exp` and for sin/cos of |x| > 10⁵. The
+//!   kernels are within one ulp of glibc's correctly rounded functions
+//!   (table below) at about half their instructions; sin/cos and
+//!   atan2 were 40 % of a PC step and most of the plant's derivative.
 //! * **f32** uses the f32-native minimax polynomials below (Cephes' `sinf`,
 //!   `cosf`, `tanf`, `atanf`, `asinf`, `expf` coefficients with Cody–Waite
 //!   range reduction), on every target. The `libm` crate's f32 kernels
@@ -23,6 +29,17 @@
 //! | `asin` | \[−1, 1\] | 2.5e-7 |
 //! | `exp` | \[−87, 88\] | 3e-7 · eˣ (relative) |
 //!
+//! The f64 kernels against glibc's `std` functions, by dense and random
+//! sweeps in `tests/math_f64.rs` (measured maxima equal the bounds):
+//!
+//! | function | domain | bound |
+//! |---|---|---|
+//! | `sin`, `cos`, `sin_cos` | \|x\| ≤ π/4 | 1 ulp |
+//! | `sin`, `cos`, `sin_cos` | \|x\| ≤ 10⁵ | 1.1e-16 absolute (one ulp of values in [½, 1)) |
+//! | `sin`, `cos`, `sin_cos` | \|x\| > 10⁵, ±∞, NaN | the platform's, bit for bit |
+//! | `atan` | all x | 1 ulp |
+//! | `atan2` | all (y, x), IEEE signed zeros and infinities | 1 ulp |
+//!
 //! Outside those domains the functions stay total (no panic): NaN in, NaN
 //! out; `asin` of \|x\| > 1 is NaN; `exp` saturates to +∞ / 0.
 //! `sqrt` is not listed: the f32 square root is native everywhere (the FPU's
@@ -34,6 +51,16 @@
 pub trait Elementary: Sized + Copy {
     /// (sin x, cos x).
     fn el_sin_cos(self) -> (Self, Self);
+    /// sin x (by default the first of [`Elementary::el_sin_cos`]).
+    #[inline]
+    fn el_sin(self) -> Self {
+        self.el_sin_cos().0
+    }
+    /// cos x (by default the second of [`Elementary::el_sin_cos`]).
+    #[inline]
+    fn el_cos(self) -> Self {
+        self.el_sin_cos().1
+    }
     /// tan x.
     fn el_tan(self) -> Self;
     /// atan x.
@@ -49,7 +76,15 @@ pub trait Elementary: Sized + Copy {
 impl Elementary for f64 {
     #[inline]
     fn el_sin_cos(self) -> (Self, Self) {
-        nalgebra::ComplexField::sin_cos(self)
+        f64_native::sin_cos(self)
+    }
+    #[inline]
+    fn el_sin(self) -> Self {
+        f64_native::sin(self)
+    }
+    #[inline]
+    fn el_cos(self) -> Self {
+        f64_native::cos(self)
     }
     #[inline]
     fn el_tan(self) -> Self {
@@ -57,11 +92,11 @@ impl Elementary for f64 {
     }
     #[inline]
     fn el_atan(self) -> Self {
-        nalgebra::ComplexField::atan(self)
+        f64_native::atan(self)
     }
     #[inline]
     fn el_atan2(self, x: Self) -> Self {
-        nalgebra::RealField::atan2(self, x)
+        f64_native::atan2(self, x)
     }
     #[inline]
     fn el_asin(self) -> Self {
@@ -108,12 +143,12 @@ pub fn sin_cos<T: Elementary>(x: T) -> (T, T) {
 /// sin x in the working precision.
 #[inline]
 pub fn sin<T: Elementary>(x: T) -> T {
-    x.el_sin_cos().0
+    x.el_sin()
 }
 /// cos x in the working precision.
 #[inline]
 pub fn cos<T: Elementary>(x: T) -> T {
-    x.el_sin_cos().1
+    x.el_cos()
 }
 /// tan x in the working precision.
 #[inline]
@@ -367,5 +402,278 @@ pub mod f32_native {
             + r
             + 1.0;
         scale(p, n)
+    }
+}
+
+/// The f64 kernels: polynomials fitted for this crate
+/// (`scripts/fit_f64_kernels.py` prints the constants below) with
+/// Cody–Waite argument reduction. About half the instructions of glibc's
+/// correctly rounded `sincos` and `atan2`, within 1 ulp of them (bounds in
+/// the module documentation); no table, and no branch on data except the
+/// range reduction.
+// The π parts the script prints equal core's consts; written out beside
+// their remainders they show the split.
+#[allow(
+    clippy::excessive_precision,
+    clippy::unreadable_literal,
+    clippy::approx_constant
+)]
+pub mod f64_native {
+    /// S(z), lowest degree first: sin r = r + r·z·S(z) on |r| ≤ π/4.
+    const SIN: [f64; 7] = [
+        -0.16666666666666666,
+        0.008333333333333331,
+        -0.00019841269841265065,
+        2.7557319219339167e-06,
+        -2.5052106232447578e-08,
+        1.6058531618986147e-10,
+        -7.586697117706918e-13,
+    ];
+
+    /// C(z), lowest degree first: cos r = 1 − z/2 + z²·C(z) on |r| ≤ π/4.
+    const COS: [f64; 6] = [
+        0.041666666666666664,
+        -0.0013888888888887398,
+        2.480158729876569e-05,
+        -2.7557317271729793e-07,
+        2.08761462684032e-09,
+        -1.1382632425521717e-11,
+    ];
+
+    /// A(z), lowest degree first: atan t = t + t·z·A(z) on |t| ≤ 7/16.
+    const ATAN: [f64; 12] = [
+        -0.3333333333333333,
+        0.1999999999999941,
+        -0.14285714285566806,
+        0.11111111096645038,
+        -0.09090908355602592,
+        0.07692285554889286,
+        -0.06666241923359964,
+        0.05876946456755061,
+        -0.05216679739313656,
+        0.04492259293193656,
+        -0.033128134256069586,
+        0.014773184616983806,
+    ];
+
+    /// π/2 = PIO2_1 + PIO2_2 + PIO2_3 (33, 33 and 53 significant bits).
+    const PIO2_1: f64 = 1.5707963267341256;
+    const PIO2_2: f64 = 6.077100506303966e-11;
+    const PIO2_3: f64 = 2.0222662487959506e-21;
+
+    /// atan(1/2) = ATAN_HALF_HI + ATAN_HALF_LO.
+    const ATAN_HALF_HI: f64 = 0.4636476090008061;
+    const ATAN_HALF_LO: f64 = 2.2698777452961687e-17;
+
+    /// π/4 = PIO4_HI + PIO4_LO.
+    const PIO4_HI: f64 = 0.7853981633974483;
+    const PIO4_LO: f64 = 3.061616997868383e-17;
+
+    /// atan(3/2) = ATAN_THREE_HALVES_HI + ATAN_THREE_HALVES_LO.
+    const ATAN_THREE_HALVES_HI: f64 = 0.982793723247329;
+    const ATAN_THREE_HALVES_LO: f64 = 1.3903311031230998e-17;
+
+    /// π/2 = PIO2_HI + PIO2_LO.
+    const PIO2_HI: f64 = 1.5707963267948966;
+    const PIO2_LO: f64 = 6.123233995736766e-17;
+
+    /// π = PI_HI + PI_LO.
+    const PI_HI: f64 = 3.141592653589793;
+    const PI_LO: f64 = 1.2246467991473532e-16;
+
+    /// Above this |x| sin and cos fall back to the platform's functions
+    /// (the three-part π/2 is exact for multiples up to 2²⁰).
+    const REDUCTION_LIMIT: f64 = 1.0e5;
+    /// 1.5·2⁵²: adding and subtracting it rounds a |v| < 2⁵¹ to an integer.
+    const ROUNDER: f64 = 6_755_399_441_055_744.0;
+
+    // The polynomials are evaluated by Estrin's scheme: pairs c_i + c_{i+1}·z
+    // combined with z², z⁴, z⁸. The chains are a third as long as Horner's
+    // rule, and the control step, one long dependency chain, waits on them.
+
+    /// sin r on |r| ≤ π/4 (plus the reduction's slack): r + r·z·S(z).
+    #[inline(always)]
+    fn sin_kernel(r: f64, z: f64) -> f64 {
+        let [c0, c1, c2, c3, c4, c5, c6] = SIN;
+        let (z2, z4) = (z * z, z * z * (z * z));
+        let s = (c0 + c1 * z) + z2 * (c2 + c3 * z) + z4 * ((c4 + c5 * z) + z2 * c6);
+        r + r * z * s
+    }
+
+    /// cos r on |r| ≤ π/4: 1 − z/2 rounded, plus what that rounding lost,
+    /// plus z²·C(z).
+    #[inline(always)]
+    fn cos_kernel(z: f64) -> f64 {
+        let [c0, c1, c2, c3, c4, c5] = COS;
+        let (z2, z4) = (z * z, z * z * (z * z));
+        let c = (c0 + c1 * z) + z2 * (c2 + c3 * z) + z4 * (c4 + c5 * z);
+        let hz = 0.5 * z;
+        let w = 1.0 - hz;
+        w + (((1.0 - w) - hz) + z2 * c)
+    }
+
+    /// A(z) of atan t = t + t·z·A(z) on |t| ≤ 7/16.
+    #[inline(always)]
+    fn atan_poly(z: f64) -> f64 {
+        let [c0, c1, c2, c3, c4, c5, c6, c7, c8, c9, c10, c11] = ATAN;
+        let z2 = z * z;
+        let z4 = z2 * z2;
+        let z8 = z4 * z4;
+        let low = (c0 + c1 * z) + z2 * (c2 + c3 * z);
+        let mid = (c4 + c5 * z) + z2 * (c6 + c7 * z);
+        let high = (c8 + c9 * z) + z2 * (c10 + c11 * z);
+        (low + z4 * mid) + z8 * high
+    }
+
+    /// Whether |x| ≤ [`REDUCTION_LIMIT`] (false for NaN and ±∞).
+    #[inline(always)]
+    fn reducible(x: f64) -> bool {
+        x.abs() <= REDUCTION_LIMIT
+    }
+
+    /// x = k·π/2 + r with |r| ≤ π/4, for |x| ≤ [`REDUCTION_LIMIT`]; on the
+    /// primary range k = 0 and r = x exactly, without the reduction.
+    #[inline(always)]
+    fn reduce(x: f64) -> (i64, f64) {
+        if x.abs() <= core::f64::consts::FRAC_PI_4 {
+            return (0, x);
+        }
+        let k = (x * core::f64::consts::FRAC_2_PI + ROUNDER) - ROUNDER;
+        // k is an integer of magnitude below 2¹⁷: the cast is exact.
+        (k as i64, ((x - k * PIO2_1) - k * PIO2_2) - k * PIO2_3)
+    }
+
+    /// (sin x, cos x).
+    #[inline]
+    pub fn sin_cos(x: f64) -> (f64, f64) {
+        if !reducible(x) {
+            return nalgebra::ComplexField::sin_cos(x);
+        }
+        let (k, r) = reduce(x);
+        let z = r * r;
+        let (s, c) = (sin_kernel(r, z), cos_kernel(z));
+        match k & 3 {
+            0 => (s, c),
+            1 => (c, -s),
+            2 => (-s, -c),
+            _ => (-c, s),
+        }
+    }
+
+    /// sin x: the one kernel its quadrant needs; equal to `sin_cos(x).0`.
+    #[inline]
+    pub fn sin(x: f64) -> f64 {
+        if !reducible(x) {
+            return nalgebra::ComplexField::sin(x);
+        }
+        let (k, r) = reduce(x);
+        let z = r * r;
+        let v = if k & 1 == 0 {
+            sin_kernel(r, z)
+        } else {
+            cos_kernel(z)
+        };
+        if k & 2 == 0 {
+            v
+        } else {
+            -v
+        }
+    }
+
+    /// cos x: the one kernel its quadrant needs; equal to `sin_cos(x).1`.
+    #[inline]
+    pub fn cos(x: f64) -> f64 {
+        if !reducible(x) {
+            return nalgebra::ComplexField::cos(x);
+        }
+        let (k, r) = reduce(x);
+        let z = r * r;
+        let v = if k & 1 == 0 {
+            cos_kernel(z)
+        } else {
+            sin_kernel(r, z)
+        };
+        if (k + 1) & 2 == 0 {
+            v
+        } else {
+            -v
+        }
+    }
+
+    /// atan a for a ≥ 0 (or +∞), reduced to |t| ≤ 7/16 by
+    /// atan a = atan c + atan((a − c)/(1 + a·c)) with c = 1/2, 1 or 3/2
+    /// (the numerator is exact on each interval), or
+    /// atan a = π/2 − atan(1/a) above 39/16.
+    #[inline(always)]
+    fn atan_non_negative(a: f64) -> f64 {
+        let (hi, lo, t) = if a < 0.4375 {
+            (0.0, 0.0, a)
+        } else if a < 0.6875 {
+            (ATAN_HALF_HI, ATAN_HALF_LO, (2.0 * a - 1.0) / (2.0 + a))
+        } else if a < 1.1875 {
+            (PIO4_HI, PIO4_LO, (a - 1.0) / (a + 1.0))
+        } else if a < 2.4375 {
+            (
+                ATAN_THREE_HALVES_HI,
+                ATAN_THREE_HALVES_LO,
+                (a - 1.5) / (1.0 + 1.5 * a),
+            )
+        } else {
+            (PIO2_HI, PIO2_LO, -1.0 / a)
+        };
+        let z = t * t;
+        hi + (lo + (t + t * z * atan_poly(z)))
+    }
+
+    /// atan x.
+    #[inline]
+    pub fn atan(x: f64) -> f64 {
+        if x.is_nan() {
+            return x;
+        }
+        let y = atan_non_negative(x.abs());
+        if x.is_sign_negative() {
+            -y
+        } else {
+            y
+        }
+    }
+
+    /// atan2(y, x), the angle of the point (x, y) in [−π, π], with the
+    /// IEEE special cases of signed zeros and infinities.
+    #[inline]
+    pub fn atan2(y: f64, x: f64) -> f64 {
+        if x.is_nan() || y.is_nan() {
+            return f64::NAN;
+        }
+        let neg_y = y.is_sign_negative();
+        let signed = |v: f64| if neg_y { -v } else { v };
+        if y == 0.0 {
+            // ±0 for x > +0 or x = +0, ±π for x < 0 or x = −0.
+            return if x.is_sign_negative() {
+                signed(PI_HI)
+            } else {
+                y
+            };
+        }
+        if x == 0.0 || (y.is_infinite() && x.is_finite()) {
+            return signed(PIO2_HI);
+        }
+        if x.is_infinite() {
+            let v = match (y.is_infinite(), x > 0.0) {
+                (true, true) => PIO4_HI,
+                (true, false) => 3.0 * PIO4_HI,
+                (false, true) => 0.0,
+                (false, false) => PI_HI,
+            };
+            return signed(v);
+        }
+        let first = atan_non_negative(y.abs() / x.abs());
+        let angle = if x > 0.0 {
+            first
+        } else {
+            (PI_HI - first) + PI_LO
+        };
+        signed(angle)
     }
 }

@@ -266,7 +266,6 @@ impl<T: Real> PositionChannel<T> {
         initial: &PositionChannel<T>,
         mu_max: Option<T>,
     ) -> (T, T) {
-        let dt = step.dt();
         let s_prev = x.e_dot + (lambda + self.mu_hat) * x.e;
         let mut mu = if step.active(s_prev) {
             step.advance(self.mu_hat, eta1 * x.e * x.e, initial.mu_hat)
@@ -276,7 +275,7 @@ impl<T: Real> PositionChannel<T> {
         if let Some(max) = mu_max {
             mu = mu.clamp(T::zero(), max);
         }
-        let mu_rate = (mu - self.mu_hat) / dt;
+        let mu_rate = step.rate(mu - self.mu_hat);
         self.mu_hat = mu;
         let slope = lambda + mu;
         let s = x.e_dot + slope * x.e;
@@ -564,24 +563,18 @@ impl<T: Real> Controller<T> for ProposedController<T> {
             return ControlOutput::safe(self.mass * self.g, self.estimates());
         }
         let robust = self.mode == PcMode::Robust;
-        let g = self.gains;
+        let g = &self.gains;
         let step = AdaptStep::new(self.bounds.leakage, self.bounds.dead_zone, dt);
-        let [init_x, init_y, init_z] = self.initial_pos;
-        let [init_roll, init_pitch, init_yaw] = self.initial_att;
+        let [init_x, init_y, init_z] = &self.initial_pos;
+        let [init_roll, init_pitch, init_yaw] = &self.initial_att;
 
         // Position loop: the force demand f = (uₓ, u_y, u_z).
         let [ex, ey, ez] = position_errors(state, reference);
         let mu_max = robust.then_some(self.bounds.mu_max);
         let (lp, cp, eta) = (g.lambda_pos, g.c_pos, g.eta);
-        let (vx, sx) = self
-            .x
-            .demand(&ex, lp.x, cp.x, eta.x, &step, &init_x, mu_max);
-        let (vy, sy) = self
-            .y
-            .demand(&ey, lp.y, cp.y, eta.x, &step, &init_y, mu_max);
-        let (vz, sz) = self
-            .z
-            .demand(&ez, lp.z, cp.z, eta.x, &step, &init_z, mu_max);
+        let (vx, sx) = self.x.demand(&ex, lp.x, cp.x, eta.x, &step, init_x, mu_max);
+        let (vy, sy) = self.y.demand(&ey, lp.y, cp.y, eta.x, &step, init_y, mu_max);
+        let (vz, sz) = self.z.demand(&ez, lp.z, cp.z, eta.x, &step, init_z, mu_max);
         let force = Vector3::new(vx, vy, vz + self.g) * self.mass;
         let cmd = if robust {
             self.limits.robust(&force, reference.yaw)
@@ -595,13 +588,13 @@ impl<T: Real> Controller<T> for ProposedController<T> {
         let vertical_saturated = robust && cmd.thrust_limited;
         if !lateral_saturated {
             self.x
-                .adapt(sx, ex.rate, eta.y, eta.z, &step, &init_x, pos_bounds);
+                .adapt(sx, ex.rate, eta.y, eta.z, &step, init_x, pos_bounds);
             self.y
-                .adapt(sy, ey.rate, eta.y, eta.z, &step, &init_y, pos_bounds);
+                .adapt(sy, ey.rate, eta.y, eta.z, &step, init_y, pos_bounds);
         }
         if !vertical_saturated {
             self.z
-                .adapt(sz, ez.rate, eta.y, eta.z, &step, &init_z, pos_bounds);
+                .adapt(sz, ez.rate, eta.y, eta.z, &step, init_z, pos_bounds);
         }
 
         // Attitude loop on the filtered roll/pitch commands and ψd.
@@ -637,7 +630,7 @@ impl<T: Real> Controller<T> for ProposedController<T> {
         let [roll_box, pitch_box, yaw_box] = &self.axis_bounds;
         let (u2, s_phi, sat_phi) = attitude_axis(
             &mut self.roll,
-            &init_roll,
+            init_roll,
             &roll,
             &g.gamma,
             &step,
@@ -645,7 +638,7 @@ impl<T: Real> Controller<T> for ProposedController<T> {
         );
         let (u3, s_theta, sat_theta) = attitude_axis(
             &mut self.pitch,
-            &init_pitch,
+            init_pitch,
             &pitch,
             &g.gamma,
             &step,
@@ -653,7 +646,7 @@ impl<T: Real> Controller<T> for ProposedController<T> {
         );
         let (u4, s_psi, sat_psi) = attitude_axis(
             &mut self.yaw,
-            &init_yaw,
+            init_yaw,
             &yaw,
             &g.gamma,
             &step,

@@ -185,17 +185,3 @@ fn exp_within_bound() {
     assert!(m::exp(-100.0) > 0.0 && m::exp(-100.0) < 1e-40);
     assert!(m::exp(f32::NAN).is_nan());
 }
-
-/// The f64 path is the platform's: bit-identical to std.
-#[test]
-fn f64_is_the_platform_math() {
-    use quadsmc_core::math;
-    for x in [-3.7_f64, -0.2, 0.0, 0.4, 1.3, 12.0] {
-        assert_eq!(math::sin_cos(x), x.sin_cos());
-        assert_eq!(math::tan(x), x.tan());
-        assert_eq!(math::atan(x), x.atan());
-        assert_eq!(math::atan2(x, 0.7), x.atan2(0.7));
-        assert_eq!(math::exp(x), x.exp());
-        assert_eq!(math::asin(x / 13.0), (x / 13.0).asin());
-    }
-}

@@ -57,6 +57,9 @@ fn the_loop_allocates_nothing_per_step() {
             duration: 4.0,
             ..paper.clone()
         };
+        // A first run absorbs any one-time lazy initialisation (seen once
+        // as a flaky count under a full workspace test run).
+        allocations_of_a_run(&short, kind);
         let (a, b) = (
             allocations_of_a_run(&short, kind),
             allocations_of_a_run(&long, kind),

@@ -1,0 +1,46 @@
+//! A loop for instruction-level profilers (callgrind, perf): PC's f64
+//! control step over the recorded paper inputs, `QUADSMC_PROFILE_ROUNDS`
+//! times (default 100). Prints the fastest and the median time per step
+//! over the rounds, a quick A/B figure on a noisy machine.
+
+use std::hint::black_box;
+use std::time::Instant;
+
+use quadsmc_benches::paper_inputs;
+use quadsmc_core::{Controller, Params, PcMode, ProposedController};
+
+fn main() {
+    let rounds: usize = std::env::var("QUADSMC_PROFILE_ROUNDS")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(100);
+    let inputs = paper_inputs::<f64>(1024);
+    let mut pc = ProposedController::paper(&Params::paper(), PcMode::Robust);
+    let mut per_step = Vec::with_capacity(rounds);
+    let mut sum = 0.0;
+    for _ in 0..rounds {
+        let start = Instant::now();
+        for x in &inputs {
+            let out = pc.update(
+                black_box(x.t),
+                black_box(&x.state),
+                black_box(&x.reference),
+                1e-3,
+            );
+            sum += out.inputs.x;
+        }
+        per_step.push(start.elapsed().as_secs_f64() * 1e9 / inputs.len() as f64);
+    }
+    per_step.sort_by(f64::total_cmp);
+    let at = |q: f64| {
+        per_step
+            .get((q * per_step.len() as f64) as usize)
+            .copied()
+            .unwrap_or(f64::NAN)
+    };
+    println!(
+        "PC f64 step: fastest {:.1} ns, median {:.1} ns over {rounds} rounds (checksum {sum:.3})",
+        at(0.0),
+        at(0.5)
+    );
+}
