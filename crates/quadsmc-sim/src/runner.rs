@@ -152,6 +152,25 @@ impl Sensors {
     }
 }
 
+/// The scenario's disturbance with its value at the step's start time
+/// already known: the runner evaluates Δ(t) once per step, for the trace
+/// and for the first RK4 stage.
+struct KnownAt<'a, D> {
+    base: &'a D,
+    t: f64,
+    value: Lumped<f64>,
+}
+
+impl<D: Disturbance<f64>> Disturbance<f64> for KnownAt<'_, D> {
+    fn delta(&self, t: f64) -> Lumped<f64> {
+        if t == self.t {
+            self.value
+        } else {
+            self.base.delta(t)
+        }
+    }
+}
+
 /// The scenario's disturbance plus a wind term held over the control period.
 struct WithWind<'a, D> {
     base: &'a D,
@@ -274,6 +293,7 @@ pub fn fly<C: Controller<f64>>(
             .as_mut()
             .map(|w| drag_disturbance(scenario.plant(), &w.step(dt)));
         last_estimates = out.estimates;
+        let delta_t = scenario.disturbance.delta(t);
 
         signals.t.push(t);
         signals.pos_error.push((state.pos - reference.pos).norm());
@@ -291,54 +311,54 @@ pub fn fly<C: Controller<f64>>(
         if k % scenario.log_every == 0 {
             row.clear();
             row.push(t);
-            row.extend(state.to_vector().iter());
-            row.extend(reference.pos.iter());
-            row.extend(out.attitude_ref.iter());
-            row.extend(reference.vel.iter());
-            row.extend(out.attitude_rate_ref.iter());
-            row.extend(out.inputs.iter());
-            row.extend(act.rotor_speeds.iter());
+            row.extend_from_slice(state.to_vector().as_slice());
+            for v in [
+                &reference.pos,
+                &out.attitude_ref,
+                &reference.vel,
+                &out.attitude_rate_ref,
+            ] {
+                row.extend_from_slice(v.as_slice());
+            }
+            row.extend_from_slice(out.inputs.as_slice());
+            row.extend_from_slice(act.rotor_speeds.as_slice());
             row.push(act.omega_r);
-            row.extend(out.s_pos.iter());
-            row.extend(out.s_att.iter());
-            let mut delta = scenario.disturbance.delta(t);
+            row.extend_from_slice(out.s_pos.as_slice());
+            row.extend_from_slice(out.s_att.as_slice());
+            let mut delta = delta_t;
             if let Some(w) = &wind_delta {
                 delta.att += w.att;
                 delta.pos += w.pos;
             }
-            row.extend(delta.to_array());
+            row.extend_from_slice(&delta.to_array());
             let flag = |b: bool| if b { 1.0 } else { 0.0 };
-            row.push(flag(out.limits.tilt));
-            row.push(flag(out.limits.thrust));
-            row.push(flag(out.limits.adaptation_frozen));
-            row.extend(out.estimates.iter().take(names.len()));
+            row.extend_from_slice(&[
+                flag(out.limits.tilt),
+                flag(out.limits.thrust),
+                flag(out.limits.adaptation_frozen),
+            ]);
+            row.extend_from_slice(out.estimates.get(..names.len()).unwrap_or(&out.estimates));
             trace.push(&row);
         }
         if k == steps {
             break;
         }
+        let known = KnownAt {
+            base: &scenario.disturbance,
+            t,
+            value: delta_t,
+        };
         state = match wind_delta {
             Some(wind) => step_plant(
                 &plant,
-                &WithWind {
-                    base: &scenario.disturbance,
-                    wind,
-                },
+                &WithWind { base: &known, wind },
                 &act,
                 t,
                 &state,
                 dt,
                 scenario.substeps,
             ),
-            None => step_plant(
-                &plant,
-                &scenario.disturbance,
-                &act,
-                t,
-                &state,
-                dt,
-                scenario.substeps,
-            ),
+            None => step_plant(&plant, &known, &act, t, &state, dt, scenario.substeps),
         };
     }
     Run {
