@@ -525,6 +525,28 @@ pub mod f64_native {
         (low + z4 * mid) + z8 * high
     }
 
+    /// The platform's functions for the arguments the kernels leave out.
+    /// Kept out of line and cold: LLVM takes its `sin`/`cos` intrinsics
+    /// for cheap and, inlined, computed them on every call beside the
+    /// kernel (measured: libm's `sin` and `cos` ran for every Δ(t)).
+    mod platform {
+        #[cold]
+        #[inline(never)]
+        pub(super) fn sin_cos(x: f64) -> (f64, f64) {
+            nalgebra::ComplexField::sin_cos(x)
+        }
+        #[cold]
+        #[inline(never)]
+        pub(super) fn sin(x: f64) -> f64 {
+            nalgebra::ComplexField::sin(x)
+        }
+        #[cold]
+        #[inline(never)]
+        pub(super) fn cos(x: f64) -> f64 {
+            nalgebra::ComplexField::cos(x)
+        }
+    }
+
     /// Whether |x| ≤ [`REDUCTION_LIMIT`] (false for NaN and ±∞).
     #[inline(always)]
     fn reducible(x: f64) -> bool {
@@ -547,7 +569,7 @@ pub mod f64_native {
     #[inline]
     pub fn sin_cos(x: f64) -> (f64, f64) {
         if !reducible(x) {
-            return nalgebra::ComplexField::sin_cos(x);
+            return platform::sin_cos(x);
         }
         let (k, r) = reduce(x);
         let z = r * r;
@@ -564,7 +586,7 @@ pub mod f64_native {
     #[inline]
     pub fn sin(x: f64) -> f64 {
         if !reducible(x) {
-            return nalgebra::ComplexField::sin(x);
+            return platform::sin(x);
         }
         let (k, r) = reduce(x);
         let z = r * r;
@@ -584,7 +606,7 @@ pub mod f64_native {
     #[inline]
     pub fn cos(x: f64) -> f64 {
         if !reducible(x) {
-            return nalgebra::ComplexField::cos(x);
+            return platform::cos(x);
         }
         let (k, r) = reduce(x);
         let z = r * r;
