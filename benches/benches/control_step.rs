@@ -1,12 +1,17 @@
 //! One control step of each controller, f32 and f64, on inputs recorded
-//! from the paper scenario (built outside the timed region).
+//! from the paper scenario (built outside the timed region), cycled
+//! through in order.
 
 use std::hint::black_box;
+use std::time::Instant;
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use quadsmc_benches::{paper_inputs, StepInput};
+use quadsmc_benches::{cycle, paper_inputs, StepInput};
 use quadsmc_core::{Asmc, Bsmc, Controller, Params, PcMode, ProposedController, Real, Sbc};
 
+/// Times steps in a loop of our own (`iter_custom`): each step's output is
+/// kept (`black_box(&out)`), and neither criterion's per-iteration closure
+/// call nor a by-value copy of the 330-byte output is counted.
 fn bench_controller<T: Real, C: Controller<T>>(
     c: &mut Criterion,
     name: &str,
@@ -14,19 +19,23 @@ fn bench_controller<T: Real, C: Controller<T>>(
     inputs: &[StepInput<T>],
 ) {
     let dt: T = nalgebra::convert(1e-3);
-    let mut k = 0;
+    let mut next = cycle(inputs);
     c.bench_function(name, |b| {
-        b.iter(|| {
-            let Some(x) = inputs.get(k % inputs.len()) else {
-                return;
-            };
-            k += 1;
-            black_box(controller.update(
-                black_box(x.t),
-                black_box(&x.state),
-                black_box(&x.reference),
-                black_box(dt),
-            ));
+        b.iter_custom(|steps| {
+            let start = Instant::now();
+            for _ in 0..steps {
+                let Some(x) = next() else {
+                    break;
+                };
+                let out = controller.update(
+                    black_box(x.t),
+                    black_box(&x.state),
+                    black_box(&x.reference),
+                    black_box(dt),
+                );
+                black_box(&out);
+            }
+            start.elapsed()
         })
     });
 }

@@ -4,7 +4,7 @@ use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::Vector4;
-use quadsmc_benches::paper_inputs;
+use quadsmc_benches::{cycle, paper_inputs};
 use quadsmc_core::integrator::step_plant;
 use quadsmc_core::{Actuator, Lumped, Mixer, PaperSinusoids, Params, Plant};
 
@@ -17,12 +17,11 @@ fn plant(c: &mut Criterion) {
         .collect();
     let u = Vector4::new(21.0, 1.5, -2.0, 0.3);
     let delta = Lumped::from_array([0.3, -0.2, 0.1, 0.5, -0.4, 0.2]);
-    let mut k = 0;
+    let mut next = cycle(&states);
     c.bench_function("plant/derivative/f64", |b| {
         b.iter(|| {
-            let s = &states[k % states.len()];
-            k += 1;
-            black_box(plant.derivative(
+            let s = next()?;
+            Some(plant.derivative(
                 black_box(s),
                 black_box(&u),
                 black_box(120.0),
@@ -34,9 +33,8 @@ fn plant(c: &mut Criterion) {
     let dist = PaperSinusoids::paper();
     c.bench_function("plant/rk4_step/f64", |b| {
         b.iter(|| {
-            let s = &states[k % states.len()];
-            k += 1;
-            black_box(step_plant(
+            let s = next()?;
+            Some(step_plant(
                 &plant,
                 &dist,
                 black_box(&act),

@@ -25,9 +25,9 @@ fn main() {
                 black_box(x.t),
                 black_box(&x.state),
                 black_box(&x.reference),
-                1e-3,
+                black_box(1e-3),
             );
-            sum += out.inputs.x;
+            sum += black_box(&out).inputs.x;
         }
         per_step.push(start.elapsed().as_secs_f64() * 1e9 / inputs.len() as f64);
     }

@@ -69,3 +69,18 @@ pub fn paper_inputs<T: Real>(count: usize) -> Vec<StepInput<T>> {
         })
         .collect()
 }
+
+/// A function that returns the items of `items` in turn, round and round,
+/// without a division per call: a `k % len` per iteration cost more than a
+/// third of the PC step it was timing. `None` only for an empty slice.
+pub fn cycle<'a, T>(items: &'a [T]) -> impl FnMut() -> Option<&'a T> + 'a {
+    let mut k = 0;
+    move || {
+        let item = items.get(k);
+        k += 1;
+        if k >= items.len() {
+            k = 0;
+        }
+        item
+    }
+}

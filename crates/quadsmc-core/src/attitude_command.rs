@@ -94,6 +94,7 @@ impl<T: Real> PreparedLimits<T> {
     /// Then `cosφd·cosθd·u1 = u_z` and the uₓ, u_y of the model equal h
     /// exactly; the paper's `θd = arctan(·/(u1·cosφd))` does not (see
     /// [`as_printed`]).
+    #[inline(always)]
     pub fn robust(&self, force: &Vector3<T>, yaw_d: T) -> AttitudeCommand<T> {
         let limits = &self.limits;
         let uz = force.z.clamp(limits.thrust_min, limits.thrust_max);

@@ -94,7 +94,7 @@ impl Elementary for f64 {
     fn el_atan(self) -> Self {
         f64_native::atan(self)
     }
-    #[inline]
+    #[inline(always)]
     fn el_atan2(self, x: Self) -> Self {
         f64_native::atan2(self, x)
     }
@@ -663,7 +663,7 @@ pub mod f64_native {
 
     /// atan2(y, x), the angle of the point (x, y) in [−π, π], with the
     /// IEEE special cases of signed zeros and infinities.
-    #[inline]
+    #[inline(always)]
     pub fn atan2(y: f64, x: f64) -> f64 {
         if x.is_nan() || y.is_nan() {
             return f64::NAN;

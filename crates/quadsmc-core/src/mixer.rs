@@ -4,7 +4,7 @@
 use nalgebra::Vector4;
 
 use crate::params::Params;
-use crate::Real;
+use crate::{lit, Real};
 
 /// The plus-configuration mixer: rotor 1 on +x, 2 on +y, 3 on −x, 4 on −y;
 /// rotors 1 and 3 spin one way, 2 and 4 the other. With wᵢ = Ωᵢ²:
@@ -61,18 +61,17 @@ impl<T: Real> Mixer<T> {
     /// w1 = (u1/b − u4/d)/4 + u3/(2b),  w3 = (u1/b − u4/d)/4 − u3/(2b)
     /// w2 = (u1/b + u4/d)/4 − u2/(2b),  w4 = (u1/b + u4/d)/4 + u2/(2b)
     /// ```
+    ///
+    /// computed with 1/b and 1/d (two divisions, off the inputs' path,
+    /// instead of six on it).
     pub fn squared_speeds(&self, u: &Vector4<T>) -> Vector4<T> {
-        let (b, d) = (self.thrust_factor, self.drag_factor);
-        let two = T::one() + T::one();
-        let four = two + two;
-        let odd = (u.x / b - u.w / d) / four;
-        let even = (u.x / b + u.w / d) / four;
-        Vector4::new(
-            odd + u.z / (two * b),
-            even - u.y / (two * b),
-            odd - u.z / (two * b),
-            even + u.y / (two * b),
-        )
+        let inv_b = T::one() / self.thrust_factor;
+        let inv_d = T::one() / self.drag_factor;
+        let (quarter, half): (T, T) = (lit(0.25), lit(0.5));
+        let odd = (u.x * inv_b - u.w * inv_d) * quarter;
+        let even = (u.x * inv_b + u.w * inv_d) * quarter;
+        let (pitch, roll) = (u.z * inv_b * half, u.y * inv_b * half);
+        Vector4::new(odd + pitch, even - roll, odd - pitch, even + roll)
     }
 
     /// The rotor speeds for `u`, each held inside `[omega_min, omega_max]`;

@@ -117,13 +117,14 @@ fn channel<T: Real>(x: &AxisError<T>, g: &AxisGains<T>, design: Design) -> (T, T
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct AttitudeModel<T: Real> {
     w: Vector3<T>,
-    b: T,
+    /// 1/b, so the step multiplies.
+    inv_b: T,
 }
 
 /// One attitude input, held at ±`limit`; returns (u, σ, saturated):
 ///
 /// ```text
-/// u = (v − w·r)/b − k_sw·sign(σ)
+/// u = (v − w·r)/b − k_sw·sign(σ)      (as (v − w·r)·(1/b))
 /// ```
 ///
 /// which cancels the nominal coupling, gyroscopic and drag terms w·r.
@@ -136,7 +137,7 @@ fn attitude_input<T: Real>(
     limit: T,
 ) -> (T, T, bool) {
     let (v, sigma) = channel(x, g, design);
-    let u = (v - model.w.dot(r)) / model.b - g.k_sw * sign(sigma);
+    let u = (v - model.w.dot(r)) * model.inv_b - g.k_sw * sign(sigma);
     let saturated = u.abs() > limit;
     (u.clamp(-limit, limit), sigma, saturated)
 }
@@ -174,9 +175,9 @@ impl<T: Real> NominalCascade<T> {
     /// filters of natural frequency `filter_omega` (rad/s).
     pub(crate) fn new(params: &Params<T>, limits: Limits<T>, filter_omega: T) -> Self {
         let c = params.coeffs();
-        let model = |a_couple: T, a_gyro: T, a_drag: T, b| AttitudeModel {
+        let model = |a_couple: T, a_gyro: T, a_drag: T, b: T| AttitudeModel {
             w: Vector3::new(a_couple, -a_gyro, -a_drag),
-            b,
+            inv_b: T::one() / b,
         };
         Self {
             mass: params.mass,

@@ -182,6 +182,7 @@ impl<T: Real> AttitudeChannel<T> {
     /// [`crate::adaptation`]). With `bounds = Some((lo, hi, Δ_max))` each
     /// estimate is projected (clamped) into its box.
     #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
     fn adapt(
         &mut self,
         law: &AttitudeLaw<T>,
@@ -533,6 +534,7 @@ struct AxisStep<T: Real> {
 /// Control and adaptation of one attitude axis; returns (u, s, saturated).
 /// With `bounds` (robust mode) the input is held at ±limit and adaptation
 /// pauses while it is.
+#[inline(always)]
 fn attitude_axis<T: Real>(
     ch: &mut AttitudeChannel<T>,
     initial: &AttitudeChannel<T>,
