@@ -38,6 +38,32 @@ one sitting (medians):
 | Python: the trace handed to numpy without a copy (`simulate` 26 → 13.6 ms) | — | — |
 | every `Result` array a view into the one trace array (Python `simulate` 13.0 → 11.1 ms: 1.23× → 1.04× the Rust run plus metrics) | — | — |
 | f32-native math for the firmware, and the input range check the fuzzer asked for (PC f32 89 → 103 ns) | 8.5 ms | 131 ns |
+
+The second round of issue 5 (commits e253f0c … 2a5883f). Between sittings
+this machine's speed moved by up to 20 % (the same binary measured 7.5 and
+9.1 ms), so each figure below is compared only with others of its own
+sitting; callgrind's instruction counts (deterministic) back them.
+
+Sitting 1, the benches as they were then (`k % len` per iteration):
+
+| commit, change | scenario/paper/pc | control_step/pc/f64 |
+|---|---|---|
+| fa03d29, before | 9.06 ms | 136 ns |
+| e253f0c: own f64 sin/cos/atan2 kernels (within 1 ulp of glibc), the limit test in squares, a branch-free input check, 1/dt once | 7.88 ms | 171 ns: slower, because LLVM, taking its `sin`/`cos` intrinsics for cheap, called libm's beside the kernel for the \|x\| > 10⁵ fallback |
+| e190a4a: trace rows by slices, Δ(t) once per step for the trace and the first RK4 stage | 8.9 ms (noisy: 8.1–9.8) | 173 ns |
+| cb03f26: the fallback cold and out of line; one codegen unit | 7.46 ms | 115 ns |
+
+Sitting 2, the step benches timing their own loop (`iter_custom`, no `%`,
+which had cost a third of the step), the scenario bench unchanged:
+
+| commit, change | scenario/paper/pc | control_step/pc/f64 |
+|---|---|---|
+| fa03d29, before | 7.49–7.81 ms | 174–192 ns (this harness inlines the old step worse) |
+| 2a5883f: reciprocals in the mixer and the baselines' 1/b, the robust command, atan2 and the attitude adaptation inlined | 6.77 ms | 90.4–91.7 ns |
+
+Instructions (callgrind, `benches/examples/profile_step.rs` and
+`profile_scenario.rs`): a PC step 1 739 → 1 311; one paper run (load and
+fly) 113.5 M → 92.1 M. The firmware's f32 PC step 2 145 → 1 787.
 """
 
 

@@ -264,7 +264,6 @@ pub fn fly<C: Controller<f64>>(
     let names = controller.estimate_names();
     let mut trace = Trace::with_capacity(headers(names), steps / scenario.log_every + 2);
     let mut signals = Signals::with_capacity(steps + 1);
-    let mut row: Vec<f64> = Vec::with_capacity(trace.headers.len());
     let mut state = scenario.initial;
     let mut status = Status::Completed;
     let mut last_estimates = [0.0; quadsmc_core::MAX_ESTIMATES];
@@ -309,36 +308,36 @@ pub fn fly<C: Controller<f64>>(
             sig.push(*u);
         }
         if k % scenario.log_every == 0 {
-            row.clear();
-            row.push(t);
-            row.extend_from_slice(state.to_vector().as_slice());
-            for v in [
-                &reference.pos,
-                &out.attitude_ref,
-                &reference.vel,
-                &out.attitude_rate_ref,
-            ] {
-                row.extend_from_slice(v.as_slice());
-            }
-            row.extend_from_slice(out.inputs.as_slice());
-            row.extend_from_slice(act.rotor_speeds.as_slice());
-            row.push(act.omega_r);
-            row.extend_from_slice(out.s_pos.as_slice());
-            row.extend_from_slice(out.s_att.as_slice());
-            let mut delta = delta_t;
-            if let Some(w) = &wind_delta {
-                delta.att += w.att;
-                delta.pos += w.pos;
-            }
-            row.extend_from_slice(&delta.to_array());
-            let flag = |b: bool| if b { 1.0 } else { 0.0 };
-            row.extend_from_slice(&[
-                flag(out.limits.tilt),
-                flag(out.limits.thrust),
-                flag(out.limits.adaptation_frozen),
-            ]);
-            row.extend_from_slice(out.estimates.get(..names.len()).unwrap_or(&out.estimates));
-            trace.push(&row);
+            trace.push_with(|row| {
+                row.push(t);
+                row.extend_from_slice(state.to_vector().as_slice());
+                for v in [
+                    &reference.pos,
+                    &out.attitude_ref,
+                    &reference.vel,
+                    &out.attitude_rate_ref,
+                ] {
+                    row.extend_from_slice(v.as_slice());
+                }
+                row.extend_from_slice(out.inputs.as_slice());
+                row.extend_from_slice(act.rotor_speeds.as_slice());
+                row.push(act.omega_r);
+                row.extend_from_slice(out.s_pos.as_slice());
+                row.extend_from_slice(out.s_att.as_slice());
+                let mut delta = delta_t;
+                if let Some(w) = &wind_delta {
+                    delta.att += w.att;
+                    delta.pos += w.pos;
+                }
+                row.extend_from_slice(&delta.to_array());
+                let flag = |b: bool| if b { 1.0 } else { 0.0 };
+                row.extend_from_slice(&[
+                    flag(out.limits.tilt),
+                    flag(out.limits.thrust),
+                    flag(out.limits.adaptation_frozen),
+                ]);
+                row.extend_from_slice(out.estimates.get(..names.len()).unwrap_or(&out.estimates));
+            });
         }
         if k == steps {
             break;

@@ -19,15 +19,16 @@ impl Trace {
         Self { headers, data }
     }
 
-    /// Appends one row. A row longer than the headers is cut, a shorter one
-    /// is padded with NaN, so the layout never shifts.
-    pub fn push(&mut self, row: &[f64]) {
-        let width = self.headers.len();
-        let given = row.get(..width).unwrap_or(row);
-        self.data.extend_from_slice(given);
-        self.data
-            .extend(std::iter::repeat_n(f64::NAN, width - given.len()));
+    /// Appends one row written in place by `fill`, which pushes the row's
+    /// values onto the end of the buffer it is given (no row is built
+    /// elsewhere and copied). A longer row is cut and a shorter one padded
+    /// with NaN, so the layout never shifts.
+    pub fn push_with(&mut self, fill: impl FnOnce(&mut Vec<f64>)) {
+        let start = self.data.len();
+        fill(&mut self.data);
+        self.data.resize(start + self.headers.len(), f64::NAN);
     }
+
 
     /// Number of rows.
     pub fn len(&self) -> usize {
@@ -75,5 +76,24 @@ impl Trace {
         }
         w.flush()?;
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rows_are_cut_or_padded_to_the_headers() {
+        let mut trace = Trace::with_capacity(vec!["t [s]".into(), "x [m]".into()], 3);
+        trace.push_with(|row| row.extend_from_slice(&[0.0, 1.0]));
+        trace.push_with(|row| row.extend_from_slice(&[0.1, 2.0, 99.0]));
+        trace.push_with(|row| row.push(0.2));
+        assert_eq!(trace.len(), 3);
+        assert_eq!(trace.column("t"), Some(vec![0.0, 0.1, 0.2]));
+        let x = trace.column("x").unwrap_or_default();
+        assert_eq!(x.get(..2), Some(&[1.0, 2.0][..]));
+        assert!(x.get(2).is_some_and(|v| v.is_nan()));
+        assert_eq!(trace.column("y"), None);
     }
 }
