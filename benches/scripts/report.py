@@ -116,6 +116,24 @@ def montecarlo_scaling(runs: int) -> list[tuple[int, float]]:
     return rows
 
 
+def python_against_rust(rounds: int) -> dict:
+    """The Python overhead measured against the Rust run of the same
+    minutes: `rounds` alternations of the scenario and summarize benches
+    and `python_overhead.py`, medians of each (this machine's speed
+    drifts by up to 20 % over a report)."""
+    samples = []
+    for _ in range(rounds):
+        run(["cargo", "bench", "-p", "quadsmc-benches", "--bench", "scenario", "--",
+             "scenario/paper/pc$|summarize/paper/pc$", "--warm-up-time", "1", "--measurement-time", "3"],
+            stdout=subprocess.DEVNULL)
+        medians = criterion_medians()
+        py = json.loads(run([sys.executable, "benches/scripts/python_overhead.py"], capture_output=True).stdout)
+        py["summarize_paper_ms"] = medians["summarize/paper/pc"] / 1e6
+        samples.append(py)
+    return {key: statistics.median(s[key] for s in samples)
+            for key in ("python_simulate_paper_ms", "rust_runner_paper_ms", "summarize_paper_ms", "python_update_us")}
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="shorter criterion runs")
@@ -124,7 +142,7 @@ def main() -> int:
     run(["cargo", "bench", "-p", "quadsmc-benches", "--", *timing])
     run(["cargo", "build", "--release", "-p", "quadsmc-sim", "--bin", "quadsmc"])
     medians = criterion_medians()
-    py = json.loads(run([sys.executable, "benches/scripts/python_overhead.py"], capture_output=True).stdout)
+    py = python_against_rust(rounds=3)
     mc = montecarlo_scaling(16)
 
     lines = ["# Benchmarks", "", "Regenerate with `make bench-report` (about 5 minutes). Machine:", "", f"    {machine()}", "",
@@ -135,7 +153,6 @@ def main() -> int:
         verdict = "" if target is None else (f"≤ {fmt_ns(target)}: " + ("met" if medians[full_id] <= target else "missed"))
         lines.append(f"| `{full_id}` | {fmt_ns(medians[full_id])} | {verdict} |")
     paper = medians.get("scenario/paper/pc")
-    summary = medians.get("summarize/paper/pc")
     lines += [""]
     if paper:
         lines += [f"Closed-loop steps per second (PC, paper scenario, RK4, trace at every step): "
@@ -146,8 +163,10 @@ def main() -> int:
     lines += ["## Python", "",
               f"- `quadsmc.simulate(\"paper\")`: {py['python_simulate_paper_ms']:.2f} ms (median of 30), which includes the run and its metrics.",
               f"- The Rust runner alone: {py['rust_runner_paper_ms']:.2f} ms; with the metrics (`summarize/paper/pc`) "
-              + (f"{py['rust_runner_paper_ms'] + summary / 1e6:.2f} ms, so Python costs "
-                 f"{py['python_simulate_paper_ms'] / (py['rust_runner_paper_ms'] + summary / 1e6):.2f}× the same work (target: ≤ 1.10×)." if summary else "n/a."),
+              f"{py['rust_runner_paper_ms'] + py['summarize_paper_ms']:.2f} ms, so Python costs "
+              f"{py['python_simulate_paper_ms'] / (py['rust_runner_paper_ms'] + py['summarize_paper_ms']):.2f}× the same work "
+              "(target: ≤ 1.10×). These three are medians of three alternating rounds of the two criterion benches and "
+              "the Python timing, so they come from the same minutes.",
               f"- `ProposedController.update()` from Python: {py['python_update_us']:.2f} µs per call, against {fmt_ns(pc64 or float('nan'))} in Rust: the call, argument checks and dict building dominate.",
               "", "## Monte Carlo", "",
               "`quadsmc montecarlo paper --runs 16 --vary mass=±20%,disturbance_scale=0..2` (20 s runs, median of 3):", "",
