@@ -29,7 +29,6 @@ impl Trace {
         self.data.resize(start + self.headers.len(), f64::NAN);
     }
 
-
     /// Number of rows.
     pub fn len(&self) -> usize {
         self.data.len().checked_div(self.headers.len()).unwrap_or(0)
