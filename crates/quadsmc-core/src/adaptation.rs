@@ -47,8 +47,6 @@ pub enum Leakage<T> {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct AdaptStep<T: Real> {
     dt: T,
-    /// 1/dt, so the laws multiply rather than divide on their path.
-    inv_dt: T,
     /// e^{−σ·dt}, `None` without leakage.
     decay: Option<T>,
     /// δ; 0 (or NaN) is off.
@@ -66,16 +64,17 @@ impl<T: Real> AdaptStep<T> {
         };
         Self {
             dt,
-            inv_dt: T::one() / dt,
             decay,
             dead_zone,
         }
     }
 
-    /// The mean rate over the step of an estimate that moved by `change`.
+    /// The mean rate over the step of an estimate that moved by `change`:
+    /// change/dt. A division, not a product with 1/dt: 1/dt overflows f32
+    /// for dt below 3·10⁻³⁹ s, and ∞·0 is NaN (the fuzzer found it).
     #[inline]
     pub(crate) fn rate(&self, change: T) -> T {
-        change * self.inv_dt
+        change / self.dt
     }
 
     /// False while the channel's surface `s` is inside the dead zone

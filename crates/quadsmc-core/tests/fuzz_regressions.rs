@@ -85,9 +85,56 @@ fn huge_finite_state_gives_the_safe_output_in_f32() {
     assert_eq!(asmc, before);
 }
 
+/// fuzz/artifacts/controller_update/crash-218b00c4…: PC in f32 with a
+/// subnormal dt = 9.2·10⁻⁴¹ s gave NaN u1..u3. μ̂'s rate was computed as
+/// (μ̂⁺ − μ̂)·(1/dt), and 1/dt overflows f32 to ∞, so 0·∞ = NaN; it is
+/// (μ̂⁺ − μ̂)/dt again, as before the speed work that introduced 1/dt.
+#[test]
+fn subnormal_dt_gives_finite_output_in_f32() {
+    let v = [
+        2.9226248683516835e-38,
+        0.0,
+        1.291725244562808e-20,
+        2.8580645257630034e-39,
+        0.0,
+        0.6681544184684753,
+        3.3695302418749884e-20,
+        3.3695302418749884e-20,
+        3.3695302418749884e-20,
+        3.3695302418749884e-20,
+        3.3695302418749884e-20,
+        3.3695302418749884e-20,
+        3.369527656935574e-20,
+        8.423825604687471e-21,
+        2.8580645257630034e-39,
+        0.0,
+        7.476050206219084e-27,
+        7.476050206219084e-27,
+        7.476050206219084e-27,
+        7.476050206219084e-27,
+        7.476050206219084e-27,
+        2.802596928649634e-44,
+        3.3695302418749884e-20,
+        5.141495120048505e-25,
+        3.3695302418749884e-20,
+        2.9042342273058846e-38,
+        0.0,
+        9.183549615799121e-41,
+    ];
+    let p = Params::<f32>::paper();
+    let (s, r, dt) = split::<f32>(&v);
+    assert!(inputs_usable(&s, &r, dt));
+    let mut pc = ProposedController::paper(&p, PcMode::Robust);
+    for _ in 0..3 {
+        let out = pc.update(0.0, &s, &r, dt);
+        assert!(finite(&out), "{out:?}");
+    }
+}
+
 /// Every controller, in f32 and f64, at the edge of the usable range
 /// (every component ±`MAX_INPUT_MAGNITUDE`, in every sign pattern drawn
-/// below, and dt = `MAX_DT`): finite output.
+/// below, and dt from `MAX_DT` down to the smallest positive value of the
+/// precision): finite output.
 fn edge<T: Real>() {
     let p = Params::<T>::paper();
     let m = MAX_INPUT_MAGNITUDE;
@@ -97,7 +144,12 @@ fn edge<T: Real>() {
             let bit = (pattern.wrapping_mul(2_654_435_761) >> (i % 31)) & 1;
             *slot = if bit == 1 { m } else { -m };
         }
-        for dt in [MAX_DT, 1e-3, 1e-9] {
+        let smallest = if core::mem::size_of::<T>() == 4 {
+            f64::from(f32::from_bits(1))
+        } else {
+            f64::from_bits(1)
+        };
+        for dt in [MAX_DT, 1e-3, 1e-9, 1e-40, smallest] {
             v[27] = dt;
             let (s, r, dt) = split::<T>(&v);
             assert!(inputs_usable(&s, &r, dt));
