@@ -1,6 +1,8 @@
 """What Python costs on top of the Rust runner: `quadsmc.simulate("paper")`
-against the criterion median of the same run in Rust, and the per-call
-cost of a step-level controller's `update()`.
+against the criterion median of the same run in Rust and, call for call in
+one process, against the same work done by Rust alone
+(`_quadsmc._rust_run_seconds`); and the per-call cost of a step-level
+controller's `update()`.
 
     .venv/bin/python benches/scripts/python_overhead.py [--criterion target/criterion]
 
@@ -47,6 +49,14 @@ def main() -> int:
     quadsmc.simulate("paper", "pc")  # warm caches
     py_run = median_seconds(lambda: quadsmc.simulate("paper", "pc"), args.repeats)
     rust_ns = criterion_median_ns(args.criterion, "scenario/paper/pc")
+    # The same work in Rust alone, call for call in this process: the ratio
+    # of the two medians does not drift with the machine's speed.
+    ratios = []
+    for _ in range(args.repeats):
+        start = time.perf_counter()
+        quadsmc.simulate("paper", "pc")
+        python = time.perf_counter() - start
+        ratios.append(python / quadsmc._quadsmc._rust_run_seconds("paper", False, "pc"))
 
     pc = quadsmc.ProposedController()
     state = np.array([0.5, 0.5, 0.0, 0.05, 0.05, 0.05, 0, 0, 0.01, 0, 0, 0])
@@ -62,6 +72,7 @@ def main() -> int:
         "python_simulate_paper_ms": py_run * 1e3,
         "rust_runner_paper_ms": None if rust_ns is None else rust_ns / 1e6,
         "python_over_rust": None if rust_ns is None else py_run / (rust_ns / 1e9),
+        "python_over_rust_same_process": statistics.median(ratios),
         "python_update_us": per_update * 1e6,
     }
     print(json.dumps(result))

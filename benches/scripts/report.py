@@ -49,7 +49,7 @@ Sitting 1, the benches as they were then (`k % len` per iteration):
 | commit, change | scenario/paper/pc | control_step/pc/f64 |
 |---|---|---|
 | fa03d29, before | 9.06 ms | 136 ns |
-| e253f0c: own f64 sin/cos/atan2 kernels (within 1 ulp of glibc), the limit test in squares, a branch-free input check, 1/dt once | 7.88 ms | 171 ns: slower, because LLVM, taking its `sin`/`cos` intrinsics for cheap, called libm's beside the kernel for the \|x\| > 10⁵ fallback |
+| e253f0c: own f64 sin/cos/atan2 kernels (within 1 ulp of glibc), the limit test in squares, a branch-free input check, 1/dt once (undone in 22781e4: the fuzzer found 1/dt overflowing f32) | 7.88 ms | 171 ns: slower, because LLVM, taking its `sin`/`cos` intrinsics for cheap, called libm's beside the kernel for the \|x\| > 10⁵ fallback |
 | e190a4a: trace rows by slices, Δ(t) once per step for the trace and the first RK4 stage | 8.9 ms (noisy: 8.1–9.8) | 173 ns |
 | cb03f26: the fallback cold and out of line; one codegen unit | 7.46 ms | 115 ns |
 
@@ -62,8 +62,9 @@ which had cost a third of the step), the scenario bench unchanged:
 | 2a5883f: reciprocals in the mixer and the baselines' 1/b, the robust command, atan2 and the attitude adaptation inlined | 6.77 ms | 90.4–91.7 ns |
 
 Instructions (callgrind, `benches/examples/profile_step.rs` and
-`profile_scenario.rs`): a PC step 1 739 → 1 311; one paper run (load and
-fly) 113.5 M → 92.1 M. The firmware's f32 PC step 2 145 → 1 787.
+`profile_scenario.rs`): a PC step 1 739 → 1 306; one paper run (load and
+fly) 113.5 M → 90.3 M, of which the trace rows written in place (d3c7477,
+`Trace::push_with`) saved 1.8 M. The firmware's f32 PC step 2 145 → 1 786.
 """
 
 
@@ -116,24 +117,6 @@ def montecarlo_scaling(runs: int) -> list[tuple[int, float]]:
     return rows
 
 
-def python_against_rust(rounds: int) -> dict:
-    """The Python overhead measured against the Rust run of the same
-    minutes: `rounds` alternations of the scenario and summarize benches
-    and `python_overhead.py`, medians of each (this machine's speed
-    drifts by up to 20 % over a report)."""
-    samples = []
-    for _ in range(rounds):
-        run(["cargo", "bench", "-p", "quadsmc-benches", "--bench", "scenario", "--",
-             "scenario/paper/pc$|summarize/paper/pc$", "--warm-up-time", "1", "--measurement-time", "3"],
-            stdout=subprocess.DEVNULL)
-        medians = criterion_medians()
-        py = json.loads(run([sys.executable, "benches/scripts/python_overhead.py"], capture_output=True).stdout)
-        py["summarize_paper_ms"] = medians["summarize/paper/pc"] / 1e6
-        samples.append(py)
-    return {key: statistics.median(s[key] for s in samples)
-            for key in ("python_simulate_paper_ms", "rust_runner_paper_ms", "summarize_paper_ms", "python_update_us")}
-
-
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="shorter criterion runs")
@@ -142,7 +125,8 @@ def main() -> int:
     run(["cargo", "bench", "-p", "quadsmc-benches", "--", *timing])
     run(["cargo", "build", "--release", "-p", "quadsmc-sim", "--bin", "quadsmc"])
     medians = criterion_medians()
-    py = python_against_rust(rounds=3)
+    py = json.loads(run([sys.executable, "benches/scripts/python_overhead.py"], capture_output=True).stdout)
+    summary = medians.get("summarize/paper/pc")
     mc = montecarlo_scaling(16)
 
     lines = ["# Benchmarks", "", "Regenerate with `make bench-report` (about 5 minutes). Machine:", "", f"    {machine()}", "",
@@ -162,11 +146,12 @@ def main() -> int:
         lines += [f"PC step f32/f64 time ratio: {pc32 / pc64:.2f} (target: ≤ 1).", ""]
     lines += ["## Python", "",
               f"- `quadsmc.simulate(\"paper\")`: {py['python_simulate_paper_ms']:.2f} ms (median of 30), which includes the run and its metrics.",
-              f"- The Rust runner alone: {py['rust_runner_paper_ms']:.2f} ms; with the metrics (`summarize/paper/pc`) "
-              f"{py['rust_runner_paper_ms'] + py['summarize_paper_ms']:.2f} ms, so Python costs "
-              f"{py['python_simulate_paper_ms'] / (py['rust_runner_paper_ms'] + py['summarize_paper_ms']):.2f}× the same work "
-              "(target: ≤ 1.10×). These three are medians of three alternating rounds of the two criterion benches and "
-              "the Python timing, so they come from the same minutes.",
+              f"- Against the same work done by Rust alone (load, fly, summarize; `_quadsmc._rust_run_seconds`), "
+              f"timed call for call in the same process so the machine's drift cancels: "
+              f"{py['python_over_rust_same_process']:.2f}× (median of 30 ratios; target: ≤ 1.10×).",
+              f"- For reference, the criterion medians of the Rust run ({py['rust_runner_paper_ms']:.2f} ms) and its metrics "
+              f"({summary / 1e6:.2f} ms) come from other minutes of the report: "
+              f"{py['python_simulate_paper_ms'] / (py['rust_runner_paper_ms'] + summary / 1e6):.2f}×.",
               f"- `ProposedController.update()` from Python: {py['python_update_us']:.2f} µs per call, against {fmt_ns(pc64 or float('nan'))} in Rust: the call, argument checks and dict building dominate.",
               "", "## Monte Carlo", "",
               "`quadsmc montecarlo paper --runs 16 --vary mass=±20%,disturbance_scale=0..2` (20 s runs, median of 3):", "",

@@ -156,3 +156,12 @@ def test_errors_are_typed_and_name_the_field():
 def test_every_malformed_scenario_names_the_field_and_value(overrides, message):
     with pytest.raises(quadsmc.ScenarioError, match=message):
         quadsmc.simulate("paper", "pc", **overrides)
+
+
+def test_the_benchmark_helper_times_the_rust_run_and_rejects_bad_names():
+    seconds = quadsmc._quadsmc._rust_run_seconds("paper", False, "pc")
+    assert 0.0 < seconds < 5.0
+    with pytest.raises(quadsmc.ScenarioError, match="no-such-scenario"):
+        quadsmc._quadsmc._rust_run_seconds("no-such-scenario", False, "pc")
+    with pytest.raises(quadsmc.InputError):
+        quadsmc._quadsmc._rust_run_seconds("paper", False, "pid")

@@ -115,6 +115,26 @@ fn _simulate<'py>(
     run_to_dict(py, &scenario, run)
 }
 
+/// For `benches/scripts/python_overhead.py`: the seconds the same work as
+/// `_simulate` takes in Rust alone (load, fly, summarize), so the overhead
+/// of the bindings can be measured in the same process, call for call.
+#[pyfunction]
+#[pyo3(signature = (source, is_json, controller=None))]
+fn _rust_run_seconds(
+    py: Python<'_>,
+    source: &str,
+    is_json: bool,
+    controller: Option<&str>,
+) -> PyResult<f64> {
+    let start = std::time::Instant::now();
+    let scenario = load(py, source, is_json, None)?;
+    let kind = kind(py, controller, scenario.controller)?;
+    let run = simulate(&scenario, kind);
+    let summary = summarize(&run, &scenario.metrics);
+    drop(std::hint::black_box((run, summary)));
+    Ok(start.elapsed().as_secs_f64())
+}
+
 /// The four-controller comparison as the JSON text of `quadsmc compare --json`.
 #[pyfunction]
 fn _compare(py: Python<'_>, source: &str, is_json: bool) -> PyResult<String> {
@@ -484,6 +504,7 @@ impl StepController {
 #[pymodule]
 fn _quadsmc(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(_simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(_rust_run_seconds, m)?)?;
     m.add_function(wrap_pyfunction!(_compare, m)?)?;
     m.add_function(wrap_pyfunction!(_montecarlo, m)?)?;
     m.add_function(wrap_pyfunction!(_builtin_scenario, m)?)?;
