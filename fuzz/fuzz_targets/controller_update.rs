@@ -35,15 +35,6 @@ fn c<T: Real>(x: f64) -> T {
     nalgebra::convert(x)
 }
 
-fn finite<T: Real>(out: &ControlOutput<T>) -> bool {
-    out.inputs.iter().all(|v| v.is_finite())
-        && out.attitude_ref.iter().all(|v| v.is_finite())
-        && out.attitude_rate_ref.iter().all(|v| v.is_finite())
-        && out.s_pos.iter().all(|v| v.is_finite())
-        && out.s_att.iter().all(|v| v.is_finite())
-        && out.estimates.iter().all(|v| v.is_finite())
-}
-
 fn run<T: Real, C: Controller<T> + Copy + PartialEq + core::fmt::Debug>(
     mut ctrl: C,
     weight: T,
@@ -66,7 +57,7 @@ fn run<T: Real, C: Controller<T> + Copy + PartialEq + core::fmt::Debug>(
         let before = ctrl;
         let out = ctrl.update(T::zero(), &state, &reference, dt);
         if inputs_usable(&state, &reference, dt) {
-            assert!(finite(&out), "non-finite output {out:?} for {v:?}");
+            assert!(out.is_finite(), "non-finite output {out:?} for {v:?}");
             assert!(!out.limits.invalid_input);
         } else {
             assert!(out.limits.invalid_input);

@@ -67,6 +67,20 @@ impl<T: Real> ControlOutput<T> {
             },
         }
     }
+
+    /// Whether every number of the output (inputs, references, surfaces,
+    /// estimates) is finite.
+    pub fn is_finite(&self) -> bool {
+        let vectors = [
+            self.attitude_ref,
+            self.attitude_rate_ref,
+            self.s_pos,
+            self.s_att,
+        ];
+        self.inputs.iter().all(|v| v.is_finite())
+            && vectors.iter().flat_map(|v| v.iter()).all(|v| v.is_finite())
+            && self.estimates.iter().all(|v| v.is_finite())
+    }
 }
 
 /// A trajectory-tracking controller run at a fixed rate.
@@ -117,4 +131,21 @@ pub fn inputs_usable<T: Real>(state: &State<T>, reference: &Reference<T>, dt: T)
         .chain(scalars.iter())
         .fold(true, |ok, x| ok & (x.abs() <= max));
     in_range && dt > T::zero() && dt <= lit(MAX_DT)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn is_finite_checks_every_number_of_the_output() {
+        let safe = ControlOutput::safe(19.62, [0.5; MAX_ESTIMATES]);
+        assert!(safe.is_finite());
+        let mut nan_estimate = safe;
+        nan_estimate.estimates[MAX_ESTIMATES - 1] = f64::NAN;
+        assert!(!nan_estimate.is_finite());
+        let mut infinite_surface = safe;
+        infinite_surface.s_att.z = f64::INFINITY;
+        assert!(!infinite_surface.is_finite());
+    }
 }

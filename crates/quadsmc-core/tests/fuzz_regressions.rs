@@ -2,7 +2,8 @@
 //! of the core, kept as a test, and the edge of the fix.
 #![allow(clippy::indexing_slicing, clippy::unwrap_used)]
 
-use nalgebra::{SVector, Vector3};
+mod common;
+use common::{reference_of, state_of};
 use quadsmc_core::controller::{inputs_usable, MAX_DT, MAX_INPUT_MAGNITUDE};
 use quadsmc_core::{
     Asmc, Bsmc, ControlOutput, Controller, Params, PcMode, ProposedController, Real, Reference,
@@ -13,28 +14,11 @@ fn c<T: Real>(x: f64) -> T {
     nalgebra::convert(x)
 }
 
+/// The fuzz target's 28 numbers: state, reference, dt.
 fn split<T: Real>(v: &[f64; 28]) -> (State<T>, Reference<T>, T) {
-    let state = State::from_vector(&SVector::<T, 12>::from_fn(|i, _| c(v[i])));
-    let r = |i: usize| Vector3::new(c(v[i]), c(v[i + 1]), c(v[i + 2]));
-    let reference = Reference {
-        pos: r(12),
-        vel: r(15),
-        acc: r(18),
-        jerk: r(21),
-        yaw: c(v[24]),
-        yaw_rate: c(v[25]),
-        yaw_acc: c(v[26]),
-    };
-    (state, reference, c(v[27]))
-}
-
-fn finite<T: Real>(out: &ControlOutput<T>) -> bool {
-    out.inputs.iter().all(|v| v.is_finite())
-        && out.attitude_ref.iter().all(|v| v.is_finite())
-        && out.attitude_rate_ref.iter().all(|v| v.is_finite())
-        && out.s_pos.iter().all(|v| v.is_finite())
-        && out.s_att.iter().all(|v| v.is_finite())
-        && out.estimates.iter().all(|v| v.is_finite())
+    let (state, rest) = v.split_first_chunk::<12>().unwrap();
+    let (reference, dt) = rest.split_first_chunk::<15>().unwrap();
+    (state_of(state), reference_of(reference), c(dt[0]))
 }
 
 /// fuzz/artifacts/controller_update/crash-b51bfb38…: ASMC in f32 with
@@ -127,7 +111,7 @@ fn subnormal_dt_gives_finite_output_in_f32() {
     let mut pc = ProposedController::paper(&p, PcMode::Robust);
     for _ in 0..3 {
         let out = pc.update(0.0, &s, &r, dt);
-        assert!(finite(&out), "{out:?}");
+        assert!(out.is_finite(), "{out:?}");
     }
 }
 
@@ -166,7 +150,10 @@ fn edge<T: Real>() {
                     asmc.update(t, &s, &r, dt),
                 ];
                 for (k, out) in outs.iter().enumerate() {
-                    assert!(finite(out), "controller {k}, pattern {pattern}: {out:?}");
+                    assert!(
+                        out.is_finite(),
+                        "controller {k}, pattern {pattern}: {out:?}"
+                    );
                 }
             }
         }

@@ -7,8 +7,11 @@
 //! raise them locally with `PROPTEST_CASES=5000`.
 #![allow(clippy::indexing_slicing, clippy::unwrap_used)]
 
-use nalgebra::{SVector, Vector3, Vector4};
+use nalgebra::Vector4;
 use proptest::prelude::*;
+
+mod common;
+use common::{reference_of, state_of};
 use quadsmc_core::{
     Asmc, Bsmc, ControlOutput, Controller, Leakage, Limits, Lumped, Params, PcBounds, PcGains,
     PcMode, Plant, ProposedController, Real, Reference, Sbc, State,
@@ -59,31 +62,8 @@ fn c<T: Real>(x: f64) -> T {
     nalgebra::convert(x)
 }
 
-fn state_of<T: Real>(x: &[f64; 12]) -> State<T> {
-    State::from_vector(&SVector::<T, 12>::from_fn(|i, _| c(x[i])))
-}
-
-fn reference_of<T: Real>(x: &[f64; 15]) -> Reference<T> {
-    let v = |i: usize| Vector3::new(c(x[i]), c(x[i + 1]), c(x[i + 2]));
-    Reference {
-        pos: v(0),
-        vel: v(3),
-        acc: v(6),
-        jerk: v(9),
-        yaw: c(x[12]),
-        yaw_rate: c(x[13]),
-        yaw_acc: c(x[14]),
-    }
-}
-
 fn output_finite<T: Real>(out: &ControlOutput<T>) -> bool {
-    out.inputs.iter().all(|v| v.is_finite())
-        && out.attitude_ref.iter().all(|v| v.is_finite())
-        && out.attitude_rate_ref.iter().all(|v| v.is_finite())
-        && out.s_pos.iter().all(|v| v.is_finite())
-        && out.s_att.iter().all(|v| v.is_finite())
-        && out.estimates.iter().all(|v| v.is_finite())
-        && !out.limits.invalid_input
+    out.is_finite() && !out.limits.invalid_input
 }
 
 /// The four controllers of the crate, boxed behind one enum so that the

@@ -2,10 +2,11 @@
 //! full runner).
 #![allow(dead_code)]
 
-use nalgebra::Vector3;
+use nalgebra::{SVector, Vector3};
 use quadsmc_core::integrator::step_plant;
 use quadsmc_core::{
-    Actuator, ControlOutput, Controller, Disturbance, Mixer, Params, Plant, Real, State, Trajectory,
+    Actuator, ControlOutput, Controller, Disturbance, Mixer, Params, Plant, Real, Reference, State,
+    Trajectory,
 };
 
 /// Table 3's initial state.
@@ -62,4 +63,27 @@ pub fn fly<T: Real, C: Controller<T>>(
         }
     }
     state
+}
+
+/// A state from its 12 components in the order of `State::to_vector`.
+pub fn state_of<T: Real>(x: &[f64; 12]) -> State<T> {
+    State::from_vector(&SVector::<T, 12>::from_fn(|i, _| {
+        nalgebra::convert(x.get(i).copied().unwrap_or(0.0))
+    }))
+}
+
+/// A reference from 15 numbers: position, velocity, acceleration, jerk,
+/// then yaw, its rate and its acceleration.
+pub fn reference_of<T: Real>(x: &[f64; 15]) -> Reference<T> {
+    let c = |i: usize| nalgebra::convert::<f64, T>(x.get(i).copied().unwrap_or(0.0));
+    let v = |i: usize| Vector3::new(c(i), c(i + 1), c(i + 2));
+    Reference {
+        pos: v(0),
+        vel: v(3),
+        acc: v(6),
+        jerk: v(9),
+        yaw: c(12),
+        yaw_rate: c(13),
+        yaw_acc: c(14),
+    }
 }
