@@ -250,6 +250,7 @@ impl<T: Real> Controller<T> for Asmc<T> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::trajectory::{Hover, Trajectory};
 
     fn asmc_with(leakage: Leakage<f64>, dead_zone: f64) -> Asmc<f64> {
         let params = Params::<f64>::paper();
@@ -262,15 +263,11 @@ mod tests {
     }
 
     fn hover(state: &State<f64>) -> Reference<f64> {
-        Reference {
+        Hover {
             pos: state.pos,
-            vel: Vector3::zeros(),
-            acc: Vector3::zeros(),
-            jerk: Vector3::zeros(),
             yaw: 0.0,
-            yaw_rate: 0.0,
-            yaw_acc: 0.0,
         }
+        .reference(0.0)
     }
 
     #[test]

@@ -699,6 +699,7 @@ impl<T: Real> Controller<T> for ProposedController<T> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::trajectory::{Hover, Trajectory};
 
     /// The roll axis alone: φ̈ = a1·qr − a2·qΩ − a3·p + b1(u2 + Δ1) with
     /// given q(t), r(t), Ω, Δ1 = 0, φd = 0.2·sin 2t, and estimates started
@@ -791,15 +792,11 @@ mod tests {
             pos: Vector3::new(1.0, -2.0, 3.0),
             ..State::zero()
         };
-        let reference = Reference {
+        let reference = Hover {
             pos: state.pos,
-            vel: Vector3::zeros(),
-            acc: Vector3::zeros(),
-            jerk: Vector3::zeros(),
             yaw: 0.0,
-            yaw_rate: 0.0,
-            yaw_acc: 0.0,
-        };
+        }
+        .reference(0.0);
         (state, reference)
     }
 
