@@ -1,19 +1,8 @@
 //! The `quadsmc` command line: exit codes and messages.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-use std::process::Command;
-
-fn quadsmc(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_quadsmc"))
-        .args(args)
-        .output()
-        .expect("runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+mod common;
+use common::quadsmc;
 
 fn scratch(name: &str, text: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("quadsmc-cli-{}", std::process::id()));

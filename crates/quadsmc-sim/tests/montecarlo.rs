@@ -7,6 +7,9 @@ use quadsmc_sim::montecarlo::{parse_list, percentile, Column, Range, Target, MET
 use quadsmc_sim::scenario::DisturbanceSum;
 use quadsmc_sim::{simulate, summarize, ControllerKind, MonteCarlo, Scenario, Variation};
 
+mod common;
+use common::quadsmc;
+
 /// The paper's scenario, shortened.
 fn paper(duration: f64) -> Scenario {
     let mut s = Scenario::load("paper").unwrap();
@@ -394,18 +397,6 @@ fn percentiles_interpolate_between_closest_ranks() {
     assert!((percentile(&x, 0.95).unwrap() - 3.85).abs() < 1e-12);
     assert_eq!(percentile(&[7.0], 0.95), Some(7.0));
     assert_eq!(percentile(&[], 0.5), None);
-}
-
-fn quadsmc(args: &[&str]) -> (i32, String, String) {
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_quadsmc"))
-        .args(args)
-        .output()
-        .expect("runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
 }
 
 #[test]
