@@ -3,13 +3,11 @@
 
 use std::time::Instant;
 
+use quadsmc_benches::{fastest_and_median, profile_rounds};
 use quadsmc_sim::{simulate, ControllerKind, Scenario};
 
 fn main() {
-    let rounds: usize = std::env::var("QUADSMC_PROFILE_ROUNDS")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(20);
+    let rounds = profile_rounds(20);
     let Ok(scenario) = Scenario::load("paper") else {
         eprintln!("the built-in paper scenario did not load");
         std::process::exit(1);
@@ -22,16 +20,8 @@ fn main() {
         times.push(start.elapsed().as_secs_f64() * 1e3);
         rows += run.trace.len();
     }
-    times.sort_by(f64::total_cmp);
-    let at = |q: f64| {
-        times
-            .get((q * times.len() as f64) as usize)
-            .copied()
-            .unwrap_or(f64::NAN)
-    };
+    let (fastest, median) = fastest_and_median(times);
     println!(
-        "paper scenario, PC: fastest {:.2} ms, median {:.2} ms over {rounds} runs ({rows} rows)",
-        at(0.0),
-        at(0.5)
+        "paper scenario, PC: fastest {fastest:.2} ms, median {median:.2} ms over {rounds} runs ({rows} rows)"
     );
 }

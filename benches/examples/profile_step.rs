@@ -6,14 +6,11 @@
 use std::hint::black_box;
 use std::time::Instant;
 
-use quadsmc_benches::paper_inputs;
+use quadsmc_benches::{fastest_and_median, paper_inputs, profile_rounds};
 use quadsmc_core::{Controller, Params, PcMode, ProposedController};
 
 fn main() {
-    let rounds: usize = std::env::var("QUADSMC_PROFILE_ROUNDS")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(100);
+    let rounds = profile_rounds(100);
     let inputs = paper_inputs::<f64>(1024);
     let mut pc = ProposedController::paper(&Params::paper(), PcMode::Robust);
     let mut per_step = Vec::with_capacity(rounds);
@@ -31,16 +28,8 @@ fn main() {
         }
         per_step.push(start.elapsed().as_secs_f64() * 1e9 / inputs.len() as f64);
     }
-    per_step.sort_by(f64::total_cmp);
-    let at = |q: f64| {
-        per_step
-            .get((q * per_step.len() as f64) as usize)
-            .copied()
-            .unwrap_or(f64::NAN)
-    };
+    let (fastest, median) = fastest_and_median(per_step);
     println!(
-        "PC f64 step: fastest {:.1} ns, median {:.1} ns over {rounds} rounds (checksum {sum:.3})",
-        at(0.0),
-        at(0.5)
+        "PC f64 step: fastest {fastest:.1} ns, median {median:.1} ns over {rounds} rounds (checksum {sum:.3})"
     );
 }

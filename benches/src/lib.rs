@@ -84,3 +84,19 @@ pub fn cycle<'a, T>(items: &'a [T]) -> impl FnMut() -> Option<&'a T> + 'a {
         item
     }
 }
+
+/// The profiling loops' round count: `QUADSMC_PROFILE_ROUNDS`, else `default`.
+pub fn profile_rounds(default: usize) -> usize {
+    std::env::var("QUADSMC_PROFILE_ROUNDS")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(default)
+}
+
+/// (fastest, median) of timing samples; NaN for none.
+pub fn fastest_and_median(mut samples: Vec<f64>) -> (f64, f64) {
+    samples.sort_by(f64::total_cmp);
+    let fastest = samples.first().copied().unwrap_or(f64::NAN);
+    let median = samples.get(samples.len() / 2).copied().unwrap_or(f64::NAN);
+    (fastest, median)
+}
