@@ -275,7 +275,8 @@ pub fn fly<C: Controller<f64>>(
     for k in 0..=steps {
         let t = k as f64 * dt;
         let reference = scenario.trajectory.reference(t);
-        if let Some(reason) = divergence(&state, &reference.pos, scenario.position_error_max) {
+        let pos_error = (state.pos - reference.pos).norm();
+        if let Some(reason) = divergence(&state, pos_error, scenario.position_error_max) {
             status = Status::Diverged { t, reason };
             break;
         }
@@ -295,7 +296,7 @@ pub fn fly<C: Controller<f64>>(
         let delta_t = scenario.disturbance.delta(t);
 
         signals.t.push(t);
-        signals.pos_error.push((state.pos - reference.pos).norm());
+        signals.pos_error.push(pos_error);
         for ((sig, a), r) in signals
             .att_error
             .iter_mut()
@@ -370,17 +371,18 @@ pub fn fly<C: Controller<f64>>(
     }
 }
 
-/// Whether the state has left the domain where the run means anything.
+/// Whether the state, at position error ‖ξ − ξ_d‖ = `pos_error`, has left
+/// the domain where the run means anything.
 fn divergence(
     state: &quadsmc_core::State<f64>,
-    reference: &nalgebra::Vector3<f64>,
+    pos_error: f64,
     error_max: f64,
 ) -> Option<DivergenceReason> {
     if !state.is_finite() {
         Some(DivergenceReason::NotFinite)
     } else if state.att.x.abs() >= FRAC_PI_2 || state.att.y.abs() >= FRAC_PI_2 {
         Some(DivergenceReason::AttitudePast90)
-    } else if (state.pos - reference).norm() > error_max {
+    } else if pos_error > error_max {
         Some(DivergenceReason::PositionErrorBound)
     } else {
         None
