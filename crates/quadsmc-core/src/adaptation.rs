@@ -47,8 +47,14 @@ pub enum Leakage<T> {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct AdaptStep<T: Real> {
     dt: T,
-    /// e^{−σ·dt}, `None` without leakage.
-    decay: Option<T>,
+    /// e^{−σ·dt}; 1 without leakage. A plain number rather than an
+    /// `Option`: LLVM computes the leaky branch of [`Self::advance`]
+    /// speculatively, and a `None`'s payload is whatever the stack holds
+    /// (measured: a stack address, read as a subnormal f64, cost a
+    /// microcode assist per estimate and made the PC step 2–5× slower).
+    decay: T,
+    /// Whether σ-modification is on.
+    leaky: bool,
     /// δ; 0 (or NaN) is off.
     dead_zone: T,
 }
@@ -56,15 +62,16 @@ pub(crate) struct AdaptStep<T: Real> {
 impl<T: Real> AdaptStep<T> {
     /// The options for a step of `dt`.
     pub(crate) fn new(leakage: Leakage<T>, dead_zone: T, dt: T) -> Self {
-        let decay = match leakage {
+        let (decay, leaky) = match leakage {
             Leakage::Sigma(sigma) if sigma.is_finite() && sigma > T::zero() => {
-                Some((-sigma * dt).el_exp())
+                ((-sigma * dt).el_exp(), true)
             }
-            _ => None,
+            _ => (T::one(), false),
         };
         Self {
             dt,
             decay,
+            leaky,
             dead_zone,
         }
     }
@@ -91,9 +98,10 @@ impl<T: Real> AdaptStep<T> {
     /// module documentation); the caller checks [`Self::active`] first.
     #[inline]
     pub(crate) fn advance(&self, value: T, rate: T, initial: T) -> T {
-        match self.decay {
-            None => value + rate * self.dt,
-            Some(k) => initial + (value - initial) * k + rate * self.dt,
+        if self.leaky {
+            initial + (value - initial) * self.decay + rate * self.dt
+        } else {
+            value + rate * self.dt
         }
     }
 }
