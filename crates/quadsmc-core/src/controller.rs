@@ -120,16 +120,19 @@ pub const MAX_DT: f64 = 1.0;
 pub fn inputs_usable<T: Real>(state: &State<T>, reference: &Reference<T>, dt: T) -> bool {
     let max: T = lit(MAX_INPUT_MAGNITUDE);
     let (r, s) = (reference, state);
-    let vectors = [s.pos, s.att, s.vel, s.rate, r.pos, r.vel, r.acc, r.jerk];
-    let scalars = [r.yaw, r.yaw_rate, r.yaw_acc];
+    let vectors = [
+        &s.pos, &s.att, &s.vel, &s.rate, &r.pos, &r.vel, &r.acc, &r.jerk,
+    ];
     // `|x| ≤ max` is false for NaN and ±∞, so it checks finiteness too.
     // Every component is tested (no early exit): a branch-free pass the
-    // compiler vectorises, cheaper than 31 predicted branches.
-    let in_range = vectors
-        .iter()
-        .flat_map(|v| v.iter())
-        .chain(scalars.iter())
-        .fold(true, |ok, x| ok & (x.abs() <= max));
+    // compiler vectorises, cheaper than 27 predicted branches. The array
+    // holds references: an array of the vectors themselves cost a copy of
+    // all 24 components per step.
+    let small = |x: T| x.abs() <= max;
+    let mut in_range = small(r.yaw) & small(r.yaw_rate) & small(r.yaw_acc);
+    for v in vectors {
+        in_range &= small(v.x) & small(v.y) & small(v.z);
+    }
     in_range && dt > T::zero() && dt <= lit(MAX_DT)
 }
 
