@@ -29,6 +29,8 @@
 //! (θ̂̇ ∝ s averages to a nonzero value with noise correlated with the
 //! regressor), at the cost of a residual |s| up to δ.
 
+use core::ops::{Add, Mul, Sub};
+
 use crate::Real;
 
 /// Leakage of an adaptive law toward its initial value.
@@ -43,39 +45,53 @@ pub enum Leakage<T> {
     Sigma(T),
 }
 
-/// The prepared robustness options of one control step.
+/// The prepared robustness options of one control step. `LEAKY` is a
+/// type parameter rather than a run-time flag so that the step without
+/// leakage compiles without the leak's arithmetic: with a flag LLVM
+/// computed both arms for every estimate and selected (measured, 5 ns of
+/// an 88 ns PC step), and when the leak was an `Option` the unused arm
+/// multiplied the `None`'s uninitialised payload, once a stack address
+/// that reads as a subnormal f64, a microcode assist per estimate and a
+/// 2–5× slower step. Controllers branch once per step on [`Prepared`].
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct AdaptStep<T: Real> {
+pub(crate) struct AdaptStep<T: Real, const LEAKY: bool> {
     dt: T,
-    /// e^{−σ·dt}; 1 without leakage. A plain number rather than an
-    /// `Option`: LLVM computes the leaky branch of [`Self::advance`]
-    /// speculatively, and a `None`'s payload is whatever the stack holds
-    /// (measured: a stack address, read as a subnormal f64, cost a
-    /// microcode assist per estimate and made the PC step 2–5× slower).
+    /// e^{−σ·dt} (1 and unused when not `LEAKY`).
     decay: T,
-    /// Whether σ-modification is on.
-    leaky: bool,
     /// δ; 0 (or NaN) is off.
     dead_zone: T,
 }
 
-impl<T: Real> AdaptStep<T> {
+/// [`AdaptStep`] with or without leakage, as the options ask.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Prepared<T: Real> {
+    /// No leakage: θ̂ + ρ·dt.
+    Plain(AdaptStep<T, false>),
+    /// σ-modification.
+    Leaky(AdaptStep<T, true>),
+}
+
+impl<T: Real> Prepared<T> {
     /// The options for a step of `dt`.
     pub(crate) fn new(leakage: Leakage<T>, dead_zone: T, dt: T) -> Self {
-        let (decay, leaky) = match leakage {
+        match leakage {
             Leakage::Sigma(sigma) if sigma.is_finite() && sigma > T::zero() => {
-                ((-sigma * dt).el_exp(), true)
+                Self::Leaky(AdaptStep {
+                    dt,
+                    decay: (-sigma * dt).el_exp(),
+                    dead_zone,
+                })
             }
-            _ => (T::one(), false),
-        };
-        Self {
-            dt,
-            decay,
-            leaky,
-            dead_zone,
+            _ => Self::Plain(AdaptStep {
+                dt,
+                decay: T::one(),
+                dead_zone,
+            }),
         }
     }
+}
 
+impl<T: Real, const LEAKY: bool> AdaptStep<T, LEAKY> {
     /// The mean rate over the step of an estimate that moved by `change`:
     /// change/dt. A division, not a product with 1/dt: 1/dt overflows f32
     /// for dt below 3·10⁻³⁹ s, and ∞·0 is NaN (the fuzzer found it).
@@ -95,10 +111,14 @@ impl<T: Real> AdaptStep<T> {
     }
 
     /// One step of θ̂ with law `rate` and initial value `initial` (see the
-    /// module documentation); the caller checks [`Self::active`] first.
-    #[inline]
-    pub(crate) fn advance(&self, value: T, rate: T, initial: T) -> T {
-        if self.leaky {
+    /// module documentation), for one estimate or a vector of them
+    /// (component by component); the caller checks [`Self::active`] first.
+    #[inline(always)]
+    pub(crate) fn advance<V>(&self, value: V, rate: V, initial: V) -> V
+    where
+        V: Copy + Add<Output = V> + Sub<Output = V> + Mul<T, Output = V>,
+    {
+        if LEAKY {
             initial + (value - initial) * self.decay + rate * self.dt
         } else {
             value + rate * self.dt

@@ -8,12 +8,13 @@
 
 use nalgebra::Vector3;
 
-use crate::adaptation::{AdaptStep, Leakage};
+use crate::adaptation::{AdaptStep, Leakage, Prepared};
 use crate::attitude_command::Limits;
 use crate::controller::{inputs_usable, ControlOutput, Controller, MAX_ESTIMATES};
 use crate::nominal::{CascadeGains, Design, LoopGains, NominalCascade};
 use crate::params::Params;
 use crate::pc::{PcBounds, PcGains};
+use crate::select;
 use crate::state::{Reference, State};
 use crate::Real;
 
@@ -99,20 +100,22 @@ pub const ESTIMATE_NAMES: [&str; 6] = [
 /// k̂₀ = 0) and dead zone of `step`, projected into [0, k_max]; an axis
 /// whose output was saturated, or whose |s| is inside the dead zone, keeps
 /// its k̂.
-fn adapt<T: Real>(
+fn adapt<T: Real, const LEAKY: bool>(
     k_hat: &mut Vector3<T>,
     s: &Vector3<T>,
     gamma: &Vector3<T>,
     k_max: &Vector3<T>,
     frozen: [bool; 3],
-    step: &AdaptStep<T>,
+    step: &AdaptStep<T, LEAKY>,
 ) {
     let axes = k_hat.iter_mut().zip(s.iter()).zip(gamma.iter());
     for (((k, s), gamma), (k_max, frozen)) in axes.zip(k_max.iter().zip(frozen)) {
         if !frozen && step.active(*s) {
-            *k = step
-                .advance(*k, *gamma * s.abs(), T::zero())
-                .clamp(T::zero(), *k_max);
+            *k = select::clamp(
+                step.advance(*k, *gamma * s.abs(), T::zero()),
+                T::zero(),
+                *k_max,
+            );
         }
     }
 }
@@ -183,6 +186,33 @@ impl<T: Real> Asmc<T> {
         }
         out
     }
+
+    /// Both loops' k̂ after the step that gave `out`; `frozen` holds the
+    /// saturated axes (position, attitude).
+    fn adapt_gains<const LEAKY: bool>(
+        &mut self,
+        out: &ControlOutput<T>,
+        frozen: ([bool; 3], [bool; 3]),
+        step: &AdaptStep<T, LEAKY>,
+    ) {
+        let g = &self.gains;
+        adapt(
+            &mut self.k_pos_hat,
+            &out.s_pos,
+            &g.gamma_pos,
+            &g.k_max_pos,
+            frozen.0,
+            step,
+        );
+        adapt(
+            &mut self.k_att_hat,
+            &out.s_att,
+            &g.gamma_att,
+            &g.k_max_att,
+            frozen.1,
+            step,
+        );
+    }
 }
 
 impl<T: Real> Controller<T> for Asmc<T> {
@@ -197,7 +227,6 @@ impl<T: Real> Controller<T> for Asmc<T> {
             return ControlOutput::safe(self.cascade.weight(), self.estimates());
         }
         let g = &self.gains;
-        let adapt_step = AdaptStep::new(g.leakage, g.dead_zone, dt);
         let gains = CascadeGains {
             pos: LoopGains {
                 k1: g.lambda_pos,
@@ -215,22 +244,11 @@ impl<T: Real> Controller<T> for Asmc<T> {
             .step(state, reference, dt, Design::SlidingMode, &gains);
         let mut out = step.output;
         let torque = out.limits.torque;
-        adapt(
-            &mut self.k_pos_hat,
-            &out.s_pos,
-            &g.gamma_pos,
-            &g.k_max_pos,
-            step.pos_saturated,
-            &adapt_step,
-        );
-        adapt(
-            &mut self.k_att_hat,
-            &out.s_att,
-            &g.gamma_att,
-            &g.k_max_att,
-            torque,
-            &adapt_step,
-        );
+        let frozen = (step.pos_saturated, torque);
+        match Prepared::new(g.leakage, g.dead_zone, dt) {
+            Prepared::Plain(adapt_step) => self.adapt_gains(&out, frozen, &adapt_step),
+            Prepared::Leaky(adapt_step) => self.adapt_gains(&out, frozen, &adapt_step),
+        }
         out.estimates = self.estimates();
         out.limits.adaptation_frozen = step.pos_saturated.contains(&true) || torque.contains(&true);
         out

@@ -5,7 +5,7 @@
 use nalgebra::{Vector2, Vector3};
 
 use crate::params::Params;
-use crate::{lit, math, Real};
+use crate::{lit, math, select, Real};
 
 /// Output limits, the same for every controller so comparisons are fair.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -97,20 +97,21 @@ impl<T: Real> PreparedLimits<T> {
     #[inline(always)]
     pub fn robust(&self, force: &Vector3<T>, yaw_d: T) -> AttitudeCommand<T> {
         let limits = &self.limits;
-        let uz = force.z.clamp(limits.thrust_min, limits.thrust_max);
+        let uz = select::clamp(force.z, limits.thrust_min, limits.thrust_max);
         let mut thrust_limited = uz != force.z;
         // The limit test in squares: the square roots are taken only when
         // h is shortened, off the common path.
         let tilt_room = uz * self.tan_tilt_max;
-        let thrust_room_sq = (limits.thrust_max * limits.thrust_max - uz * uz).max(T::zero());
+        let thrust_room_sq =
+            select::max(limits.thrust_max * limits.thrust_max - uz * uz, T::zero());
         let tilt_room_sq = tilt_room * tilt_room;
         let h = Vector2::new(force.x, force.y);
         let norm_sq = h.norm_squared();
         let mut tilt_limited = false;
-        let h = if norm_sq > tilt_room_sq.min(thrust_room_sq) {
+        let h = if norm_sq > select::min(tilt_room_sq, thrust_room_sq) {
             tilt_limited = tilt_room_sq <= thrust_room_sq;
             thrust_limited |= !tilt_limited;
-            let h_max = tilt_room.min(thrust_room_sq.sqrt());
+            let h_max = select::min(tilt_room, thrust_room_sq.sqrt());
             h * (h_max / norm_sq.sqrt())
         } else {
             h

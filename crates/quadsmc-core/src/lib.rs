@@ -53,6 +53,7 @@ pub mod params;
 pub mod pc;
 pub mod plant;
 pub mod sbc;
+pub mod select;
 pub mod state;
 pub mod trajectory;
 pub mod wind;

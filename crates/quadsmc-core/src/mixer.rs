@@ -4,7 +4,7 @@
 use nalgebra::Vector4;
 
 use crate::params::Params;
-use crate::{lit, Real};
+use crate::{lit, select, Real};
 
 /// The plus-configuration mixer: rotor 1 on +x, 2 on +y, 3 on −x, 4 on −y;
 /// rotors 1 and 3 spin one way, 2 and 4 the other. With wᵢ = Ωᵢ²:
@@ -81,14 +81,15 @@ impl<T: Real> Mixer<T> {
         let hi = self.omega_max * self.omega_max;
         let w = self.squared_speeds(u);
         let clipped = w.iter().any(|&wi| !(wi >= lo && wi <= hi));
-        let speeds = w.map(|wi| wi.clamp(lo, hi).sqrt());
+        let speeds = w.map(|wi| select::clamp(wi, lo, hi).sqrt());
         RotorSpeeds { speeds, clipped }
     }
 
     /// The speeds an unlimited motor set would run at for `u`: wᵢ floored
     /// at zero only, so the gyroscopic Ω of an ideal actuator is defined.
     pub fn unlimited_speeds(&self, u: &Vector4<T>) -> Vector4<T> {
-        self.squared_speeds(u).map(|wi| wi.max(T::zero()).sqrt())
+        self.squared_speeds(u)
+            .map(|wi| select::max(wi, T::zero()).sqrt())
     }
 
     /// The inputs a set of rotor speeds produces (the forward map above).

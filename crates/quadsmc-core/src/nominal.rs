@@ -14,6 +14,7 @@ use crate::command_filter::CommandFilter;
 use crate::controller::{ControlOutput, LimitFlags, MAX_ESTIMATES};
 use crate::mixer::{residual, Mixer};
 use crate::params::Params;
+use crate::select;
 use crate::state::{Reference, State};
 use crate::Real;
 
@@ -139,7 +140,7 @@ fn attitude_input<T: Real>(
     let (v, sigma) = channel(x, g, design);
     let u = (v - model.w.dot(r)) * model.inv_b - g.k_sw * sign(sigma);
     let saturated = u.abs() > limit;
-    (u.clamp(-limit, limit), sigma, saturated)
+    (select::clamp(u, -limit, limit), sigma, saturated)
 }
 
 /// One step of the cascade.

@@ -13,13 +13,14 @@
 
 use nalgebra::{Vector2, Vector3, Vector4};
 
-use crate::adaptation::{AdaptStep, Leakage};
+use crate::adaptation::{AdaptStep, Leakage, Prepared};
 use crate::attitude_command::{self, Limits, PreparedLimits};
 use crate::axes::{attitude_errors, attitude_regressors, position_errors, AxisError};
 use crate::command_filter::CommandFilter;
 use crate::controller::{inputs_usable, ControlOutput, Controller, LimitFlags, MAX_ESTIMATES};
 use crate::mixer::{residual, Mixer};
 use crate::params::Params;
+use crate::select;
 use crate::state::{Reference, State};
 use crate::{lit, Real};
 
@@ -183,13 +184,13 @@ impl<T: Real> AttitudeChannel<T> {
     /// estimate is projected (clamped) into its box.
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
-    fn adapt(
+    fn adapt<const LEAKY: bool>(
         &mut self,
         law: &AttitudeLaw<T>,
         r: &Vector3<T>,
         gamma: &Vector4<T>,
         beta: T,
-        step: &AdaptStep<T>,
+        step: &AdaptStep<T, LEAKY>,
         initial: &AttitudeChannel<T>,
         bounds: Option<&AxisBounds<T>>,
     ) {
@@ -203,17 +204,11 @@ impl<T: Real> AttitudeChannel<T> {
             -gamma.z * s * r.z,
             gamma.w * s * law.w,
         );
-        self.d_hat = self
-            .d_hat
-            .zip_zip_map(&rates, &initial.d_hat, |d, rate, d0| {
-                step.advance(d, rate, d0)
-            });
+        self.d_hat = step.advance(self.d_hat, rates, initial.d_hat);
         self.delta_hat = step.advance(self.delta_hat, beta * s, initial.delta_hat);
         if let Some(b) = bounds {
-            self.d_hat = self
-                .d_hat
-                .zip_zip_map(&b.lo, &b.hi, |d, lo, hi| d.clamp(lo, hi));
-            self.delta_hat = self.delta_hat.clamp(-b.delta_max, b.delta_max);
+            self.d_hat = select::clamp_each(&self.d_hat, &b.lo, &b.hi);
+            self.delta_hat = select::clamp(self.delta_hat, -b.delta_max, b.delta_max);
         }
     }
 }
@@ -257,13 +252,13 @@ impl<T: Real> PositionChannel<T> {
     /// demanded acceleration v, the bracket of the law above without g:
     /// u = m·v (+ m·g on z).
     #[allow(clippy::too_many_arguments)]
-    fn demand(
+    fn demand<const LEAKY: bool>(
         &mut self,
         x: &AxisError<T>,
         lambda: T,
         c: T,
         eta1: T,
-        step: &AdaptStep<T>,
+        step: &AdaptStep<T, LEAKY>,
         initial: &PositionChannel<T>,
         mu_max: Option<T>,
     ) -> (T, T) {
@@ -274,7 +269,7 @@ impl<T: Real> PositionChannel<T> {
             self.mu_hat
         };
         if let Some(max) = mu_max {
-            mu = mu.clamp(T::zero(), max);
+            mu = select::clamp(mu, T::zero(), max);
         }
         let mu_rate = step.rate(mu - self.mu_hat);
         self.mu_hat = mu;
@@ -291,13 +286,13 @@ impl<T: Real> PositionChannel<T> {
     /// zone of `step`), clamped to `[0, a_max]` and `[−Δ_max, Δ_max]` when
     /// `bounds` is given.
     #[allow(clippy::too_many_arguments)]
-    fn adapt(
+    fn adapt<const LEAKY: bool>(
         &mut self,
         s: T,
         vel: T,
         eta2: T,
         eta3: T,
-        step: &AdaptStep<T>,
+        step: &AdaptStep<T, LEAKY>,
         initial: &PositionChannel<T>,
         bounds: Option<(T, T)>,
     ) {
@@ -307,8 +302,8 @@ impl<T: Real> PositionChannel<T> {
         self.a_hat = step.advance(self.a_hat, -(eta2 * vel * s), initial.a_hat);
         self.delta_hat = step.advance(self.delta_hat, eta3 * s, initial.delta_hat);
         if let Some((a_max, delta_max)) = bounds {
-            self.a_hat = self.a_hat.clamp(T::zero(), a_max);
-            self.delta_hat = self.delta_hat.clamp(-delta_max, delta_max);
+            self.a_hat = select::clamp(self.a_hat, T::zero(), a_max);
+            self.delta_hat = select::clamp(self.delta_hat, -delta_max, delta_max);
         }
     }
 }
@@ -535,38 +530,37 @@ struct AxisStep<T: Real> {
 /// With `bounds` (robust mode) the input is held at ±limit and adaptation
 /// pauses while it is.
 #[inline(always)]
-fn attitude_axis<T: Real>(
+fn attitude_axis<T: Real, const LEAKY: bool>(
     ch: &mut AttitudeChannel<T>,
     initial: &AttitudeChannel<T>,
     x: &AxisStep<T>,
     gamma: &Vector4<T>,
-    step: &AdaptStep<T>,
+    step: &AdaptStep<T, LEAKY>,
     bounds: Option<&AxisBounds<T>>,
 ) -> (T, T, bool) {
     let err = &x.err;
     let law = ch.control(err.e, err.e_dot, err.acc_d, &x.r, x.lambda, x.c);
     let saturated = bounds.is_some() && law.u.abs() > x.limit;
     if saturated {
-        return (law.u.clamp(-x.limit, x.limit), law.s, true);
+        return (select::clamp(law.u, -x.limit, x.limit), law.s, true);
     }
     ch.adapt(&law, &x.r, gamma, x.beta, step, initial, bounds);
     (law.u, law.s, false)
 }
 
-impl<T: Real> Controller<T> for ProposedController<T> {
-    fn update(
+impl<T: Real> ProposedController<T> {
+    /// One control step on usable inputs, with the adaptation options
+    /// `step` (monomorphised with and without leakage, see [`AdaptStep`]).
+    #[inline(always)]
+    fn step<const LEAKY: bool>(
         &mut self,
-        _t: T,
         state: &State<T>,
         reference: &Reference<T>,
         dt: T,
+        step: &AdaptStep<T, LEAKY>,
     ) -> ControlOutput<T> {
-        if !inputs_usable(state, reference, dt) {
-            return ControlOutput::safe(self.mass * self.g, self.estimates());
-        }
         let robust = self.mode == PcMode::Robust;
         let g = &self.gains;
-        let step = AdaptStep::new(self.bounds.leakage, self.bounds.dead_zone, dt);
         let [init_x, init_y, init_z] = &self.initial_pos;
         let [init_roll, init_pitch, init_yaw] = &self.initial_att;
 
@@ -574,9 +568,9 @@ impl<T: Real> Controller<T> for ProposedController<T> {
         let [ex, ey, ez] = position_errors(state, reference);
         let mu_max = robust.then_some(self.bounds.mu_max);
         let (lp, cp, eta) = (g.lambda_pos, g.c_pos, g.eta);
-        let (vx, sx) = self.x.demand(&ex, lp.x, cp.x, eta.x, &step, init_x, mu_max);
-        let (vy, sy) = self.y.demand(&ey, lp.y, cp.y, eta.x, &step, init_y, mu_max);
-        let (vz, sz) = self.z.demand(&ez, lp.z, cp.z, eta.x, &step, init_z, mu_max);
+        let (vx, sx) = self.x.demand(&ex, lp.x, cp.x, eta.x, step, init_x, mu_max);
+        let (vy, sy) = self.y.demand(&ey, lp.y, cp.y, eta.x, step, init_y, mu_max);
+        let (vz, sz) = self.z.demand(&ez, lp.z, cp.z, eta.x, step, init_z, mu_max);
         let force = Vector3::new(vx, vy, vz + self.g) * self.mass;
         let cmd = if robust {
             self.limits.robust(&force, reference.yaw)
@@ -590,13 +584,13 @@ impl<T: Real> Controller<T> for ProposedController<T> {
         let vertical_saturated = robust && cmd.thrust_limited;
         if !lateral_saturated {
             self.x
-                .adapt(sx, ex.rate, eta.y, eta.z, &step, init_x, pos_bounds);
+                .adapt(sx, ex.rate, eta.y, eta.z, step, init_x, pos_bounds);
             self.y
-                .adapt(sy, ey.rate, eta.y, eta.z, &step, init_y, pos_bounds);
+                .adapt(sy, ey.rate, eta.y, eta.z, step, init_y, pos_bounds);
         }
         if !vertical_saturated {
             self.z
-                .adapt(sz, ez.rate, eta.y, eta.z, &step, init_z, pos_bounds);
+                .adapt(sz, ez.rate, eta.y, eta.z, step, init_z, pos_bounds);
         }
 
         // Attitude loop on the filtered roll/pitch commands and ψd.
@@ -635,7 +629,7 @@ impl<T: Real> Controller<T> for ProposedController<T> {
             init_roll,
             &roll,
             &g.gamma,
-            &step,
+            step,
             robust.then_some(roll_box),
         );
         let (u3, s_theta, sat_theta) = attitude_axis(
@@ -643,7 +637,7 @@ impl<T: Real> Controller<T> for ProposedController<T> {
             init_pitch,
             &pitch,
             &g.gamma,
-            &step,
+            step,
             robust.then_some(pitch_box),
         );
         let (u4, s_psi, sat_psi) = attitude_axis(
@@ -651,7 +645,7 @@ impl<T: Real> Controller<T> for ProposedController<T> {
             init_yaw,
             &yaw,
             &g.gamma,
-            &step,
+            step,
             robust.then_some(yaw_box),
         );
 
@@ -674,6 +668,24 @@ impl<T: Real> Controller<T> for ProposedController<T> {
                     || torque.contains(&true),
                 invalid_input: false,
             },
+        }
+    }
+}
+
+impl<T: Real> Controller<T> for ProposedController<T> {
+    fn update(
+        &mut self,
+        _t: T,
+        state: &State<T>,
+        reference: &Reference<T>,
+        dt: T,
+    ) -> ControlOutput<T> {
+        if !inputs_usable(state, reference, dt) {
+            return ControlOutput::safe(self.mass * self.g, self.estimates());
+        }
+        match Prepared::new(self.bounds.leakage, self.bounds.dead_zone, dt) {
+            Prepared::Plain(step) => self.step(state, reference, dt, &step),
+            Prepared::Leaky(step) => self.step(state, reference, dt, &step),
         }
     }
 
@@ -755,7 +767,9 @@ mod tests {
             let law = ch.control(phi - phi_d, p - rate_d, acc_d, &regressors, lambda, c_phi);
             dissipated += c_phi * law.s * law.s * dt;
             let initial = ch;
-            let step = AdaptStep::new(Leakage::None, 0.0, dt);
+            let Prepared::Plain(step) = Prepared::new(Leakage::None, 0.0, dt) else {
+                unreachable!()
+            };
             ch.adapt(&law, &regressors, &gamma, beta, &step, &initial, None);
             // Plant with u held over the period, fine Euler sub-steps.
             let sub = 20;
