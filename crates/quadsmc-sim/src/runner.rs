@@ -262,7 +262,11 @@ pub fn fly<C: Controller<f64>>(
     let dt = 1.0 / scenario.control_rate;
     let steps = (scenario.duration * scenario.control_rate).round() as usize;
     let names = controller.estimate_names();
-    let mut trace = Trace::with_capacity(headers(names), steps / scenario.log_every + 2);
+    // The logged steps are counted rather than found by k % log_every: a
+    // 64-bit division per step (and a panic for a log_every of 0).
+    let log_every = scenario.log_every.max(1);
+    let mut next_log = 0;
+    let mut trace = Trace::with_capacity(headers(names), steps / log_every + 2);
     let mut signals = Signals::with_capacity(steps + 1);
     let mut state = scenario.initial;
     let mut status = Status::Completed;
@@ -308,7 +312,8 @@ pub fn fly<C: Controller<f64>>(
         for (sig, u) in signals.inputs.iter_mut().zip(out.inputs.iter()) {
             sig.push(*u);
         }
-        if k % scenario.log_every == 0 {
+        if k == next_log {
+            next_log = next_log.saturating_add(log_every);
             trace.push_with(|row| {
                 row.push(t);
                 row.extend_from_slice(state.to_vector().as_slice());

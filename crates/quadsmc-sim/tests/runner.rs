@@ -78,6 +78,18 @@ fn log_decimation_thins_the_trace_only() {
     assert_eq!(a.trace.len(), 201);
     assert_eq!(b.trace.len(), 2001);
     assert_eq!(summarize(&a, &thin.metrics), summarize(&b, &full.metrics));
+    // A `log_every` of 0 set in code (TOML refuses it) logs every step,
+    // where `k % log_every` used to panic; usize::MAX logs the first only.
+    for (log_every, rows) in [(0, 2001), (usize::MAX, 1)] {
+        let run = simulate(
+            &Scenario {
+                log_every,
+                ..thin.clone()
+            },
+            ControllerKind::Pc,
+        );
+        assert_eq!(run.trace.len(), rows, "log_every {log_every}");
+    }
 }
 
 /// 50 ms of the paper scenario with PC, every 5th step, against a stored
