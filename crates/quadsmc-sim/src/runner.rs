@@ -2,6 +2,7 @@
 //! actuator model, and RK4 plant sub-steps; it records a trace and the
 //! full-rate signals the metrics need.
 
+use std::cell::Cell;
 use std::f64::consts::FRAC_PI_2;
 
 use quadsmc_core::integrator::step_plant;
@@ -152,22 +153,34 @@ impl Sensors {
     }
 }
 
-/// The scenario's disturbance with its value at the step's start time
-/// already known: the runner evaluates Δ(t) once per step, for the trace
-/// and for the first RK4 stage.
-struct KnownAt<'a, D> {
+/// The scenario's disturbance, remembering the last value it gave. The
+/// runner asks for Δ(t) at each step's start, for the trace, and the first
+/// RK4 stage asks again; the last stage's Δ(t + h) is the next step's
+/// Δ(t) whenever t + h and the next (k + 1)·dt are the same number (68 %
+/// of the steps at 1 kHz). The values are the ones evaluated, bit for bit.
+struct Remembered<'a, D> {
     base: &'a D,
-    t: f64,
-    value: Lumped<f64>,
+    last: Cell<(f64, Lumped<f64>)>,
 }
 
-impl<D: Disturbance<f64>> Disturbance<f64> for KnownAt<'_, D> {
-    fn delta(&self, t: f64) -> Lumped<f64> {
-        if t == self.t {
-            self.value
-        } else {
-            self.base.delta(t)
+impl<'a, D: Disturbance<f64>> Remembered<'a, D> {
+    fn new(base: &'a D) -> Self {
+        Self {
+            base,
+            last: Cell::new((f64::NAN, Lumped::zero())),
         }
+    }
+}
+
+impl<D: Disturbance<f64>> Disturbance<f64> for Remembered<'_, D> {
+    fn delta(&self, t: f64) -> Lumped<f64> {
+        let (when, value) = self.last.get();
+        if t == when {
+            return value;
+        }
+        let value = self.base.delta(t);
+        self.last.set((t, value));
+        value
     }
 }
 
@@ -275,6 +288,7 @@ pub fn fly<C: Controller<f64>>(
         .wind
         .map(|w| Wind::new(w.mean, w.gust, w.turbulence, scenario.seed));
     let mut sensors = scenario.sensors.map(|s| Sensors::new(s, scenario.seed));
+    let disturbance = Remembered::new(&scenario.disturbance);
 
     for k in 0..=steps {
         let t = k as f64 * dt;
@@ -297,7 +311,7 @@ pub fn fly<C: Controller<f64>>(
             .as_mut()
             .map(|w| drag_disturbance(scenario.plant(), &w.step(dt)));
         last_estimates = out.estimates;
-        let delta_t = scenario.disturbance.delta(t);
+        let delta_t = disturbance.delta(t);
 
         signals.t.push(t);
         signals.pos_error.push(pos_error);
@@ -348,22 +362,20 @@ pub fn fly<C: Controller<f64>>(
         if k == steps {
             break;
         }
-        let known = KnownAt {
-            base: &scenario.disturbance,
-            t,
-            value: delta_t,
-        };
         state = match wind_delta {
             Some(wind) => step_plant(
                 &plant,
-                &WithWind { base: &known, wind },
+                &WithWind {
+                    base: &disturbance,
+                    wind,
+                },
                 &act,
                 t,
                 &state,
                 dt,
                 scenario.substeps,
             ),
-            None => step_plant(&plant, &known, &act, t, &state, dt, scenario.substeps),
+            None => step_plant(&plant, &disturbance, &act, t, &state, dt, scenario.substeps),
         };
     }
     Run {
@@ -391,5 +403,33 @@ fn divergence(
         Some(DivergenceReason::PositionErrorBound)
     } else {
         None
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Counts its evaluations; Δ = t on every channel.
+    struct Counting(Cell<usize>);
+
+    impl Disturbance<f64> for Counting {
+        fn delta(&self, t: f64) -> Lumped<f64> {
+            self.0.set(self.0.get() + 1);
+            Lumped {
+                att: nalgebra::Vector3::repeat(t),
+                pos: nalgebra::Vector3::repeat(t),
+            }
+        }
+    }
+
+    #[test]
+    fn remembered_evaluates_each_new_time_once_and_returns_its_value() {
+        let base = Counting(Cell::new(0));
+        let d = Remembered::new(&base);
+        for t in [0.0, 0.0, 0.5, 0.5, 1.0, 1.0, 0.0] {
+            assert_eq!(d.delta(t).pos.x, t);
+        }
+        assert_eq!(base.0.get(), 4);
     }
 }
