@@ -65,6 +65,28 @@ Instructions (callgrind, `benches/examples/profile_step.rs` and
 `profile_scenario.rs`): a PC step 1 739 → 1 306; one paper run (load and
 fly) 113.5 M → 90.3 M, of which the trace rows written in place (d3c7477,
 `Trace::push_with`) saved 1.8 M. The firmware's f32 PC step 2 145 → 1 786.
+
+Sitting 3 (commits cf86a59 … d4b9f7d), `benches/examples/profile_step.rs`
+(median of 100 rounds of 1 024 steps) for the step, callgrind for the run:
+
+| commit, change | PC f64 step | instructions per PC step | instructions per closed-loop step of the paper run |
+|---|---|---|---|
+| 11ae086, before | 87.8–88.0 ns | 1 305 | 4 490 |
+| cf86a59: the leak factor no longer an `Option` (a build whose speculated leak arm read a stack address as a subnormal ran 186–432 ns; FTZ/DAZ and an underflow trap found it) | 88.1 ns | 1 305 | — |
+| 0aaee70: the input check through references, no copy of the 24 components | 87.5 ns | 1 316 | — |
+| 4ab8e5c: branch-free clamps (`select`), and the adaptation monomorphised with and without leakage instead of both arms computed and selected | 85.0 ns | 1 182 | 4 338 |
+| 78c09ed, d4b9f7d: the logged steps counted (no `k % log_every`); Δ(t + h) of the last RK4 stage reused as the next step's Δ(t) when the times are equal | — | — | 4 203 |
+
+Where the 88 ns went, by removing one part at a time (same sitting, not
+kept): the two atan2 16 ns beyond their divisions, the attitude adaptation
+(15 estimates) 23 ns, the input check 5 ns, sin/cos of ψd 4 ns, copying the
+estimates into the output 2 ns. Tried and dropped, because they measured
+slower: the two atan2 as one two-lane computation (88 ns against 85: the
+selects cost the primary interval a second division), the plant's three
+sin/cos in lanes (+148 instructions per step), `-C target-cpu=native`
+(AVX-512: 120 ns against 88). `-C target-cpu=x86-64-v3` (AVX2, FMA; the
+numbers are bit-identical, Rust does not contract to FMA) gave 84.0 ns
+against 87.8; the published builds stay at the portable x86-64 baseline.
 """
 
 
