@@ -6,8 +6,8 @@
 //! conditional move. `f64::max` must also return the other operand when
 //! one is NaN (IEEE maxNum), which costs a compare and a blend more, and
 //! simba's `clamp` compiles to two compares and two blends. Measured on
-//! the PC step: the projection of the attitude estimates alone was 84 of
-//! its 1,310 instructions.
+//! the PC step: the projection of the attitude estimates alone was 79 of
+//! its 1,305 instructions.
 //!
 //! NaN: `max(NaN, b) = b`, `min(NaN, b) = b`, and `clamp(NaN, lo, hi) = lo`,
 //! so a projection never keeps a NaN estimate.
