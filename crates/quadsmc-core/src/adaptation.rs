@@ -82,11 +82,18 @@ impl<T: Real> Prepared<T> {
                     dead_zone,
                 })
             }
-            _ => Self::Plain(AdaptStep {
-                dt,
-                decay: T::one(),
-                dead_zone,
-            }),
+            _ => Self::Plain(AdaptStep::plain(dead_zone, dt)),
+        }
+    }
+}
+
+impl<T: Real> AdaptStep<T, false> {
+    /// The options of a step of `dt` without leakage.
+    pub(crate) fn plain(dead_zone: T, dt: T) -> Self {
+        Self {
+            dt,
+            decay: T::one(),
+            dead_zone,
         }
     }
 }

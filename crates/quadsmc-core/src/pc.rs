@@ -767,9 +767,7 @@ mod tests {
             let law = ch.control(phi - phi_d, p - rate_d, acc_d, &regressors, lambda, c_phi);
             dissipated += c_phi * law.s * law.s * dt;
             let initial = ch;
-            let Prepared::Plain(step) = Prepared::new(Leakage::None, 0.0, dt) else {
-                unreachable!()
-            };
+            let step = AdaptStep::plain(0.0, dt);
             ch.adapt(&law, &regressors, &gamma, beta, &step, &initial, None);
             // Plant with u held over the period, fine Euler sub-steps.
             let sub = 20;
