@@ -87,6 +87,34 @@ sin/cos in lanes (+148 instructions per step), `-C target-cpu=native`
 (AVX-512: 120 ns against 88). `-C target-cpu=x86-64-v3` (AVX2, FMA; the
 numbers are bit-identical, Rust does not contract to FMA) gave 84.0 ns
 against 87.8; the published builds stay at the portable x86-64 baseline.
+
+Sitting 4 (commits de9a7a5, 5caacf6): the baselines' steps, criterion medians
+of one run each before and after:
+
+| commit, change | SBC / BSMC / ASMC step, f64 | ASMC step, f32 |
+|---|---|---|
+| 8ba6d2b, before | 127 / 127 / 198 ns | 183 ns |
+| de9a7a5: ASMC's k̂ adapted axis by axis; through a chain of `zip`s LLVM had left nalgebra's `Zip::next` out of line in the bench's build, 323 instructions for three axes | 127 / 127 / 111 ns | 106 ns |
+| 5caacf6: the shared cascade step (`NominalCascade::step`) always inlined; out of line it returned its 330-byte output through memory and copied it on, 925 instead of 661 instructions per SBC step, and twice the time | 60 / 65 / 78 ns | — |
+
+Both were found by comparing criterion with a plain loop over the same
+inputs (`profile_step.rs` switched to the controller: ASMC 105 ns, SBC 58 ns)
+and reading callgrind's call counts in the criterion binary. Paper traces are
+bit-identical after each.
+
+Tried in the same sitting and dropped, because they did not measure faster:
+atan2 with one division instead of two (t from y and x directly, as accurate:
+PC step 85.6 against 85.0 ns); the plant's u1/m once instead of three
+divisions (RK4 step 115.7 against 116.5 ns, noise); fat LTO (PC step 85.0
+both, paper run unchanged); sin/cos of two angles in the two lanes of one
+SSE2 register (`wide::f64x2`, bit-identical to two calls), used for the plant's
+angles, the helix and the disturbance: 4.4 % fewer instructions per
+closed-loop step, but the RK4 step 119 → 135 ns, and with roll and pitch as
+the pair their 16-byte load straddled two stores of the stage state, 7.3 ms
+per paper run against 5.9. Two PC steps interleaved on independent
+controllers take twice the time of one (88 → 178 ns per pair), so the step is
+throughput-bound, not waiting on its dependency chain; writing no trace
+(`log_every` = 100 000) saves 3 % of the paper run.
 """
 
 
@@ -125,18 +153,18 @@ def machine() -> str:
     return f"{cpu}, {os.cpu_count()} cores, {platform.system()} {platform.release()}, {rustc}, Python {platform.python_version()}"
 
 
-def montecarlo_scaling(runs: int) -> list[tuple[int, float]]:
-    rows = []
-    for threads in (1, 2):
-        samples = []
-        for _ in range(3):
+def montecarlo_scaling(runs: int, repeats: int = 5) -> list[tuple[int, float]]:
+    """Median wall time of `quadsmc montecarlo` per thread count (1, 2), the
+    two counts alternated so that the machine's drift falls on both."""
+    samples: dict[int, list[float]] = {1: [], 2: []}
+    for _ in range(repeats):
+        for threads in samples:
             start = time.perf_counter()
             run([str(QUADSMC), "montecarlo", "paper", "--runs", str(runs), "--threads", str(threads),
                  "--vary", "mass=±20%,disturbance_scale=0..2", "--out", str(ROOT / "target" / "mc-bench")],
                 stdout=subprocess.DEVNULL)
-            samples.append(time.perf_counter() - start)
-        rows.append((threads, statistics.median(samples)))
-    return rows
+            samples[threads].append(time.perf_counter() - start)
+    return [(threads, statistics.median(times)) for threads, times in samples.items()]
 
 
 def main() -> int:
@@ -149,7 +177,8 @@ def main() -> int:
     medians = criterion_medians()
     py = json.loads(run([sys.executable, "benches/scripts/python_overhead.py"], capture_output=True).stdout)
     summary = medians.get("summarize/paper/pc")
-    mc = montecarlo_scaling(16)
+    mc_runs = 64
+    mc = montecarlo_scaling(mc_runs)
 
     lines = ["# Benchmarks", "", "Regenerate with `make bench-report` (about 5 minutes). Machine:", "", f"    {machine()}", "",
              "Medians of criterion runs (`cargo bench -p quadsmc-benches`); these", "machines are shared, so compare numbers from one run only.", "",
@@ -176,10 +205,11 @@ def main() -> int:
               f"{py['python_simulate_paper_ms'] / (py['rust_runner_paper_ms'] + summary / 1e6):.2f}×.",
               f"- `ProposedController.update()` from Python: {py['python_update_us']:.2f} µs per call, against {fmt_ns(pc64 or float('nan'))} in Rust: the call, argument checks and dict building dominate.",
               "", "## Monte Carlo", "",
-              "`quadsmc montecarlo paper --runs 16 --vary mass=±20%,disturbance_scale=0..2` (20 s runs, median of 3):", "",
+              f"`quadsmc montecarlo paper --runs {mc_runs} --vary mass=±20%,disturbance_scale=0..2` (20 s runs; "
+              "whole process, median of 5, 1 and 2 threads alternated):", "",
               "| threads | time | runs/s |", "|---|---|---|"]
     for threads, secs in mc:
-        lines.append(f"| {threads} | {secs:.2f} s | {16 / secs:.1f} |")
+        lines.append(f"| {threads} | {secs:.2f} s | {mc_runs / secs:.1f} |")
     if len(mc) == 2:
         lines += ["", f"Speed-up 1 → 2 threads: {mc[0][1] / mc[1][1]:.2f}× (target ≥ 1.8×)."]
     lines += ["", "## History", "", HISTORY]
