@@ -115,7 +115,11 @@ fn adapt<T: Real, const LEAKY: bool>(
         if frozen || !step.active(s) {
             return k;
         }
-        select::clamp(step.advance(k, gamma * s.abs(), T::zero()), T::zero(), k_max)
+        select::clamp(
+            step.advance(k, gamma * s.abs(), T::zero()),
+            T::zero(),
+            k_max,
+        )
     };
     let [fx, fy, fz] = frozen;
     *k_hat = Vector3::new(
