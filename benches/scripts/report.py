@@ -111,7 +111,8 @@ SSE2 register (`wide::f64x2`, bit-identical to two calls), used for the plant's
 angles, the helix and the disturbance: 4.4 % fewer instructions per
 closed-loop step, but the RK4 step 119 → 135 ns, and with roll and pitch as
 the pair their 16-byte load straddled two stores of the stage state, 7.3 ms
-per paper run against 5.9. Two PC steps interleaved on independent
+per paper run against 5.9; the plant's derivative always inlined (6.5 ms
+against 6.0). Two PC steps interleaved on independent
 controllers take twice the time of one (88 → 178 ns per pair), so the step is
 throughput-bound, not waiting on its dependency chain; writing no trace
 (`log_every` = 100 000) saves 3 % of the paper run.
