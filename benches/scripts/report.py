@@ -95,7 +95,7 @@ of one run each before and after:
 |---|---|---|
 | 8ba6d2b, before | 127 / 127 / 198 ns | 183 ns |
 | de9a7a5: ASMC's k̂ adapted axis by axis; through a chain of `zip`s LLVM had left nalgebra's `Zip::next` out of line in the bench's build, 323 instructions for three axes | 127 / 127 / 111 ns | 106 ns |
-| 5caacf6: the shared cascade step (`NominalCascade::step`) always inlined; out of line it returned its 330-byte output through memory and copied it on, 925 instead of 661 instructions per SBC step, and twice the time | 60 / 65 / 78 ns | — |
+| 5caacf6: the shared cascade step (`NominalCascade::step`) always inlined; out of line, with its 330-byte output returned through memory, an SBC step took 925 instead of 661 instructions and twice the time | 60 / 65 / 78 ns | — |
 
 Both were found by comparing criterion with a plain loop over the same
 inputs (`profile_step.rs` switched to the controller: ASMC 105 ns, SBC 58 ns)

@@ -110,7 +110,7 @@ fn adapt<T: Real, const LEAKY: bool>(
 ) {
     // Axis by axis rather than through a chain of `zip`s: in the criterion
     // bench's build LLVM left nalgebra's `Zip::next` out of line, a call
-    // and about 80 instructions per axis (ASMC step 198 ns, now 116).
+    // and about 80 instructions per axis (ASMC step 198 → 111 ns).
     let axis = |k: T, s: T, gamma: T, k_max: T, frozen: bool| {
         if frozen || !step.active(s) {
             return k;

@@ -227,12 +227,9 @@ impl<T: Real> NominalCascade<T> {
     /// φd, θd and ψd through [`attitude_input`].
     ///
     /// Always inlined. Called out of line (as LLVM chose in the criterion
-    /// bench's build) it returned its 330-byte [`CascadeStep`] through
-    /// memory, written field by field and copied on in 16-byte pieces: an
-    /// SBC step took 925 instructions instead of 661 and 127 ns instead of
-    /// 60 (BSMC 127 → 65 ns, ASMC 111 → 78 ns). Time fell more than the
-    /// instruction count, as when wide loads wait on narrow stores they
-    /// cannot be forwarded from.
+    /// bench's build), with its 330-byte [`CascadeStep`] returned through
+    /// memory, an SBC step took 925 instructions instead of 661 and 127 ns
+    /// instead of 60 (BSMC 127 → 65 ns, ASMC 111 → 78 ns).
     #[inline(always)]
     pub(crate) fn step(
         &mut self,
