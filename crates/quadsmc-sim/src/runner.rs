@@ -160,26 +160,29 @@ impl Sensors {
 /// of the steps at 1 kHz). The values are the ones evaluated, bit for bit.
 struct Remembered<'a, D> {
     base: &'a D,
-    last: Cell<(f64, Lumped<f64>)>,
+    /// The time of the last value (NaN before the first).
+    when: Cell<f64>,
+    value: Cell<Lumped<f64>>,
 }
 
 impl<'a, D: Disturbance<f64>> Remembered<'a, D> {
     fn new(base: &'a D) -> Self {
         Self {
             base,
-            last: Cell::new((f64::NAN, Lumped::zero())),
+            when: Cell::new(f64::NAN),
+            value: Cell::new(Lumped::zero()),
         }
     }
 }
 
 impl<D: Disturbance<f64>> Disturbance<f64> for Remembered<'_, D> {
     fn delta(&self, t: f64) -> Lumped<f64> {
-        let (when, value) = self.last.get();
-        if t == when {
-            return value;
+        if t == self.when.get() {
+            return self.value.get();
         }
         let value = self.base.delta(t);
-        self.last.set((t, value));
+        self.when.set(t);
+        self.value.set(value);
         value
     }
 }
