@@ -72,10 +72,10 @@ impl<T: Real> ControlOutput<T> {
     /// estimates) is finite.
     pub fn is_finite(&self) -> bool {
         let vectors = [
-            self.attitude_ref,
-            self.attitude_rate_ref,
-            self.s_pos,
-            self.s_att,
+            &self.attitude_ref,
+            &self.attitude_rate_ref,
+            &self.s_pos,
+            &self.s_att,
         ];
         self.inputs.iter().all(|v| v.is_finite())
             && vectors.iter().flat_map(|v| v.iter()).all(|v| v.is_finite())
