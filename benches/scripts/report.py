@@ -116,6 +116,27 @@ against 6.0). Two PC steps interleaved on independent
 controllers take twice the time of one (88 → 178 ns per pair), so the step is
 throughput-bound, not waiting on its dependency chain; writing no trace
 (`log_every` = 100 000) saves 3 % of the paper run.
+
+Sitting 5, the reach of what is left (`profile_step.rs`, median of 100
+rounds; baseline 85.1 ns; none of it kept):
+
+| change, for measurement only | PC f64 step |
+|---|---|
+| the estimates not copied into the output | 82.7 ns |
+| μ̂'s rate taken as η1·e² instead of (μ̂⁺ − μ̂)/dt (no division) | 82.8 ns |
+| both, and the two atan2 replaced by their quotients alone | 68.0 ns |
+| the command filter written as an affine map of its input, x⁺ = (1 − A)·u + (A·x + B·v), to shorten the chain from the atan2 to the attitude laws | 87.7 ns |
+| `-C target-cpu=x86-64-v3` (no change to the paper run: 6.0 ms both) | 81.0 ns |
+
+Even with the atan2 deleted outright the step is over 60 ns. Callgrind
+counts 553 arithmetic, compare, logic and shuffle instructions on xmm
+registers in the step's 1 182; this core issues those on three ports, so
+they alone take 184 cycles, 53 ns at the 3.5 GHz the clock measures. The
+paper run spends about 4.2 ms outside the controller (the figure under the
+table at the top), so 5 ms needs PC's step under 40 ns. The affine filter
+shortened the longest chain by about 20 cycles and measured slower, which
+agrees with the interleaving figure above: the step is limited by how much
+it computes, not by how long its chain is.
 """
 
 
@@ -193,6 +214,17 @@ def main() -> int:
     if paper:
         lines += [f"Closed-loop steps per second (PC, paper scenario, RK4, trace at every step): "
                   f"{STEPS / (paper / 1e9) / 1e6:.2f} million.", ""]
+    outside = {c: medians[f"scenario/paper/{c}"] - STEPS * medians[f"control_step/{c}/f64"]
+               for c in ("pc", "sbc", "bsmc", "asmc")
+               if f"scenario/paper/{c}" in medians and f"control_step/{c}/f64" in medians}
+    if outside:
+        shares = ", ".join(f"{c.upper()} {fmt_ns(ns)}" for c, ns in outside.items())
+        steps = f"{STEPS:,}".replace(",", " ")
+        lines += [f"The paper run less its {steps} control steps at the step's median (the plant, Δ(t), "
+                  f"reference, trace and metric signals): {shares}."]
+        if "pc" in outside:
+            lines += [f"With PC's, the 5 ms budget leaves {fmt_ns((5e6 - outside['pc']) / STEPS)} per control step."]
+        lines += [""]
     pc32, pc64 = medians.get("control_step/pc/f32"), medians.get("control_step/pc/f64")
     if pc32 and pc64:
         lines += [f"PC step f32/f64 time ratio: {pc32 / pc64:.2f} (target: ≤ 1).", ""]
