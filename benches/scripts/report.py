@@ -132,11 +132,29 @@ Even with the atan2 deleted outright the step is over 60 ns. Callgrind
 counts 553 arithmetic, compare, logic and shuffle instructions on xmm
 registers in the step's 1 182; this core issues those on three ports, so
 they alone take 184 cycles, 53 ns at the 3.5 GHz the clock measures. The
-paper run spends about 4.2 ms outside the controller (the figure under the
-table at the top), so 5 ms needs PC's step under 40 ns. The affine filter
-shortened the longest chain by about 20 cycles and measured slower, which
-agrees with the interleaving figure above: the step is limited by how much
-it computes, not by how long its chain is.
+affine filter shortened the longest chain by about 20 cycles and measured
+slower, which agrees with the interleaving figure above: the step is limited
+by how much it computes, not by how long its chain is.
+
+The paper run, taken apart in the same sitting (`profile_scenario.rs`,
+median of 20 runs, the binaries alternated; none of it kept):
+
+| change, for measurement only | paper run, PC |
+|---|---|
+| as it is | 6.09–6.20 ms |
+| no trace rows | 5.59–5.65 ms |
+| the same trace rows written over one row that stays in cache | 5.87–5.94 ms |
+| no metric signals | 5.96–6.09 ms (base 6.16–6.35 in that pair) |
+| the plant's sin/cos at RK4 stages 2–4 by angle addition from stage 1 (235 fewer instructions per step, 5.6 %) | 6.11–6.13 ms (base 6.09–6.23 in that pair) |
+
+So the trace costs 0.5 ms, 0.3 for writing 73 numbers a step and 0.24 for
+moving 11.7 MB through memory; sitting 4's 3 % (`log_every` = 100 000)
+did not hold up when the two builds were alternated. Fewer instructions in
+the plant did not make the run faster. `scenario/paper/bare_loop_pc` (added
+here) flies the same flight, bit for bit, from the core's parts alone: with
+no trace, metric signals or checks it measured 5.08 ms against 6.13 ms for
+the paper run, so the 5 ms budget is spent before the runner writes
+anything.
 """
 
 
@@ -225,6 +243,11 @@ def main() -> int:
         if "pc" in outside:
             lines += [f"With PC's, the 5 ms budget leaves {fmt_ns((5e6 - outside['pc']) / STEPS)} per control step."]
         lines += [""]
+    bare = medians.get("scenario/paper/bare_loop_pc")
+    if paper and bare:
+        lines += [f"The same flight as a bare loop of the core's parts (`scenario/paper/bare_loop_pc`: reference, PC, "
+                  f"ideal actuator, RK4; no trace, metric signals or checks) takes {fmt_ns(bare)}, against "
+                  f"{fmt_ns(paper)} for the paper run.", ""]
     pc32, pc64 = medians.get("control_step/pc/f32"), medians.get("control_step/pc/f64")
     if pc32 and pc64:
         lines += [f"PC step f32/f64 time ratio: {pc32 / pc64:.2f} (target: ≤ 1).", ""]
