@@ -150,11 +150,13 @@ median of 20 runs, the binaries alternated; none of it kept):
 So the trace costs 0.5 ms, 0.3 for writing 73 numbers a step and 0.24 for
 moving 11.7 MB through memory; sitting 4's 3 % (`log_every` = 100 000)
 did not hold up when the two builds were alternated. Fewer instructions in
-the plant did not make the run faster. `scenario/paper/bare_loop_pc` (added
-here) flies the same flight, bit for bit, from the core's parts alone: with
+the plant did not make the run faster. `bare_loop/paper/pc` (added here)
+flies the same flight, bit for bit, from the core's parts alone: with
 no trace, metric signals or checks it measured 5.08 ms against 6.13 ms for
 the paper run, so the 5 ms budget is spent before the runner writes
-anything.
+anything. Placed in the scenario bench's binary, it made
+`scenario/paper/pc` measure slower (6.34–6.84 against 6.15–6.36 ms, the two
+binaries alternated), so it has a binary of its own.
 """
 
 
@@ -232,20 +234,9 @@ def main() -> int:
     if paper:
         lines += [f"Closed-loop steps per second (PC, paper scenario, RK4, trace at every step): "
                   f"{STEPS / (paper / 1e9) / 1e6:.2f} million.", ""]
-    outside = {c: medians[f"scenario/paper/{c}"] - STEPS * medians[f"control_step/{c}/f64"]
-               for c in ("pc", "sbc", "bsmc", "asmc")
-               if f"scenario/paper/{c}" in medians and f"control_step/{c}/f64" in medians}
-    if outside:
-        shares = ", ".join(f"{c.upper()} {fmt_ns(ns)}" for c, ns in outside.items())
-        steps = f"{STEPS:,}".replace(",", " ")
-        lines += [f"The paper run less its {steps} control steps at the step's median (the plant, Δ(t), "
-                  f"reference, trace and metric signals): {shares}."]
-        if "pc" in outside:
-            lines += [f"With PC's, the 5 ms budget leaves {fmt_ns((5e6 - outside['pc']) / STEPS)} per control step."]
-        lines += [""]
-    bare = medians.get("scenario/paper/bare_loop_pc")
+    bare = medians.get("bare_loop/paper/pc")
     if paper and bare:
-        lines += [f"The same flight as a bare loop of the core's parts (`scenario/paper/bare_loop_pc`: reference, PC, "
+        lines += [f"The same flight as a bare loop of the core's parts (`bare_loop/paper/pc`: reference, PC, "
                   f"ideal actuator, RK4; no trace, metric signals or checks) takes {fmt_ns(bare)}, against "
                   f"{fmt_ns(paper)} for the paper run.", ""]
     pc32, pc64 = medians.get("control_step/pc/f32"), medians.get("control_step/pc/f64")
