@@ -8,13 +8,14 @@ use std::hint::black_box;
 use criterion::{criterion_group, criterion_main, Criterion};
 use quadsmc_core::integrator::step_plant;
 use quadsmc_core::{Actuator, Controller, Mixer, Plant, Trajectory};
+use quadsmc_sim::runner::Remembered;
 use quadsmc_sim::{AnyController, ControllerKind, Scenario};
 
 /// The closed loop with PC and nothing else: reference, control step,
-/// ideal actuator, one RK4 step. No trace, metric signals, divergence
-/// check, fault or wind model, which the runner adds; the flight is the
-/// runner's, bit for bit. Returns the final x so the loop is not optimised
-/// away.
+/// ideal actuator, one RK4 step, Δ(t) remembered across steps as the
+/// runner does. No trace, metric signals, divergence check, fault or wind
+/// model, which the runner adds; the flight is the runner's, bit for bit.
+/// Returns the final x so the loop is not optimised away.
 fn bare_loop(scenario: &Scenario) -> f64 {
     let AnyController::Pc(mut pc) = AnyController::build(ControllerKind::Pc, scenario) else {
         return f64::NAN;
@@ -23,21 +24,14 @@ fn bare_loop(scenario: &Scenario) -> f64 {
     let actuator = Actuator::Ideal(Mixer::new(scenario.plant()));
     let dt = 1.0 / scenario.control_rate;
     let steps = (scenario.duration * scenario.control_rate).round() as usize;
+    let disturbance = Remembered::new(&scenario.disturbance);
     let mut state = scenario.initial;
     for k in 0..=steps {
         let t = k as f64 * dt;
         let reference = scenario.trajectory.reference(t);
         let out = pc.update(t, &state, &reference, dt);
         let act = actuator.apply(&out.inputs);
-        state = step_plant(
-            &plant,
-            &scenario.disturbance,
-            &act,
-            t,
-            &state,
-            dt,
-            scenario.substeps,
-        );
+        state = step_plant(&plant, &disturbance, &act, t, &state, dt, scenario.substeps);
     }
     state.pos.x
 }

@@ -158,7 +158,7 @@ impl Sensors {
 /// RK4 stage asks again; the last stage's Δ(t + h) is the next step's
 /// Δ(t) whenever t + h and the next (k + 1)·dt are the same number (68 %
 /// of the steps at 1 kHz). The values are the ones evaluated, bit for bit.
-struct Remembered<'a, D> {
+pub struct Remembered<'a, D> {
     base: &'a D,
     /// The time of the last value (NaN before the first).
     when: Cell<f64>,
@@ -166,7 +166,8 @@ struct Remembered<'a, D> {
 }
 
 impl<'a, D: Disturbance<f64>> Remembered<'a, D> {
-    fn new(base: &'a D) -> Self {
+    /// `base`, remembering nothing yet.
+    pub fn new(base: &'a D) -> Self {
         Self {
             base,
             when: Cell::new(f64::NAN),
