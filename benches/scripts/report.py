@@ -151,10 +151,12 @@ So the trace costs 0.5 ms, 0.3 for writing 73 numbers a step and 0.24 for
 moving 11.7 MB through memory; sitting 4's 3 % (`log_every` = 100 000)
 did not hold up when the two builds were alternated. Fewer instructions in
 the plant did not make the run faster. `bare_loop/paper/pc` (added here)
-flies the same flight, bit for bit, from the core's parts alone: with
-no trace, metric signals or checks it measured 5.08 ms against 6.13 ms for
-the paper run, so the 5 ms budget is spent before the runner writes
-anything. Placed in the scenario bench's binary, it made
+flies the same flight, bit for bit, from the core's parts alone, Δ(t)
+remembered as the runner does: with no trace, metric signals or checks it
+measured 4.97–5.02 ms against 6.0–6.2 ms for the paper run (the binaries
+alternated), so the bare loop alone uses the whole 5 ms budget. Its first
+version evaluated Δ(t) three times a step instead of the runner's two and
+measured 5.05–5.14 ms. Placed in the scenario bench's binary, it made
 `scenario/paper/pc` measure slower (6.34–6.84 against 6.15–6.36 ms, the two
 binaries alternated), so it has a binary of its own.
 """
