@@ -6,8 +6,8 @@
 use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use quadsmc_core::integrator::step_plant;
-use quadsmc_core::{Actuator, Controller, Mixer, Plant, Trajectory};
+use quadsmc_core::model::integrator::step_plant;
+use quadsmc_core::{Actuator, Controller, Measurement, Mixer, Plant, Trajectory};
 use quadsmc_sim::runner::Remembered;
 use quadsmc_sim::{AnyController, ControllerKind, Scenario};
 
@@ -17,7 +17,7 @@ use quadsmc_sim::{AnyController, ControllerKind, Scenario};
 /// model, which the runner adds; the flight is the runner's, bit for bit.
 /// Returns the final x so the loop is not optimised away.
 fn bare_loop(scenario: &Scenario) -> f64 {
-    let AnyController::Pc(mut pc) = AnyController::build(ControllerKind::Pc, scenario) else {
+    let Ok(AnyController::Pc(mut pc)) = AnyController::build(ControllerKind::Pc, scenario) else {
         return f64::NAN;
     };
     let plant = Plant::new(scenario.plant());
@@ -29,7 +29,7 @@ fn bare_loop(scenario: &Scenario) -> f64 {
     for k in 0..=steps {
         let t = k as f64 * dt;
         let reference = scenario.trajectory.reference(t);
-        let out = pc.update(t, &state, &reference, dt);
+        let out = pc.step(&Measurement::from_state(&state), &reference, dt);
         let act = actuator.apply(&out.inputs);
         state = step_plant(&plant, &disturbance, &act, t, &state, dt, scenario.substeps);
     }

@@ -11,13 +11,16 @@ use quadsmc_core::{Asmc, Bsmc, Controller, Params, PcMode, ProposedController, R
 
 /// Times steps in a loop of our own (`iter_custom`): each step's output is
 /// kept (`black_box(&out)`), and neither criterion's per-iteration closure
-/// call nor a by-value copy of the 330-byte output is counted.
-fn bench_controller<T: Real, C: Controller<T>>(
+/// call nor a by-value copy of the output is counted.
+fn bench_controller<T: Real, C: Controller<T>, E>(
     c: &mut Criterion,
     name: &str,
-    mut controller: C,
+    controller: Result<C, E>,
     inputs: &[StepInput<T>],
 ) {
+    let Ok(mut controller) = controller else {
+        return;
+    };
     let dt: T = nalgebra::convert(1e-3);
     let mut next = cycle(inputs);
     c.bench_function(name, |b| {
@@ -27,9 +30,8 @@ fn bench_controller<T: Real, C: Controller<T>>(
                 let Some(x) = next() else {
                     break;
                 };
-                let out = controller.update(
-                    black_box(x.t),
-                    black_box(&x.state),
+                let out = controller.step(
+                    black_box(&x.measurement),
                     black_box(&x.reference),
                     black_box(dt),
                 );

@@ -5,7 +5,7 @@ use std::hint::black_box;
 use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::Vector4;
 use quadsmc_benches::{cycle, paper_inputs};
-use quadsmc_core::integrator::step_plant;
+use quadsmc_core::model::integrator::step_plant;
 use quadsmc_core::{Actuator, Lumped, Mixer, PaperSinusoids, Params, Plant};
 
 fn plant(c: &mut Criterion) {

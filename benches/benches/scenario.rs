@@ -1,5 +1,6 @@
 //! One whole paper scenario (20 s, 1 kHz control, RK4 physics, trace at the
-//! default decimation) per controller.
+//! default decimation) per controller, at one rate and with the position
+//! loop at 100 Hz and the attitude loop at 500 Hz.
 
 use std::hint::black_box;
 
@@ -18,7 +19,20 @@ fn scenario(c: &mut Criterion) {
         });
     }
     group.finish();
-    let run = simulate(&paper, ControllerKind::Pc);
+    let mut two_rate = paper.clone();
+    two_rate.position_every = 10;
+    two_rate.attitude_every = 2;
+    let mut group = c.benchmark_group("scenario/paper-100-500hz");
+    group.sample_size(20);
+    for kind in ControllerKind::ALL {
+        group.bench_function(kind.name(), |b| {
+            b.iter(|| black_box(simulate(black_box(&two_rate), kind)))
+        });
+    }
+    group.finish();
+    let Ok(run) = simulate(&paper, ControllerKind::Pc) else {
+        return;
+    };
     c.bench_function("summarize/paper/pc", |b| {
         b.iter(|| black_box(summarize(black_box(&run), &paper.metrics)))
     });

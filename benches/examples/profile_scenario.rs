@@ -16,7 +16,10 @@ fn main() {
     let mut rows = 0;
     for _ in 0..rounds {
         let start = Instant::now();
-        let run = simulate(&scenario, ControllerKind::Pc);
+        let Ok(run) = simulate(&scenario, ControllerKind::Pc) else {
+            eprintln!("PC did not build");
+            std::process::exit(1);
+        };
         times.push(start.elapsed().as_secs_f64() * 1e3);
         rows += run.trace.len();
     }

@@ -12,15 +12,17 @@ use quadsmc_core::{Controller, Params, PcMode, ProposedController};
 fn main() {
     let rounds = profile_rounds(100);
     let inputs = paper_inputs::<f64>(1024);
-    let mut pc = ProposedController::paper(&Params::paper(), PcMode::Robust);
+    let Ok(mut pc) = ProposedController::paper(&Params::paper(), PcMode::Robust) else {
+        eprintln!("PC did not build");
+        std::process::exit(1);
+    };
     let mut per_step = Vec::with_capacity(rounds);
     let mut sum = 0.0;
     for _ in 0..rounds {
         let start = Instant::now();
         for x in &inputs {
-            let out = pc.update(
-                black_box(x.t),
-                black_box(&x.state),
+            let out = pc.step(
+                black_box(&x.measurement),
                 black_box(&x.reference),
                 black_box(1e-3),
             );

@@ -2,7 +2,7 @@
 against the criterion median of the same run in Rust and, call for call in
 one process, against the same work done by Rust alone
 (`_quadsmc._rust_run_seconds`); and the per-call cost of a step-level
-controller's `update()`.
+controller's `step()`.
 
     .venv/bin/python benches/scripts/python_overhead.py [--criterion target/criterion]
 
@@ -65,7 +65,7 @@ def main() -> int:
 
     def loop():
         for _ in range(calls):
-            pc.update(0.0, state, ref, 1e-3)
+            pc.step(state, ref, 1e-3)
 
     per_update = median_seconds(loop, 5) / calls
     result = {

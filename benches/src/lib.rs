@@ -1,16 +1,16 @@
 //! Inputs for the benchmarks: states and references drawn from a real run of
 //! the paper's scenario, so the timed code sees the values it sees in flight.
 
-use quadsmc_core::{Real, Reference, State, Trajectory};
+use quadsmc_core::{Measurement, Real, Reference, State, Trajectory};
 use quadsmc_sim::{simulate, ControllerKind, Scenario};
 
 /// One recorded control-step input.
 #[derive(Clone, Copy, Debug)]
 pub struct StepInput<T: Real> {
-    /// Time (s).
-    pub t: T,
-    /// Measured state.
+    /// The state of the paper's model.
     pub state: State<T>,
+    /// The controller's exact measurement of it.
+    pub measurement: Measurement<T>,
     /// Reference at `t`.
     pub reference: Reference<T>,
 }
@@ -21,7 +21,9 @@ pub fn paper_inputs<T: Real>(count: usize) -> Vec<StepInput<T>> {
     let Ok(scenario) = Scenario::load("paper") else {
         return Vec::new();
     };
-    let run = simulate(&scenario, ControllerKind::Pc);
+    let Ok(run) = simulate(&scenario, ControllerKind::Pc) else {
+        return Vec::new();
+    };
     let trace = &run.trace;
     let names = [
         "x",
@@ -54,13 +56,12 @@ pub fn paper_inputs<T: Real>(count: usize) -> Vec<StepInput<T>> {
             let r = scenario.trajectory.reference(t);
             let v3 = |v: nalgebra::Vector3<f64>| v.map(c);
             StepInput {
-                t: c(t),
                 state,
+                measurement: Measurement::from_state(&state),
                 reference: Reference {
                     pos: v3(r.pos),
                     vel: v3(r.vel),
                     acc: v3(r.acc),
-                    jerk: v3(r.jerk),
                     yaw: c(r.yaw),
                     yaw_rate: c(r.yaw_rate),
                     yaw_acc: c(r.yaw_acc),

@@ -33,7 +33,7 @@ controller=0
 while read -r _ sz _; do
   controller=$((controller + 16#$sz))
 done < <("$nm" -S --demangle "$elf" \
-  | grep -E 'pc_step|pc_new|quadsmc_core::pc::|quadsmc_core::math::|quadsmc_core::attitude_command|quadsmc_core::command_filter|sqrt')
+  | grep -E 'pc_step|pc_new|quadsmc_core::control::|quadsmc_core::math::|sqrt')
 echo "controller (pc_step + pc_new + the PC/math/sqrt functions they call): $controller bytes"
 if (( controller >= 32 * 1024 )); then
   echo "FAIL: controller flash $controller >= 32 KiB" >&2
@@ -50,7 +50,7 @@ if (( status != 0 )); then
   echo "FAIL: firmware exited with status $status" >&2
   exit 1
 fi
-mean=$(sed -n 's/^pc.update: mean \([0-9]*\) .*/\1/p' "$log")
+mean=$(sed -n 's/^pc.step: mean \([0-9]*\) .*/\1/p' "$log")
 if [[ -z "$mean" ]] || (( mean > 2500 )); then
   echo "FAIL: PC step mean ${mean:-?} instructions > 2500" >&2
   exit 1

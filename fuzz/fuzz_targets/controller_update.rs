@@ -1,25 +1,34 @@
 //! Bytes → a controller (PC robust / SBC / BSMC / ASMC, f32 or f64, PC with
-//! or without leakage and a dead zone) and a sequence of updates (state,
-//! reference, dt). Asserts: no panic; usable input (all finite, dt > 0)
-//! gives finite output, unusable input gives `ControlOutput::safe` and
-//! leaves the controller unchanged; PC's estimates stay in their boxes.
+//! or without leakage and a dead zone) and a sequence of steps
+//! (measurement, reference, dt), one-rate or as a position step and an
+//! attitude step. Asserts: no panic; usable input (every value within
+//! ±MAX_INPUT_MAGNITUDE, 0 < dt ≤ MAX_DT) gives finite output, unusable
+//! input gives `ControlOutput::safe` and leaves the controller unchanged;
+//! PC's estimates stay in their boxes.
 //!
 //! Layout: byte 0 picks the controller (bits 0–1), the precision (bit 2),
 //! the value decoding (bit 3: raw f32 bit patterns, else fixed point
 //! i32/2¹⁶, ±32768, and dt = (u32 mod 10⁵ + 1)·10⁻⁶ s ∈ (0, 0.1]), PC's
-//! options (bits 4–5); then 28 values of 4 bytes per update (12 state,
-//! 15 reference, dt).
+//! options (bits 4–5), two loops instead of one step (bit 6); then 25
+//! values of 4 bytes per step (12 measurement, 12 reference, dt).
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
 use nalgebra::{SVector, Vector3};
-use quadsmc_core::controller::inputs_usable;
+use quadsmc_core::control::controller::{MAX_DT, MAX_INPUT_MAGNITUDE};
 use quadsmc_core::{
-    Asmc, Bsmc, ControlOutput, Controller, Leakage, Limits, Params, PcBounds, PcGains, PcMode,
-    ProposedController, Real, Reference, Sbc, State,
+    AdaptationOptions, Asmc, Bsmc, ControlOutput, Controller, Leakage, Limits, Measurement,
+    Params, PcBounds, PcGains, PcMode, ProposedController, Real, Reference, Sbc, State,
 };
 
-const VALUES: usize = 28;
+const VALUES: usize = 25;
+
+/// The documented rule of usable input, as the test's oracle.
+fn usable(v: &[f64; VALUES]) -> bool {
+    let (values, dt) = v.split_at(VALUES - 1);
+    values.iter().all(|x| x.abs() <= MAX_INPUT_MAGNITUDE)
+        && dt.iter().all(|dt| *dt > 0.0 && *dt <= MAX_DT)
+}
 
 fn decode(chunk: &[u8], raw: bool) -> f64 {
     let mut b = [0u8; 4];
@@ -38,34 +47,43 @@ fn c<T: Real>(x: f64) -> T {
 fn run<T: Real, C: Controller<T> + Copy + PartialEq + core::fmt::Debug>(
     mut ctrl: C,
     weight: T,
+    two_loops: bool,
     boxes: Option<[(T, T); 24]>,
     values: &[[f64; VALUES]],
 ) {
     for v in values {
         let state: State<T> = State::from_vector(&SVector::<T, 12>::from_fn(|i, _| c(v[i])));
+        let m = Measurement::from_state(&state);
         let r = |i: usize| Vector3::new(c(v[i]), c(v[i + 1]), c(v[i + 2]));
         let reference = Reference {
             pos: r(12),
             vel: r(15),
             acc: r(18),
-            jerk: r(21),
-            yaw: c(v[24]),
-            yaw_rate: c(v[25]),
-            yaw_acc: c(v[26]),
+            yaw: c(v[21]),
+            yaw_rate: c(v[22]),
+            yaw_acc: c(v[23]),
         };
-        let dt: T = c(v[27]);
+        let dt: T = c(v[24]);
         let before = ctrl;
-        let out = ctrl.update(T::zero(), &state, &reference, dt);
-        if inputs_usable(&state, &reference, dt) {
+        let out = if two_loops {
+            let setpoint = ctrl.position_step(&m, &reference, dt);
+            ctrl.attitude_step(&m, &setpoint, dt)
+        } else {
+            ctrl.step(&m, &reference, dt)
+        };
+        // The values as T: an f64 within the bound may round past it in f32.
+        let as_t = v.map(|x| nalgebra::convert::<T, f64>(c(x)));
+        if usable(&as_t) {
             assert!(out.is_finite(), "non-finite output {out:?} for {v:?}");
             assert!(!out.limits.invalid_input);
+        } else if !two_loops {
+            assert_eq!(out, ControlOutput::safe(weight));
+            assert_eq!(ctrl, before);
         } else {
             assert!(out.limits.invalid_input);
-            assert_eq!(out, ControlOutput::safe(weight, out.estimates));
-            assert_eq!(ctrl, before);
         }
         if let Some(boxes) = boxes {
-            for (e, (lo, hi)) in out.estimates.iter().zip(boxes) {
+            for (e, (lo, hi)) in ctrl.estimates().as_slice().iter().zip(boxes) {
                 assert!(
                     lo <= *e && *e <= hi,
                     "estimate {e:?} outside [{lo:?}, {hi:?}]"
@@ -78,9 +96,10 @@ fn run<T: Real, C: Controller<T> + Copy + PartialEq + core::fmt::Debug>(
 fn fly<T: Real>(selector: u8, values: &[[f64; VALUES]]) {
     let p = Params::<T>::paper();
     let weight = p.mass * p.g;
-    match selector & 3 {
+    let two_loops = selector & 64 != 0;
+    let built = match selector & 3 {
         0 => {
-            let bounds = PcBounds {
+            let adaptation = AdaptationOptions {
                 leakage: if selector & 16 != 0 {
                     Leakage::Sigma(c(0.5))
                 } else {
@@ -91,21 +110,22 @@ fn fly<T: Real>(selector: u8, values: &[[f64; VALUES]]) {
                 } else {
                     T::zero()
                 },
-                ..PcBounds::default()
             };
-            let pc = ProposedController::new(
+            ProposedController::new(
                 &p,
                 PcGains::paper(),
-                bounds,
+                PcBounds::default(),
+                adaptation,
                 Limits::for_params(&p),
                 PcMode::Robust,
-            );
-            run(pc, weight, Some(pc.estimate_bounds()), values);
+            )
+            .map(|pc| run(pc, weight, two_loops, Some(pc.estimate_bounds()), values))
         }
-        1 => run(Sbc::paper(&p), weight, None, values),
-        2 => run(Bsmc::paper(&p), weight, None, values),
-        _ => run(Asmc::paper(&p), weight, None, values),
-    }
+        1 => Sbc::paper(&p).map(|c| run(c, weight, two_loops, None, values)),
+        2 => Bsmc::paper(&p).map(|c| run(c, weight, two_loops, None, values)),
+        _ => Asmc::paper(&p).map(|c| run(c, weight, two_loops, None, values)),
+    };
+    assert!(built.is_ok(), "the paper's controllers must build");
 }
 
 fuzz_target!(|data: &[u8]| {
@@ -123,8 +143,8 @@ fuzz_target!(|data: &[u8]| {
             }
             if !raw {
                 // A usable period most of the time.
-                let ticks = (v[27] * 65536.0) as i64;
-                v[27] = (ticks.rem_euclid(100_000) + 1) as f64 * 1e-6;
+                let ticks = (v[24] * 65536.0) as i64;
+                v[24] = (ticks.rem_euclid(100_000) + 1) as f64 * 1e-6;
             }
             v
         })

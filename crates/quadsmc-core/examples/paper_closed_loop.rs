@@ -6,11 +6,10 @@
 //! `cargo run --release --example paper_closed_loop`
 
 use nalgebra::Vector3;
-use quadsmc_core::integrator::step_plant;
-use quadsmc_core::pc::ESTIMATE_NAMES;
+use quadsmc_core::model::integrator::step_plant;
 use quadsmc_core::{
-    Actuator, Controller, Helix, Mixer, PaperSinusoids, Params, PcMode, Plant, ProposedController,
-    State, Trajectory,
+    Actuator, Controller, Helix, Measurement, Mixer, PaperSinusoids, Params, PcMode, Plant,
+    ProposedController, State, Trajectory,
 };
 
 fn main() {
@@ -25,7 +24,13 @@ fn fly(mode: PcMode) {
     let actuator = Actuator::Ideal(Mixer::new(&params));
     let trajectory = Helix::paper();
     let disturbance = PaperSinusoids::paper();
-    let mut pc = ProposedController::paper(&params, mode);
+    let mut pc = match ProposedController::paper(&params, mode) {
+        Ok(pc) => pc,
+        Err(e) => {
+            println!("PC refused the paper's parameters: {e}");
+            return;
+        }
+    };
     let mut state = State {
         pos: Vector3::new(0.5, 0.5, 0.0),
         att: Vector3::new(0.05, 0.05, 0.05),
@@ -57,12 +62,13 @@ fn fly(mode: PcMode) {
         if k == steps {
             break;
         }
-        let out = pc.update(t, &state, &reference, dt);
+        let out = pc.step(&Measurement::from_state(&state), &reference, dt);
         let act = actuator.apply(&out.inputs);
         state = step_plant(&plant, &disturbance, &act, t, &state, dt, 1);
     }
     println!("  final estimates:");
-    for (name, value) in ESTIMATE_NAMES.iter().zip(pc.estimates()) {
+    let estimates = pc.estimates();
+    for (name, value) in pc.estimate_names().iter().zip(estimates.as_slice()) {
         println!("    {name:>10} = {value:+.5}");
     }
 }

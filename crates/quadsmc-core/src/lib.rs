@@ -12,22 +12,30 @@
 //! `T: RealField + Copy` with fixed-size nalgebra vectors, and the f32/f64
 //! aliases below name the common instantiations.
 //!
+//! The crate has two halves: [`control`] (what firmware links: the
+//! controller contract, the shared cascade and the four controllers) and
+//! [`model`] (what a simulator needs: plant, actuators, integrator,
+//! trajectories, disturbances, wind, faults), over a few shared leaves
+//! ([`real`], [`math`], [`select`], [`params`], [`state`], [`config`]).
+//!
 //! Where each equation of the paper lives:
 //!
 //! | paper | code |
 //! |---|---|
-//! | restructured model φ̈ … z̈, aᵢ, bᵢ | [`plant::Plant::derivative`], [`params::Coeffs`] |
-//! | uₓ, u_y from u1 and attitude | [`plant::lateral_forces`] |
-//! | Ω = Ω1 − Ω2 + Ω3 − Ω4 | [`mixer::residual`] |
-//! | s_φ, u2, d̂̇1..d̂̇4, Δ̂̇1 | [`pc::AttitudeChannel`] |
-//! | s_z, u1 (uₓ, u_y), μ̂̇, â̇11, Δ̂̇6 | [`pc::PositionChannel`] |
-//! | φd, θd | [`attitude_command`] |
-//! | SBC: z1, α, z2, ż2 = −z1 − k2·z2 | [`sbc::Sbc`] |
-//! | BSMC: SBC − k_s·sign(z2) | [`bsmc::Bsmc`] |
-//! | ASMC: s, −c·s − k̂·sign(s), k̂̇ = γ_k·\|s\| | [`asmc::Asmc`] |
-//! | σ-modification θ̂̇ = ρ − σ(θ̂ − θ̂₀), dead zone \|s\| < δ (not in the paper) | [`adaptation`] |
-//! | helix x_d, y_d, z_d, ψ_d | [`trajectory::Helix`] |
-//! | Δ1..3 = cos(0.5t+0.1), Δ4..6 = sin(t+0.1) | [`disturbance::PaperSinusoids`] |
+//! | restructured model φ̈ … z̈, aᵢ, bᵢ | [`model::plant::Plant::derivative`], [`params::Coeffs`] |
+//! | uₓ, u_y from u1 and attitude | [`model::plant::lateral_forces`] |
+//! | Ω = Ω1 − Ω2 + Ω3 − Ω4 | [`control::mixer::residual`] |
+//! | Θ̇ = W(φ, θ)·ω (body rates to Euler rates, not in the paper) | [`control::measurement::euler_rates`] |
+//! | s_φ, u2, d̂̇1..d̂̇4, Δ̂̇1 | [`control::pc::PcAttitude`] |
+//! | s_z, u1 (uₓ, u_y), μ̂̇, â̇11, Δ̂̇6 | [`control::pc::PcPosition`] |
+//! | φd, θd | [`control::attitude_command`] |
+//! | the cascade every controller shares | [`control::cascade`] |
+//! | SBC: z1, α, z2, ż2 = −z1 − k2·z2 | [`control::nominal::BacksteppingPosition`], [`control::sbc`] |
+//! | BSMC: SBC − k_s·sign(z2) | [`control::bsmc`] |
+//! | ASMC: s, −c·s − k̂·sign(s), k̂̇ = γ_k·\|s\| | [`control::asmc::SwitchGain`] |
+//! | σ-modification θ̂̇ = ρ − σ(θ̂ − θ̂₀), dead zone \|s\| < δ (not in the paper) | [`control::adaptation`] |
+//! | helix x_d, y_d, z_d, ψ_d | [`model::trajectory::Helix`] |
+//! | Δ1..3 = cos(0.5t+0.1), Δ4..6 = sin(t+0.1) | [`model::disturbance::PaperSinusoids`] |
 #![no_std]
 
 #[cfg(not(any(feature = "std", feature = "libm")))]
@@ -36,55 +44,47 @@ compile_error!("quadsmc-core needs float math: enable the `std` (default) or the
 #[cfg(feature = "std")]
 extern crate std;
 
-pub mod adaptation;
-pub mod asmc;
-pub mod attitude_command;
-mod axes;
-pub mod bsmc;
-pub mod command_filter;
-pub mod controller;
-pub mod disturbance;
-pub mod faults;
-pub mod integrator;
+pub mod config;
+pub mod control;
 pub mod math;
-pub mod mixer;
-mod nominal;
+pub mod model;
 pub mod params;
-pub mod pc;
-pub mod plant;
-pub mod sbc;
+pub mod real;
 pub mod select;
 pub mod state;
-pub mod trajectory;
-pub mod wind;
 
-pub use adaptation::Leakage;
-pub use asmc::{Asmc, AsmcGains};
-pub use attitude_command::Limits;
-pub use bsmc::{Bsmc, BsmcGains};
-pub use controller::{ControlOutput, Controller, LimitFlags, MAX_ESTIMATES};
-pub use disturbance::{Constant, Disturbance, NoDisturbance, PaperSinusoids, Step};
-pub use faults::{Fault, Faults};
-pub use mixer::{Actuation, Actuator, Mixer};
-pub use params::{Coeffs, ParamError, Params};
-pub use pc::{PcBounds, PcGains, PcMode, ProposedController};
-pub use plant::Plant;
-pub use sbc::{Sbc, SbcGains};
+pub use config::{ConfigError, Problem, Section};
+pub use control::adaptation::{AdaptStep, AdaptationOptions, Leakage};
+pub use control::asmc::{Asmc, AsmcGains, AsmcLaws};
+pub use control::attitude_command::Limits;
+pub use control::bsmc::{Bsmc, BsmcGains, BsmcLaws};
+pub use control::cascade::{
+    AttitudeLaw, Cascade, CascadeOptions, CommandMode, Demand, Laws, PositionLaw,
+};
+pub use control::controller::{
+    AttitudeSetpoint, ControlOutput, Controller, Estimates, LimitFlags, MAX_ESTIMATES,
+};
+pub use control::errors::AxisError;
+pub use control::measurement::Measurement;
+pub use control::mixer::Mixer;
+pub use control::pc::{PcBounds, PcGains, PcLaws, PcMode, ProposedController};
+pub use control::sbc::{Sbc, SbcGains, SbcLaws};
+pub use model::actuator::{Actuation, Actuator};
+pub use model::disturbance::{Constant, Disturbance, NoDisturbance, PaperSinusoids, Step};
+pub use model::faults::{Fault, Faults};
+pub use model::plant::Plant;
+pub use model::rng::Pcg32;
+pub use model::trajectory::{Helix, Hover, Trajectory};
+pub use model::wind::{Dryden, Gust, Wind};
+pub use params::{Coeffs, Params};
+pub use real::Real;
 pub use state::{Lumped, Reference, State};
-pub use trajectory::{Helix, Hover, Trajectory};
-pub use wind::{Dryden, Gust, Pcg32, Wind};
 
-/// The scalar bound every type of the crate is generic over: f32 or f64
-/// (the elementary functions come from [`math::Elementary`], f32-native for
-/// f32).
-pub trait Real: nalgebra::RealField + Copy + math::Elementary {}
-impl<T: nalgebra::RealField + Copy + math::Elementary> Real for T {}
-
-/// A literal of the paper (written in f64) in the working precision `T`.
-#[inline(always)]
-pub(crate) fn lit<T: Real>(x: f64) -> T {
-    nalgebra::convert(x)
-}
+/// The README's Rust quick start, compiled and run as a doctest so that it
+/// cannot rot.
+#[cfg(doctest)]
+#[doc = include_str!("../../../README.md")]
+pub struct ReadmeDoctests;
 
 /// Single-precision proposed controller, as flown on a microcontroller.
 pub type ProposedController32 = ProposedController<f32>;

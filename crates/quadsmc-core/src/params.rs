@@ -1,9 +1,8 @@
 //! Physical parameters of the vehicle and the coefficients aᵢ, bᵢ of the
 //! paper's restructured model.
 
-use core::fmt;
-
-use crate::{lit, Real};
+use crate::config::{Check, ConfigError, Section};
+use crate::real::{lit, Real};
 
 /// Physical parameters (SI units).
 ///
@@ -78,41 +77,17 @@ pub struct Coeffs<T: Real> {
     pub b3: T,
 }
 
-/// A parameter that is not physically meaningful.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct ParamError {
-    /// The field's name, as in [`Params`].
-    pub field: &'static str,
-    /// What is wrong with it.
-    pub problem: ParamProblem,
-}
-
-/// What is wrong with a parameter.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum ParamProblem {
-    /// NaN or infinite.
-    NotFinite,
-    /// Must be > 0.
-    NotPositive,
-    /// Must be ≥ 0.
-    Negative,
-    /// `omega_max` must exceed `omega_min`.
-    EmptyRange,
-}
-
-impl fmt::Display for ParamError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let why = match self.problem {
-            ParamProblem::NotFinite => "must be finite",
-            ParamProblem::NotPositive => "must be > 0",
-            ParamProblem::Negative => "must be >= 0",
-            ParamProblem::EmptyRange => "must exceed omega_min",
-        };
-        write!(f, "parameter `{}` {}", self.field, why)
-    }
-}
-
-impl core::error::Error for ParamError {}
+/// The parameters that may be 0 (the others must be > 0).
+const NON_NEGATIVE: [&str; 8] = [
+    "jr",
+    "k_phi",
+    "k_theta",
+    "k_psi",
+    "k_x",
+    "k_y",
+    "k_z",
+    "omega_min",
+];
 
 impl<T: Real> Params<T> {
     /// Table 3 of the paper: m = 2 kg, l = 0.2 m, Ix = Iy = 1.25 kg·m²,
@@ -179,51 +154,26 @@ impl<T: Real> Params<T> {
     }
 
     /// Checks that every parameter is finite, that masses, lengths,
-    /// inertias, g and the rotor factors are positive, that drags and the
-    /// rotor inertia are non-negative and that the rotor speed range is not
-    /// empty.
-    pub fn validate(&self) -> Result<(), ParamError> {
-        let positive = [
-            ("mass", self.mass),
-            ("arm_length", self.arm_length),
-            ("ix", self.ix),
-            ("iy", self.iy),
-            ("iz", self.iz),
-            ("g", self.g),
-            ("thrust_factor", self.thrust_factor),
-            ("drag_factor", self.drag_factor),
-            ("omega_max", self.omega_max),
-        ];
-        let non_negative = [
-            ("jr", self.jr),
-            ("k_phi", self.k_phi),
-            ("k_theta", self.k_theta),
-            ("k_psi", self.k_psi),
-            ("k_x", self.k_x),
-            ("k_y", self.k_y),
-            ("k_z", self.k_z),
-            ("omega_min", self.omega_min),
-        ];
-        let error = |field, problem| Err(ParamError { field, problem });
-        for (field, value) in positive.into_iter().chain(non_negative) {
-            if !value.is_finite() {
-                return error(field, ParamProblem::NotFinite);
+    /// inertias, g, the rotor factors and `omega_max` are positive, that
+    /// drags, the rotor inertia and `omega_min` are non-negative and that
+    /// `omega_max` exceeds `omega_min`; the error names the first field that
+    /// is not.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        let check = Check(Section::Params);
+        for (field, value) in self.fields() {
+            if NON_NEGATIVE.contains(&field) {
+                check.non_negative(field, value)?;
+            } else {
+                check.positive(field, value)?;
             }
         }
-        for (field, value) in positive {
-            if value <= T::zero() {
-                return error(field, ParamProblem::NotPositive);
-            }
-        }
-        for (field, value) in non_negative {
-            if value < T::zero() {
-                return error(field, ParamProblem::Negative);
-            }
-        }
-        if self.omega_max <= self.omega_min {
-            return error("omega_max", ParamProblem::EmptyRange);
-        }
-        Ok(())
+        check.above(
+            "omega_max",
+            None,
+            self.omega_max,
+            "omega_min",
+            self.omega_min,
+        )
     }
 
     /// Every parameter with its field name, in declaration order.

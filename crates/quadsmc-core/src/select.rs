@@ -14,7 +14,7 @@
 
 use nalgebra::SVector;
 
-use crate::Real;
+use crate::real::Real;
 
 /// The larger of `a` and `b`; `b` when either is NaN.
 #[inline(always)]

@@ -3,7 +3,7 @@
 
 use nalgebra::{SVector, Vector3};
 
-use crate::Real;
+use crate::real::Real;
 
 /// The 12-dimensional state `[x, y, z, φ, θ, ψ, ẋ, ẏ, ż, φ̇, θ̇, ψ̇]`
 /// (SI units, inertial frame with z up, Euler angles roll-pitch-yaw).
@@ -54,8 +54,9 @@ impl<T: Real> State<T> {
     }
 }
 
-/// What a trajectory asks for at one instant: position and its first three
-/// derivatives, and yaw ψ_d with its first two derivatives.
+/// What a trajectory asks for at one instant: position and its first two
+/// derivatives, and yaw ψ_d with its first two derivatives (what the laws
+/// read).
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Reference<T: Real> {
@@ -65,8 +66,6 @@ pub struct Reference<T: Real> {
     pub vel: Vector3<T>,
     /// ξ̈_d (m/s²).
     pub acc: Vector3<T>,
-    /// ξ⃛_d (m/s³).
-    pub jerk: Vector3<T>,
     /// ψ_d (rad).
     pub yaw: T,
     /// ψ̇_d (rad/s).
@@ -78,7 +77,7 @@ pub struct Reference<T: Real> {
 impl<T: Real> Reference<T> {
     /// True when every component is finite.
     pub fn is_finite(&self) -> bool {
-        let vectors = [self.pos, self.vel, self.acc, self.jerk];
+        let vectors = [self.pos, self.vel, self.acc];
         vectors.iter().all(|v| v.iter().all(|c| c.is_finite()))
             && self.yaw.is_finite()
             && self.yaw_rate.is_finite()

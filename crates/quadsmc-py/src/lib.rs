@@ -7,7 +7,10 @@ use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1};
 use pyo3::exceptions::PyException;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
-use quadsmc_core::{ControlOutput, Lumped, Params, Plant, Reference, State, Trajectory};
+use quadsmc_core::{
+    ControlOutput, Limits, Lumped, Measurement, Params, PcGains, PcMode, Plant, Reference, State,
+    Trajectory,
+};
 use quadsmc_sim::compare::{comparison, run_all};
 use quadsmc_sim::controllers::AnyController;
 use quadsmc_sim::montecarlo::{parse_list, Column, MonteCarlo, MonteCarloError};
@@ -111,7 +114,9 @@ fn _simulate<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let scenario = load(py, source, is_json, duration)?;
     let kind = kind(py, controller, scenario.controller)?;
-    let run = py.detach(|| simulate(&scenario, kind));
+    let run = py
+        .detach(|| simulate(&scenario, kind))
+        .map_err(|e| scenario_error(py, e))?;
     run_to_dict(py, &scenario, run)
 }
 
@@ -129,7 +134,7 @@ fn _rust_run_seconds(
     let start = std::time::Instant::now();
     let scenario = load(py, source, is_json, None)?;
     let kind = kind(py, controller, scenario.controller)?;
-    let run = simulate(&scenario, kind);
+    let run = simulate(&scenario, kind).map_err(|e| scenario_error(py, e))?;
     let summary = summarize(&run, &scenario.metrics);
     drop(std::hint::black_box((run, summary)));
     Ok(start.elapsed().as_secs_f64())
@@ -139,7 +144,9 @@ fn _rust_run_seconds(
 #[pyfunction]
 fn _compare(py: Python<'_>, source: &str, is_json: bool) -> PyResult<String> {
     let scenario = load(py, source, is_json, None)?;
-    let c = py.detach(|| comparison(&scenario, &run_all(&scenario)));
+    let c = py
+        .detach(|| run_all(&scenario).map(|runs| comparison(&scenario, &runs)))
+        .map_err(|e| scenario_error(py, e))?;
     serde_json::to_string(&c).map_err(|e| input_error(py, e))
 }
 
@@ -332,11 +339,11 @@ fn scalar(py: Python<'_>, d: &Bound<'_, PyDict>, key: &str) -> PyResult<f64> {
 }
 
 /// A reference from a dict with keys pos, vel, acc (3 numbers each), and
-/// optional jerk, yaw, yaw_rate, yaw_acc.
+/// optional yaw, yaw_rate, yaw_acc.
 fn reference_from_dict(py: Python<'_>, d: &Bound<'_, PyDict>) -> PyResult<Reference<f64>> {
     for key in d.keys() {
         let k: String = key.extract()?;
-        if !["pos", "vel", "acc", "jerk", "yaw", "yaw_rate", "yaw_acc"].contains(&k.as_str()) {
+        if !["pos", "vel", "acc", "yaw", "yaw_rate", "yaw_acc"].contains(&k.as_str()) {
             return Err(input_error(py, format!("reference: unknown key {k:?}")));
         }
     }
@@ -344,7 +351,6 @@ fn reference_from_dict(py: Python<'_>, d: &Bound<'_, PyDict>) -> PyResult<Refere
         pos: vec3(py, d, "pos", true)?,
         vel: vec3(py, d, "vel", true)?,
         acc: vec3(py, d, "acc", true)?,
-        jerk: vec3(py, d, "jerk", false)?,
         yaw: scalar(py, d, "yaw")?,
         yaw_rate: scalar(py, d, "yaw_rate")?,
         yaw_acc: scalar(py, d, "yaw_acc")?,
@@ -357,7 +363,6 @@ fn reference_to_dict<'py>(py: Python<'py>, r: &Reference<f64>) -> PyResult<Bound
     d.set_item("pos", v(&r.pos))?;
     d.set_item("vel", v(&r.vel))?;
     d.set_item("acc", v(&r.acc))?;
-    d.set_item("jerk", v(&r.jerk))?;
     d.set_item("yaw", r.yaw)?;
     d.set_item("yaw_rate", r.yaw_rate)?;
     d.set_item("yaw_acc", r.yaw_acc)?;
@@ -377,6 +382,7 @@ fn output_to_dict<'py>(
     py: Python<'py>,
     out: &ControlOutput<f64>,
     names: &[&str],
+    estimates: &[f64],
 ) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item(
@@ -400,7 +406,7 @@ fn output_to_dict<'py>(
         PyArray1::from_vec(py, out.s_att.iter().copied().collect()),
     )?;
     let est = PyDict::new(py);
-    for (name, value) in names.iter().zip(out.estimates) {
+    for (name, value) in names.iter().zip(estimates) {
         est.set_item(*name, value)?;
     }
     d.set_item("estimates", est)?;
@@ -414,29 +420,42 @@ fn output_to_dict<'py>(
     Ok(d)
 }
 
-/// Everything a controller is built from: the model, PC-style gains (the
-/// baselines match theirs to them) and limits, validated through the
-/// scenario schema so errors name the field.
-fn controller_parts(
-    py: Python<'_>,
-    params: Option<&Bound<'_, PyDict>>,
-    gains: Option<&Bound<'_, PyDict>>,
-    mode: &str,
-) -> PyResult<Scenario> {
-    let params = params_from_dict(py, params)?;
-    let json = py.import("json")?;
-    let gains_text: String = match gains {
-        Some(g) => json.call_method1("dumps", (g,))?.extract()?,
-        None => "{}".to_string(),
-    };
-    let text = format!(
-        "{{\"duration\": 1.0, \"control_rate\": 1000.0, \"controller\": {{\"mode\": {}, \"pc\": {gains_text}}}}}",
-        serde_json::to_string(mode).map_err(|e| input_error(py, e))?
-    );
-    let mut s = Scenario::from_json(&text).map_err(|e| scenario_error(py, e))?;
-    s.params = params;
-    s.limits = quadsmc_core::Limits::for_params(&params);
-    Ok(s)
+/// PC's gains from a dict with the keys of `PcGains` (c_att, c_pos,
+/// lambda_att, lambda_pos, gamma, beta, eta as sequences, filter_omega a
+/// number); missing keys keep Table 3's values. The core's constructors
+/// check the values.
+fn pc_gains_from_dict(py: Python<'_>, d: Option<&Bound<'_, PyDict>>) -> PyResult<PcGains<f64>> {
+    let mut g = PcGains::paper();
+    let Some(d) = d else { return Ok(g) };
+    for (key, value) in d.iter() {
+        let key: String = key.extract()?;
+        let bad = |n: usize| input_error(py, format!("gains[{key:?}]: must be {n} numbers"));
+        match key.as_str() {
+            "c_att" | "c_pos" | "lambda_att" | "lambda_pos" | "beta" | "eta" => {
+                let v: [f64; 3] = value.extract().map_err(|_| bad(3))?;
+                let slot = match key.as_str() {
+                    "c_att" => &mut g.c_att,
+                    "c_pos" => &mut g.c_pos,
+                    "lambda_att" => &mut g.lambda_att,
+                    "lambda_pos" => &mut g.lambda_pos,
+                    "beta" => &mut g.beta,
+                    _ => &mut g.eta,
+                };
+                *slot = Vector3::from(v);
+            }
+            "gamma" => {
+                let v: [f64; 4] = value.extract().map_err(|_| bad(4))?;
+                g.gamma = Vector4::from(v);
+            }
+            "filter_omega" => {
+                g.filter_omega = value
+                    .extract()
+                    .map_err(|_| input_error(py, format!("gains[{key:?}]: must be a number")))?
+            }
+            _ => return Err(input_error(py, format!("gains: unknown key {key:?}"))),
+        }
+    }
+    Ok(g)
 }
 
 /// A step-level controller for custom loops; the Python classes
@@ -458,21 +477,36 @@ impl StepController {
         mode: &str,
     ) -> PyResult<Self> {
         let kind: ControllerKind = kind.parse().map_err(|e| input_error(py, e))?;
-        let s = controller_parts(py, params.as_ref(), gains.as_ref(), mode)?;
-        Ok(Self {
-            inner: AnyController::build(kind, &s),
-        })
+        let mode = match mode {
+            "robust" => PcMode::Robust,
+            "as-printed" => PcMode::AsPrinted,
+            other => {
+                return Err(input_error(
+                    py,
+                    format!("mode {other:?}: must be \"robust\" or \"as-printed\""),
+                ))
+            }
+        };
+        let params = params_from_dict(py, params.as_ref())?;
+        let gains = pc_gains_from_dict(py, gains.as_ref())?;
+        let inner = AnyController::new(kind, &params, &gains, mode, Limits::for_params(&params))
+            .map_err(|e| input_error(py, e))?;
+        Ok(Self { inner })
     }
 
-    /// One control step: `state` (12,), `reference` dict (see
-    /// `quadsmc.reference`), period `dt` (s); returns the inputs and internals.
-    fn update(
+    /// One control step at one rate: `state` (12,) in the project's order
+    /// (the last three Euler-angle rates, or the gyro's body rates [p, q, r]
+    /// with `body_rates=True`), `reference` dict (see `quadsmc.reference`),
+    /// period `dt` (s); returns the inputs and internals, with the
+    /// estimates after the step.
+    #[pyo3(signature = (state, reference, dt, body_rates=false))]
+    fn step(
         &mut self,
         py: Python<'_>,
-        t: f64,
         state: PyReadonlyArray1<'_, f64>,
         reference: Bound<'_, PyDict>,
         dt: f64,
+        body_rates: bool,
     ) -> PyResult<Py<PyDict>> {
         let s = state
             .as_slice()
@@ -483,10 +517,17 @@ impl StepController {
                 format!("state: shape ({},) given, (12,) expected", s.len()),
             )
         })?;
+        let x = State::from_vector(&v.into());
+        let m = if body_rates {
+            Measurement::from_body_rates(x.pos, x.vel, x.att, x.rate)
+        } else {
+            Measurement::from_state(&x)
+        };
         let r = reference_from_dict(py, &reference)?;
         let c = self.inner.as_controller();
-        let out = c.update(t, &State::from_vector(&v.into()), &r, dt);
-        Ok(output_to_dict(py, &out, c.estimate_names())?.unbind())
+        let out = c.step(&m, &r, dt);
+        let estimates = c.estimates();
+        Ok(output_to_dict(py, &out, c.estimate_names(), estimates.as_slice())?.unbind())
     }
 
     /// Back to the constructed state.
@@ -494,7 +535,7 @@ impl StepController {
         self.inner.as_controller().reset();
     }
 
-    /// Names of the estimates in `update()["estimates"]`.
+    /// Names of the estimates in `step()["estimates"]`.
     #[getter]
     fn estimate_names(&mut self) -> Vec<&'static str> {
         self.inner.as_controller().estimate_names().to_vec()

@@ -6,6 +6,8 @@ use std::fmt::Write;
 
 use serde::Serialize;
 
+use quadsmc_core::ConfigError;
+
 use crate::controllers::{simulate, ControllerKind};
 use crate::runner::Run;
 use crate::scenario::Scenario;
@@ -47,13 +49,16 @@ pub struct Comparison {
 }
 
 /// Flies all four controllers, two at a time on separate threads.
-pub fn run_all(scenario: &Scenario) -> Vec<Run> {
+pub fn run_all(scenario: &Scenario) -> Result<Vec<Run>, ConfigError> {
     std::thread::scope(|scope| {
         let handles: Vec<_> = ControllerKind::ALL
             .into_iter()
             .map(|kind| scope.spawn(move || simulate(scenario, kind)))
             .collect();
-        handles.into_iter().filter_map(|h| h.join().ok()).collect()
+        handles
+            .into_iter()
+            .filter_map(|h| h.join().ok())
+            .collect::<Result<Vec<_>, _>>()
     })
 }
 

@@ -4,9 +4,11 @@ use std::fmt;
 use std::str::FromStr;
 
 use quadsmc_core::{
-    Asmc, AsmcGains, Bsmc, BsmcGains, Controller, PcBounds, ProposedController, Sbc, SbcGains,
+    AdaptationOptions, Asmc, Bsmc, ConfigError, Controller, Limits, Params, PcBounds, PcGains,
+    PcMode, ProposedController, Sbc,
 };
 
+use crate::gain_rule;
 use crate::runner::{fly, Run};
 use crate::scenario::Scenario;
 
@@ -74,35 +76,58 @@ pub enum AnyController {
 }
 
 impl AnyController {
-    /// The controller `kind` with the scenario's vehicle (as the
-    /// controller's model), gains and limits. The baselines' gains are
-    /// matched to the scenario's PC gains (k1 = λ, k2 = c, ASMC's rates =
-    /// PC's disturbance rates; see `SbcGains::matched`), so a change of PC's
-    /// gains moves all four together.
-    pub fn build(kind: ControllerKind, scenario: &Scenario) -> Self {
-        let (p, limits, pc_gains) = (&scenario.params, scenario.limits, scenario.pc_gains);
+    /// The controller `kind` for the model `params`, PC's gains, mode and
+    /// the limits; the baselines' gains come from PC's by the comparison's
+    /// rule ([`crate::gain_rule`]), so a change of PC's gains moves all four
+    /// together. The core's constructors check every number.
+    pub fn new(
+        kind: ControllerKind,
+        params: &Params<f64>,
+        pc_gains: &PcGains<f64>,
+        mode: PcMode,
+        limits: Limits<f64>,
+    ) -> Result<Self, ConfigError> {
+        // Every controller's gains derive from PC's: a bad one is reported
+        // under PC's name, not under the baseline gain it would become.
+        pc_gains.validate()?;
         let bounds = PcBounds::default();
-        let matched = SbcGains::matched(&pc_gains);
-        match kind {
+        let adaptation = AdaptationOptions::default();
+        Ok(match kind {
             ControllerKind::Pc => Self::Pc(ProposedController::new(
-                p,
-                pc_gains,
-                bounds,
-                limits,
-                scenario.mode,
-            )),
-            ControllerKind::Sbc => Self::Sbc(Sbc::new(p, matched, limits)),
-            ControllerKind::Bsmc => Self::Bsmc(Bsmc::new(
-                p,
-                BsmcGains {
-                    backstepping: matched,
-                    ..BsmcGains::paper()
-                },
-                limits,
-            )),
-            ControllerKind::Asmc => {
-                Self::Asmc(Asmc::new(p, AsmcGains::matched(&pc_gains, &bounds), limits))
+                params, *pc_gains, bounds, adaptation, limits, mode,
+            )?),
+            ControllerKind::Sbc => Self::Sbc(Sbc::new(params, gain_rule::sbc(pc_gains), limits)?),
+            ControllerKind::Bsmc => {
+                Self::Bsmc(Bsmc::new(params, gain_rule::bsmc(pc_gains), limits)?)
             }
+            ControllerKind::Asmc => Self::Asmc(Asmc::new(
+                params,
+                gain_rule::asmc(pc_gains, &bounds),
+                adaptation,
+                limits,
+            )?),
+        })
+    }
+
+    /// The controller `kind` with the scenario's vehicle (as the
+    /// controller's model), gains, mode and limits.
+    pub fn build(kind: ControllerKind, scenario: &Scenario) -> Result<Self, ConfigError> {
+        Self::new(
+            kind,
+            &scenario.params,
+            &scenario.pc_gains,
+            scenario.mode,
+            scenario.limits,
+        )
+    }
+
+    /// Which of the four it is.
+    pub fn kind(&self) -> ControllerKind {
+        match self {
+            Self::Pc(_) => ControllerKind::Pc,
+            Self::Sbc(_) => ControllerKind::Sbc,
+            Self::Bsmc(_) => ControllerKind::Bsmc,
+            Self::Asmc(_) => ControllerKind::Asmc,
         }
     }
 
@@ -119,11 +144,21 @@ impl AnyController {
 
 /// Flies `scenario` with the controller `kind` (see [`AnyController::build`]);
 /// the loop is monomorphised per controller, with no dispatch per step.
-pub fn simulate(scenario: &Scenario, kind: ControllerKind) -> Run {
-    match AnyController::build(kind, scenario) {
-        AnyController::Pc(c) => fly(scenario, kind, c),
-        AnyController::Sbc(c) => fly(scenario, kind, c),
-        AnyController::Bsmc(c) => fly(scenario, kind, c),
-        AnyController::Asmc(c) => fly(scenario, kind, c),
+/// A scenario that passed validation always builds; the error is for one
+/// changed after it.
+pub fn simulate(scenario: &Scenario, kind: ControllerKind) -> Result<Run, ConfigError> {
+    Ok(simulate_with(
+        scenario,
+        AnyController::build(kind, scenario)?,
+    ))
+}
+
+/// Flies `scenario` with a controller already built.
+pub fn simulate_with(scenario: &Scenario, controller: AnyController) -> Run {
+    match controller {
+        AnyController::Pc(c) => fly(scenario, ControllerKind::Pc, c),
+        AnyController::Sbc(c) => fly(scenario, ControllerKind::Sbc, c),
+        AnyController::Bsmc(c) => fly(scenario, ControllerKind::Bsmc, c),
+        AnyController::Asmc(c) => fly(scenario, ControllerKind::Asmc, c),
     }
 }

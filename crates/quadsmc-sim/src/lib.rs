@@ -7,6 +7,7 @@
 
 pub mod compare;
 pub mod controllers;
+pub mod gain_rule;
 pub mod metrics;
 pub mod montecarlo;
 pub mod runner;

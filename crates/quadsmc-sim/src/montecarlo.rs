@@ -40,7 +40,7 @@ use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::controllers::{simulate, ControllerKind};
+use crate::controllers::{simulate_with, AnyController, ControllerKind};
 use crate::scenario::{DisturbanceSpec, DisturbanceSum, Scenario};
 use crate::summary::{summarize, Summary};
 
@@ -48,6 +48,10 @@ use crate::summary::{summarize, Summary};
 /// variation as written and the part of it that is wrong.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum MonteCarloError {
+    /// The scenario's controller cannot be built (a scenario changed after
+    /// its validation).
+    #[error("{0}")]
+    Controller(quadsmc_core::ConfigError),
     /// A variation without `=`.
     #[error("variation `{spec}`: expected NAME=RANGE, e.g. mass=±20% or disturbance_scale=0..2")]
     NoEquals {
@@ -371,7 +375,7 @@ fn check_domain(nominal: &Params<f64>, variations: &[Variation]) -> Result<(), M
                 spec: v.spec.clone(),
                 name: name.to_string(),
                 value,
-                reason: e.to_string(),
+                reason: e.problem.to_string(),
             })?;
         }
         if let Some(slot) = param_slot(&mut worst, name) {
@@ -389,7 +393,7 @@ fn check_domain(nominal: &Params<f64>, variations: &[Variation]) -> Result<(), M
         return Err(MonteCarloError::Conflict {
             spec: spec_of("omega_min"),
             other: spec_of("omega_max"),
-            reason: e.to_string(),
+            reason: format!("`{}` {}", e.path(), e.problem),
         });
     }
     Ok(())
@@ -422,7 +426,7 @@ pub const METRICS: [Metric; 11] = [
 #[derive(Clone, Debug)]
 pub struct MonteCarlo {
     scenario: Scenario,
-    controller: ControllerKind,
+    controller: AnyController,
     variations: Vec<Variation>,
     runs: usize,
     seed: u64,
@@ -443,6 +447,8 @@ impl MonteCarlo {
             return Err(MonteCarloError::Runs(runs));
         }
         check_domain(&scenario.params, &variations)?;
+        let controller =
+            AnyController::build(controller, scenario).map_err(MonteCarloError::Controller)?;
         let mut scenario = scenario.clone();
         // The metrics use the full-rate signals, never the trace: log only
         // the first step.
@@ -502,7 +508,7 @@ impl MonteCarlo {
     /// Flies run `index` and summarises it.
     pub fn fly(&self, index: usize) -> Row {
         let (drawn, scenario) = self.draw(index);
-        let run = simulate(&scenario, self.controller);
+        let run = simulate_with(&scenario, self.controller.clone());
         Row {
             run: index,
             drawn,
@@ -540,7 +546,7 @@ impl MonteCarlo {
         });
         Ok(Batch {
             scenario: self.scenario.name.clone(),
-            controller: self.controller,
+            controller: self.controller.kind(),
             seed: self.seed,
             variations: self.variations.iter().map(|v| v.spec.clone()).collect(),
             drawn_names: self.drawn_names(),

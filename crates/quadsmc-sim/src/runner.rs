@@ -5,10 +5,11 @@
 use std::cell::Cell;
 use std::f64::consts::FRAC_PI_2;
 
-use quadsmc_core::integrator::step_plant;
-use quadsmc_core::wind::drag_disturbance;
+use quadsmc_core::model::integrator::step_plant;
+use quadsmc_core::model::wind::drag_disturbance;
 use quadsmc_core::{
-    Actuator, Controller, Disturbance, Lumped, Mixer, Pcg32, Plant, State, Trajectory, Wind,
+    Actuator, AttitudeSetpoint, ControlOutput, Controller, Disturbance, Lumped, Measurement, Mixer,
+    Pcg32, Plant, State, Trajectory, Wind,
 };
 
 use crate::controllers::ControllerKind;
@@ -264,6 +265,64 @@ fn headers(estimates: &[&str]) -> Vec<String> {
         .collect()
 }
 
+/// When the two loops run: the position step every `position_every` ticks
+/// of the control period, the attitude step every `attitude_every` ticks,
+/// each with its own period, their outputs held in between (zero-order
+/// hold). Both every tick is the one-rate [`Controller::step`].
+struct Loops {
+    position_every: usize,
+    attitude_every: usize,
+    dt_position: f64,
+    dt_attitude: f64,
+    /// Ticks until the next position and attitude steps.
+    position_in: usize,
+    attitude_in: usize,
+    setpoint: AttitudeSetpoint<f64>,
+    output: ControlOutput<f64>,
+}
+
+impl Loops {
+    fn new(scenario: &Scenario) -> Self {
+        let dt = 1.0 / scenario.control_rate;
+        let weight = scenario.params.weight();
+        Self {
+            position_every: scenario.position_every,
+            attitude_every: scenario.attitude_every,
+            dt_position: dt * scenario.position_every as f64,
+            dt_attitude: dt * scenario.attitude_every as f64,
+            position_in: 0,
+            attitude_in: 0,
+            setpoint: AttitudeSetpoint::safe(weight, 0.0),
+            output: ControlOutput::safe(weight),
+        }
+    }
+
+    /// The output for this tick.
+    #[inline(always)]
+    fn tick<C: Controller<f64>>(
+        &mut self,
+        controller: &mut C,
+        m: &Measurement<f64>,
+        reference: &quadsmc_core::Reference<f64>,
+        dt: f64,
+    ) -> ControlOutput<f64> {
+        if self.position_every == 1 && self.attitude_every == 1 {
+            return controller.step(m, reference, dt);
+        }
+        if self.position_in == 0 {
+            self.setpoint = controller.position_step(m, reference, self.dt_position);
+            self.position_in = self.position_every;
+        }
+        if self.attitude_in == 0 {
+            self.output = controller.attitude_step(m, &self.setpoint, self.dt_attitude);
+            self.attitude_in = self.attitude_every;
+        }
+        self.position_in -= 1;
+        self.attitude_in -= 1;
+        self.output
+    }
+}
+
 /// Flies `scenario` with `controller` and records everything.
 pub fn fly<C: Controller<f64>>(
     scenario: &Scenario,
@@ -278,6 +337,7 @@ pub fn fly<C: Controller<f64>>(
     };
     let dt = 1.0 / scenario.control_rate;
     let steps = (scenario.duration * scenario.control_rate).round() as usize;
+    let mut loops = Loops::new(scenario);
     let names = controller.estimate_names();
     // The logged steps are counted rather than found by k % log_every: a
     // 64-bit division per step (and a panic for a log_every of 0).
@@ -287,7 +347,6 @@ pub fn fly<C: Controller<f64>>(
     let mut signals = Signals::with_capacity(steps + 1);
     let mut state = scenario.initial;
     let mut status = Status::Completed;
-    let mut last_estimates = [0.0; quadsmc_core::MAX_ESTIMATES];
     let mut wind = scenario
         .wind
         .map(|w| Wind::new(w.mean, w.gust, w.turbulence, scenario.seed));
@@ -302,19 +361,16 @@ pub fn fly<C: Controller<f64>>(
             status = Status::Diverged { t, reason };
             break;
         }
-        let out = match sensors.as_mut() {
-            Some(sensors) => {
-                let measured = sensors.measure(&state);
-                controller.update(t, &measured, &reference, dt)
-            }
-            None => controller.update(t, &state, &reference, dt),
+        let measured = match sensors.as_mut() {
+            Some(sensors) => Measurement::from_state(&sensors.measure(&state)),
+            None => Measurement::from_state(&state),
         };
+        let out = loops.tick(&mut controller, &measured, &reference, dt);
         let act = actuator.apply(&out.inputs);
         let act = scenario.faults.apply(t, &mixer, &act);
         let wind_delta = wind
             .as_mut()
             .map(|w| drag_disturbance(scenario.plant(), &w.step(dt)));
-        last_estimates = out.estimates;
         let delta_t = disturbance.delta(t);
 
         signals.t.push(t);
@@ -360,7 +416,7 @@ pub fn fly<C: Controller<f64>>(
                     flag(out.limits.thrust),
                     flag(out.limits.adaptation_frozen),
                 ]);
-                row.extend_from_slice(out.estimates.get(..names.len()).unwrap_or(&out.estimates));
+                row.extend_from_slice(controller.estimates().as_slice());
             });
         }
         if k == steps {
@@ -387,7 +443,11 @@ pub fn fly<C: Controller<f64>>(
         status,
         trace,
         signals,
-        final_estimates: names.iter().copied().zip(last_estimates).collect(),
+        final_estimates: names
+            .iter()
+            .copied()
+            .zip(controller.estimates().as_slice().iter().copied())
+            .collect(),
         weight: scenario.plant().weight(),
     }
 }

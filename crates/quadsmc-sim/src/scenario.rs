@@ -6,12 +6,12 @@ use std::path::Path;
 
 use nalgebra::Vector3;
 use quadsmc_core::{
-    Disturbance, Dryden, Fault, Faults, Gust, Helix, Hover, Limits, Lumped, PaperSinusoids, Params,
-    PcGains, PcMode, Reference, State, Trajectory,
+    ConfigError, Disturbance, Dryden, Fault, Faults, Gust, Helix, Hover, Limits, Lumped,
+    PaperSinusoids, Params, PcGains, PcMode, Problem, Reference, Section, State, Trajectory,
 };
 use serde::Deserialize;
 
-use crate::controllers::ControllerKind;
+use crate::controllers::{AnyController, ControllerKind};
 
 /// The built-in scenarios, by name, with their TOML text.
 pub const BUILT_IN: [(&str, &str); 6] = [
@@ -97,6 +97,8 @@ struct RawScenario {
     description: Option<String>,
     duration: f64,
     control_rate: f64,
+    position_rate: Option<f64>,
+    attitude_rate: Option<f64>,
     physics_rate: Option<f64>,
     log_every: Option<i64>,
     seed: Option<u64>,
@@ -331,7 +333,7 @@ pub enum ActuatorKind {
     Mixer,
 }
 
-/// The wind of a scenario (`[wind]`); see [`quadsmc_core::wind`].
+/// The wind of a scenario (`[wind]`); see [`quadsmc_core::model::wind`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct WindSpec {
     /// Mean wind (m/s).
@@ -403,8 +405,14 @@ pub struct Scenario {
     pub description: String,
     /// Simulated time (s).
     pub duration: f64,
-    /// Control rate (Hz).
+    /// Control rate (Hz): the runner's tick, at which measurements are
+    /// taken and the plant's inputs held.
     pub control_rate: f64,
+    /// The position loop runs every `position_every` ticks (position_rate =
+    /// control_rate / position_every).
+    pub position_every: usize,
+    /// The attitude loop runs every `attitude_every` ticks.
+    pub attitude_every: usize,
     /// RK4 plant steps per control period.
     pub substeps: u32,
     /// Keep every n-th control step in the trace.
@@ -569,48 +577,72 @@ impl RawVehicle {
                 *slot = v;
             }
         }
-        p.validate().map_err(|e| {
-            let value = p.get(e.field).unwrap_or(f64::NAN);
-            invalid(&format!("vehicle.{}", e.field), value, &e.to_string())
-        })?;
+        p.validate().map_err(config_error)?;
         Ok(p)
     }
 }
 
 impl RawPcGains {
-    fn validate(self) -> Result<PcGains<f64>, ScenarioError> {
+    /// PC's gains with the given ones in place of Table 3's; the core's
+    /// constructors check them (see [`RawScenario::validate`]).
+    fn gains(self) -> PcGains<f64> {
         let mut g = PcGains::paper();
         let triples = [
-            ("controller.pc.c_att", self.c_att, &mut g.c_att),
-            ("controller.pc.c_pos", self.c_pos, &mut g.c_pos),
-            (
-                "controller.pc.lambda_att",
-                self.lambda_att,
-                &mut g.lambda_att,
-            ),
-            (
-                "controller.pc.lambda_pos",
-                self.lambda_pos,
-                &mut g.lambda_pos,
-            ),
-            ("controller.pc.beta", self.beta, &mut g.beta),
-            ("controller.pc.eta", self.eta, &mut g.eta),
+            (self.c_att, &mut g.c_att),
+            (self.c_pos, &mut g.c_pos),
+            (self.lambda_att, &mut g.lambda_att),
+            (self.lambda_pos, &mut g.lambda_pos),
+            (self.beta, &mut g.beta),
+            (self.eta, &mut g.eta),
         ];
-        for (field, given, slot) in triples {
+        for (given, slot) in triples {
             if let Some(v) = given {
-                *slot = positive_vector(field, v)?;
+                *slot = Vector3::from(v);
             }
         }
         if let Some(v) = self.gamma {
-            for x in v {
-                positive("controller.pc.gamma", x)?;
-            }
             g.gamma = v.into();
         }
         if let Some(w) = self.filter_omega {
-            g.filter_omega = positive("controller.pc.filter_omega", w)?;
+            g.filter_omega = w;
         }
-        Ok(g)
+        g
+    }
+}
+
+/// A rate of one loop, `rate` (Hz), as a whole number of control ticks.
+fn loop_every(field: &str, rate: f64, control_rate: f64) -> Result<usize, ScenarioError> {
+    let ratio = control_rate / positive(field, rate)?;
+    if ratio < 1.0 || (ratio - ratio.round()).abs() > 1e-9 || ratio > 1000.0 {
+        return Err(invalid(
+            field,
+            rate,
+            "must be control_rate divided by a whole number in 1..=1000",
+        ));
+    }
+    Ok(ratio.round() as usize)
+}
+
+/// A core constructor's refusal, with the field path of the scenario file.
+fn config_error(e: ConfigError) -> ScenarioError {
+    let path = e.path().to_string();
+    let reason = e.problem.to_string();
+    match (e.section, e.field) {
+        (Section::Params, _) => invalid(&format!("vehicle.{path}"), e.value, &reason),
+        (Section::Gains, _) => invalid(&format!("controller.pc.{path}"), e.value, &reason),
+        (Section::Limits, "tilt_max") => {
+            let reason = match e.problem {
+                Problem::NotBelow(_) => "must be < 90".to_string(),
+                other => other.to_string(),
+            };
+            invalid("limits.tilt_max_deg", e.value.to_degrees(), &reason)
+        }
+        (Section::Limits, _) => invalid(&format!("limits.{path}"), e.value, &reason),
+        (section, _) => invalid(
+            &format!("controller.{}.{path}", section.name()),
+            e.value,
+            &reason,
+        ),
     }
 }
 
@@ -634,6 +666,16 @@ impl RawScenario {
                 "must be control_rate times a whole number in 1..=1000",
             ));
         }
+        let position_every = loop_every(
+            "position_rate",
+            self.position_rate.unwrap_or(control_rate),
+            control_rate,
+        )?;
+        let attitude_every = loop_every(
+            "attitude_rate",
+            self.attitude_rate.unwrap_or(control_rate),
+            control_rate,
+        )?;
         let log_every = self.log_every.unwrap_or(1);
         if log_every < 1 {
             return Err(invalid("log_every", log_every, "must be >= 1"));
@@ -661,7 +703,7 @@ impl RawScenario {
                 ))
             }
         };
-        let pc_gains = controller.pc.unwrap_or_default().validate()?;
+        let pc_gains = controller.pc.unwrap_or_default().gains();
         let trajectory = match self.trajectory {
             None => TrajectorySpec::Helix(Helix::paper()),
             Some(RawTrajectory::Helix {
@@ -741,26 +783,19 @@ impl RawScenario {
         let raw_limits = self.limits.unwrap_or_default();
         let mut limits = Limits::for_params(&params);
         if let Some(deg) = raw_limits.tilt_max_deg {
-            if positive("limits.tilt_max_deg", deg)? >= 90.0 {
-                return Err(invalid("limits.tilt_max_deg", deg, "must be < 90"));
-            }
             limits.tilt_max = deg.to_radians();
         }
         if let Some(v) = raw_limits.thrust_min {
-            limits.thrust_min = positive("limits.thrust_min", v)?;
+            limits.thrust_min = v;
         }
         if let Some(v) = raw_limits.thrust_max {
-            limits.thrust_max = positive("limits.thrust_max", v)?;
-        }
-        if limits.thrust_max <= limits.thrust_min {
-            return Err(invalid(
-                "limits.thrust_max",
-                limits.thrust_max,
-                "must exceed limits.thrust_min",
-            ));
+            limits.thrust_max = v;
         }
         if let Some(v) = raw_limits.torque_max {
-            limits.torque_max = positive_vector("limits.torque_max", v)?;
+            limits.torque_max = Vector3::from(v);
+        }
+        for kind in ControllerKind::ALL {
+            AnyController::new(kind, &params, &pc_gains, mode, limits).map_err(config_error)?;
         }
         let m = self.metrics.unwrap_or_default();
         let metrics = MetricSettings {
@@ -803,6 +838,8 @@ impl RawScenario {
             description: self.description.unwrap_or_default(),
             duration,
             control_rate,
+            position_every,
+            attitude_every,
             substeps: ratio.round() as u32,
             log_every: log_every as usize,
             seed: self.seed.unwrap_or(0),
@@ -990,11 +1027,10 @@ impl RawMismatch {
             *k *= drag;
         }
         p.validate().map_err(|e| {
-            let value = p.get(e.field).unwrap_or(f64::NAN);
             invalid(
-                &format!("model_mismatch (plant {})", e.field),
-                value,
-                &e.to_string(),
+                &format!("model_mismatch (plant {})", e.path()),
+                e.value,
+                &e.problem.to_string(),
             )
         })?;
         Ok(p)

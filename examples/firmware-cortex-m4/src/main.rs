@@ -6,7 +6,7 @@
 //! Prints, via semihosting:
 //! * `e_pos t=<s> <m>` at 1, 2, 5, 10 and 20 s (compared with the host's f32
 //!   run by `check.sh` / `crates/quadsmc-core/tests/firmware.rs`);
-//! * the cost of `ProposedController::update` per control step, mean and
+//! * the cost of `Controller::step` of PC per control step, mean and
 //!   max, in instructions (SysTick under `-icount shift=0`, see [`Ticks`]);
 //! * the stack high-water mark (the stack is painted before the run);
 //! * `size_of` of each controller for f32.
@@ -23,10 +23,11 @@ use cortex_m_rt::entry;
 use cortex_m_semihosting::{debug, hprintln};
 use nalgebra::Vector3;
 use panic_semihosting as _;
-use quadsmc_core::integrator::step_plant;
+use quadsmc_core::model::integrator::step_plant;
 use quadsmc_core::{
-    Actuator, Asmc32, Bsmc32, ControlOutput, Controller, Helix, Mixer, PaperSinusoids, Params,
-    PcMode, Plant, ProposedController, ProposedController32, Reference, Sbc32, State, Trajectory,
+    Actuator, Asmc32, Bsmc32, ControlOutput, Controller, Helix, Measurement, Mixer,
+    PaperSinusoids, Params, PcMode, Plant, ProposedController, ProposedController32, Reference,
+    Sbc32, State, Trajectory,
 };
 
 /// Final position error that counts as converged (m).
@@ -169,7 +170,10 @@ fn fly(milli_insn_per_tick: u32) -> bool {
     let actuator = Actuator::Ideal(Mixer::new(&params));
     let trajectory = Helix::paper();
     let disturbance = PaperSinusoids::paper();
-    let mut pc = pc_new(&params);
+    let Some(mut pc) = pc_new(&params) else {
+        hprintln!("PC refused the paper's parameters");
+        return false;
+    };
     let mut state = State {
         pos: Vector3::new(0.5, 0.5, 0.0),
         att: Vector3::new(0.05, 0.05, 0.05),
@@ -202,8 +206,9 @@ fn fly(milli_insn_per_tick: u32) -> bool {
         if k == steps {
             break;
         }
+        let measurement = Measurement::from_state(&state);
         let before = Ticks::now();
-        let out = pc_step(&mut pc, t, &state, &reference, dt);
+        let out = pc_step(&mut pc, &measurement, &reference, dt);
         let after = Ticks::now();
         let ticks = Ticks::elapsed(before, after).saturating_sub(overhead);
         sum += u64::from(ticks);
@@ -215,7 +220,7 @@ fn fly(milli_insn_per_tick: u32) -> bool {
     let mean_insn = sum * scale / u64::from(steps) / 1000;
     let max_insn = u64::from(max) * scale / 1000;
     hprintln!(
-        "pc.update: mean {} instructions/step, max {} (SysTick ticks: sum {}, max {}, over {} steps)",
+        "pc.step: mean {} instructions/step, max {} (SysTick ticks: sum {}, max {}, over {} steps)",
         mean_insn,
         max_insn,
         sum,
@@ -228,8 +233,8 @@ fn fly(milli_insn_per_tick: u32) -> bool {
 /// The controller's construction, kept out of line so that `check.sh` can
 /// attribute its flash (`llvm-nm -S`).
 #[inline(never)]
-fn pc_new(params: &Params<f32>) -> ProposedController32 {
-    ProposedController::paper(params, PcMode::Robust)
+fn pc_new(params: &Params<f32>) -> Option<ProposedController32> {
+    ProposedController::paper(params, PcMode::Robust).ok()
 }
 
 /// One PC control step, kept out of line so that `check.sh` can attribute
@@ -238,12 +243,11 @@ fn pc_new(params: &Params<f32>) -> ProposedController32 {
 #[inline(never)]
 fn pc_step(
     pc: &mut ProposedController32,
-    t: f32,
-    state: &State<f32>,
+    measurement: &Measurement<f32>,
     reference: &Reference<f32>,
     dt: f32,
 ) -> ControlOutput<f32> {
-    pc.update(t, state, reference, dt)
+    pc.step(measurement, reference, dt)
 }
 
 /// `x >= 0` as whole part and millionths, printed without f32 formatting.

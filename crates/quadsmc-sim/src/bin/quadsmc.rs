@@ -231,7 +231,7 @@ fn robustness(markdown: bool) -> Result<(), Failure> {
     let mut rows: Vec<[String; 7]> = Vec::new();
     for name in ROBUSTNESS {
         let scenario = load(name, None)?;
-        let runs = run_all(&scenario);
+        let runs = run_all(&scenario).map_err(bad_input)?;
         let c = comparison(&scenario, &runs);
         for kind in ControllerKind::ALL {
             let Some(s) = c.controllers.get(kind.name()) else {
@@ -301,7 +301,7 @@ fn dispatch(command: Command) -> Result<(), Failure> {
                     .map_err(|e| bad_input(format!("--controller: {e}")))?,
                 None => scenario.controller,
             };
-            let run = simulate(&scenario, kind);
+            let run = simulate(&scenario, kind).map_err(bad_input)?;
             if let Some(path) = &out {
                 write_trace(&run, path)?;
             }
@@ -332,7 +332,7 @@ fn dispatch(command: Command) -> Result<(), Failure> {
             json,
         } => {
             let scenario = load(&scenario, None)?;
-            let runs = run_all(&scenario);
+            let runs = run_all(&scenario).map_err(bad_input)?;
             if let Some(dir) = &out {
                 std::fs::create_dir_all(dir)
                     .map_err(|e| Failure(2, format!("cannot create `{}`: {e}", dir.display())))?;

@@ -2,8 +2,9 @@
 
 use nalgebra::Vector3;
 
+use crate::math;
+use crate::real::{lit, Real};
 use crate::state::Lumped;
-use crate::{lit, math, Real};
 
 /// A lumped disturbance Δ1..Δ6 as a function of time.
 pub trait Disturbance<T: Real> {

@@ -2,7 +2,8 @@
 //! the position loop into smooth references with the first and second
 //! derivatives the attitude laws need (φ̇d, φ̈d are not given by the paper).
 
-use crate::{math, Real};
+use crate::math;
+use crate::real::Real;
 
 /// Critically damped second-order filter
 ///

@@ -1,10 +1,12 @@
-//! Rotor speeds from the inputs and back (plus configuration), the residual
-//! rotor speed Ω, and the actuator models the simulator chooses from.
+//! Rotor speeds from the inputs and back (plus configuration) and the
+//! residual rotor speed Ω; the actuator models that use them are in
+//! [`crate::model::actuator`].
 
 use nalgebra::Vector4;
 
 use crate::params::Params;
-use crate::{lit, select, Real};
+use crate::real::{lit, Real};
+use crate::select;
 
 /// The plus-configuration mixer: rotor 1 on +x, 2 on +y, 3 on −x, 4 on −y;
 /// rotors 1 and 3 spin one way, 2 and 4 the other. With wᵢ = Ωᵢ²:
@@ -102,55 +104,5 @@ impl<T: Real> Mixer<T> {
             b * (w.x - w.z),
             d * (-w.x + w.y - w.z + w.w),
         )
-    }
-}
-
-/// What the actuators deliver to the plant for a commanded input.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Actuation<T: Real> {
-    /// The inputs [u1, u2, u3, u4] the plant receives.
-    pub inputs: Vector4<T>,
-    /// Rotor speeds Ω1..Ω4 (rad/s).
-    pub rotor_speeds: Vector4<T>,
-    /// Residual rotor speed Ω (rad/s).
-    pub omega_r: T,
-    /// True when the rotor limits changed the inputs.
-    pub clipped: bool,
-}
-
-/// The actuator model between the controller and the plant.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Actuator<T: Real> {
-    /// The paper's assumption: the plant receives the commanded inputs
-    /// unchanged; rotor speeds (and Ω) are those of an unlimited mixer.
-    Ideal(Mixer<T>),
-    /// Rotor speeds held inside their limits; the plant receives the inputs
-    /// those speeds produce.
-    Limited(Mixer<T>),
-}
-
-impl<T: Real> Actuator<T> {
-    /// The actuation for a commanded input.
-    pub fn apply(&self, u: &Vector4<T>) -> Actuation<T> {
-        match self {
-            Actuator::Ideal(mixer) => {
-                let rotor_speeds = mixer.unlimited_speeds(u);
-                Actuation {
-                    inputs: *u,
-                    rotor_speeds,
-                    omega_r: residual(&rotor_speeds),
-                    clipped: false,
-                }
-            }
-            Actuator::Limited(mixer) => {
-                let RotorSpeeds { speeds, clipped } = mixer.rotor_speeds(u);
-                Actuation {
-                    inputs: mixer.inputs(&speeds),
-                    rotor_speeds: speeds,
-                    omega_r: residual(&speeds),
-                    clipped,
-                }
-            }
-        }
     }
 }

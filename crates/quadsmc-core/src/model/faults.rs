@@ -20,8 +20,9 @@
 
 use nalgebra::Vector4;
 
-use crate::mixer::{residual, Actuation, Mixer};
-use crate::Real;
+use crate::control::mixer::{residual, Mixer};
+use crate::model::actuator::Actuation;
+use crate::real::Real;
 
 /// How many faults a [`Faults`] set holds.
 pub const MAX_FAULTS: usize = 8;

@@ -7,29 +7,30 @@
 
 use nalgebra::Vector3;
 
-use crate::attitude_command::Limits;
-use crate::controller::{inputs_usable, ControlOutput, Controller, MAX_ESTIMATES};
-use crate::nominal::{Design, NominalCascade};
+use crate::config::{Check, ConfigError, Section};
+use crate::control::attitude_command::Limits;
+use crate::control::cascade::{Cascade, CascadeOptions, Laws};
+use crate::control::nominal::{backstepping_axes, BacksteppingAttitude, BacksteppingPosition};
+use crate::control::sbc::SbcGains;
 use crate::params::Params;
-use crate::sbc::SbcGains;
-use crate::state::{Reference, State};
-use crate::{lit, Real};
+use crate::real::{lit, Real};
 
-/// Gains of BSMC: SBC's matched gains and the switching gains.
+/// Gains of BSMC: SBC's gains and the switching gains.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct BsmcGains<T: Real> {
     /// k1, k2 and the command filter, as SBC's ([`SbcGains::paper`]).
     pub backstepping: SbcGains<T>,
-    /// [k_s,φ, k_s,θ, k_s,ψ] (N, N, N·m), in the units of u2, u3, u4 where
-    /// Δ1..Δ3 enter; = 1.5 (typical: 1..3 times the bound on |Δ|).
+    /// [k_s,φ, k_s,θ, k_s,ψ] ≥ 0 (N, N, N·m), in the units of u2, u3, u4
+    /// where Δ1..Δ3 enter; default 1.5 (typical: 1..3 times the bound on
+    /// |Δ|).
     pub k_s_att: Vector3<T>,
-    /// [k_s,x, k_s,y, k_s,z] (m/s²), in the units of Δ4..Δ6; = 1.5.
+    /// [k_s,x, k_s,y, k_s,z] ≥ 0 (m/s²), in the units of Δ4..Δ6; default 1.5.
     pub k_s_pos: Vector3<T>,
 }
 
 impl<T: Real> BsmcGains<T> {
-    /// SBC's matched gains and k_s = 1.5 on every channel.
+    /// SBC's default gains and k_s = 1.5 on every channel.
     ///
     /// The paper's disturbances are bounded by |Δ1..3| ≤ 1 (N, N, N·m)
     /// and |Δ4..6| ≤ 1 m/s². With ż2 = −z1 − k2·z2 + b(Δ − k_s·sign(z2))
@@ -50,12 +51,32 @@ impl<T: Real> BsmcGains<T> {
             k_s_pos: Vector3::repeat(lit(1.5)),
         }
     }
+
+    /// Checks SBC's gains and that every k_s is finite and ≥ 0.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        self.backstepping.validate()?;
+        let check = Check(Section::Gains);
+        check.non_negative_each("k_s_att", self.k_s_att.as_slice())?;
+        check.non_negative_each("k_s_pos", self.k_s_pos.as_slice())
+    }
 }
 
 impl<T: Real> Default for BsmcGains<T> {
     fn default() -> Self {
         Self::paper()
     }
+}
+
+/// BSMC's laws: backstepping with the switch −k_s·sign(z2) on every channel.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BsmcLaws<T: Real> {
+    /// The gains.
+    pub gains: BsmcGains<T>,
+}
+
+impl<T: Real> Laws<T> for BsmcLaws<T> {
+    type Position = BacksteppingPosition<T>;
+    type Attitude = BacksteppingAttitude<T>;
 }
 
 /// The backstepping sliding-mode controller. On every channel q, with the
@@ -73,61 +94,41 @@ impl<T: Real> Default for BsmcGains<T> {
 /// switch acts through the cascade (x, y through the tilt, the command
 /// filter and the attitude loop) the lag turns it into a limit cycle that
 /// rocks roll and pitch by about ±k_s·m/u1.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Bsmc<T: Real> {
-    gains: BsmcGains<T>,
-    cascade: NominalCascade<T>,
-}
+pub type Bsmc<T> = Cascade<T, BsmcLaws<T>>;
 
-impl<T: Real> Bsmc<T> {
+impl<T: Real> Cascade<T, BsmcLaws<T>> {
     /// BSMC for the controller's model `params` (which may differ from the
-    /// plant's).
-    pub fn new(params: &Params<T>, gains: BsmcGains<T>, limits: Limits<T>) -> Self {
-        Self {
-            gains,
-            cascade: NominalCascade::new(params, limits, gains.backstepping.filter_omega),
-        }
+    /// plant's); checks the parameters, gains and limits.
+    ///
+    /// ```
+    /// use quadsmc_core::{Bsmc, BsmcGains, Limits, Params};
+    ///
+    /// let p = Params::<f64>::paper();
+    /// assert!(Bsmc::new(&p, BsmcGains::paper(), Limits::for_params(&p)).is_ok());
+    /// ```
+    pub fn new(
+        params: &Params<T>,
+        gains: BsmcGains<T>,
+        limits: Limits<T>,
+    ) -> Result<Self, ConfigError> {
+        gains.validate()?;
+        let b = &gains.backstepping;
+        let (pos, att) = backstepping_axes(
+            params,
+            [b.k1_pos, b.k2_pos, gains.k_s_pos],
+            [b.k1_att, b.k2_att, gains.k_s_att],
+        );
+        let options = CascadeOptions::new(limits, b.filter_omega);
+        Cascade::from_laws(params, options, BsmcLaws { gains }, pos, att)
     }
 
     /// BSMC with [`BsmcGains::paper`] and the default limits.
-    pub fn paper(params: &Params<T>) -> Self {
+    pub fn paper(params: &Params<T>) -> Result<Self, ConfigError> {
         Self::new(params, BsmcGains::paper(), Limits::for_params(params))
     }
 
     /// The gains.
     pub fn gains(&self) -> &BsmcGains<T> {
-        &self.gains
-    }
-
-    /// The output limits.
-    pub fn limits(&self) -> &Limits<T> {
-        self.cascade.limits()
-    }
-}
-
-impl<T: Real> Controller<T> for Bsmc<T> {
-    fn update(
-        &mut self,
-        _t: T,
-        state: &State<T>,
-        reference: &Reference<T>,
-        dt: T,
-    ) -> ControlOutput<T> {
-        if !inputs_usable(state, reference, dt) {
-            return ControlOutput::safe(self.cascade.weight(), [T::zero(); MAX_ESTIMATES]);
-        }
-        let g = &self.gains;
-        let gains = g.backstepping.cascade(g.k_s_pos, g.k_s_att);
-        self.cascade
-            .step(state, reference, dt, Design::Backstepping, &gains)
-            .output
-    }
-
-    fn reset(&mut self) {
-        self.cascade.reset();
-    }
-
-    fn estimate_names(&self) -> &'static [&'static str] {
-        &[]
+        &self.laws().gains
     }
 }

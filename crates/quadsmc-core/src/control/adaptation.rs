@@ -1,6 +1,7 @@
 //! Robustness options of the adaptive laws, beside projection: leakage
-//! (σ-modification) and a dead zone. Every adaptive estimate of PC (d̂, Δ̂,
-//! â, μ̂) and ASMC (k̂) goes through one shared step (`AdaptStep::advance`).
+//! (σ-modification) and a dead zone, held in one [`AdaptationOptions`] that
+//! PC and ASMC take alike. Every adaptive estimate of PC (d̂, Δ̂, â, μ̂) and
+//! ASMC (k̂) goes through one shared step ([`AdaptStep::advance`]).
 //!
 //! For an estimate θ̂ with nominal law θ̂̇ = ρ (ρ the controller's printed
 //! law, e.g. ρ = β·s for Δ̂) and initial value θ̂₀ (the controller's model):
@@ -31,7 +32,8 @@
 
 use core::ops::{Add, Mul, Sub};
 
-use crate::Real;
+use crate::config::{Check, ConfigError, Section};
+use crate::real::Real;
 
 /// Leakage of an adaptive law toward its initial value.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -40,9 +42,48 @@ pub enum Leakage<T> {
     /// The printed law, no leakage (the default).
     #[default]
     None,
-    /// σ-modification θ̂̇ = ρ − σ·(θ̂ − θ̂₀), σ ≥ 0 in 1/s. A σ that is not
-    /// finite or not positive acts as no leakage.
+    /// σ-modification θ̂̇ = ρ − σ·(θ̂ − θ̂₀), σ > 0 in 1/s (0.01 to 0.1 is
+    /// a typical start).
     Sigma(T),
+}
+
+/// The adaptation options of a controller's laws, applied to every
+/// estimate alike.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct AdaptationOptions<T: Real> {
+    /// Leakage of every law toward the estimate's initial value (the
+    /// controller's model, Δ̂ = 0, μ̂ = 0, k̂ = 0). Default
+    /// [`Leakage::None`].
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub leakage: Leakage<T>,
+    /// Dead zone δ ≥ 0: a channel's laws stop while its surface |s| < δ
+    /// (rad/s for attitude, m/s for position). 0 (the default) is off.
+    /// Pick δ above the noise level of s.
+    #[cfg_attr(feature = "serde", serde(default = "zero"))]
+    pub dead_zone: T,
+}
+
+impl<T: Real> Default for AdaptationOptions<T> {
+    /// No leakage, no dead zone: the printed laws.
+    fn default() -> Self {
+        Self {
+            leakage: Leakage::None,
+            dead_zone: T::zero(),
+        }
+    }
+}
+
+impl<T: Real> AdaptationOptions<T> {
+    /// Checks that σ is finite and > 0 when given and that δ is finite and
+    /// ≥ 0.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        let check = Check(Section::Adaptation);
+        if let Leakage::Sigma(sigma) = self.leakage {
+            check.positive("leakage", sigma)?;
+        }
+        check.non_negative("dead_zone", self.dead_zone)
+    }
 }
 
 /// The prepared robustness options of one control step. `LEAKY` is a
@@ -52,9 +93,9 @@ pub enum Leakage<T> {
 /// an 88 ns PC step), and when the leak was an `Option` the unused arm
 /// multiplied the `None`'s uninitialised payload, once a stack address
 /// that reads as a subnormal f64, a microcode assist per estimate and a
-/// 2–5× slower step. Controllers branch once per step on [`Prepared`].
+/// 2–5× slower step. The cascade branches once per step on the options.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct AdaptStep<T: Real, const LEAKY: bool> {
+pub struct AdaptStep<T: Real, const LEAKY: bool> {
     dt: T,
     /// e^{−σ·dt} (1 and unused when not `LEAKY`).
     decay: T,
@@ -73,8 +114,10 @@ pub(crate) enum Prepared<T: Real> {
 
 impl<T: Real> Prepared<T> {
     /// The options for a step of `dt`.
-    pub(crate) fn new(leakage: Leakage<T>, dead_zone: T, dt: T) -> Self {
-        match leakage {
+    #[inline(always)]
+    pub(crate) fn new(options: &AdaptationOptions<T>, dt: T) -> Self {
+        let dead_zone = options.dead_zone;
+        match options.leakage {
             Leakage::Sigma(sigma) if sigma.is_finite() && sigma > T::zero() => {
                 Self::Leaky(AdaptStep {
                     dt,
@@ -89,7 +132,7 @@ impl<T: Real> Prepared<T> {
 
 impl<T: Real> AdaptStep<T, false> {
     /// The options of a step of `dt` without leakage.
-    pub(crate) fn plain(dead_zone: T, dt: T) -> Self {
+    pub fn plain(dead_zone: T, dt: T) -> Self {
         Self {
             dt,
             decay: T::one(),
@@ -103,7 +146,7 @@ impl<T: Real, const LEAKY: bool> AdaptStep<T, LEAKY> {
     /// change/dt. A division, not a product with 1/dt: 1/dt overflows f32
     /// for dt below 3·10⁻³⁹ s, and ∞·0 is NaN (the fuzzer found it).
     #[inline]
-    pub(crate) fn rate(&self, change: T) -> T {
+    pub fn rate(&self, change: T) -> T {
         change / self.dt
     }
 
@@ -113,7 +156,7 @@ impl<T: Real, const LEAKY: bool> AdaptStep<T, LEAKY> {
     // Negated on purpose: a NaN δ (or s) leaves adaptation on, as without
     // a dead zone.
     #[allow(clippy::neg_cmp_op_on_partial_ord)]
-    pub(crate) fn active(&self, s: T) -> bool {
+    pub fn active(&self, s: T) -> bool {
         !(s.abs() < self.dead_zone)
     }
 
@@ -121,7 +164,7 @@ impl<T: Real, const LEAKY: bool> AdaptStep<T, LEAKY> {
     /// module documentation), for one estimate or a vector of them
     /// (component by component); the caller checks [`Self::active`] first.
     #[inline(always)]
-    pub(crate) fn advance<V>(&self, value: V, rate: V, initial: V) -> V
+    pub fn advance<V>(&self, value: V, rate: V, initial: V) -> V
     where
         V: Copy + Add<Output = V> + Sub<Output = V> + Mul<T, Output = V>,
     {
@@ -135,6 +178,6 @@ impl<T: Real, const LEAKY: bool> AdaptStep<T, LEAKY> {
 
 /// 0, the serde default of a dead zone (off).
 #[cfg(feature = "serde")]
-pub(crate) fn zero<T: Real>() -> T {
+fn zero<T: Real>() -> T {
     T::zero()
 }

@@ -2,9 +2,10 @@
 
 use nalgebra::{SVector, Vector2, Vector3, Vector4};
 
+use crate::math;
 use crate::params::{Coeffs, Params};
+use crate::real::Real;
 use crate::state::{Lumped, State};
-use crate::{math, Real};
 
 /// The plant: the restructured model of the paper, with its coefficients
 /// precomputed from [`Params`].

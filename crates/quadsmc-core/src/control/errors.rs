@@ -1,12 +1,14 @@
 //! The per-axis tracking errors every controller of the crate works on, and
-//! the regressors of the attitude model, built once for PC and the
-//! baselines alike.
+//! the regressors of the attitude model, built once by the cascade for
+//! every controller's laws.
 
 use nalgebra::Vector3;
 
-use crate::command_filter::Filtered;
-use crate::state::{Reference, State};
-use crate::Real;
+use crate::control::command_filter::Filtered;
+use crate::control::controller::AttitudeSetpoint;
+use crate::control::measurement::Measurement;
+use crate::real::{lit, Real};
+use crate::state::Reference;
 
 /// One axis' tracking error
 ///
@@ -16,25 +18,25 @@ use crate::Real;
 ///
 /// with the measured rate q̇ and the reference's acceleration q̈_d.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct AxisError<T: Real> {
+pub struct AxisError<T: Real> {
     /// e.
-    pub(crate) e: T,
+    pub e: T,
     /// ė.
-    pub(crate) e_dot: T,
+    pub e_dot: T,
     /// q̇, the measured rate.
-    pub(crate) rate: T,
+    pub rate: T,
     /// q̈_d.
-    pub(crate) acc_d: T,
+    pub acc_d: T,
 }
 
 /// [x, y, z] errors against the trajectory: e = ξ − ξ_d, ė = ξ̇ − ξ̇_d.
 pub(crate) fn position_errors<T: Real>(
-    state: &State<T>,
+    m: &Measurement<T>,
     reference: &Reference<T>,
 ) -> [AxisError<T>; 3] {
-    let e = state.pos - reference.pos;
-    let e_dot = state.vel - reference.vel;
-    let (v, a) = (state.vel, reference.acc);
+    let e = m.pos - reference.pos;
+    let e_dot = m.vel - reference.vel;
+    let (v, a) = (m.vel, reference.acc);
     [
         AxisError {
             e: e.x,
@@ -58,14 +60,16 @@ pub(crate) fn position_errors<T: Real>(
 }
 
 /// [φ, θ, ψ] errors against the filtered roll and pitch commands and the
-/// trajectory's ψ_d: e_φ = φ − φd, ė_φ = φ̇ − φ̇d, … e_ψ = ψ − ψd.
+/// setpoint's ψd: e_φ = φ − φd, ė_φ = φ̇ − φ̇d, …, and the yaw error
+/// wrapped, e_ψ = wrap(ψ − ψd) ∈ (−π, π] ([`wrap_angle`]), so that a
+/// reference across the ±π seam is reached the short way.
 pub(crate) fn attitude_errors<T: Real>(
-    state: &State<T>,
+    m: &Measurement<T>,
     roll_d: &Filtered<T>,
     pitch_d: &Filtered<T>,
-    reference: &Reference<T>,
+    setpoint: &AttitudeSetpoint<T>,
 ) -> [AxisError<T>; 3] {
-    let (att, rate) = (state.att, state.rate);
+    let (att, rate) = (m.att, m.euler_rates);
     [
         AxisError {
             e: att.x - roll_d.value,
@@ -80,12 +84,25 @@ pub(crate) fn attitude_errors<T: Real>(
             acc_d: pitch_d.acc,
         },
         AxisError {
-            e: att.z - reference.yaw,
-            e_dot: rate.z - reference.yaw_rate,
+            e: wrap_angle(att.z - setpoint.attitude.z),
+            e_dot: rate.z - setpoint.yaw_rate,
             rate: rate.z,
-            acc_d: reference.yaw_acc,
+            acc_d: setpoint.yaw_acc,
         },
     ]
+}
+
+/// An angle wrapped to (−π, π]: x − 2π·⌈(x − π)/2π⌉, and x itself, to the
+/// bit, when it is already inside.
+#[inline]
+pub fn wrap_angle<T: Real>(x: T) -> T {
+    let pi = T::pi();
+    if x > pi || x <= -pi {
+        let two_pi: T = lit(core::f64::consts::TAU);
+        x - two_pi * ((x - pi) / two_pi).ceil()
+    } else {
+        x
+    }
 }
 
 /// The regressors r = (r1, r2, r3) of the three attitude axes, with the
@@ -103,4 +120,24 @@ pub(crate) fn attitude_regressors<T: Real>(rate: &Vector3<T>, omega_r: T) -> [Ve
         Vector3::new(p * r, p * omega_r, q),
         Vector3::new(p * q, T::zero(), r),
     ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use core::f64::consts::PI;
+
+    #[test]
+    fn wrap_keeps_inside_angles_and_maps_the_seam() {
+        for x in [0.0, 1.0, -1.0, PI, -PI + 1e-12, 3.0] {
+            assert_eq!(wrap_angle(x), x);
+        }
+        assert_eq!(wrap_angle(-PI), PI);
+        let deg = PI / 180.0;
+        // +179° against −179°: the error is −2°, not +358°.
+        let e = wrap_angle(-179.0 * deg - 179.0 * deg);
+        assert!((e - 2.0 * deg).abs() < 1e-12, "{e}");
+        assert!((wrap_angle(7.0 * PI) - PI).abs() < 1e-12);
+        assert!((wrap_angle(-5.5 * PI) - 0.5 * PI).abs() < 1e-12);
+    }
 }

@@ -2,10 +2,11 @@
 
 use nalgebra::Vector3;
 
+use crate::math;
+use crate::real::{lit, Real};
 use crate::state::Reference;
-use crate::{lit, math, Real};
 
-/// A desired trajectory: position with three derivatives and yaw with two.
+/// A desired trajectory: position and yaw with two derivatives each.
 pub trait Trajectory<T: Real> {
     /// The reference at time `t` (s).
     fn reference(&self, t: T) -> Reference<T>;
@@ -62,7 +63,6 @@ impl<T: Real> Trajectory<T> for Helix<T> {
             pos: Vector3::new(r * s, r * c, self.z0 + self.climb_rate * t),
             vel: Vector3::new(r * w * c, -r * w * s, self.climb_rate),
             acc: Vector3::new(-r * w * w * s, -r * w * w * c, T::zero()),
-            jerk: Vector3::new(-r * w * w * w * c, r * w * w * w * s, T::zero()),
             yaw: a * sy,
             yaw_rate: a * wy * cy,
             yaw_acc: -a * wy * wy * sy,
@@ -86,7 +86,6 @@ impl<T: Real> Trajectory<T> for Hover<T> {
             pos: self.pos,
             vel: Vector3::zeros(),
             acc: Vector3::zeros(),
-            jerk: Vector3::zeros(),
             yaw: self.yaw,
             yaw_rate: T::zero(),
             yaw_acc: T::zero(),
@@ -111,7 +110,6 @@ mod tests {
             let d = |x: f64, y: f64| (y - x) / (2.0 * h);
             assert!(((b.pos - a.pos) / (2.0 * h) - m.vel).norm() < 1e-8);
             assert!(((b.vel - a.vel) / (2.0 * h) - m.acc).norm() < 1e-8);
-            assert!(((b.acc - a.acc) / (2.0 * h) - m.jerk).norm() < 1e-8);
             assert!((d(a.yaw, b.yaw) - m.yaw_rate).abs() < 1e-8);
             assert!((d(a.yaw_rate, b.yaw_rate) - m.yaw_acc).abs() < 1e-8);
         }

@@ -4,8 +4,11 @@
 
 use nalgebra::{Vector2, Vector3};
 
+use crate::config::{Check, ConfigError, Section};
+use crate::math;
 use crate::params::Params;
-use crate::{lit, math, select, Real};
+use crate::real::{lit, Real};
+use crate::select;
 
 /// Output limits, the same for every controller so comparisons are fair.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -39,6 +42,24 @@ impl<T: Real> Limits<T> {
             thrust_max: params.weight() * lit(2.0),
             torque_max: Vector3::repeat(lit(1.0e6)),
         }
+    }
+
+    /// Checks that 0 < tilt_max < π/2, thrust_min ≥ 0, thrust_max >
+    /// thrust_min and every torque_max > 0 (all finite).
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        let check = Check(Section::Limits);
+        check.positive("tilt_max", self.tilt_max)?;
+        check.below("tilt_max", self.tilt_max, core::f64::consts::FRAC_PI_2)?;
+        check.non_negative("thrust_min", self.thrust_min)?;
+        check.positive("thrust_max", self.thrust_max)?;
+        check.above(
+            "thrust_max",
+            None,
+            self.thrust_max,
+            "thrust_min",
+            self.thrust_min,
+        )?;
+        check.positive_each("torque_max", self.torque_max.as_slice())
     }
 }
 
@@ -163,7 +184,7 @@ pub fn as_printed<T: Real>(force: &Vector3<T>, yaw_d: T, phi: T, theta: T) -> At
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::plant::lateral_forces;
+    use crate::model::plant::lateral_forces;
 
     fn limits() -> Limits<f64> {
         Limits::for_params(&Params::paper())

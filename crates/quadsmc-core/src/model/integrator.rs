@@ -3,11 +3,11 @@
 
 use nalgebra::SVector;
 
-use crate::disturbance::Disturbance;
-use crate::mixer::Actuation;
-use crate::plant::Plant;
+use crate::model::actuator::Actuation;
+use crate::model::disturbance::Disturbance;
+use crate::model::plant::Plant;
+use crate::real::{lit, Real};
 use crate::state::{Lumped, State};
-use crate::{lit, Real};
 
 /// One classical RK4 step of `ẋ = f(t, x)` from `(t, x)` with step `h`:
 ///

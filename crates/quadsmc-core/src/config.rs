@@ -1,0 +1,247 @@
+//! What goes wrong when a controller or a model is built from bad numbers:
+//! [`ConfigError`] names the section, the field (with its component) and
+//! the value, and `Check` holds the few rules every constructor applies.
+
+use core::fmt;
+
+use crate::real::Real;
+
+/// Which struct a bad field belongs to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Section {
+    /// [`crate::Params`], the vehicle.
+    Params,
+    /// A controller's gains ([`crate::PcGains`], [`crate::SbcGains`], …).
+    Gains,
+    /// PC's estimate boxes, [`crate::PcBounds`].
+    Bounds,
+    /// The adaptation options, [`crate::AdaptationOptions`].
+    Adaptation,
+    /// The output limits, [`crate::Limits`].
+    Limits,
+}
+
+impl Section {
+    /// The name used in messages: `params`, `gains`, `bounds`,
+    /// `adaptation` or `limits`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Params => "params",
+            Self::Gains => "gains",
+            Self::Bounds => "bounds",
+            Self::Adaptation => "adaptation",
+            Self::Limits => "limits",
+        }
+    }
+}
+
+/// What a bad value must be instead.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Problem {
+    /// Finite (not NaN, not infinite).
+    NotFinite,
+    /// > 0.
+    NotPositive,
+    /// ≥ 0.
+    Negative,
+    /// Greater than the field named here (of the same section).
+    NotAbove(&'static str),
+    /// Below this bound.
+    NotBelow(f64),
+}
+
+/// A field that a constructor refused: `section.field[index] = value`, and
+/// what it must be.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ConfigError {
+    /// The struct the field belongs to.
+    pub section: Section,
+    /// The field's name, as in its struct.
+    pub field: &'static str,
+    /// The component of a vector field (0 = x or φ, …), `None` for a scalar.
+    pub index: Option<u8>,
+    /// The refused value.
+    pub value: f64,
+    /// What it must be.
+    pub problem: Problem,
+}
+
+impl ConfigError {
+    /// `field` or `field[i]`, without the section: the key a scenario file
+    /// or a Python dict uses.
+    pub fn path(&self) -> FieldPath {
+        FieldPath {
+            field: self.field,
+            index: self.index,
+        }
+    }
+}
+
+/// A field name with its component, displayed as `field` or `field[i]`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct FieldPath {
+    field: &'static str,
+    index: Option<u8>,
+}
+
+impl fmt::Display for FieldPath {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.index {
+            Some(i) => write!(f, "{}[{i}]", self.field),
+            None => f.write_str(self.field),
+        }
+    }
+}
+
+impl fmt::Display for Problem {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::NotFinite => f.write_str("must be finite"),
+            Self::NotPositive => f.write_str("must be > 0"),
+            Self::Negative => f.write_str("must be >= 0"),
+            Self::NotAbove(other) => write!(f, "must exceed `{other}`"),
+            Self::NotBelow(bound) => write!(f, "must be < {bound}"),
+        }
+    }
+}
+
+impl fmt::Display for ConfigError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "{}.{} = {}: {}",
+            self.section.name(),
+            self.path(),
+            self.value,
+            self.problem
+        )
+    }
+}
+
+impl core::error::Error for ConfigError {}
+
+/// The checks of one section, each returning the error that names the
+/// field.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Check(pub(crate) Section);
+
+impl Check {
+    fn error<T: Real>(
+        self,
+        field: &'static str,
+        index: Option<u8>,
+        value: T,
+        problem: Problem,
+    ) -> ConfigError {
+        ConfigError {
+            section: self.0,
+            field,
+            index,
+            value: nalgebra::try_convert::<T, f64>(value).unwrap_or(f64::NAN),
+            problem,
+        }
+    }
+
+    fn at<T: Real>(
+        self,
+        field: &'static str,
+        index: Option<u8>,
+        value: T,
+        rule: fn(T) -> Option<Problem>,
+    ) -> Result<(), ConfigError> {
+        if !value.is_finite() {
+            return Err(self.error(field, index, value, Problem::NotFinite));
+        }
+        match rule(value) {
+            Some(problem) => Err(self.error(field, index, value, problem)),
+            None => Ok(()),
+        }
+    }
+
+    /// Finite and > 0.
+    pub(crate) fn positive<T: Real>(
+        self,
+        field: &'static str,
+        value: T,
+    ) -> Result<(), ConfigError> {
+        self.at(field, None, value, positive_rule)
+    }
+
+    /// Finite and ≥ 0.
+    pub(crate) fn non_negative<T: Real>(
+        self,
+        field: &'static str,
+        value: T,
+    ) -> Result<(), ConfigError> {
+        self.at(field, None, value, non_negative_rule)
+    }
+
+    /// Every component finite and > 0.
+    pub(crate) fn positive_each<T: Real>(
+        self,
+        field: &'static str,
+        values: &[T],
+    ) -> Result<(), ConfigError> {
+        self.each(field, values, positive_rule)
+    }
+
+    /// Every component finite and ≥ 0.
+    pub(crate) fn non_negative_each<T: Real>(
+        self,
+        field: &'static str,
+        values: &[T],
+    ) -> Result<(), ConfigError> {
+        self.each(field, values, non_negative_rule)
+    }
+
+    fn each<T: Real>(
+        self,
+        field: &'static str,
+        values: &[T],
+        rule: fn(T) -> Option<Problem>,
+    ) -> Result<(), ConfigError> {
+        for (i, v) in values.iter().enumerate() {
+            self.at(field, u8::try_from(i).ok(), *v, rule)?;
+        }
+        Ok(())
+    }
+
+    /// `value` (already checked finite), component `index` of `field`,
+    /// must exceed `lower`, the value of the field named `lower_field`.
+    pub(crate) fn above<T: Real>(
+        self,
+        field: &'static str,
+        index: Option<u8>,
+        value: T,
+        lower_field: &'static str,
+        lower: T,
+    ) -> Result<(), ConfigError> {
+        if value > lower {
+            Ok(())
+        } else {
+            Err(self.error(field, index, value, Problem::NotAbove(lower_field)))
+        }
+    }
+
+    /// `value` (already checked finite) must be below `bound`.
+    pub(crate) fn below<T: Real>(
+        self,
+        field: &'static str,
+        value: T,
+        bound: f64,
+    ) -> Result<(), ConfigError> {
+        if value < crate::real::lit(bound) {
+            Ok(())
+        } else {
+            Err(self.error(field, None, value, Problem::NotBelow(bound)))
+        }
+    }
+}
+
+fn positive_rule<T: Real>(v: T) -> Option<Problem> {
+    (v <= T::zero()).then_some(Problem::NotPositive)
+}
+
+fn non_negative_rule<T: Real>(v: T) -> Option<Problem> {
+    (v < T::zero()).then_some(Problem::Negative)
+}

@@ -1,0 +1,266 @@
+//! The contract every controller of the crate keeps: the [`Controller`]
+//! trait, with a position step, an attitude step and the two in one, what
+//! each returns, and the one input guard they share.
+
+use nalgebra::{Vector3, Vector4};
+
+use crate::control::measurement::Measurement;
+use crate::real::{lit, Real};
+use crate::state::Reference;
+
+/// Room for the estimates of any controller of the crate (PC has 24).
+pub const MAX_ESTIMATES: usize = 24;
+
+/// Which limits shaped an output.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct LimitFlags {
+    /// The thrust vector was tilted back to the tilt limit.
+    pub tilt: bool,
+    /// The thrust was held at a thrust limit.
+    pub thrust: bool,
+    /// u2, u3, u4 held at their limits.
+    pub torque: [bool; 3],
+    /// Some adaptation was paused because its output was saturated.
+    pub adaptation_frozen: bool,
+    /// The measurement, reference, setpoint or dt was not usable (NaN,
+    /// infinite, a component beyond [`MAX_INPUT_MAGNITUDE`], dt ≤ 0 or
+    /// dt > [`MAX_DT`]): the output is the documented safe one and the
+    /// controller's state did not change.
+    pub invalid_input: bool,
+}
+
+/// What the position loop hands the attitude loop: the thrust and the
+/// attitude to hold, with the yaw reference's derivatives.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AttitudeSetpoint<T: Real> {
+    /// u1, the total thrust (N).
+    pub thrust: T,
+    /// [φd, θd, ψd] (rad), before the command filter.
+    pub attitude: Vector3<T>,
+    /// ψ̇d (rad/s).
+    pub yaw_rate: T,
+    /// ψ̈d (rad/s²).
+    pub yaw_acc: T,
+    /// Position sliding surfaces (or backstepping errors) [s_x, s_y, s_z].
+    pub s_pos: Vector3<T>,
+    /// Which limits were active (`torque` is always clear here).
+    pub limits: LimitFlags,
+}
+
+impl<T: Real> AttitudeSetpoint<T> {
+    /// The safe setpoint for unusable input: hover thrust `weight` = m·g,
+    /// level, the given yaw held (rate 0), `invalid_input` set.
+    pub fn safe(weight: T, yaw: T) -> Self {
+        Self {
+            thrust: weight,
+            attitude: Vector3::new(T::zero(), T::zero(), yaw),
+            yaw_rate: T::zero(),
+            yaw_acc: T::zero(),
+            s_pos: Vector3::zeros(),
+            limits: LimitFlags {
+                invalid_input: true,
+                ..LimitFlags::default()
+            },
+        }
+    }
+}
+
+/// A controller's output for one tick: the inputs and what a flight log
+/// records every tick. Estimates are read from the controller when wanted
+/// ([`Controller::estimates`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ControlOutput<T: Real> {
+    /// [u1, u2, u3, u4]: thrust (N), roll and pitch inputs (N), yaw torque (N·m).
+    pub inputs: Vector4<T>,
+    /// The attitude the inner loop tracks, [φd, θd, ψd] (rad).
+    pub attitude_ref: Vector3<T>,
+    /// Its rates [φ̇d, θ̇d, ψ̇d] (rad/s): the command filter's for roll and
+    /// pitch, the trajectory's for yaw.
+    pub attitude_rate_ref: Vector3<T>,
+    /// Position sliding surfaces (or backstepping errors) [s_x, s_y, s_z],
+    /// from the last position step.
+    pub s_pos: Vector3<T>,
+    /// Attitude sliding surfaces (or backstepping errors) [s_φ, s_θ, s_ψ].
+    pub s_att: Vector3<T>,
+    /// Which limits were active.
+    pub limits: LimitFlags,
+}
+
+impl<T: Real> ControlOutput<T> {
+    /// The documented safe output for unusable input: the hover thrust
+    /// `weight` = m·g, zero attitude inputs, level attitude reference, and
+    /// `invalid_input` set.
+    pub fn safe(weight: T) -> Self {
+        Self {
+            inputs: Vector4::new(weight, T::zero(), T::zero(), T::zero()),
+            attitude_ref: Vector3::zeros(),
+            attitude_rate_ref: Vector3::zeros(),
+            s_pos: Vector3::zeros(),
+            s_att: Vector3::zeros(),
+            limits: LimitFlags {
+                invalid_input: true,
+                ..LimitFlags::default()
+            },
+        }
+    }
+
+    /// Whether every number of the output (inputs, references, surfaces)
+    /// is finite.
+    pub fn is_finite(&self) -> bool {
+        let vectors = [
+            &self.attitude_ref,
+            &self.attitude_rate_ref,
+            &self.s_pos,
+            &self.s_att,
+        ];
+        self.inputs.iter().all(|v| v.is_finite())
+            && vectors.iter().flat_map(|v| v.iter()).all(|v| v.is_finite())
+    }
+}
+
+/// A controller's estimates at one instant, in the order of
+/// [`Controller::estimate_names`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Estimates<T: Real> {
+    values: [T; MAX_ESTIMATES],
+    len: usize,
+}
+
+impl<T: Real> Estimates<T> {
+    /// No estimates (a controller that adapts nothing).
+    pub fn none() -> Self {
+        Self {
+            values: [T::zero(); MAX_ESTIMATES],
+            len: 0,
+        }
+    }
+
+    /// The first `N` ≤ [`MAX_ESTIMATES`] values of `values` (all of them
+    /// when `N` is larger).
+    pub fn from_array<const N: usize>(values: [T; N]) -> Self {
+        let mut out = Self::none();
+        for (slot, v) in out.values.iter_mut().zip(values) {
+            *slot = v;
+        }
+        out.len = N.min(MAX_ESTIMATES);
+        out
+    }
+
+    /// The values.
+    pub fn as_slice(&self) -> &[T] {
+        self.values.get(..self.len).unwrap_or(&[])
+    }
+}
+
+/// A trajectory-tracking controller in two loops: the position loop
+/// (reference → thrust and attitude command) and the attitude loop
+/// (command → torques), callable at their own rates, or together at one.
+///
+/// No step panics: unusable input gives the documented safe output, sets
+/// [`LimitFlags::invalid_input`] and leaves the controller's state
+/// unchanged.
+pub trait Controller<T: Real> {
+    /// One position step of period `dt` (s): the thrust and attitude that
+    /// track `reference` from measurement `m`. Unusable input gives
+    /// [`AttitudeSetpoint::safe`] with the measured yaw (0 if it is not
+    /// usable either).
+    fn position_step(
+        &mut self,
+        m: &Measurement<T>,
+        reference: &Reference<T>,
+        dt: T,
+    ) -> AttitudeSetpoint<T>;
+
+    /// One attitude step of period `dt` (s): the torques that hold
+    /// `setpoint` (the last position step's, held between position steps).
+    /// Unusable input gives [`ControlOutput::safe`].
+    fn attitude_step(
+        &mut self,
+        m: &Measurement<T>,
+        setpoint: &AttitudeSetpoint<T>,
+        dt: T,
+    ) -> ControlOutput<T>;
+
+    /// Both loops at one rate: [`Controller::position_step`] then
+    /// [`Controller::attitude_step`] with the same `dt`, the input checked
+    /// once. Unusable input gives [`ControlOutput::safe`].
+    fn step(&mut self, m: &Measurement<T>, reference: &Reference<T>, dt: T) -> ControlOutput<T>;
+
+    /// Back to the state right after construction.
+    fn reset(&mut self);
+
+    /// The current estimates, named by [`Controller::estimate_names`].
+    fn estimates(&self) -> Estimates<T>;
+
+    /// The names of the estimates, in order.
+    fn estimate_names(&self) -> &'static [&'static str];
+}
+
+/// The largest magnitude of a usable measurement, reference or setpoint
+/// component, 10⁶ in SI units (m, rad, m/s, rad/s, m/s², N): far beyond
+/// any flight, and small enough that no product of the laws overflows f32
+/// (fuzzing found NaN outputs of f32 controllers for finite states near
+/// 10²³).
+pub const MAX_INPUT_MAGNITUDE: f64 = 1e6;
+
+/// The longest usable control period dt (s).
+pub const MAX_DT: f64 = 1.0;
+
+/// Whether `x` is finite with magnitude at most [`MAX_INPUT_MAGNITUDE`]
+/// (`|x| ≤ max` is false for NaN and ±∞).
+#[inline(always)]
+pub(crate) fn in_range<T: Real>(x: T) -> bool {
+    x.abs() <= lit(MAX_INPUT_MAGNITUDE)
+}
+
+/// Whether every listed number is [`in_range`] and 0 < dt ≤ [`MAX_DT`].
+///
+/// Every component is tested (no early exit): a branch-free pass the
+/// compiler vectorises, cheaper than a chain of predicted branches. The
+/// arrays hold references: an array of the vectors themselves cost a copy
+/// of every component per step.
+#[inline(always)]
+pub(crate) fn usable<T: Real>(vectors: &[&Vector3<T>], scalars: &[T], dt: T) -> bool {
+    let mut all = true;
+    for s in scalars {
+        all &= in_range(*s);
+    }
+    for v in vectors {
+        all &= in_range(v.x) & in_range(v.y) & in_range(v.z);
+    }
+    all && dt > T::zero() && dt <= lit(MAX_DT)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn is_finite_checks_every_number_of_the_output() {
+        let safe = ControlOutput::safe(19.62);
+        assert!(safe.is_finite());
+        let mut infinite_surface = safe;
+        infinite_surface.s_att.z = f64::INFINITY;
+        assert!(!infinite_surface.is_finite());
+        let mut nan_input = safe;
+        nan_input.inputs.w = f64::NAN;
+        assert!(!nan_input.is_finite());
+    }
+
+    #[test]
+    fn estimates_keep_their_count() {
+        let e = Estimates::from_array([1.0, 2.0, 3.0]);
+        assert_eq!(e.as_slice(), &[1.0, 2.0, 3.0]);
+        assert!(Estimates::<f32>::none().as_slice().is_empty());
+    }
+
+    #[test]
+    fn usable_refuses_nan_huge_and_bad_dt() {
+        let v = Vector3::new(1.0, 2.0, 3.0);
+        assert!(usable(&[&v], &[0.5], 1e-3));
+        assert!(!usable(&[&Vector3::new(1.0, f64::NAN, 3.0)], &[0.5], 1e-3));
+        assert!(!usable(&[&v], &[2e6], 1e-3));
+        assert!(!usable(&[&v], &[0.5], 0.0));
+        assert!(!usable(&[&v], &[0.5], 1.5));
+    }
+}

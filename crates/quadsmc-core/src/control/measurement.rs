@@ -1,0 +1,137 @@
+//! What a controller measures, in the form firmware has it: position and
+//! velocity from the estimator, attitude as Euler angles or a unit
+//! quaternion, and body rates from the gyro. The paper's laws are written
+//! in Euler-angle rates; the conversion is made once, here.
+
+use nalgebra::{UnitQuaternion, Vector3};
+
+use crate::math;
+use crate::real::{lit, Real};
+use crate::state::State;
+
+/// One measurement of the vehicle (SI units, inertial frame with z up,
+/// Euler angles roll-pitch-yaw, R = R_z(ψ)·R_y(θ)·R_x(φ) as in the plant).
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Measurement<T: Real> {
+    /// Position ξ = [x, y, z] (m).
+    pub pos: Vector3<T>,
+    /// Velocity [ẋ, ẏ, ż] (m/s), inertial frame.
+    pub vel: Vector3<T>,
+    /// Euler angles Θ = [φ, θ, ψ] (rad).
+    pub att: Vector3<T>,
+    /// Euler-angle rates [φ̇, θ̇, ψ̇] (rad/s), the rates the laws use
+    /// ([`euler_rates`] of the gyro's body rates).
+    pub euler_rates: Vector3<T>,
+}
+
+impl<T: Real> Measurement<T> {
+    /// From Euler angles and the gyro's body rates ω = [p, q, r] (rad/s,
+    /// body frame), converted by [`euler_rates`].
+    pub fn from_body_rates(
+        pos: Vector3<T>,
+        vel: Vector3<T>,
+        att: Vector3<T>,
+        body_rates: Vector3<T>,
+    ) -> Self {
+        Self {
+            pos,
+            vel,
+            att,
+            euler_rates: euler_rates(&att, &body_rates),
+        }
+    }
+
+    /// From a unit quaternion (body to inertial frame) and the gyro's body
+    /// rates ω = [p, q, r] (rad/s); the angles by [`euler_angles`].
+    pub fn from_quaternion(
+        pos: Vector3<T>,
+        vel: Vector3<T>,
+        attitude: &UnitQuaternion<T>,
+        body_rates: Vector3<T>,
+    ) -> Self {
+        Self::from_body_rates(pos, vel, euler_angles(attitude), body_rates)
+    }
+
+    /// From a state of the paper's model, whose rates are already
+    /// Euler-angle rates (a simulator's exact measurement).
+    pub fn from_state(state: &State<T>) -> Self {
+        Self {
+            pos: state.pos,
+            vel: state.vel,
+            att: state.att,
+            euler_rates: state.rate,
+        }
+    }
+}
+
+impl<T: Real> From<&State<T>> for Measurement<T> {
+    fn from(state: &State<T>) -> Self {
+        Self::from_state(state)
+    }
+}
+
+/// Body rates ω = [p, q, r] to Euler-angle rates, Θ̇ = W(φ, θ)·ω:
+///
+/// ```text
+/// φ̇ = p + sinφ·tanθ·q + cosφ·tanθ·r
+/// θ̇ =      cosφ·q     − sinφ·r
+/// ψ̇ =     (sinφ·q     + cosφ·r)/cosθ
+/// ```
+///
+/// W is singular at θ = ±90°: there the rates grow without bound, and a
+/// controller given them returns its safe output (their magnitude passes
+/// [`crate::control::controller::MAX_INPUT_MAGNITUDE`]).
+pub fn euler_rates<T: Real>(att: &Vector3<T>, body_rates: &Vector3<T>) -> Vector3<T> {
+    let (s_phi, c_phi) = math::sin_cos(att.x);
+    let (s_theta, c_theta) = math::sin_cos(att.y);
+    let (p, q, r) = (body_rates.x, body_rates.y, body_rates.z);
+    let along = s_phi * q + c_phi * r;
+    Vector3::new(
+        p + along * s_theta / c_theta,
+        c_phi * q - s_phi * r,
+        along / c_theta,
+    )
+}
+
+/// The inverse of [`euler_rates`], ω = W⁻¹(φ, θ)·Θ̇:
+///
+/// ```text
+/// p = φ̇ − sinθ·ψ̇
+/// q = cosφ·θ̇ + sinφ·cosθ·ψ̇
+/// r = −sinφ·θ̇ + cosφ·cosθ·ψ̇
+/// ```
+pub fn body_rates<T: Real>(att: &Vector3<T>, euler_rates: &Vector3<T>) -> Vector3<T> {
+    let (s_phi, c_phi) = math::sin_cos(att.x);
+    let (s_theta, c_theta) = math::sin_cos(att.y);
+    let (dphi, dtheta, dpsi) = (euler_rates.x, euler_rates.y, euler_rates.z);
+    Vector3::new(
+        dphi - s_theta * dpsi,
+        c_phi * dtheta + s_phi * c_theta * dpsi,
+        -s_phi * dtheta + c_phi * c_theta * dpsi,
+    )
+}
+
+/// Roll, pitch and yaw [φ, θ, ψ] of a unit quaternion q = w + xi + yj + zk
+/// (R = R_z(ψ)·R_y(θ)·R_x(φ)):
+///
+/// ```text
+/// φ = atan2(2(wx + yz), 1 − 2(x² + y²))
+/// θ = atan2(2(wy − zx), ‖(2(wx + yz), 1 − 2(x² + y²))‖)   (= asin(2(wy − zx)))
+/// ψ = atan2(2(wz + xy), 1 − 2(y² + z²))
+/// ```
+///
+/// θ from atan2 with cosθ taken from the roll terms stays accurate near
+/// ±90°, where asin loses digits as ε/cosθ.
+pub fn euler_angles<T: Real>(q: &UnitQuaternion<T>) -> Vector3<T> {
+    let (w, x, y, z) = (q.w, q.i, q.j, q.k);
+    let two: T = lit(2.0);
+    let one = T::one();
+    let (roll_sin, roll_cos) = (two * (w * x + y * z), one - two * (x * x + y * y));
+    let cos_theta = (roll_sin * roll_sin + roll_cos * roll_cos).sqrt();
+    Vector3::new(
+        math::atan2(roll_sin, roll_cos),
+        math::atan2(two * (w * y - z * x), cos_theta),
+        math::atan2(two * (w * z + x * y), one - two * (y * y + z * z)),
+    )
+}

@@ -1,0 +1,20 @@
+//! The controllers and what they need: the [`controller::Controller`]
+//! contract and its [`measurement::Measurement`], the shared
+//! [`cascade::Cascade`], the attitude command and its limits, the command
+//! filter, the adaptation options, the mixer, and the four controllers
+//! (PC, SBC, BSMC, ASMC) as sets of per-axis laws. This is what firmware
+//! links.
+
+pub mod adaptation;
+pub mod asmc;
+pub mod attitude_command;
+pub mod bsmc;
+pub mod cascade;
+pub mod command_filter;
+pub mod controller;
+pub mod errors;
+pub mod measurement;
+pub mod mixer;
+pub mod nominal;
+pub mod pc;
+pub mod sbc;

@@ -1,0 +1,134 @@
+//! The standard backstepping controller (SBC), the paper's first baseline:
+//! classical per-channel backstepping on the controller's nominal model,
+//! with no sliding term, no adaptation and no disturbance estimate.
+//!
+//! It runs the shared [`Cascade`] (same attitude command, limits and
+//! command filter as PC); only the channel laws differ
+//! ([`BacksteppingPosition`], [`BacksteppingAttitude`] with k_s = 0).
+
+use nalgebra::Vector3;
+
+use crate::config::{Check, ConfigError, Section};
+use crate::control::attitude_command::Limits;
+use crate::control::cascade::{Cascade, CascadeOptions, Laws};
+use crate::control::nominal::{backstepping_axes, BacksteppingAttitude, BacksteppingPosition};
+use crate::params::Params;
+use crate::real::{lit, Real};
+
+/// Gains of SBC. The defaults equal PC's λ and Table 3's c, as the
+/// simulator's gain-matching rule (`quadsmc_sim::gain_rule`) sets them.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct SbcGains<T: Real> {
+    /// [k1_φ, k1_θ, k1_ψ] > 0 (1/s), the rate of the virtual law
+    /// α = q̇d − k1·z1; default 10 (typical 2..20).
+    pub k1_att: Vector3<T>,
+    /// [k2_φ, k2_θ, k2_ψ] > 0 (1/s), the damping of z2; default
+    /// [15, 18, 10] (typical 5..50).
+    pub k2_att: Vector3<T>,
+    /// [k1_x, k1_y, k1_z] > 0 (1/s); default 1 (typical 0.5..5).
+    pub k1_pos: Vector3<T>,
+    /// [k2_x, k2_y, k2_z] > 0 (1/s); default [20, 40, 10] (typical 2..50).
+    pub k2_pos: Vector3<T>,
+    /// Natural frequency of the roll/pitch command filter (rad/s) > 0;
+    /// default 50.
+    pub filter_omega: T,
+}
+
+impl<T: Real> SbcGains<T> {
+    /// The defaults above: PC's λ and Table 3's c on each channel.
+    pub fn paper() -> Self {
+        Self {
+            k1_att: Vector3::repeat(lit(10.0)),
+            k2_att: Vector3::new(lit(15.0), lit(18.0), lit(10.0)),
+            k1_pos: Vector3::repeat(lit(1.0)),
+            k2_pos: Vector3::new(lit(20.0), lit(40.0), lit(10.0)),
+            filter_omega: lit(50.0),
+        }
+    }
+
+    /// Checks that every gain is finite and > 0.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        let check = Check(Section::Gains);
+        check.positive_each("k1_att", self.k1_att.as_slice())?;
+        check.positive_each("k2_att", self.k2_att.as_slice())?;
+        check.positive_each("k1_pos", self.k1_pos.as_slice())?;
+        check.positive_each("k2_pos", self.k2_pos.as_slice())?;
+        check.positive("filter_omega", self.filter_omega)
+    }
+}
+
+impl<T: Real> Default for SbcGains<T> {
+    fn default() -> Self {
+        Self::paper()
+    }
+}
+
+/// SBC's laws: backstepping on every channel without a switch.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SbcLaws<T: Real> {
+    /// The gains.
+    pub gains: SbcGains<T>,
+}
+
+impl<T: Real> Laws<T> for SbcLaws<T> {
+    type Position = BacksteppingPosition<T>;
+    type Attitude = BacksteppingAttitude<T>;
+}
+
+/// The standard backstepping controller. On every channel q (x, y, z, φ,
+/// θ, ψ), with the nominal model q̈ = f + b·u:
+///
+/// ```text
+/// z1 = q − q_d,  α = q̇_d − k1·z1,  z2 = q̇ − α = ė + k1·z1
+/// u  = (q̈_d − k1·ė − z1 − k2·z2 − f)/b       ⇒  ż2 = −z1 − k2·z2
+/// ```
+///
+/// With V = ½z1² + ½z2², V̇ = −k1·z1² − k2·z2² on the nominal model. For
+/// position f = −a·q̇ and b = 1/m (u_z carries + m·g); for roll
+/// f = a1·θ̇ψ̇ − a2·θ̇Ω − a3·φ̇, b = b1, and pitch and yaw alike. The
+/// disturbances Δ are not compensated: a sinusoidal Δ leaves a sinusoidal
+/// error.
+pub type Sbc<T> = Cascade<T, SbcLaws<T>>;
+
+impl<T: Real> Cascade<T, SbcLaws<T>> {
+    /// SBC for the controller's model `params` (which may differ from the
+    /// plant's); checks the parameters, gains and limits.
+    ///
+    /// ```
+    /// use quadsmc_core::{Limits, Params, Sbc, SbcGains};
+    ///
+    /// let p = Params::<f32>::paper();
+    /// let sbc = Sbc::new(&p, SbcGains::paper(), Limits::for_params(&p)).unwrap();
+    /// let mut bad = SbcGains::paper();
+    /// bad.k2_pos.y = -1.0;
+    /// let err = Sbc::new(&p, bad, Limits::for_params(&p)).unwrap_err();
+    /// assert_eq!(err.to_string(), "gains.k2_pos[1] = -1: must be > 0");
+    /// # let _ = sbc;
+    /// ```
+    pub fn new(
+        params: &Params<T>,
+        gains: SbcGains<T>,
+        limits: Limits<T>,
+    ) -> Result<Self, ConfigError> {
+        gains.validate()?;
+        let zero = Vector3::zeros();
+        let (pos, att) = backstepping_axes(
+            params,
+            [gains.k1_pos, gains.k2_pos, zero],
+            [gains.k1_att, gains.k2_att, zero],
+        );
+        let options = CascadeOptions::new(limits, gains.filter_omega);
+        Cascade::from_laws(params, options, SbcLaws { gains }, pos, att)
+    }
+
+    /// SBC with the default gains and limits.
+    pub fn paper(params: &Params<T>) -> Result<Self, ConfigError> {
+        Self::new(params, SbcGains::paper(), Limits::for_params(params))
+    }
+
+    /// The gains.
+    pub fn gains(&self) -> &SbcGains<T> {
+        &self.laws().gains
+    }
+}

@@ -1,0 +1,12 @@
+//! The models a simulator needs around a controller: the paper's plant,
+//! the actuator models, the RK4 integrator, trajectories, disturbances,
+//! wind and turbulence (with their random numbers) and actuator faults.
+
+pub mod actuator;
+pub mod disturbance;
+pub mod faults;
+pub mod integrator;
+pub mod plant;
+pub mod rng;
+pub mod trajectory;
+pub mod wind;
