@@ -8,10 +8,10 @@ mod common;
 
 use common::{fly, paper_initial_state, Sample};
 use nalgebra::{Vector3, Vector4};
-use quadsmc_core::asmc::ESTIMATE_NAMES;
+use quadsmc_core::control::asmc::ESTIMATE_NAMES;
 use quadsmc_core::{
-    Asmc, AsmcGains, Bsmc, Controller, Helix, Hover, NoDisturbance, PaperSinusoids, Params, PcMode,
-    ProposedController, Real, Sbc, SbcGains, State, Trajectory, MAX_ESTIMATES,
+    Asmc, AsmcGains, Bsmc, Controller, Helix, Hover, Measurement, NoDisturbance, PaperSinusoids,
+    Params, PcMode, ProposedController, Real, Sbc, SbcGains, State, Trajectory,
 };
 
 const DT: f64 = 1e-3;
@@ -100,8 +100,8 @@ const SBC_LATE_BOUND: f64 = 0.1;
 
 #[test]
 fn sbc_tracks_the_paper_helix_within_its_uncompensated_disturbance_response() {
-    assert_tracks(Sbc::<f64>::paper(&Params::paper()), SBC_LATE_BOUND);
-    assert_tracks(Sbc::<f32>::paper(&Params::paper()), SBC_LATE_BOUND);
+    assert_tracks(Sbc::<f64>::paper(&Params::paper()).unwrap(), SBC_LATE_BOUND);
+    assert_tracks(Sbc::<f32>::paper(&Params::paper()).unwrap(), SBC_LATE_BOUND);
 }
 
 /// BSMC's switch (k_s = 1.5 > |Δ| = 1) acts on u1 directly, so z slides
@@ -114,8 +114,14 @@ const BSMC_LATE_BOUND: f64 = 0.04;
 
 #[test]
 fn bsmc_tracks_the_paper_helix() {
-    assert_tracks(Bsmc::<f64>::paper(&Params::paper()), BSMC_LATE_BOUND);
-    assert_tracks(Bsmc::<f32>::paper(&Params::paper()), BSMC_LATE_BOUND);
+    assert_tracks(
+        Bsmc::<f64>::paper(&Params::paper()).unwrap(),
+        BSMC_LATE_BOUND,
+    );
+    assert_tracks(
+        Bsmc::<f32>::paper(&Params::paper()).unwrap(),
+        BSMC_LATE_BOUND,
+    );
 }
 
 /// ASMC's position gains k̂ₓ, k̂_y, k̂_z end at 0.6..0.9 m/s², still below
@@ -126,8 +132,14 @@ const ASMC_LATE_BOUND: f64 = 0.05;
 
 #[test]
 fn asmc_tracks_the_paper_helix() {
-    assert_tracks(Asmc::<f64>::paper(&Params::paper()), ASMC_LATE_BOUND);
-    assert_tracks(Asmc::<f32>::paper(&Params::paper()), ASMC_LATE_BOUND);
+    assert_tracks(
+        Asmc::<f64>::paper(&Params::paper()).unwrap(),
+        ASMC_LATE_BOUND,
+    );
+    assert_tracks(
+        Asmc::<f32>::paper(&Params::paper()).unwrap(),
+        ASMC_LATE_BOUND,
+    );
 }
 
 /// Hover at (0, 0, 1) without disturbance from an offset, tilted, moving
@@ -168,7 +180,7 @@ fn hover_run<C: Controller<f64>>(controller: &mut C) -> (f64, State<f64>) {
 /// 0.5·e^{−1.03·20} ≈ 6·10⁻¹⁰ m after 20 s. Measured: 5.9·10⁻¹⁰ m.
 #[test]
 fn sbc_converges_to_a_hover_target_without_disturbance() {
-    let mut sbc = Sbc::paper(&Params::paper());
+    let mut sbc = Sbc::paper(&Params::paper()).unwrap();
     let (_, end) = hover_run(&mut sbc);
     let error = (end.pos - Vector3::new(0.0, 0.0, 1.0)).norm();
     assert!(error < 1e-8, "SBC hover error after 20 s: {error} m");
@@ -194,7 +206,7 @@ fn sbc_altitude_error_follows_its_nominal_poles() {
     let e0 = -0.5;
     let (a, bb) = (e0 * r2 / (r2 - r1), -e0 * r1 / (r2 - r1));
     let target = Vector3::new(0.0, 0.0, 1.0);
-    let mut sbc = Sbc::paper(&params);
+    let mut sbc = Sbc::paper(&params).unwrap();
     let mut worst = 0.0_f64;
     fly(
         &params,
@@ -235,10 +247,10 @@ fn sbc_altitude_error_follows_its_nominal_poles() {
 #[test]
 fn sliding_baselines_hold_a_hover_target_within_their_chattering() {
     let params = Params::<f64>::paper();
-    let (bsmc_late, bsmc_end) = hover_run(&mut Bsmc::paper(&params));
+    let (bsmc_late, bsmc_end) = hover_run(&mut Bsmc::paper(&params).unwrap());
     assert!(bsmc_late < 5e-3, "BSMC hover error: {bsmc_late} m");
     assert!(bsmc_end.att.x.abs() < 0.3 && bsmc_end.att.z.abs() < 1e-3);
-    let (asmc_late, _) = hover_run(&mut Asmc::paper(&params));
+    let (asmc_late, _) = hover_run(&mut Asmc::paper(&params).unwrap());
     assert!(asmc_late < 5e-4, "ASMC hover error: {asmc_late} m");
 }
 
@@ -269,7 +281,7 @@ fn unusable_input_gives_the_safe_output_and_changes_nothing() {
             (paper_initial_state(), reference, 0.0),
             (paper_initial_state(), reference, f64::INFINITY),
         ] {
-            let out = controller.update(0.2, &state, &reference, dt);
+            let out = controller.step(&Measurement::from_state(&state), &reference, dt);
             assert!(out.limits.invalid_input);
             assert_eq!(out.inputs, Vector4::new(params.weight(), 0.0, 0.0, 0.0));
             assert_eq!(out.attitude_ref, Vector3::zeros());
@@ -277,18 +289,20 @@ fn unusable_input_gives_the_safe_output_and_changes_nothing() {
         }
     }
     let params = Params::<f64>::paper();
-    check(Sbc::paper(&params));
-    check(Bsmc::paper(&params));
-    check(Asmc::paper(&params));
-    // ASMC's safe output carries its (unchanged) estimates.
-    let mut asmc = Asmc::paper(&params);
+    check(Sbc::paper(&params).unwrap());
+    check(Bsmc::paper(&params).unwrap());
+    check(Asmc::paper(&params).unwrap());
+    // ASMC's estimates (grown over the paper run) survive unusable input.
+    let mut asmc = Asmc::paper(&params).unwrap();
     paper_run(&mut asmc, |_| {});
+    let before = asmc.estimates();
     let mut bad = paper_initial_state::<f64>();
     bad.att.y = f64::NAN;
-    let out = asmc.update(0.0, &bad, &Helix::paper().reference(0.0), DT);
+    let m = Measurement::from_state(&bad);
+    let out = asmc.step(&m, &Helix::paper().reference(0.0), DT);
     assert!(out.limits.invalid_input);
-    assert_eq!(out.estimates, asmc.estimates());
-    assert!(out.estimates[0] > 0.0);
+    assert_eq!(asmc.estimates(), before);
+    assert!(before.as_slice()[0] > 0.0);
 }
 
 /// The chattering of Table 4, counted over the second 10 s.
@@ -306,10 +320,10 @@ fn unusable_input_gives_the_safe_output_and_changes_nothing() {
 #[test]
 fn bsmc_chatters_and_pc_does_not() {
     let params = Params::<f64>::paper();
-    let bsmc = paper_run(&mut Bsmc::paper(&params), |_| {});
-    let asmc = paper_run(&mut Asmc::paper(&params), |_| {});
+    let bsmc = paper_run(&mut Bsmc::paper(&params).unwrap(), |_| {});
+    let asmc = paper_run(&mut Asmc::paper(&params).unwrap(), |_| {});
     let pc = paper_run(
-        &mut ProposedController::paper(&params, PcMode::Robust),
+        &mut ProposedController::paper(&params, PcMode::Robust).unwrap(),
         |_| {},
     );
     let per_second = bsmc.roll_switches as f64 / (STEPS as f64 * DT - LATE);
@@ -337,8 +351,8 @@ fn bsmc_chatters_and_pc_does_not() {
 fn asmc_switching_gains_grow_from_zero_and_stay_in_their_box() {
     fn check<T: Real>() {
         let params = Params::<T>::paper();
-        let mut asmc = Asmc::<T>::paper(&params);
-        assert_eq!(asmc.estimates(), [T::zero(); MAX_ESTIMATES]);
+        let mut asmc = Asmc::<T>::paper(&params).unwrap();
+        assert_eq!(asmc.estimates().as_slice(), &[T::zero(); 6]);
         assert_eq!(asmc.estimate_names(), &ESTIMATE_NAMES);
         let g: AsmcGains<T> = *asmc.gains();
         let k_max: Vec<f64> = g
@@ -349,7 +363,8 @@ fn asmc_switching_gains_grow_from_zero_and_stay_in_their_box() {
             .collect();
         let mut previous = [0.0_f64; 6];
         paper_run(&mut asmc, |s| {
-            let k: Vec<f64> = s.output.estimates[..6].iter().map(|k| to64(*k)).collect();
+            let k: Vec<f64> = s.estimates.as_slice().iter().map(|k| to64(*k)).collect();
+            assert_eq!(k.len(), ESTIMATE_NAMES.len());
             for i in 0..6 {
                 assert!(
                     k[i] >= previous[i] && k[i] <= k_max[i],
@@ -363,7 +378,6 @@ fn asmc_switching_gains_grow_from_zero_and_stay_in_their_box() {
             if s.output.limits.tilt {
                 assert_eq!(k[..2], previous[..2], "k̂ₓ, k̂_y moved under the tilt limit");
             }
-            assert!(s.output.estimates[6..].iter().all(|e| *e == T::zero()));
             previous.copy_from_slice(&k);
         });
         for (name, k) in ESTIMATE_NAMES.iter().zip(previous) {
@@ -385,7 +399,7 @@ fn asmc_switching_gains_stay_zero_at_rest_on_target() {
         pos: target,
         ..State::zero()
     };
-    let mut asmc = Asmc::paper(&params);
+    let mut asmc = Asmc::paper(&params).unwrap();
     let end = fly(
         &params,
         &mut asmc,
@@ -399,7 +413,7 @@ fn asmc_switching_gains_stay_zero_at_rest_on_target() {
         2_000,
         |_| {},
     );
-    assert_eq!(asmc.estimates(), [0.0; MAX_ESTIMATES]);
+    assert_eq!(asmc.estimates().as_slice(), &[0.0; 6]);
     assert_eq!(end, start);
 }
 
@@ -413,9 +427,14 @@ fn reset_returns_to_the_constructed_controller() {
         assert_eq!(controller, fresh);
     }
     let params = Params::<f64>::paper();
-    check(Sbc::paper(&params));
-    check(Bsmc::paper(&params));
-    check(Asmc::paper(&params));
-    assert!(Sbc::paper(&params).estimate_names().is_empty());
-    assert!(Bsmc::paper(&params).estimate_names().is_empty());
+    check(Sbc::paper(&params).unwrap());
+    check(Bsmc::paper(&params).unwrap());
+    check(Asmc::paper(&params).unwrap());
+    assert!(Sbc::paper(&params).unwrap().estimate_names().is_empty());
+    assert!(Bsmc::paper(&params).unwrap().estimate_names().is_empty());
+    assert!(Sbc::paper(&params)
+        .unwrap()
+        .estimates()
+        .as_slice()
+        .is_empty());
 }

@@ -12,10 +12,10 @@
 //! agree closely but need not be bitwise equal.
 
 use nalgebra::Vector3;
-use quadsmc_core::integrator::step_plant;
+use quadsmc_core::model::integrator::step_plant;
 use quadsmc_core::{
-    Actuator, Controller, Helix, Mixer, PaperSinusoids, Params, PcMode, Plant, ProposedController,
-    State, Trajectory,
+    Actuator, ConfigError, Controller, Helix, Measurement, Mixer, PaperSinusoids, Params, PcMode,
+    Plant, ProposedController, State, Trajectory,
 };
 
 /// Absolute part of the agreement tolerance (m).
@@ -26,13 +26,13 @@ const TOLERANCE_REL: f32 = 1e-3;
 const REPORT_AT: [u32; 5] = [1_000, 2_000, 5_000, 10_000, 20_000];
 
 /// |e_pos| at [`REPORT_AT`], flown on the host in f32.
-fn host_f32_errors() -> Vec<(u32, f32)> {
+fn host_f32_errors() -> Result<Vec<(u32, f32)>, ConfigError> {
     let params = Params::<f32>::paper();
     let plant = Plant::new(&params);
     let actuator = Actuator::Ideal(Mixer::new(&params));
     let trajectory = Helix::paper();
     let disturbance = PaperSinusoids::paper();
-    let mut pc = ProposedController::paper(&params, PcMode::Robust);
+    let mut pc = ProposedController::paper(&params, PcMode::Robust)?;
     let mut state = State {
         pos: Vector3::new(0.5, 0.5, 0.0),
         att: Vector3::new(0.05, 0.05, 0.05),
@@ -52,11 +52,11 @@ fn host_f32_errors() -> Vec<(u32, f32)> {
         if k == steps {
             break;
         }
-        let u = pc.update(t, &state, &reference, dt);
+        let u = pc.step(&Measurement::from_state(&state), &reference, dt);
         let act = actuator.apply(&u.inputs);
         state = step_plant(&plant, &disturbance, &act, t, &state, dt, 1);
     }
-    out
+    Ok(out)
 }
 
 /// The `e_pos t=<s> <m>` lines of a firmware log.
@@ -71,8 +71,8 @@ fn parse_log(text: &str) -> Vec<(u32, f32)> {
 }
 
 #[test]
-fn firmware_agrees_with_host_f32() {
-    let host = host_f32_errors();
+fn firmware_agrees_with_host_f32() -> Result<(), ConfigError> {
+    let host = host_f32_errors()?;
     for (t, e) in &host {
         println!("host f32: e_pos t={t} {e:.6}");
     }
@@ -83,7 +83,7 @@ fn firmware_agrees_with_host_f32() {
     );
     let Ok(path) = std::env::var("QUADSMC_FIRMWARE_LOG") else {
         println!("QUADSMC_FIRMWARE_LOG not set: host run only (make firmware compares)");
-        return;
+        return Ok(());
     };
     let text = std::fs::read_to_string(&path).unwrap_or_default();
     let firmware = parse_log(&text);
@@ -103,4 +103,5 @@ fn firmware_agrees_with_host_f32() {
         );
     }
     println!("firmware vs host f32: max |diff| {worst:.2e} m (tolerance {TOLERANCE_M:e} m + {TOLERANCE_REL:e}·|e|)");
+    Ok(())
 }

@@ -4,27 +4,35 @@
 
 mod common;
 use common::{reference_of, state_of};
-use quadsmc_core::controller::{inputs_usable, MAX_DT, MAX_INPUT_MAGNITUDE};
+use quadsmc_core::control::controller::{MAX_DT, MAX_INPUT_MAGNITUDE};
 use quadsmc_core::{
-    Asmc, Bsmc, ControlOutput, Controller, Params, PcMode, ProposedController, Real, Reference,
-    Sbc, State,
+    Asmc, Bsmc, ControlOutput, Controller, Measurement, Params, PcMode, ProposedController, Real,
+    Reference, Sbc, State,
 };
 
 fn c<T: Real>(x: f64) -> T {
     nalgebra::convert(x)
 }
 
-/// The fuzz target's 28 numbers: state, reference, dt.
-fn split<T: Real>(v: &[f64; 28]) -> (State<T>, Reference<T>, T) {
+/// The 28 numbers of the artifacts below, as the fuzz target read them
+/// when they were found: state (12), reference (15: position, velocity,
+/// acceleration, jerk, yaw, yaw rate, yaw acceleration), dt. The reference
+/// has no jerk any more (no law read it): those three numbers are dropped.
+fn split_artifact<T: Real>(v: &[f64; 28]) -> (State<T>, Reference<T>, T) {
     let (state, rest) = v.split_first_chunk::<12>().unwrap();
-    let (reference, dt) = rest.split_first_chunk::<15>().unwrap();
-    (state_of(state), reference_of(reference), c(dt[0]))
+    let (pva, rest) = rest.split_first_chunk::<9>().unwrap();
+    let (_jerk, rest) = rest.split_first_chunk::<3>().unwrap();
+    let (yaw, dt) = rest.split_first_chunk::<3>().unwrap();
+    let mut reference = [0.0; 12];
+    reference[..9].copy_from_slice(pva);
+    reference[9..].copy_from_slice(yaw);
+    (state_of(state), reference_of(&reference), c(dt[0]))
 }
 
 /// fuzz/artifacts/controller_update/crash-b51bfb38…: ASMC in f32 with
 /// finite components near −1.36·10²³ gave NaN u1..u3 (e² overflows f32).
 /// Fixed by bounding usable inputs at `MAX_INPUT_MAGNITUDE`: the safe
-/// output now.
+/// output now, with the controller unchanged.
 #[test]
 fn huge_finite_state_gives_the_safe_output_in_f32() {
     let big = -1.357_078_412_698_828_7e23;
@@ -60,13 +68,14 @@ fn huge_finite_state_gives_the_safe_output_in_f32() {
         8.643_621_738_658_524e-30,
     ];
     let p = Params::<f32>::paper();
-    let (s, r, dt) = split::<f32>(&v);
-    assert!(!inputs_usable(&s, &r, dt));
-    let mut asmc = Asmc::paper(&p);
+    let (s, r, dt) = split_artifact::<f32>(&v);
+    let mut asmc = Asmc::paper(&p).unwrap();
     let before = asmc;
-    let out = asmc.update(0.0, &s, &r, dt);
-    assert_eq!(out, ControlOutput::safe(p.mass * p.g, before.estimates()));
+    let out = asmc.step(&Measurement::from_state(&s), &r, dt);
+    assert!(out.limits.invalid_input);
+    assert_eq!(out, ControlOutput::safe(p.mass * p.g));
     assert_eq!(asmc, before);
+    assert_eq!(asmc.estimates(), before.estimates());
 }
 
 /// fuzz/artifacts/controller_update/crash-218b00c4…: PC in f32 with a
@@ -106,11 +115,11 @@ fn subnormal_dt_gives_finite_output_in_f32() {
         9.183549615799121e-41,
     ];
     let p = Params::<f32>::paper();
-    let (s, r, dt) = split::<f32>(&v);
-    assert!(inputs_usable(&s, &r, dt));
-    let mut pc = ProposedController::paper(&p, PcMode::Robust);
+    let (s, r, dt) = split_artifact::<f32>(&v);
+    let mut pc = ProposedController::paper(&p, PcMode::Robust).unwrap();
     for _ in 0..3 {
-        let out = pc.update(0.0, &s, &r, dt);
+        let out = pc.step(&Measurement::from_state(&s), &r, dt);
+        assert!(!out.limits.invalid_input, "the input is usable");
         assert!(out.is_finite(), "{out:?}");
     }
 }
@@ -118,13 +127,14 @@ fn subnormal_dt_gives_finite_output_in_f32() {
 /// Every controller, in f32 and f64, at the edge of the usable range
 /// (every component ±`MAX_INPUT_MAGNITUDE`, in every sign pattern drawn
 /// below, and dt from `MAX_DT` down to the smallest positive value of the
-/// precision): finite output.
+/// precision): usable, and finite output.
 fn edge<T: Real>() {
     let p = Params::<T>::paper();
     let m = MAX_INPUT_MAGNITUDE;
     for pattern in 0u32..64 {
-        let mut v = [0.0; 28];
-        for (i, slot) in v.iter_mut().enumerate().take(27) {
+        let mut state = [0.0; 12];
+        let mut reference = [0.0; 12];
+        for (i, slot) in state.iter_mut().chain(reference.iter_mut()).enumerate() {
             let bit = (pattern.wrapping_mul(2_654_435_761) >> (i % 31)) & 1;
             *slot = if bit == 1 { m } else { -m };
         }
@@ -134,22 +144,25 @@ fn edge<T: Real>() {
             f64::from_bits(1)
         };
         for dt in [MAX_DT, 1e-3, 1e-9, 1e-40, smallest] {
-            v[27] = dt;
-            let (s, r, dt) = split::<T>(&v);
-            assert!(inputs_usable(&s, &r, dt));
-            let t = T::zero();
-            let mut pc = ProposedController::paper(&p, PcMode::Robust);
-            let mut sbc = Sbc::paper(&p);
-            let mut bsmc = Bsmc::paper(&p);
-            let mut asmc = Asmc::paper(&p);
+            let s = Measurement::from_state(&state_of::<T>(&state));
+            let r = reference_of::<T>(&reference);
+            let dt = c::<T>(dt);
+            let mut pc = ProposedController::paper(&p, PcMode::Robust).unwrap();
+            let mut sbc = Sbc::paper(&p).unwrap();
+            let mut bsmc = Bsmc::paper(&p).unwrap();
+            let mut asmc = Asmc::paper(&p).unwrap();
             for _ in 0..3 {
                 let outs = [
-                    pc.update(t, &s, &r, dt),
-                    sbc.update(t, &s, &r, dt),
-                    bsmc.update(t, &s, &r, dt),
-                    asmc.update(t, &s, &r, dt),
+                    pc.step(&s, &r, dt),
+                    sbc.step(&s, &r, dt),
+                    bsmc.step(&s, &r, dt),
+                    asmc.step(&s, &r, dt),
                 ];
                 for (k, out) in outs.iter().enumerate() {
+                    assert!(
+                        !out.limits.invalid_input,
+                        "controller {k}, pattern {pattern}: refused a usable input"
+                    );
                     assert!(
                         out.is_finite(),
                         "controller {k}, pattern {pattern}: {out:?}"

@@ -6,10 +6,10 @@ mod common;
 
 use common::{fly, paper_initial_state};
 use nalgebra::Vector3;
-use quadsmc_core::pc::ESTIMATE_NAMES;
+use quadsmc_core::control::pc::ESTIMATE_NAMES;
 use quadsmc_core::{
-    Constant, Controller, Helix, Hover, Lumped, NoDisturbance, PaperSinusoids, Params, PcMode,
-    ProposedController, Real, State, Trajectory,
+    Constant, Controller, Helix, Hover, Lumped, Measurement, NoDisturbance, PaperSinusoids, Params,
+    PcMode, ProposedController, Real, State, Trajectory,
 };
 
 const DT: f64 = 1e-3;
@@ -19,7 +19,7 @@ const STEPS: usize = 20_000;
 /// worst position error after 10 s.
 fn paper_run<T: Real>() -> (Vec<Vector3<f64>>, f64, ProposedController<T>) {
     let params = Params::<T>::paper();
-    let mut pc = ProposedController::paper(&params, PcMode::Robust);
+    let mut pc = ProposedController::paper(&params, PcMode::Robust).unwrap();
     let bounds = pc.estimate_bounds();
     let mut positions = Vec::new();
     let mut late_error = 0.0_f64;
@@ -36,8 +36,13 @@ fn paper_run<T: Real>() -> (Vec<Vector3<f64>>, f64, ProposedController<T>) {
         |s| {
             k += 1;
             assert!(!s.output.limits.invalid_input);
-            for ((value, (lo, hi)), name) in
-                s.output.estimates.iter().zip(bounds).zip(ESTIMATE_NAMES)
+            assert_eq!(s.estimates.as_slice().len(), ESTIMATE_NAMES.len());
+            for ((value, (lo, hi)), name) in s
+                .estimates
+                .as_slice()
+                .iter()
+                .zip(bounds)
+                .zip(ESTIMATE_NAMES)
             {
                 assert!(
                     *value >= lo && *value <= hi,
@@ -102,7 +107,7 @@ fn f32_agrees_with_f64_on_the_paper_scenario() {
 #[test]
 fn as_printed_pc_fails_at_the_first_step_of_the_paper_scenario() {
     let params = Params::<f64>::paper();
-    let mut pc = ProposedController::paper(&params, PcMode::AsPrinted);
+    let mut pc = ProposedController::paper(&params, PcMode::AsPrinted).unwrap();
     let mut first = None;
     let mut steps = 0;
     let end = fly(
@@ -141,7 +146,7 @@ fn disturbance_estimates_converge_to_a_constant_disturbance() {
         ..State::zero()
     };
     for mode in [PcMode::Robust, PcMode::AsPrinted] {
-        let mut pc = ProposedController::paper(&params, mode);
+        let mut pc = ProposedController::paper(&params, mode).unwrap();
         let end = fly(
             &params,
             &mut pc,
@@ -156,7 +161,7 @@ fn disturbance_estimates_converge_to_a_constant_disturbance() {
             |_| {},
         );
         let est = pc.estimates();
-        let delta_hat = &est[12..18];
+        let delta_hat = &est.as_slice()[12..18];
         for (i, (got, want)) in delta_hat.iter().zip(truth.to_array()).enumerate() {
             assert!(
                 (got - want).abs() < 0.01,
@@ -172,7 +177,7 @@ fn disturbance_estimates_converge_to_a_constant_disturbance() {
 #[test]
 fn unusable_input_gives_the_safe_output_and_changes_nothing() {
     let params = Params::<f64>::paper();
-    let mut pc = ProposedController::paper(&params, PcMode::Robust);
+    let mut pc = ProposedController::paper(&params, PcMode::Robust).unwrap();
     let reference = Helix::paper().reference(0.0);
     let before = pc.estimates();
     let mut bad = paper_initial_state::<f64>();
@@ -182,7 +187,7 @@ fn unusable_input_gives_the_safe_output_and_changes_nothing() {
         (paper_initial_state(), 0.0),
         (paper_initial_state(), f64::INFINITY),
     ] {
-        let out = pc.update(0.0, &state, &reference, dt);
+        let out = pc.step(&Measurement::from_state(&state), &reference, dt);
         assert!(out.limits.invalid_input);
         assert_eq!(
             out.inputs,
@@ -192,17 +197,15 @@ fn unusable_input_gives_the_safe_output_and_changes_nothing() {
     }
     let mut nan_ref = reference;
     nan_ref.yaw_acc = f64::NAN;
-    assert!(
-        pc.update(0.0, &paper_initial_state(), &nan_ref, DT)
-            .limits
-            .invalid_input
-    );
+    let m = Measurement::from_state(&paper_initial_state());
+    assert!(pc.step(&m, &nan_ref, DT).limits.invalid_input);
+    assert_eq!(pc.estimates(), before);
 }
 
 #[test]
 fn reset_returns_to_the_constructed_controller() {
     let params = Params::<f64>::paper();
-    let fresh = ProposedController::paper(&params, PcMode::Robust);
+    let fresh = ProposedController::paper(&params, PcMode::Robust).unwrap();
     let mut pc = fresh;
     fly(
         &params,

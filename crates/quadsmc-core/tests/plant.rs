@@ -5,7 +5,7 @@ mod common;
 
 use approx::assert_relative_eq;
 use nalgebra::{Vector3, Vector4};
-use quadsmc_core::plant::lateral_forces;
+use quadsmc_core::model::plant::lateral_forces;
 use quadsmc_core::{Lumped, Params, Plant, Real, State};
 
 /// A small deterministic generator for test states (xorshift64*).
@@ -134,7 +134,7 @@ fn validate_names_the_bad_parameter() {
     };
     let err = bad.validate().unwrap_err();
     assert_eq!(err.field, "mass");
-    assert_eq!(err.to_string(), "parameter `mass` must be > 0");
+    assert_eq!(err.to_string(), "params.mass = -1: must be > 0");
     let nan = Params {
         k_z: f64::NAN,
         ..Params::<f64>::paper()

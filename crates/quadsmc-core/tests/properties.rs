@@ -9,12 +9,14 @@
 
 use nalgebra::Vector4;
 use proptest::prelude::*;
+use quadsmc_core::control::controller::MAX_INPUT_MAGNITUDE;
 
 mod common;
 use common::{reference_of, state_of};
 use quadsmc_core::{
-    Asmc, Bsmc, ControlOutput, Controller, Leakage, Limits, Lumped, Params, PcBounds, PcGains,
-    PcMode, Plant, ProposedController, Real, Reference, Sbc, State,
+    AdaptationOptions, Asmc, AttitudeSetpoint, Bsmc, ControlOutput, Controller, Leakage, Limits,
+    Lumped, Measurement, Params, PcBounds, PcGains, PcMode, Plant, ProposedController, Real,
+    Reference, Sbc, State,
 };
 
 /// A finite value: mostly flight-sized, sometimes large.
@@ -39,12 +41,11 @@ fn state12() -> impl Strategy<Value = [f64; 12]> {
     })
 }
 
-/// Reference as 15 numbers: pos, vel, acc, jerk, yaw, yaw rate, yaw acc.
-fn reference15() -> impl Strategy<Value = [f64; 15]> {
-    (vec3(20.0), vec3(5.0), vec3(5.0), vec3(5.0), vec3(3.0)).prop_map(|(p, v, a, j, y)| {
+/// Reference as 12 numbers: pos, vel, acc, yaw, yaw rate, yaw acc.
+fn reference12() -> impl Strategy<Value = [f64; 12]> {
+    (vec3(20.0), vec3(5.0), vec3(5.0), vec3(3.0)).prop_map(|(p, v, a, y)| {
         [
-            p[0], p[1], p[2], v[0], v[1], v[2], a[0], a[1], a[2], j[0], j[1], j[2], y[0], y[1],
-            y[2],
+            p[0], p[1], p[2], v[0], v[1], v[2], a[0], a[1], a[2], y[0], y[1], y[2],
         ]
     })
 }
@@ -79,20 +80,21 @@ enum Any<T: Real> {
 impl<T: Real> Any<T> {
     fn all(p: &Params<T>) -> [Self; 4] {
         [
-            Self::Pc(ProposedController::paper(p, PcMode::Robust)),
-            Self::Sbc(Sbc::paper(p)),
-            Self::Bsmc(Bsmc::paper(p)),
-            Self::Asmc(Asmc::paper(p)),
+            Self::Pc(ProposedController::paper(p, PcMode::Robust).unwrap()),
+            Self::Sbc(Sbc::paper(p).unwrap()),
+            Self::Bsmc(Bsmc::paper(p).unwrap()),
+            Self::Asmc(Asmc::paper(p).unwrap()),
         ]
     }
 
+    /// One step from the exact measurement of `s`.
     fn update(&mut self, s: &State<T>, r: &Reference<T>, dt: T) -> ControlOutput<T> {
-        let t = T::zero();
+        let m = Measurement::from_state(s);
         match self {
-            Self::Pc(x) => x.update(t, s, r, dt),
-            Self::Sbc(x) => x.update(t, s, r, dt),
-            Self::Bsmc(x) => x.update(t, s, r, dt),
-            Self::Asmc(x) => x.update(t, s, r, dt),
+            Self::Pc(x) => x.step(&m, r, dt),
+            Self::Sbc(x) => x.step(&m, r, dt),
+            Self::Bsmc(x) => x.step(&m, r, dt),
+            Self::Asmc(x) => x.step(&m, r, dt),
         }
     }
 }
@@ -110,7 +112,7 @@ fn poison(x: f64, kind: u8) -> f64 {
 /// One step with finite input is finite for every controller; a run of
 /// steps stays finite too.
 fn finite_in_finite_out<T: Real>(
-    steps: &[([f64; 12], [f64; 15], f64)],
+    steps: &[([f64; 12], [f64; 12], f64)],
 ) -> Result<(), TestCaseError> {
     let p = Params::<T>::paper();
     for mut ctrl in Any::all(&p) {
@@ -126,8 +128,8 @@ fn finite_in_finite_out<T: Real>(
 /// or dt, dt ≤ 0 or dt > 1 s) gives the safe output and leaves the
 /// controller as it was.
 fn bad_input_is_safe<T: Real>(
-    warm: &[([f64; 12], [f64; 15], f64)],
-    bad: ([f64; 12], [f64; 15], f64),
+    warm: &[([f64; 12], [f64; 12], f64)],
+    bad: ([f64; 12], [f64; 12], f64),
     which: usize,
     kind: u8,
 ) -> Result<(), TestCaseError> {
@@ -135,9 +137,9 @@ fn bad_input_is_safe<T: Real>(
     let (mut s, mut r, mut dt) = bad;
     match which {
         0..=11 => s[which] = poison(s[which], kind),
-        12..=26 => r[which - 12] = poison(r[which - 12], kind),
-        27 if kind % 4 == 3 => dt = 1.5, // > MAX_DT
-        27 => dt = poison(dt, kind),
+        12..=23 => r[which - 12] = poison(r[which - 12], kind),
+        24 if kind % 4 == 3 => dt = 1.5, // > MAX_DT
+        24 => dt = poison(dt, kind),
         _ => dt = -dt * f64::from(kind % 2), // dt ≤ 0
     }
     let weight = p.mass * p.g;
@@ -146,11 +148,11 @@ fn bad_input_is_safe<T: Real>(
             ctrl.update(&state_of(s), &reference_of(r), c(*dt));
         }
         let before = ctrl;
-        let estimates = ctrl.update(&state_of(&warm[0].0), &reference_of(&warm[0].1), c(0.0));
-        prop_assert!(estimates.limits.invalid_input);
+        let zero_dt = ctrl.update(&state_of(&warm[0].0), &reference_of(&warm[0].1), c(0.0));
+        prop_assert_eq!(zero_dt, ControlOutput::safe(weight));
         prop_assert_eq!(ctrl, before);
         let out = ctrl.update(&state_of(&s), &reference_of(&r), c(dt));
-        prop_assert_eq!(out, ControlOutput::safe(weight, estimates.estimates));
+        prop_assert_eq!(out, ControlOutput::safe(weight));
         prop_assert_eq!(
             out.inputs,
             Vector4::new(weight, T::zero(), T::zero(), T::zero())
@@ -161,35 +163,164 @@ fn bad_input_is_safe<T: Real>(
     Ok(())
 }
 
+impl<T: Real> Any<T> {
+    fn position_step(
+        &mut self,
+        m: &Measurement<T>,
+        r: &Reference<T>,
+        dt: T,
+    ) -> AttitudeSetpoint<T> {
+        match self {
+            Self::Pc(x) => x.position_step(m, r, dt),
+            Self::Sbc(x) => x.position_step(m, r, dt),
+            Self::Bsmc(x) => x.position_step(m, r, dt),
+            Self::Asmc(x) => x.position_step(m, r, dt),
+        }
+    }
+
+    fn attitude_step(
+        &mut self,
+        m: &Measurement<T>,
+        sp: &AttitudeSetpoint<T>,
+        dt: T,
+    ) -> ControlOutput<T> {
+        match self {
+            Self::Pc(x) => x.attitude_step(m, sp, dt),
+            Self::Sbc(x) => x.attitude_step(m, sp, dt),
+            Self::Bsmc(x) => x.attitude_step(m, sp, dt),
+            Self::Asmc(x) => x.attitude_step(m, sp, dt),
+        }
+    }
+}
+
+/// The two loops guard their own input: one poisoned number (`which` as
+/// in [`bad_input_is_safe`], with 12..=23 poisoning the setpoint for the
+/// attitude step) gives the position loop's safe setpoint (hover thrust,
+/// level, the measured yaw held) when the position loop reads it
+/// (position, velocity, reference, dt) and the attitude loop's safe output
+/// when the attitude loop reads it (attitude, rates, setpoint, dt); either
+/// way the controller is unchanged. A number a loop does not read leaves
+/// that loop working.
+fn two_loop_bad_input_is_safe<T: Real>(
+    warm: &[([f64; 12], [f64; 12], f64)],
+    bad: ([f64; 12], [f64; 12], f64),
+    which: usize,
+    kind: u8,
+) -> Result<(), TestCaseError> {
+    let p = Params::<T>::paper();
+    let weight = p.mass * p.g;
+    let (s, r, dt) = bad;
+    let poisoned_dt = match which {
+        24 if kind % 4 == 3 => 1.5,
+        24 => poison(dt, kind),
+        25 => -dt * f64::from(kind % 2),
+        _ => dt,
+    };
+    let mut s_bad = s;
+    if let Some(x) = s_bad.get_mut(which) {
+        *x = poison(*x, kind);
+    }
+    let mut r_bad = r;
+    if let Some(x) = which.checked_sub(12).and_then(|i| r_bad.get_mut(i)) {
+        *x = poison(*x, kind);
+    }
+    let m_bad = Measurement::from_state(&state_of::<T>(&s_bad));
+    let m_good = Measurement::from_state(&state_of::<T>(&s));
+    for mut ctrl in Any::all(&p) {
+        for (s, r, dt) in warm {
+            ctrl.update(&state_of(s), &reference_of(r), c(*dt));
+        }
+        let before = ctrl;
+
+        // The position loop reads position, velocity, the reference and dt.
+        let reads = matches!(which, 0..=2 | 6..=8 | 12..=25);
+        let sp = ctrl.position_step(&m_bad, &reference_of(&r_bad), c(poisoned_dt));
+        if reads {
+            // The measured yaw is held (it is in range: `which` is not 5).
+            prop_assert_eq!(sp, AttitudeSetpoint::safe(weight, m_bad.att.z));
+            prop_assert_eq!(ctrl, before, "the position loop changed on bad input");
+        } else {
+            prop_assert!(!sp.limits.invalid_input, "{which}: {sp:?}");
+        }
+
+        // The attitude loop reads attitude, rates, the setpoint and dt.
+        let mut ctrl = before;
+        let mut sp = ctrl.position_step(&m_good, &reference_of(&r), c(dt));
+        prop_assert!(!sp.limits.invalid_input);
+        // What the position loop hands on is in range whenever its input was
+        // (s_pos may pass 10⁶, but the attitude loop only passes it through).
+        let max: T = c(MAX_INPUT_MAGNITUDE);
+        let sp_in_range = [sp.thrust, sp.yaw_rate, sp.yaw_acc]
+            .iter()
+            .chain(sp.attitude.iter())
+            .all(|x| x.abs() <= max);
+        let after_position = ctrl;
+        if let Some(i) = which.checked_sub(12).filter(|i| *i < 12) {
+            let x = match i % 9 {
+                0 => &mut sp.thrust,
+                k @ 1..=3 => &mut sp.attitude[k - 1],
+                4 => &mut sp.yaw_rate,
+                5 => &mut sp.yaw_acc,
+                k => &mut sp.s_pos[k - 6],
+            };
+            *x = c(poison(
+                nalgebra::try_convert::<T, f64>(*x).unwrap_or(0.0),
+                kind,
+            ));
+        }
+        // s_pos (which 18..=20) passes through unread.
+        let reads = matches!(which, 3..=5 | 9..=17 | 21..=25);
+        let out = ctrl.attitude_step(&m_bad, &sp, c(poisoned_dt));
+        if reads {
+            prop_assert_eq!(out, ControlOutput::safe(weight));
+            prop_assert_eq!(
+                ctrl,
+                after_position,
+                "the attitude loop changed on bad input"
+            );
+        } else if sp_in_range {
+            prop_assert!(!out.limits.invalid_input, "{which}: {out:?}");
+        }
+    }
+    Ok(())
+}
+
 /// PC's estimates stay inside `estimate_bounds()` over any sequence, with
 /// or without leakage and a dead zone.
 fn pc_estimates_bounded<T: Real>(
-    steps: &[([f64; 12], [f64; 15], f64)],
+    steps: &[([f64; 12], [f64; 12], f64)],
     sigma: f64,
     dead_zone: f64,
 ) -> Result<(), TestCaseError> {
     let p = Params::<T>::paper();
-    let bounds = PcBounds {
+    let adaptation = AdaptationOptions {
         leakage: if sigma > 0.0 {
             Leakage::Sigma(c(sigma))
         } else {
             Leakage::None
         },
         dead_zone: c(dead_zone),
-        ..PcBounds::default()
     };
     let mut pc = ProposedController::new(
         &p,
         PcGains::paper(),
-        bounds,
+        PcBounds::default(),
+        adaptation,
         Limits::for_params(&p),
         PcMode::Robust,
-    );
+    )
+    .unwrap();
     let boxes = pc.estimate_bounds();
     for (s, r, dt) in steps {
-        let out = pc.update(T::zero(), &state_of(s), &reference_of(r), c(*dt));
+        let out = pc.step(
+            &Measurement::from_state(&state_of(s)),
+            &reference_of(r),
+            c(*dt),
+        );
         prop_assert!(output_finite(&out));
-        for (i, (e, (lo, hi))) in out.estimates.iter().zip(boxes).enumerate() {
+        let estimates = pc.estimates();
+        prop_assert_eq!(estimates.as_slice().len(), boxes.len());
+        for (i, (e, (lo, hi))) in estimates.as_slice().iter().zip(boxes).enumerate() {
             prop_assert!(
                 lo <= *e && *e <= hi,
                 "estimate {i} = {e:?} outside [{lo:?}, {hi:?}]"
@@ -210,8 +341,8 @@ fn plant_finite<T: Real>(s: &[f64; 12], u: [f64; 4], omega: f64, d: [f64; 6]) ->
         .all(|v| v.is_finite())
 }
 
-fn steps(max: usize) -> impl Strategy<Value = Vec<([f64; 12], [f64; 15], f64)>> {
-    prop::collection::vec((state12(), reference15(), dt()), 1..max)
+fn steps(max: usize) -> impl Strategy<Value = Vec<([f64; 12], [f64; 12], f64)>> {
+    prop::collection::vec((state12(), reference12(), dt()), 1..max)
 }
 
 proptest! {
@@ -229,16 +360,30 @@ proptest! {
 
     #[test]
     fn bad_input_gives_the_safe_output_f64(
-        warm in steps(4), bad in (state12(), reference15(), dt()), which in 0usize..29, kind in 0u8..8
+        warm in steps(4), bad in (state12(), reference12(), dt()), which in 0usize..26, kind in 0u8..8
     ) {
         bad_input_is_safe::<f64>(&warm, bad, which, kind)?;
     }
 
     #[test]
     fn bad_input_gives_the_safe_output_f32(
-        warm in steps(4), bad in (state12(), reference15(), dt()), which in 0usize..29, kind in 0u8..8
+        warm in steps(4), bad in (state12(), reference12(), dt()), which in 0usize..26, kind in 0u8..8
     ) {
         bad_input_is_safe::<f32>(&warm, bad, which, kind)?;
+    }
+
+    #[test]
+    fn each_loop_guards_its_own_input_f64(
+        warm in steps(4), bad in (state12(), reference12(), dt()), which in 0usize..26, kind in 0u8..8
+    ) {
+        two_loop_bad_input_is_safe::<f64>(&warm, bad, which, kind)?;
+    }
+
+    #[test]
+    fn each_loop_guards_its_own_input_f32(
+        warm in steps(4), bad in (state12(), reference12(), dt()), which in 0usize..26, kind in 0u8..8
+    ) {
+        two_loop_bad_input_is_safe::<f32>(&warm, bad, which, kind)?;
     }
 
     #[test]

@@ -2,7 +2,7 @@
 #![allow(clippy::unwrap_used, clippy::indexing_slicing)] // tests: a failure is the point
 
 use nalgebra::{Vector3, Vector4};
-use quadsmc_core::wind::drag_disturbance;
+use quadsmc_core::model::wind::drag_disturbance;
 use quadsmc_core::{Actuator, Dryden, Fault, Faults, Gust, Mixer, Params, Pcg32, Wind};
 
 fn hover_inputs(p: &Params<f64>) -> Vector4<f64> {
@@ -83,7 +83,7 @@ fn a_stuck_motor_runs_at_its_speed_and_a_bias_adds_to_u1() {
 #[test]
 fn the_set_is_bounded_and_bad_motors_are_ignored() {
     let mut faults = Faults::<f64>::none();
-    for _ in 0..quadsmc_core::faults::MAX_FAULTS {
+    for _ in 0..quadsmc_core::model::faults::MAX_FAULTS {
         faults
             .push(Fault::ThrustBias { bias: 0.0, t0: 0.0 })
             .unwrap();

@@ -3,10 +3,10 @@
 #![allow(dead_code)]
 
 use nalgebra::{SVector, Vector3};
-use quadsmc_core::integrator::step_plant;
+use quadsmc_core::model::integrator::step_plant;
 use quadsmc_core::{
-    Actuator, ControlOutput, Controller, Disturbance, Mixer, Params, Plant, Real, Reference, State,
-    Trajectory,
+    Actuator, ControlOutput, Controller, Disturbance, Estimates, Measurement, Mixer, Params, Plant,
+    Real, Reference, State, Trajectory,
 };
 
 /// Table 3's initial state.
@@ -26,10 +26,13 @@ pub struct Sample<T: Real> {
     pub state: State<T>,
     pub pos_error: T,
     pub output: ControlOutput<T>,
+    /// The controller's estimates after the step.
+    pub estimates: Estimates<T>,
 }
 
 /// Flies `controller` for `steps` control periods of `dt` with the ideal
 /// actuator and one RK4 step per period, calling `visit` after each step.
+/// The controller measures the state exactly ([`Measurement::from_state`]).
 #[allow(clippy::too_many_arguments)]
 pub fn fly<T: Real, C: Controller<T>>(
     params: &Params<T>,
@@ -47,7 +50,7 @@ pub fn fly<T: Real, C: Controller<T>>(
     let mut t = T::zero();
     for _ in 0..steps {
         let reference = trajectory.reference(t);
-        let output = controller.update(t, &state, &reference, dt);
+        let output = controller.step(&Measurement::from_state(&state), &reference, dt);
         let act = actuator.apply(&output.inputs);
         state = step_plant(&plant, disturbance, &act, t, &state, dt, 1);
         t += dt;
@@ -57,6 +60,7 @@ pub fn fly<T: Real, C: Controller<T>>(
             state,
             pos_error,
             output,
+            estimates: controller.estimates(),
         });
         if !state.is_finite() {
             break;
@@ -72,18 +76,22 @@ pub fn state_of<T: Real>(x: &[f64; 12]) -> State<T> {
     }))
 }
 
-/// A reference from 15 numbers: position, velocity, acceleration, jerk,
-/// then yaw, its rate and its acceleration.
-pub fn reference_of<T: Real>(x: &[f64; 15]) -> Reference<T> {
+/// A reference from 12 numbers: position, velocity, acceleration, then
+/// yaw, its rate and its acceleration.
+pub fn reference_of<T: Real>(x: &[f64; 12]) -> Reference<T> {
     let c = |i: usize| nalgebra::convert::<f64, T>(x.get(i).copied().unwrap_or(0.0));
     let v = |i: usize| Vector3::new(c(i), c(i + 1), c(i + 2));
     Reference {
         pos: v(0),
         vel: v(3),
         acc: v(6),
-        jerk: v(9),
-        yaw: c(12),
-        yaw_rate: c(13),
-        yaw_acc: c(14),
+        yaw: c(9),
+        yaw_rate: c(10),
+        yaw_acc: c(11),
     }
+}
+
+/// `x` in f64 (NaN if it does not convert).
+pub fn to64<T: Real>(x: T) -> f64 {
+    nalgebra::try_convert::<T, f64>(x).unwrap_or(f64::NAN)
 }
