@@ -98,27 +98,27 @@ def test_plant_derivative_hand_computed_case():
     np.testing.assert_allclose(f[6:], expect_acc, rtol=1e-12, atol=1e-12)
 
 
-def test_step_controllers_update_and_reset():
+def test_step_controllers_step_and_reset():
     state = np.array([0.5, 0.5, 0.0, 0.05, 0.05, 0.05, 0, 0, 0.01, 0, 0, 0])
     ref = quadsmc.reference(0.0)
     for cls in [quadsmc.ProposedController, quadsmc.Sbc, quadsmc.Bsmc, quadsmc.Asmc]:
         c = cls()
-        first = c.update(0.0, state, ref, 1e-3)
+        first = c.step(state, ref, 1e-3)
         assert first["inputs"].shape == (4,) and np.all(np.isfinite(first["inputs"]))
-        c.update(0.001, state, ref, 1e-3)
+        c.step(state, ref, 1e-3)
         c.reset()
-        again = c.update(0.0, state, ref, 1e-3)
+        again = c.step(state, ref, 1e-3)
         np.testing.assert_array_equal(first["inputs"], again["inputs"])
         assert set(again["estimates"]) == set(c.estimate_names)
     nan_state = state.copy()
     nan_state[4] = np.nan
-    out = quadsmc.ProposedController().update(0.0, nan_state, ref, 1e-3)
+    out = quadsmc.ProposedController().step(nan_state, ref, 1e-3)
     assert out["limits"]["invalid_input"]
     np.testing.assert_allclose(out["inputs"], [2.0 * 9.81, 0, 0, 0])
 
 
 def test_errors_are_typed_and_name_the_field():
-    with pytest.raises(quadsmc.ScenarioError, match=r"field `vehicle.mass` = -1: parameter `mass` must be > 0"):
+    with pytest.raises(quadsmc.ScenarioError, match=r"field `vehicle.mass` = -1: must be > 0"):
         quadsmc.simulate("paper", vehicle={"mass": -1.0})
     with pytest.raises(ValueError, match=r"field `duration` = 0"):
         quadsmc.simulate("paper", duration=0.0)
@@ -135,9 +135,11 @@ def test_errors_are_typed_and_name_the_field():
     with pytest.raises(quadsmc.InputError, match=r'params: unknown key "mass"'):
         quadsmc.plant_derivative(np.zeros(12), np.zeros(4), params={"mass": 2.0})
     with pytest.raises(quadsmc.InputError, match=r'reference: missing key "acc"'):
-        quadsmc.ProposedController().update(0.0, np.zeros(12), {"pos": [0, 0, 0], "vel": [0, 0, 0]}, 1e-3)
-    with pytest.raises(quadsmc.ScenarioError, match=r"field `controller.pc.c_att`"):
+        quadsmc.ProposedController().step(np.zeros(12), {"pos": [0, 0, 0], "vel": [0, 0, 0]}, 1e-3)
+    with pytest.raises(quadsmc.InputError, match=r'gains\["c_att"\]: must be 3 numbers'):
         quadsmc.Sbc(gains={"c_att": [1.0, 2.0]})
+    with pytest.raises(quadsmc.InputError, match=r"gains.c_att\[1\] = -2: must be > 0"):
+        quadsmc.Sbc(gains={"c_att": [1.0, -2.0, 3.0]})
     assert issubclass(quadsmc.ScenarioError, quadsmc.QuadsmcError)
 
 
@@ -147,7 +149,7 @@ def test_errors_are_typed_and_name_the_field():
         ({"colour": "red"}, r"unknown field `colour`"),
         ({"duration": "long"}, r"field `duration` = 'long': must be a number"),
         ({"vehicle": {"ix": "heavy"}}, r"field `vehicle.ix`: invalid type: string \"heavy\""),
-        ({"vehicle": {"mass": -2.0}}, r"field `vehicle.mass` = -2: parameter `mass` must be > 0"),
+        ({"vehicle": {"mass": -2.0}}, r"field `vehicle.mass` = -2: must be > 0"),
         ({"control_rate": 0.0}, r"field `control_rate` = 0: must be > 0"),
         ({"duration": -1.0}, r"field `duration` = -1: must be a finite number > 0"),
         ({"initial": {"position": [0.0, float("nan"), 0.0]}}, r"field `initial.position\[1\]` = NaN: must be finite"),
@@ -165,3 +167,18 @@ def test_the_benchmark_helper_times_the_rust_run_and_rejects_bad_names():
         quadsmc._quadsmc._rust_run_seconds("no-such-scenario", False, "pc")
     with pytest.raises(quadsmc.InputError):
         quadsmc._quadsmc._rust_run_seconds("paper", False, "pid")
+
+
+def test_step_takes_gyro_body_rates_when_asked():
+    ref = quadsmc.reference(0.0)
+    level = np.array([0.5, 0.5, 0.0, 0.0, 0.0, 0.05, 0, 0, 0.01, 0.1, -0.2, 0.3])
+    # Level, W(0, 0) is the identity: body rates are Euler rates.
+    a = quadsmc.ProposedController().step(level, ref, 1e-3)
+    b = quadsmc.ProposedController().step(level, ref, 1e-3, body_rates=True)
+    np.testing.assert_array_equal(a["inputs"], b["inputs"])
+    # Tilted, the same numbers read as body rates are other Euler rates.
+    tilted = level.copy()
+    tilted[3:5] = [0.3, -0.2]
+    c = quadsmc.ProposedController().step(tilted, ref, 1e-3)
+    d = quadsmc.ProposedController().step(tilted, ref, 1e-3, body_rates=True)
+    assert np.abs(c["inputs"][1:] - d["inputs"][1:]).max() > 1e-6

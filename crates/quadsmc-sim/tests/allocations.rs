@@ -3,6 +3,7 @@
 //! A counting allocator shows that a 2 s and a 4 s run make the same
 //! number of allocations, so the extra 2000 steps made none.
 #![allow(unsafe_code)] // a GlobalAlloc is unsafe to implement
+#![allow(clippy::unwrap_used)] // tests: a failure is the point
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -37,7 +38,7 @@ static GLOBAL: Counting = Counting;
 
 fn allocations_of_a_run(scenario: &Scenario, kind: ControllerKind) -> usize {
     let before = ALLOCATIONS.load(Ordering::Relaxed);
-    let run = simulate(scenario, kind);
+    let run = simulate(scenario, kind).unwrap();
     let after = ALLOCATIONS.load(Ordering::Relaxed);
     drop(run);
     after - before

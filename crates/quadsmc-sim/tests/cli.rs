@@ -81,10 +81,7 @@ fn bad_input_exits_2_with_the_field_and_value() {
     let (code, _, err) = quadsmc(&["validate", bad.to_str().unwrap()]);
     assert_eq!(
         (code, err.trim()),
-        (
-            2,
-            "quadsmc: field `vehicle.mass` = 0: parameter `mass` must be > 0"
-        )
+        (2, "quadsmc: field `vehicle.mass` = 0: must be > 0")
     );
 }
 

@@ -153,17 +153,17 @@ fn ranges_that_can_draw_an_invalid_vehicle_are_refused_before_flying() {
     };
     assert_eq!(
         new("mass=±100%"),
-        Err("variation `mass=±100%`: would draw mass = 0: parameter `mass` must be > 0".into())
+        Err("variation `mass=±100%`: would draw mass = 0: must be > 0".into())
     );
     assert_eq!(
         new("k_x=-1..1"),
-        Err("variation `k_x=-1..1`: would draw k_x = -1: parameter `k_x` must be >= 0".into())
+        Err("variation `k_x=-1..1`: would draw k_x = -1: must be >= 0".into())
     );
     assert_eq!(
         new("omega_min=0..500,omega_max=400..800"),
         Err(
             "variations `omega_min=0..500` and `omega_max=400..800` can draw an invalid \
-             vehicle: parameter `omega_max` must exceed omega_min"
+             vehicle: `omega_max` must exceed `omega_min`"
                 .into()
         )
     );
@@ -261,7 +261,7 @@ fn drawn_values_lie_in_their_ranges() {
 #[test]
 fn with_no_variation_every_run_is_the_plain_simulation() {
     let s = paper(1.0);
-    let plain = summarize(&simulate(&s, ControllerKind::Sbc), &s.metrics);
+    let plain = summarize(&simulate(&s, ControllerKind::Sbc).unwrap(), &s.metrics);
     let b = MonteCarlo::new(&s, ControllerKind::Sbc, Vec::new(), 3, 0).unwrap();
     let result = b.run(Some(2), &|| ()).unwrap();
     assert!(result.drawn_names.is_empty());
@@ -289,7 +289,8 @@ fn the_plant_flies_the_drawn_vehicle_and_the_controller_the_nominal_one() {
         },
         ..s.clone()
     };
-    let summary = |sc: &Scenario| summarize(&simulate(sc, ControllerKind::Pc), &sc.metrics);
+    let summary =
+        |sc: &Scenario| summarize(&simulate(sc, ControllerKind::Pc).unwrap(), &sc.metrics);
     assert_eq!(row.drawn, [2.6]);
     assert_eq!(row.summary, summary(&mismatched));
     assert_ne!(row.summary, summary(&known));
@@ -306,7 +307,7 @@ fn disturbance_scale_multiplies_every_term() {
     };
     assert_eq!(
         row.summary,
-        summarize(&simulate(&calm, ControllerKind::Pc), &calm.metrics)
+        summarize(&simulate(&calm, ControllerKind::Pc).unwrap(), &calm.metrics)
     );
 }
 

@@ -112,7 +112,7 @@ fn the_robustness_scenarios_are_built_in_and_fly() {
         let mut s = Scenario::load(name).unwrap();
         assert_eq!(s.name, name);
         s.duration = 12.0;
-        let run = simulate(&s, ControllerKind::Pc);
+        let run = simulate(&s, ControllerKind::Pc).unwrap();
         assert_eq!(run.status, Status::Completed, "{name}");
     }
 }
@@ -131,7 +131,7 @@ fn control_rates_from_100_hz_to_8_khz_work() {
             if kind == ControllerKind::Pc && rate < 150.0 {
                 continue;
             }
-            let run = simulate(&s, kind);
+            let run = simulate(&s, kind).unwrap();
             assert_eq!(run.status, Status::Completed, "{kind} at {rate} Hz");
             assert_eq!(run.signals.t.len(), (8.0 * rate) as usize + 1);
         }

@@ -13,7 +13,7 @@ use quadsmc_sim::{simulate, summarize, ControllerKind, Scenario, Status};
 fn every_controller_flies_the_paper_scenario_without_diverging() {
     let scenario = Scenario::load("paper").unwrap();
     for kind in ControllerKind::ALL {
-        let run = simulate(&scenario, kind);
+        let run = simulate(&scenario, kind).unwrap();
         assert_eq!(run.status, Status::Completed, "{kind}");
         let s = summarize(&run, &scenario.metrics);
         let settling = s.settling_time_s.expect("settles");
@@ -33,9 +33,12 @@ fn every_controller_flies_the_paper_scenario_without_diverging() {
 #[test]
 fn bsmc_chatters_and_pc_does_not() {
     let scenario = Scenario::load("paper").unwrap();
-    let pc = summarize(&simulate(&scenario, ControllerKind::Pc), &scenario.metrics);
+    let pc = summarize(
+        &simulate(&scenario, ControllerKind::Pc).unwrap(),
+        &scenario.metrics,
+    );
     let bsmc = summarize(
-        &simulate(&scenario, ControllerKind::Bsmc),
+        &simulate(&scenario, ControllerKind::Bsmc).unwrap(),
         &scenario.metrics,
     );
     assert!(pc.chattering_index < 0.01, "{}", pc.chattering_index);
@@ -50,7 +53,7 @@ fn as_printed_pc_diverges_with_nan() {
     let text = include_str!("../../../scenarios/paper.toml")
         .replace("mode = \"robust\"", "mode = \"as-printed\"");
     let scenario = Scenario::from_toml(&text).unwrap();
-    let run = simulate(&scenario, ControllerKind::Pc);
+    let run = simulate(&scenario, ControllerKind::Pc).unwrap();
     match run.status {
         Status::Diverged { t, reason } => {
             assert_eq!(reason.name(), "nan");
@@ -72,8 +75,8 @@ fn log_decimation_thins_the_trace_only() {
         ..thin.clone()
     };
     let (a, b) = (
-        simulate(&thin, ControllerKind::Pc),
-        simulate(&full, ControllerKind::Pc),
+        simulate(&thin, ControllerKind::Pc).unwrap(),
+        simulate(&full, ControllerKind::Pc).unwrap(),
     );
     assert_eq!(a.trace.len(), 201);
     assert_eq!(b.trace.len(), 2001);
@@ -87,7 +90,8 @@ fn log_decimation_thins_the_trace_only() {
                 ..thin.clone()
             },
             ControllerKind::Pc,
-        );
+        )
+        .unwrap();
         assert_eq!(run.trace.len(), rows, "log_every {log_every}");
     }
 }
@@ -101,7 +105,7 @@ fn short_paper_run_matches_the_golden_trace() {
         .replace("log_every = 1 ", "log_every = 5 ")
         .replace("duration = 20.0", "duration = 0.05");
     let scenario = Scenario::from_toml(&text).unwrap();
-    let run = simulate(&scenario, ControllerKind::Pc);
+    let run = simulate(&scenario, ControllerKind::Pc).unwrap();
     let mut csv = Vec::new();
     run.trace.write_csv(&mut csv).unwrap();
     let path = concat!(
@@ -126,5 +130,54 @@ fn short_paper_run_matches_the_golden_trace() {
                 g[0].split(',').nth(col).unwrap_or("?")
             );
         }
+    }
+}
+
+/// Position at 100 Hz and attitude at 500 Hz in a 1 kHz tick (the
+/// Crazyflie's split) flies the paper scenario with every controller.
+/// Measured, RMS error after 5 s at 100/500 Hz against one rate of 1 kHz:
+/// SBC 0.0543 / 0.0543 m, BSMC 0.0166 / 0.0128 m (its switch acts through
+/// slower loops), ASMC 0.0155 / 0.0149 m, PC 0.0307 / 0.0307 m; max error
+/// 0.045 to 0.078 m. The chattering index rises (SBC and PC 0.0004 →
+/// 0.93): the 100 Hz thrust steps put power above the 50 Hz cut-off.
+#[test]
+fn two_rates_fly_the_paper_scenario_with_every_controller() {
+    let text = include_str!("../../../scenarios/paper.toml").replace(
+        "control_rate = 1000.0",
+        "control_rate = 1000.0\nposition_rate = 100.0\nattitude_rate = 500.0",
+    );
+    let scenario = Scenario::from_toml(&text).unwrap();
+    assert_eq!((scenario.position_every, scenario.attitude_every), (10, 2));
+    let one_rate = Scenario::load("paper").unwrap();
+    for kind in ControllerKind::ALL {
+        let run = simulate(&scenario, kind).unwrap();
+        assert_eq!(run.status, Status::Completed, "{kind}");
+        let s = summarize(&run, &scenario.metrics);
+        let reference = summarize(&simulate(&one_rate, kind).unwrap(), &one_rate.metrics);
+        let (rms, rms_1k) = (s.rms_position_error_m, reference.rms_position_error_m);
+        assert!(rms < 0.08, "{kind}: RMS {rms} m");
+        assert!(
+            rms < 1.5 * rms_1k,
+            "{kind}: {rms} against {rms_1k} at 1 kHz"
+        );
+        assert!(s.max_position_error_m < 0.15, "{kind}");
+    }
+}
+
+/// A loop rate that is not the control rate divided by a whole number is
+/// refused, naming the field.
+#[test]
+fn loop_rates_must_divide_the_control_rate() {
+    for (key, value) in [
+        ("position_rate", "300.0"),
+        ("attitude_rate", "2000.0"),
+        ("attitude_rate", "0.0"),
+    ] {
+        let text = include_str!("../../../scenarios/paper.toml").replace(
+            "control_rate = 1000.0",
+            &format!("control_rate = 1000.0\n{key} = {value}"),
+        );
+        let err = Scenario::from_toml(&text).unwrap_err().to_string();
+        assert!(err.starts_with(&format!("field `{key}` = ")), "{err}");
     }
 }

@@ -73,7 +73,7 @@ fn malformed_scenarios_name_the_field_and_the_value() {
         ),
         (
             edited("preset = \"paper\"", "preset = \"paper\"\nmass = -2.0"),
-            "field `vehicle.mass` = -2: parameter `mass` must be > 0",
+            "field `vehicle.mass` = -2: must be > 0",
         ),
         (
             edited("preset = \"paper\"", "preset = \"crazyflie\""),
@@ -101,7 +101,7 @@ fn malformed_scenarios_name_the_field_and_the_value() {
         ),
         (
             edited("", "[controller.pc]\nc_att = [15.0, -1.0, 10.0]"),
-            "field `controller.pc.c_att` = -1: must be > 0",
+            "field `controller.pc.c_att[1]` = -1: must be > 0",
         ),
     ];
     for (text, want) in cases {

@@ -7,7 +7,7 @@
 //! of the first ten minutes after the transient (t ∈ [60, 660) s).
 //! Run in release mode (`cargo test --release`); ignored in debug builds.
 
-use quadsmc_core::{PcBounds, ProposedController};
+use quadsmc_core::{AdaptationOptions, PcBounds, ProposedController};
 use quadsmc_sim::{simulate, ControllerKind, Scenario, Status};
 
 const SOAK: &str = r#"
@@ -53,7 +53,7 @@ fn rms(x: &[f64]) -> f64 {
 fn one_hour_with_disturbances_wind_and_noise_neither_diverges_nor_drifts() {
     let start = std::time::Instant::now();
     let scenario = Scenario::from_toml(SOAK).unwrap();
-    let run = simulate(&scenario, ControllerKind::Pc);
+    let run = simulate(&scenario, ControllerKind::Pc).unwrap();
     let elapsed = start.elapsed().as_secs_f64();
     assert_eq!(run.status, Status::Completed);
 
@@ -61,9 +61,11 @@ fn one_hour_with_disturbances_wind_and_noise_neither_diverges_nor_drifts() {
         &scenario.params,
         scenario.pc_gains,
         PcBounds::default(),
+        AdaptationOptions::default(),
         scenario.limits,
         scenario.mode,
-    );
+    )
+    .unwrap();
     let bounds = pc.estimate_bounds();
     let first_estimate = run.trace.headers.len() - run.final_estimates.len();
     let mut rows = 0;
