@@ -25,6 +25,171 @@ STEPS = 20_001  # control steps of the 20 s paper scenario at 1 kHz
 # The budgets of the performance issue, by criterion id (ns).
 TARGETS = {"control_step/pc/f64": 60.0, "scenario/paper/pc": 5e6}
 
+# The hand-written analysis of the measurements, emitted before the history.
+ANALYSIS = """\
+This section and the history below are kept in `benches/scripts/report.py`
+and written back unchanged by every report; the tables above are measured
+anew. `make bench` runs the criterion benches (`benches/`);
+`make bench-report` regenerates this file with the machine, every median,
+the Python overhead (`benches/scripts/python_overhead.py`) and the Monte
+Carlo scaling.
+
+Medians from one report on this 2-core machine (the report committed in
+07600f8). Its speed drifts by up to 20 % between sittings: the same build
+measured 6.2 and 8.0 ms for the paper run an hour apart, so compare numbers
+from one report only; in the eleven reports of the last sitting the paper
+run read 6.0–7.3 ms, the PC step 88–133 ns and the 1 → 2 thread speed-up
+1.47–1.93×, as other tenants came and went; in quiet minutes the PC step is
+88 ns and the run 6.0–6.2 ms.
+
+| what | median | target |
+|---|---|---|
+| PC control step, f64 | 94 ns | ≤ 60 ns: missed |
+| PC control step, f32 | 82 ns (0.88 × f64) | ≤ f64: met |
+| SBC / BSMC / ASMC step, f64 | 59 / 65 / 78 ns (127 / 127 / 198 before two fixes: see below) | |
+| plant derivative / one RK4 step | 20 / 116 ns | |
+| paper scenario, 20 s at 1 kHz, RK4, trace at every step, PC | 6.2 ms (3.2 M steps/s) | ≤ 5 ms: missed |
+| the same flight as a bare loop: reference, PC, actuator, RK4, nothing else (`bare_loop/paper/pc`) | 5.0 ms | |
+| its metrics (`summarize`) | 2.2 ms | |
+| `quadsmc.simulate("paper")` from Python | 9.1 ms; 1.00 × the same work in Rust alone, timed call for call in one process | ≤ 1.1 ×: met |
+| `ProposedController.step()` from Python | 4.2 µs per call | |
+| Monte Carlo, 64 paper runs, 1 → 2 threads | 111 → 203 runs/s, 1.83 × | ≥ 1.8 ×: met |
+
+The loop allocates nothing per step (`crates/quadsmc-sim/tests/allocations.rs`
+counts the allocations of a 2 s and a 4 s run: equal). From Python nothing
+is copied on the way out: every `Result` array is a view into the one trace
+array the runner filled. The Python ratio is measured against
+`_quadsmc._rust_run_seconds` (the same load, run and metrics, timed in
+Rust) alternately in one process: against criterion medians from other
+minutes of the same report the ratio read 0.85×, 1.04× and 1.12× for
+unchanged bindings.
+
+### What the profile found and what changed
+
+perf and callgrind on `benches/examples/profile_step.rs` and
+`profile_scenario.rs`, which loop PC's step over the recorded paper inputs
+and fly the paper run; the history below has the figure for each change:
+
+- glibc's correctly rounded `atan2` and `sincos` were 40 % of the PC step
+  and most of the plant's derivative. f64 now uses the crate's own kernels
+  for sin, cos, sin_cos, atan and atan2 (`quadsmc_core::math::f64_native`):
+  polynomials fitted by `crates/quadsmc-core/scripts/fit_f64_kernels.py`
+  (a test checks that `math.rs` holds what it prints), Cody–Waite
+  reduction, Estrin evaluation, within 1 ulp of glibc over dense and random
+  sweeps (`crates/quadsmc-core/tests/math_f64.rs`), at about half the
+  instructions. Table 4 did not move in any printed digit.
+- With the kernels inlined, LLVM took its `sin`/`cos` intrinsics of the
+  |x| > 10⁵ fallback for cheap and called libm's on every Δ(t) beside the
+  kernel (seen in the disassembly); the fallback is now a cold, out-of-line
+  call.
+- The limit test of the attitude command compares squares (no square root
+  on the common path), the input check is one branch-free pass, the
+  mixer's 1/b and 1/d are taken once per step (1/dt was too, until the
+  fuzzer showed that it overflows f32 for a subnormal dt and gives
+  0·∞ = NaN), and the command, atan2 and the attitude adaptation are
+  inlined into the step; the release profile has one codegen unit, so the
+  step's parts are optimised together.
+- The runner writes each trace row in place and evaluates Δ(t) once per
+  step, for the trace and the first RK4 stage.
+- The step benches had a `k % len` per iteration, a 64-bit division that
+  cost a third of the step it was timing; they now time their own loop
+  (`iter_custom`) over the recorded inputs.
+- A performance cliff: with the leak factor an `Option`, LLVM computed the
+  leaky arm of every estimate's step speculatively and multiplied the
+  `None`'s uninitialised payload. In one build that was a stack address,
+  which read as an f64 is subnormal: a microcode assist per estimate and a
+  PC step of 186–432 ns instead of 89 (found by setting FTZ/DAZ, located by
+  an underflow trap). The adaptation is now monomorphised with and without
+  leakage (`adaptation::Prepared`), so the step without leakage has no leak
+  arithmetic at all; clamps are single compare-and-selects
+  (`quadsmc_core::select`, `maxsd`/`minsd` on x86); the runner reuses the
+  last RK4 stage's Δ(t + h) as the next step's Δ(t) when the times are the
+  same number, and counts logged steps instead of taking `k % log_every`.
+  Traces are bit-identical.
+
+Instructions (callgrind, deterministic): a PC step 1 739 → 1 306 → 1 182;
+one paper run 113.5 M → 90.3 M, 4 490 → 4 203 per closed-loop step in the
+last round; the firmware's f32 step 2 145 → 1 786 → 1 575 (its controller
+flash 10 840 → 16 440 B: the step is compiled with and without leakage; see
+[examples/firmware-cortex-m4/README.md](examples/firmware-cortex-m4/README.md)).
+
+### Two cliffs in the baselines' steps, found and removed
+
+Criterion measured the ASMC step at 198 ns and SBC and BSMC at 127 ns,
+while a plain loop over the same inputs (`profile_step.rs` switched to the
+controller) measured 105 and 58 ns. Callgrind's call counts in the
+criterion binary showed why: there LLVM had kept two pieces out of line.
+nalgebra's `Zip::next` in ASMC's adaptation cost 323 instructions for three
+axes; it is now written axis by axis (de9a7a5). The shared cascade step
+(`NominalCascade::step`), out of line with its 330-byte output returned
+through memory, took an SBC step to 925 instead of 661 instructions and
+twice the time. It is now always inlined (5caacf6). The steps now measure
+59, 65 and 79 ns, and the traces are bit-identical.
+
+### Why the targets are missed, and why issue 5 is marked blocked
+
+The PC step has no hot spot left. Its work runs in one chain: position laws
+→ force → tilt and thrust limits → √ → two atan2 (a division and a 12-term
+polynomial each) → command filter → three attitude laws and their
+adaptation → mixer → four √ for Ω. In `profile_step.rs` the step is 1 182
+instructions (callgrind) in 85 ns, 4.0 per cycle at the 3.5 GHz the clock
+measures. At 60 ns it would need 5.6 per cycle on this 6-wide core, or a
+third fewer instructions. Two measurements bound what is left:
+
+- 553 of the 1 182 instructions are arithmetic, compares, logic and
+  shuffles on xmm registers. This core issues those on three ports, so they
+  alone take 184 cycles, 53 ns: 60 ns would keep the three ports 88 % busy
+  from the first instruction of the step to the last.
+- Deleting, for measurement only, the two atan2 (their quotients kept), the
+  copy of the estimates into the output and μ̂'s division by dt, all at
+  once, gives 68 ns in `profile_step.rs` (85 ns with them). No remaining
+  part is larger than those.
+
+The paper run is a bare closed loop plus the runner's bookkeeping. The
+bench `bare_loop/paper/pc` flies the same flight, bit for bit, from the
+core's parts alone (reference, PC, ideal actuator, RK4, Δ(t) remembered as
+the runner does; no trace, metric signals or checks): 4.97–5.02 ms against
+6.0–6.2 ms for the paper run, the two binaries alternated. So the bare loop
+alone uses the whole 5 ms budget. Inside it PC's 20 001 steps are 1.8 ms and
+the rest (the RK4 step is 115 ns, four derivatives and twelve sin/cos)
+about 3.2 ms. Taken apart, the runner's 1.0–1.2 ms is mostly the trace
+(0.5 ms: 0.3 for writing 73 numbers a step, 0.24 for moving 11.7 MB through
+memory) and the metric signals (0.2 ms). Writing the plant's sin/cos at the
+RK4 stages 2–4 by angle addition took 5.6 % of the instructions out of each
+step and no time.
+
+Neither target is within reach on the portable x86-64 baseline the
+published builds use. Even with the atan2 gone, which no trade of the
+kernels' 1-ulp accuracy would buy, the step stays above 60 ns. Even with
+PC's step at its 60 ns target the run would take about 5.5 ms: with the
+trace on, 5 ms needs the bare loop at about 3.9 ms, a fifth faster than it
+is, and the plant's share of it did not get faster with fewer instructions.
+So issue 5 is marked blocked on these two targets rather than left open;
+its other targets (the f32 step, the Python overhead, the Monte Carlo
+speed-up) are met.
+
+- Removing one part at a time measured where the 88 ns go: the two atan2
+  16 ns beyond their divisions, the attitude adaptation (15 estimates)
+  23 ns, the input check 5 ns, sin/cos of ψd 4 ns.
+- The step is throughput-bound. Two PC steps on independent controllers,
+  interleaved, take twice the time of one (178 against 88 ns), so the
+  chain's latency is not what it waits on. llvm-mca counts about 1 500 µops,
+  250 cycles at six per cycle. Shortening the chain from the atan2 to the
+  attitude laws by about 20 cycles (the command filter as an affine map of
+  its input) measured slower, 87.7 against 85.1 ns.
+- Other instruction sets: AVX2 and FMA (`-C target-cpu=x86-64-v3`,
+  bit-identical) measured 84 ns; AVX-512 (`native`) measured 120 ns.
+- Tried and dropped because they were no faster (each one in the history
+  below):
+  - atan2 with one division;
+  - fat LTO;
+  - the two atan2 or the plant's three sin/cos written as lanes for the
+    autovectoriser;
+  - sin/cos of two angles in the two lanes of one SSE2 register
+    (`wide::f64x2`, bit-identical to two calls). It took 4.4 % fewer
+    instructions per closed-loop step but was slower, RK4 119 → 135 ns.
+"""
+
 HISTORY = """\
 Each change measured by `cargo bench -p quadsmc-benches` before and after, in
 one sitting (medians):
@@ -252,7 +417,7 @@ def main() -> int:
               f"- For reference, the criterion medians of the Rust run ({py['rust_runner_paper_ms']:.2f} ms) and its metrics "
               f"({summary / 1e6:.2f} ms) come from other minutes of the report: "
               f"{py['python_simulate_paper_ms'] / (py['rust_runner_paper_ms'] + summary / 1e6):.2f}×.",
-              f"- `ProposedController.update()` from Python: {py['python_update_us']:.2f} µs per call, against {fmt_ns(pc64 or float('nan'))} in Rust: the call, argument checks and dict building dominate.",
+              f"- `ProposedController.step()` from Python: {py['python_update_us']:.2f} µs per call, against {fmt_ns(pc64 or float('nan'))} in Rust: the call, argument checks and dict building dominate.",
               "", "## Monte Carlo", "",
               f"`quadsmc montecarlo paper --runs {mc_runs} --vary mass=±20%,disturbance_scale=0..2` (20 s runs; "
               "whole process, median of 5, 1 and 2 threads alternated):", "",
@@ -261,7 +426,7 @@ def main() -> int:
         lines.append(f"| {threads} | {secs:.2f} s | {mc_runs / secs:.1f} |")
     if len(mc) == 2:
         lines += ["", f"Speed-up 1 → 2 threads: {mc[0][1] / mc[1][1]:.2f}× (target ≥ 1.8×)."]
-    lines += ["", "## History", "", HISTORY]
+    lines += ["", "## Analysis", "", ANALYSIS, "## History", "", HISTORY]
     (ROOT / "BENCHMARKS.md").write_text("\n".join(lines))
     print("wrote BENCHMARKS.md", file=sys.stderr)
     return 0
