@@ -66,8 +66,8 @@ firmware:
 	examples/firmware-cortex-m4/check.sh
 
 ## The four controllers on the robustness scenarios (wind, motor fault,
-## model mismatch, sensor noise and delay, gust): the markdown table of the
-## README's "Robustness" section, also written to out/robustness.md.
+## model mismatch, sensor noise and delay, gust): the markdown table of
+## docs/robustness.md, also written to out/robustness.md.
 robustness:
 	$(CARGO) build --release -p quadsmc-sim --bin quadsmc
 	mkdir -p out

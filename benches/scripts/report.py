@@ -121,9 +121,10 @@ controller) measured 105 and 58 ns. Callgrind's call counts in the
 criterion binary showed why: there LLVM had kept two pieces out of line.
 nalgebra's `Zip::next` in ASMC's adaptation cost 323 instructions for three
 axes; it is now written axis by axis (de9a7a5). The shared cascade step
-(`NominalCascade::step`), out of line with its 330-byte output returned
-through memory, took an SBC step to 925 instead of 661 instructions and
-twice the time. It is now always inlined (5caacf6). The steps now measure
+(`NominalCascade::step`, since issue 14 the `position` and `attitude`
+loops of `control::cascade::Cascade`), out of line with its 330-byte
+output returned through memory, took an SBC step to 925 instead of 661
+instructions and twice the time. It is now always inlined (5caacf6). The steps now measure
 59, 65 and 79 ns, and the traces are bit-identical.
 
 ### Why the targets are missed, and why issue 5 is marked blocked

@@ -72,7 +72,7 @@ fn run<T: Real, C: Controller<T> + Copy + PartialEq + core::fmt::Debug>(
             ctrl.step(&m, &reference, dt)
         };
         // The values as T: an f64 within the bound may round past it in f32.
-        let as_t = v.map(|x| nalgebra::convert::<T, f64>(c(x)));
+        let as_t = v.map(|x| nalgebra::try_convert::<T, f64>(c(x)).unwrap_or(f64::NAN));
         if usable(&as_t) {
             assert!(out.is_finite(), "non-finite output {out:?} for {v:?}");
             assert!(!out.limits.invalid_input);

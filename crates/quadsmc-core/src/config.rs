@@ -51,9 +51,10 @@ pub enum Problem {
 }
 
 /// A field that a constructor refused: `section.field[index] = value`, and
-/// what it must be.
+/// what it must be. The value stays in the working precision `T`, so an f32
+/// firmware's error path needs no f64 arithmetic.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ConfigError {
+pub struct ConfigError<T: Real> {
     /// The struct the field belongs to.
     pub section: Section,
     /// The field's name, as in its struct.
@@ -61,12 +62,12 @@ pub struct ConfigError {
     /// The component of a vector field (0 = x or φ, …), `None` for a scalar.
     pub index: Option<u8>,
     /// The refused value.
-    pub value: f64,
+    pub value: T,
     /// What it must be.
     pub problem: Problem,
 }
 
-impl ConfigError {
+impl<T: Real> ConfigError<T> {
     /// `field` or `field[i]`, without the section: the key a scenario file
     /// or a Python dict uses.
     pub fn path(&self) -> FieldPath {
@@ -105,7 +106,7 @@ impl fmt::Display for Problem {
     }
 }
 
-impl fmt::Display for ConfigError {
+impl<T: Real> fmt::Display for ConfigError<T> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(
             f,
@@ -118,7 +119,7 @@ impl fmt::Display for ConfigError {
     }
 }
 
-impl core::error::Error for ConfigError {}
+impl<T: Real> core::error::Error for ConfigError<T> {}
 
 /// The checks of one section, each returning the error that names the
 /// field.
@@ -132,12 +133,12 @@ impl Check {
         index: Option<u8>,
         value: T,
         problem: Problem,
-    ) -> ConfigError {
+    ) -> ConfigError<T> {
         ConfigError {
             section: self.0,
             field,
             index,
-            value: nalgebra::try_convert::<T, f64>(value).unwrap_or(f64::NAN),
+            value,
             problem,
         }
     }
@@ -148,7 +149,7 @@ impl Check {
         index: Option<u8>,
         value: T,
         rule: fn(T) -> Option<Problem>,
-    ) -> Result<(), ConfigError> {
+    ) -> Result<(), ConfigError<T>> {
         if !value.is_finite() {
             return Err(self.error(field, index, value, Problem::NotFinite));
         }
@@ -163,7 +164,7 @@ impl Check {
         self,
         field: &'static str,
         value: T,
-    ) -> Result<(), ConfigError> {
+    ) -> Result<(), ConfigError<T>> {
         self.at(field, None, value, positive_rule)
     }
 
@@ -172,7 +173,7 @@ impl Check {
         self,
         field: &'static str,
         value: T,
-    ) -> Result<(), ConfigError> {
+    ) -> Result<(), ConfigError<T>> {
         self.at(field, None, value, non_negative_rule)
     }
 
@@ -181,7 +182,7 @@ impl Check {
         self,
         field: &'static str,
         values: &[T],
-    ) -> Result<(), ConfigError> {
+    ) -> Result<(), ConfigError<T>> {
         self.each(field, values, positive_rule)
     }
 
@@ -190,7 +191,7 @@ impl Check {
         self,
         field: &'static str,
         values: &[T],
-    ) -> Result<(), ConfigError> {
+    ) -> Result<(), ConfigError<T>> {
         self.each(field, values, non_negative_rule)
     }
 
@@ -199,7 +200,7 @@ impl Check {
         field: &'static str,
         values: &[T],
         rule: fn(T) -> Option<Problem>,
-    ) -> Result<(), ConfigError> {
+    ) -> Result<(), ConfigError<T>> {
         for (i, v) in values.iter().enumerate() {
             self.at(field, u8::try_from(i).ok(), *v, rule)?;
         }
@@ -215,7 +216,7 @@ impl Check {
         value: T,
         lower_field: &'static str,
         lower: T,
-    ) -> Result<(), ConfigError> {
+    ) -> Result<(), ConfigError<T>> {
         if value > lower {
             Ok(())
         } else {
@@ -229,7 +230,7 @@ impl Check {
         field: &'static str,
         value: T,
         bound: f64,
-    ) -> Result<(), ConfigError> {
+    ) -> Result<(), ConfigError<T>> {
         if value < crate::real::lit(bound) {
             Ok(())
         } else {

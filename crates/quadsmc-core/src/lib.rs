@@ -30,7 +30,7 @@
 //! | s_z, u1 (uₓ, u_y), μ̂̇, â̇11, Δ̂̇6 | [`control::pc::PcPosition`] |
 //! | φd, θd | [`control::attitude_command`] |
 //! | the cascade every controller shares | [`control::cascade`] |
-//! | SBC: z1, α, z2, ż2 = −z1 − k2·z2 | [`control::nominal::BacksteppingPosition`], [`control::sbc`] |
+//! | SBC: z1, α, z2, ż2 = −z1 − k2·z2 | [`control::backstepping::BacksteppingPosition`], [`control::sbc`] |
 //! | BSMC: SBC − k_s·sign(z2) | [`control::bsmc`] |
 //! | ASMC: s, −c·s − k̂·sign(s), k̂̇ = γ_k·\|s\| | [`control::asmc::SwitchGain`] |
 //! | σ-modification θ̂̇ = ρ − σ(θ̂ − θ̂₀), dead zone \|s\| < δ (not in the paper) | [`control::adaptation`] |
@@ -64,11 +64,11 @@ pub use control::cascade::{
 pub use control::controller::{
     AttitudeSetpoint, ControlOutput, Controller, Estimates, LimitFlags, MAX_ESTIMATES,
 };
-pub use control::errors::AxisError;
 pub use control::measurement::Measurement;
 pub use control::mixer::Mixer;
 pub use control::pc::{PcBounds, PcGains, PcLaws, PcMode, ProposedController};
 pub use control::sbc::{Sbc, SbcGains, SbcLaws};
+pub use control::tracking::AxisError;
 pub use model::actuator::{Actuation, Actuator};
 pub use model::disturbance::{Constant, Disturbance, NoDisturbance, PaperSinusoids, Step};
 pub use model::faults::{Fault, Faults};

@@ -158,7 +158,7 @@ impl<T: Real> Params<T> {
     /// drags, the rotor inertia and `omega_min` are non-negative and that
     /// `omega_max` exceeds `omega_min`; the error names the first field that
     /// is not.
-    pub fn validate(&self) -> Result<(), ConfigError> {
+    pub fn validate(&self) -> Result<(), ConfigError<T>> {
         let check = Check(Section::Params);
         for (field, value) in self.fields() {
             if NON_NEGATIVE.contains(&field) {

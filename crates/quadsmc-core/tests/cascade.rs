@@ -70,7 +70,10 @@ fn c<T: Real>(x: f64) -> T {
 /// Position poles a double −2 rad/s (kp = 4, kd = 4), attitude a double
 /// −20 rad/s (kp = 400, kd = 40): ten times faster, the usual cascade
 /// separation; the command filter at 50 rad/s.
-fn pd_with<T: Real>(params: &Params<T>, filter_omega: T) -> Result<PdController<T>, ConfigError> {
+fn pd_with<T: Real>(
+    params: &Params<T>,
+    filter_omega: T,
+) -> Result<PdController<T>, ConfigError<T>> {
     let k = params.coeffs();
     let pos = [Pd {
         kp: c(4.0),
@@ -384,13 +387,8 @@ fn two_rate_loops_fly_the_paper_scenario() {
 /// Every controller at the edge of the usable range: 1.5·10⁶ m from the
 /// reference (both positions within `MAX_INPUT_MAGNITUDE`), so that the
 /// position surface s = ė + slope·e is beyond 10⁶. `step` flies it; the
-/// two loops called in turn should give the same output.
-///
-/// Ignored: `attitude_step` checks the setpoint's `s_pos` (telemetry it
-/// does not use) against `MAX_INPUT_MAGNITUDE` and returns the safe output
-/// for the setpoint its own `position_step` made, so the two paths differ
-/// here. Reported; remove the `ignore` once the guard leaves `s_pos` out
-/// (or `step` checks it alike).
+/// two loops called in turn give the same output (the attitude loop does
+/// not check `s_pos`, which it only passes through).
 #[test]
 fn attitude_step_takes_any_setpoint_of_its_position_step() {
     fn check<C: Controller<f64> + Copy>(name: &str, fresh: C) {
@@ -420,11 +418,8 @@ fn attitude_step_takes_any_setpoint_of_its_position_step() {
 }
 
 /// `position_step` documents the safe setpoint for unusable input as
-/// holding the measured yaw (0 only if the yaw itself is unusable).
-///
-/// Ignored: with a bad dt (0 here) the guard tests the measured yaw
-/// together with dt and holds yaw 0, commanding a turn to north on the
-/// next good attitude step. Reported; remove the `ignore` once fixed.
+/// holding the measured yaw (0 only if the yaw itself is unusable), also
+/// when the refused part is dt.
 #[test]
 fn position_step_holds_the_measured_yaw_on_a_bad_dt() {
     let p = Params::<f64>::paper();

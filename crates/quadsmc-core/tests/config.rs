@@ -76,12 +76,12 @@ fn vector<S>(name: &'static str, rule: Rule, get: fn(&mut S) -> &mut [f64]) -> F
 }
 
 /// A constructor that takes an `S`, by name.
-type Build<'a, S> = (&'a str, &'a dyn Fn(&S) -> Result<(), ConfigError>);
+type Build<'a, S> = (&'a str, &'a dyn Fn(&S) -> Result<(), ConfigError<f64>>);
 
 /// Asserts that `err` is `section.field[index] = value: problem`.
 #[track_caller]
 fn assert_names(
-    err: &ConfigError,
+    err: &ConfigError<f64>,
     section: Section,
     field: &str,
     index: Option<u8>,
@@ -170,11 +170,11 @@ fn pc(
     adaptation: AdaptationOptions<f64>,
     limits: Limits<f64>,
     mode: PcMode,
-) -> Result<(), ConfigError> {
+) -> Result<(), ConfigError<f64>> {
     ProposedController::new(params, gains, bounds, adaptation, limits, mode).map(|_| ())
 }
 
-fn pc_robust(params: &Params<f64>) -> Result<(), ConfigError> {
+fn pc_robust(params: &Params<f64>) -> Result<(), ConfigError<f64>> {
     let d = AdaptationOptions::default();
     pc(
         params,
@@ -186,7 +186,7 @@ fn pc_robust(params: &Params<f64>) -> Result<(), ConfigError> {
     )
 }
 
-fn pc_as_printed(params: &Params<f64>) -> Result<(), ConfigError> {
+fn pc_as_printed(params: &Params<f64>) -> Result<(), ConfigError<f64>> {
     let d = AdaptationOptions::default();
     let l = limits();
     pc(
@@ -199,15 +199,15 @@ fn pc_as_printed(params: &Params<f64>) -> Result<(), ConfigError> {
     )
 }
 
-fn sbc(params: &Params<f64>) -> Result<(), ConfigError> {
+fn sbc(params: &Params<f64>) -> Result<(), ConfigError<f64>> {
     Sbc::new(params, SbcGains::paper(), limits()).map(|_| ())
 }
 
-fn bsmc(params: &Params<f64>) -> Result<(), ConfigError> {
+fn bsmc(params: &Params<f64>) -> Result<(), ConfigError<f64>> {
     Bsmc::new(params, BsmcGains::paper(), limits()).map(|_| ())
 }
 
-fn asmc(params: &Params<f64>) -> Result<(), ConfigError> {
+fn asmc(params: &Params<f64>) -> Result<(), ConfigError<f64>> {
     let d = AdaptationOptions::default();
     Asmc::new(params, AsmcGains::paper(), d, limits()).map(|_| ())
 }

@@ -26,7 +26,7 @@ const TOLERANCE_REL: f32 = 1e-3;
 const REPORT_AT: [u32; 5] = [1_000, 2_000, 5_000, 10_000, 20_000];
 
 /// |e_pos| at [`REPORT_AT`], flown on the host in f32.
-fn host_f32_errors() -> Result<Vec<(u32, f32)>, ConfigError> {
+fn host_f32_errors() -> Result<Vec<(u32, f32)>, ConfigError<f32>> {
     let params = Params::<f32>::paper();
     let plant = Plant::new(&params);
     let actuator = Actuator::Ideal(Mixer::new(&params));
@@ -71,7 +71,7 @@ fn parse_log(text: &str) -> Vec<(u32, f32)> {
 }
 
 #[test]
-fn firmware_agrees_with_host_f32() -> Result<(), ConfigError> {
+fn firmware_agrees_with_host_f32() -> Result<(), ConfigError<f32>> {
     let host = host_f32_errors()?;
     for (t, e) in &host {
         println!("host f32: e_pos t={t} {e:.6}");

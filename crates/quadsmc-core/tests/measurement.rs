@@ -8,8 +8,8 @@ use core::f64::consts::{FRAC_PI_2, PI};
 
 use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 use proptest::prelude::*;
-use quadsmc_core::control::errors::wrap_angle;
 use quadsmc_core::control::measurement::{body_rates, euler_angles, euler_rates};
+use quadsmc_core::control::tracking::wrap_angle;
 use quadsmc_core::model::plant::lateral_forces;
 use quadsmc_core::Measurement;
 
@@ -154,9 +154,9 @@ proptest! {
         assert_inverse(Vector3::new(att.0, att.1, att.2), rates, 1e-12);
     }
 
-    /// f64: the angles back to 10⁻⁹. Near θ = ±(π/2 − 0.01) the asin and
-    /// the atan2 of φ and ψ (whose arguments scale with cosθ ≈ 0.01) lose
-    /// two digits; measured worst 5.9·10⁻¹⁴ (2·10⁶ random attitudes).
+    /// f64: the angles back to 10⁻⁹. Near θ = ±(π/2 − 0.01) the atan2 of φ
+    /// and ψ (whose arguments scale with cosθ ≈ 0.01) lose two digits;
+    /// measured worst 5.9·10⁻¹⁴ (2·10⁶ random attitudes).
     #[test]
     fn quaternion_to_euler_round_trip_f64(att in attitude()) {
         let q = UnitQuaternion::from_euler_angles(att.x, att.y, att.z);
@@ -164,18 +164,17 @@ proptest! {
         prop_assert!(angle_gap(back.x, att.x) < 1e-9, "φ: {} vs {}", back.x, att.x);
         prop_assert!((back.y - att.y).abs() < 1e-9, "θ: {} vs {}", back.y, att.y);
         prop_assert!(angle_gap(back.z, att.z) < 1e-9, "ψ: {} vs {}", back.z, att.z);
-        // Inside (−π, π] as atan2 and asin give them.
+        // Inside [−π, π] as atan2 gives them.
         prop_assert!(back.iter().all(|a| a.abs() <= PI));
     }
 
-    /// f32, through the f32-native asin and atan2: 10⁻⁵ rad while
-    /// cosθ ≥ 0.1 (|θ| ≤ 84°). Closer to the gimbal limit every angle's
-    /// error grows as 1/cosθ: the rounding of the f32 quaternion (~6·10⁻⁸)
-    /// is divided by cosθ, in the asin of θ and in the atan2 of φ and ψ,
-    /// whose arguments scale with cosθ. Measured over 2·10⁶ random
-    /// attitudes: error·cosθ ≤ 4.9·10⁻⁷ for each angle (worst error
-    /// 3.1·10⁻⁵ at cosθ = 0.01, 6.3·10⁻⁶ for cosθ ≥ 0.05, 4.8·10⁻⁷ for
-    /// |θ| < 0.5), so the bound is max(10⁻⁵, 10⁻⁶/cosθ).
+    /// f32, through the f32-native atan2: 10⁻⁵ rad while cosθ ≥ 0.1
+    /// (|θ| ≤ 84°). Closer to the gimbal limit the errors of φ and ψ grow
+    /// as 1/cosθ: the rounding of the f32 quaternion (~6·10⁻⁸) is divided
+    /// by cosθ in their atan2s, whose arguments scale with cosθ (θ, from
+    /// atan2 of sinθ and cosθ, keeps its accuracy). Measured with θ from
+    /// asin, over 2·10⁶ random attitudes: error·cosθ ≤ 4.9·10⁻⁷ (worst
+    /// 3.1·10⁻⁵ at cosθ = 0.01), so the bound is max(10⁻⁵, 10⁻⁶/cosθ).
     #[test]
     fn quaternion_to_euler_round_trip_f32(att in attitude()) {
         let a = att.map(|x| x as f32);

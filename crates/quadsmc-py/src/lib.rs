@@ -370,7 +370,7 @@ fn reference_to_dict<'py>(py: Python<'py>, r: &Reference<f64>) -> PyResult<Bound
 }
 
 /// The reference of a scenario's trajectory at time `t`, as a dict for
-/// `update()`.
+/// `step()`.
 #[pyfunction]
 #[pyo3(signature = (t, scenario="paper"))]
 fn reference<'py>(py: Python<'py>, t: f64, scenario: &str) -> PyResult<Bound<'py, PyDict>> {
@@ -477,16 +477,12 @@ impl StepController {
         mode: &str,
     ) -> PyResult<Self> {
         let kind: ControllerKind = kind.parse().map_err(|e| input_error(py, e))?;
-        let mode = match mode {
-            "robust" => PcMode::Robust,
-            "as-printed" => PcMode::AsPrinted,
-            other => {
-                return Err(input_error(
-                    py,
-                    format!("mode {other:?}: must be \"robust\" or \"as-printed\""),
-                ))
-            }
-        };
+        let mode = PcMode::from_name(mode).ok_or_else(|| {
+            input_error(
+                py,
+                format!("mode {mode:?}: must be \"robust\" or \"as-printed\""),
+            )
+        })?;
         let params = params_from_dict(py, params.as_ref())?;
         let gains = pc_gains_from_dict(py, gains.as_ref())?;
         let inner = AnyController::new(kind, &params, &gains, mode, Limits::for_params(&params))

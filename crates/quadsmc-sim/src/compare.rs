@@ -49,7 +49,7 @@ pub struct Comparison {
 }
 
 /// Flies all four controllers, two at a time on separate threads.
-pub fn run_all(scenario: &Scenario) -> Result<Vec<Run>, ConfigError> {
+pub fn run_all(scenario: &Scenario) -> Result<Vec<Run>, ConfigError<f64>> {
     std::thread::scope(|scope| {
         let handles: Vec<_> = ControllerKind::ALL
             .into_iter()

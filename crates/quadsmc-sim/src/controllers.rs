@@ -86,7 +86,7 @@ impl AnyController {
         pc_gains: &PcGains<f64>,
         mode: PcMode,
         limits: Limits<f64>,
-    ) -> Result<Self, ConfigError> {
+    ) -> Result<Self, ConfigError<f64>> {
         // Every controller's gains derive from PC's: a bad one is reported
         // under PC's name, not under the baseline gain it would become.
         pc_gains.validate()?;
@@ -111,7 +111,7 @@ impl AnyController {
 
     /// The controller `kind` with the scenario's vehicle (as the
     /// controller's model), gains, mode and limits.
-    pub fn build(kind: ControllerKind, scenario: &Scenario) -> Result<Self, ConfigError> {
+    pub fn build(kind: ControllerKind, scenario: &Scenario) -> Result<Self, ConfigError<f64>> {
         Self::new(
             kind,
             &scenario.params,
@@ -146,7 +146,7 @@ impl AnyController {
 /// the loop is monomorphised per controller, with no dispatch per step.
 /// A scenario that passed validation always builds; the error is for one
 /// changed after it.
-pub fn simulate(scenario: &Scenario, kind: ControllerKind) -> Result<Run, ConfigError> {
+pub fn simulate(scenario: &Scenario, kind: ControllerKind) -> Result<Run, ConfigError<f64>> {
     Ok(simulate_with(
         scenario,
         AnyController::build(kind, scenario)?,

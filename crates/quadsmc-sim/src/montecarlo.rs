@@ -51,7 +51,7 @@ pub enum MonteCarloError {
     /// The scenario's controller cannot be built (a scenario changed after
     /// its validation).
     #[error("{0}")]
-    Controller(quadsmc_core::ConfigError),
+    Controller(quadsmc_core::ConfigError<f64>),
     /// A variation without `=`.
     #[error("variation `{spec}`: expected NAME=RANGE, e.g. mass=±20% or disturbance_scale=0..2")]
     NoEquals {

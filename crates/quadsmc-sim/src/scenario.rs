@@ -11,6 +11,8 @@ use quadsmc_core::{
 };
 use serde::Deserialize;
 
+use quadsmc_core::control::controller::MAX_DT;
+
 use crate::controllers::{AnyController, ControllerKind};
 
 /// The built-in scenarios, by name, with their TOML text.
@@ -38,7 +40,7 @@ pub const BUILT_IN: [(&str, &str); 6] = [
     ),
 ];
 
-/// The robustness scenarios of `quadsmc robustness` (README "Robustness").
+/// The robustness scenarios of `quadsmc robustness` (docs/robustness.md).
 pub const ROBUSTNESS: [&str; 6] = [
     "paper",
     "paper-wind",
@@ -577,7 +579,7 @@ impl RawVehicle {
                 *slot = v;
             }
         }
-        p.validate().map_err(config_error)?;
+        p.validate().map_err(|e| config_error(e, None))?;
         Ok(p)
     }
 }
@@ -610,21 +612,39 @@ impl RawPcGains {
     }
 }
 
-/// A rate of one loop, `rate` (Hz), as a whole number of control ticks.
+/// `ratio` as a whole number in 1..=1000, or `None`.
+fn whole_ratio(ratio: f64) -> Option<usize> {
+    let whole = (1.0..=1000.0).contains(&ratio) && (ratio - ratio.round()).abs() <= 1e-9;
+    whole.then(|| ratio.round() as usize)
+}
+
+/// The rate of one loop, `rate` (Hz), as a whole number of control ticks
+/// whose period the controllers accept (at most `MAX_DT`).
 fn loop_every(field: &str, rate: f64, control_rate: f64) -> Result<usize, ScenarioError> {
-    let ratio = control_rate / positive(field, rate)?;
-    if ratio < 1.0 || (ratio - ratio.round()).abs() > 1e-9 || ratio > 1000.0 {
-        return Err(invalid(
+    let every = whole_ratio(control_rate / positive(field, rate)?).ok_or_else(|| {
+        invalid(
             field,
             rate,
             "must be control_rate divided by a whole number in 1..=1000",
+        )
+    })?;
+    if every as f64 / control_rate > MAX_DT {
+        return Err(invalid(
+            field,
+            rate,
+            &format!(
+                "must be at least {} Hz (a period of at most {MAX_DT} s)",
+                1.0 / MAX_DT
+            ),
         ));
     }
-    Ok(ratio.round() as usize)
+    Ok(every)
 }
 
-/// A core constructor's refusal, with the field path of the scenario file.
-fn config_error(e: ConfigError) -> ScenarioError {
+/// A core constructor's refusal, with the field path and the value as the
+/// scenario file has them (`tilt_max_deg`, as written, for the tilt limit
+/// core checks in radians).
+fn config_error(e: ConfigError<f64>, tilt_max_deg: Option<f64>) -> ScenarioError {
     let path = e.path().to_string();
     let reason = e.problem.to_string();
     match (e.section, e.field) {
@@ -635,9 +655,12 @@ fn config_error(e: ConfigError) -> ScenarioError {
                 Problem::NotBelow(_) => "must be < 90".to_string(),
                 other => other.to_string(),
             };
-            invalid("limits.tilt_max_deg", e.value.to_degrees(), &reason)
+            let degrees = tilt_max_deg.unwrap_or(e.value.to_degrees());
+            invalid("limits.tilt_max_deg", degrees, &reason)
         }
         (Section::Limits, _) => invalid(&format!("limits.{path}"), e.value, &reason),
+        // Bounds and adaptation options are not scenario keys (yet): their
+        // defaults always pass; named by their core path should that change.
         (section, _) => invalid(
             &format!("controller.{}.{path}", section.name()),
             e.value,
@@ -658,14 +681,13 @@ impl RawScenario {
             ));
         }
         let physics_rate = positive("physics_rate", self.physics_rate.unwrap_or(control_rate))?;
-        let ratio = physics_rate / control_rate;
-        if ratio < 1.0 || (ratio - ratio.round()).abs() > 1e-9 || ratio > 1000.0 {
-            return Err(invalid(
+        let substeps = whole_ratio(physics_rate / control_rate).ok_or_else(|| {
+            invalid(
                 "physics_rate",
                 physics_rate,
                 "must be control_rate times a whole number in 1..=1000",
-            ));
-        }
+            )
+        })?;
         let position_every = loop_every(
             "position_rate",
             self.position_rate.unwrap_or(control_rate),
@@ -676,6 +698,13 @@ impl RawScenario {
             self.attitude_rate.unwrap_or(control_rate),
             control_rate,
         )?;
+        if position_every % attitude_every != 0 {
+            return Err(invalid(
+                "position_rate",
+                control_rate / position_every as f64,
+                "must divide attitude_rate (a position step falls on an attitude step)",
+            ));
+        }
         let log_every = self.log_every.unwrap_or(1);
         if log_every < 1 {
             return Err(invalid("log_every", log_every, "must be >= 1"));
@@ -693,15 +722,14 @@ impl RawScenario {
             })?,
         };
         let mode = match controller.mode.as_deref() {
-            None | Some("robust") => PcMode::Robust,
-            Some("as-printed") => PcMode::AsPrinted,
-            Some(other) => {
-                return Err(invalid(
+            None => PcMode::Robust,
+            Some(name) => PcMode::from_name(name).ok_or_else(|| {
+                invalid(
                     "controller.mode",
-                    format!("\"{other}\""),
+                    format!("\"{name}\""),
                     "must be \"robust\" or \"as-printed\"",
-                ))
-            }
+                )
+            })?,
         };
         let pc_gains = controller.pc.unwrap_or_default().gains();
         let trajectory = match self.trajectory {
@@ -795,7 +823,8 @@ impl RawScenario {
             limits.torque_max = Vector3::from(v);
         }
         for kind in ControllerKind::ALL {
-            AnyController::new(kind, &params, &pc_gains, mode, limits).map_err(config_error)?;
+            AnyController::new(kind, &params, &pc_gains, mode, limits)
+                .map_err(|e| config_error(e, raw_limits.tilt_max_deg))?;
         }
         let m = self.metrics.unwrap_or_default();
         let metrics = MetricSettings {
@@ -840,7 +869,7 @@ impl RawScenario {
             control_rate,
             position_every,
             attitude_every,
-            substeps: ratio.round() as u32,
+            substeps: substeps as u32,
             log_every: log_every as usize,
             seed: self.seed.unwrap_or(0),
             params,

@@ -164,20 +164,37 @@ fn two_rates_fly_the_paper_scenario_with_every_controller() {
     }
 }
 
-/// A loop rate that is not the control rate divided by a whole number is
-/// refused, naming the field.
+/// A loop rate that is not the control rate divided by a whole number, a
+/// period past the controllers' MAX_DT (1 s), or a position step that
+/// falls between attitude steps is refused, naming the field.
 #[test]
 fn loop_rates_must_divide_the_control_rate() {
-    for (key, value) in [
-        ("position_rate", "300.0"),
-        ("attitude_rate", "2000.0"),
-        ("attitude_rate", "0.0"),
+    let paper = include_str!("../../../scenarios/paper.toml");
+    for (control, keys, field) in [
+        ("1000.0", "position_rate = 300.0", "position_rate"),
+        ("1000.0", "attitude_rate = 2000.0", "attitude_rate"),
+        ("1000.0", "attitude_rate = 0.0", "attitude_rate"),
+        ("100.0", "position_rate = 0.5", "position_rate"),
+        (
+            "1000.0",
+            "position_rate = 200.0\nattitude_rate = 500.0",
+            "position_rate",
+        ),
     ] {
-        let text = include_str!("../../../scenarios/paper.toml").replace(
+        let text = paper.replace(
             "control_rate = 1000.0",
-            &format!("control_rate = 1000.0\n{key} = {value}"),
+            &format!("control_rate = {control}\n{keys}"),
         );
         let err = Scenario::from_toml(&text).unwrap_err().to_string();
-        assert!(err.starts_with(&format!("field `{key}` = ")), "{err}");
+        assert!(
+            err.starts_with(&format!("field `{field}` = ")),
+            "{keys}: {err}"
+        );
     }
+    let ok = paper.replace(
+        "control_rate = 1000.0",
+        "control_rate = 1000.0\nposition_rate = 250.0\nattitude_rate = 500.0",
+    );
+    let s = Scenario::from_toml(&ok).unwrap();
+    assert_eq!((s.position_every, s.attitude_every), (4, 2));
 }

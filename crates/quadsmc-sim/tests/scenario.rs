@@ -100,6 +100,10 @@ fn malformed_scenarios_name_the_field_and_the_value() {
             "field `limits.tilt_max_deg` = 95: must be < 90",
         ),
         (
+            edited("", "[limits]\ntilt_max_deg = 120.0"),
+            "field `limits.tilt_max_deg` = 120: must be < 90",
+        ),
+        (
             edited("", "[controller.pc]\nc_att = [15.0, -1.0, 10.0]"),
             "field `controller.pc.c_att[1]` = -1: must be > 0",
         ),

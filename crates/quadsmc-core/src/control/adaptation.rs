@@ -77,7 +77,7 @@ impl<T: Real> Default for AdaptationOptions<T> {
 impl<T: Real> AdaptationOptions<T> {
     /// Checks that σ is finite and > 0 when given and that δ is finite and
     /// ≥ 0.
-    pub fn validate(&self) -> Result<(), ConfigError> {
+    pub fn validate(&self) -> Result<(), ConfigError<T>> {
         let check = Check(Section::Adaptation);
         if let Leakage::Sigma(sigma) = self.leakage {
             check.positive("leakage", sigma)?;
@@ -113,19 +113,17 @@ pub(crate) enum Prepared<T: Real> {
 }
 
 impl<T: Real> Prepared<T> {
-    /// The options for a step of `dt`.
+    /// The options (validated: σ > 0) for a step of `dt`.
     #[inline(always)]
     pub(crate) fn new(options: &AdaptationOptions<T>, dt: T) -> Self {
         let dead_zone = options.dead_zone;
         match options.leakage {
-            Leakage::Sigma(sigma) if sigma.is_finite() && sigma > T::zero() => {
-                Self::Leaky(AdaptStep {
-                    dt,
-                    decay: (-sigma * dt).el_exp(),
-                    dead_zone,
-                })
-            }
-            _ => Self::Plain(AdaptStep::plain(dead_zone, dt)),
+            Leakage::Sigma(sigma) => Self::Leaky(AdaptStep {
+                dt,
+                decay: (-sigma * dt).el_exp(),
+                dead_zone,
+            }),
+            Leakage::None => Self::Plain(AdaptStep::plain(dead_zone, dt)),
         }
     }
 }

@@ -13,8 +13,8 @@ use crate::control::adaptation::{AdaptStep, AdaptationOptions};
 use crate::control::attitude_command::Limits;
 use crate::control::cascade::{AttitudeLaw, Cascade, CascadeOptions, Demand, Laws, PositionLaw};
 use crate::control::controller::Estimates;
-use crate::control::errors::AxisError;
 use crate::control::nominal::{channel, position_drag, sign, AttitudeModel, Design};
+use crate::control::tracking::AxisError;
 use crate::params::Params;
 use crate::real::{lit, Real};
 use crate::select;
@@ -65,7 +65,7 @@ impl<T: Real> AsmcGains<T> {
 
     /// Checks that c, λ and the filter frequency are finite and > 0 and
     /// that the rates and ceilings are finite and ≥ 0.
-    pub fn validate(&self) -> Result<(), ConfigError> {
+    pub fn validate(&self) -> Result<(), ConfigError<T>> {
         let check = Check(Section::Gains);
         check.positive_each("c_att", self.c_att.as_slice())?;
         check.positive_each("c_pos", self.c_pos.as_slice())?;
@@ -274,7 +274,7 @@ impl<T: Real> Cascade<T, AsmcLaws<T>> {
         gains: AsmcGains<T>,
         adaptation: AdaptationOptions<T>,
         limits: Limits<T>,
-    ) -> Result<Self, ConfigError> {
+    ) -> Result<Self, ConfigError<T>> {
         gains.validate()?;
         let g = &gains;
         let switch = |gamma, k_max| SwitchGain {
@@ -317,7 +317,7 @@ impl<T: Real> Cascade<T, AsmcLaws<T>> {
 
     /// ASMC with the default gains, no adaptation options and the default
     /// limits.
-    pub fn paper(params: &Params<T>) -> Result<Self, ConfigError> {
+    pub fn paper(params: &Params<T>) -> Result<Self, ConfigError<T>> {
         Self::new(
             params,
             AsmcGains::paper(),

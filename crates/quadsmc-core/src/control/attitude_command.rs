@@ -46,7 +46,7 @@ impl<T: Real> Limits<T> {
 
     /// Checks that 0 < tilt_max < π/2, thrust_min ≥ 0, thrust_max >
     /// thrust_min and every torque_max > 0 (all finite).
-    pub fn validate(&self) -> Result<(), ConfigError> {
+    pub fn validate(&self) -> Result<(), ConfigError<T>> {
         let check = Check(Section::Limits);
         check.positive("tilt_max", self.tilt_max)?;
         check.below("tilt_max", self.tilt_max, core::f64::consts::FRAC_PI_2)?;
@@ -151,11 +151,6 @@ impl<T: Real> PreparedLimits<T> {
     }
 }
 
-/// [`PreparedLimits::robust`] for limits used once.
-pub fn robust<T: Real>(force: &Vector3<T>, yaw_d: T, limits: &Limits<T>) -> AttitudeCommand<T> {
-    PreparedLimits::new(*limits).robust(force, yaw_d)
-}
-
 /// The paper's formulas verbatim, without limits:
 ///
 /// ```text
@@ -188,6 +183,10 @@ mod tests {
 
     fn limits() -> Limits<f64> {
         Limits::for_params(&Params::paper())
+    }
+
+    fn robust(force: &Vector3<f64>, yaw_d: f64, limits: &Limits<f64>) -> AttitudeCommand<f64> {
+        PreparedLimits::new(*limits).robust(force, yaw_d)
     }
 
     /// The model's forces for the command: uₓ, u_y from [`lateral_forces`]

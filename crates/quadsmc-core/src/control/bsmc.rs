@@ -9,8 +9,8 @@ use nalgebra::Vector3;
 
 use crate::config::{Check, ConfigError, Section};
 use crate::control::attitude_command::Limits;
+use crate::control::backstepping::{backstepping_axes, BacksteppingAttitude, BacksteppingPosition};
 use crate::control::cascade::{Cascade, CascadeOptions, Laws};
-use crate::control::nominal::{backstepping_axes, BacksteppingAttitude, BacksteppingPosition};
 use crate::control::sbc::SbcGains;
 use crate::params::Params;
 use crate::real::{lit, Real};
@@ -53,7 +53,7 @@ impl<T: Real> BsmcGains<T> {
     }
 
     /// Checks SBC's gains and that every k_s is finite and ≥ 0.
-    pub fn validate(&self) -> Result<(), ConfigError> {
+    pub fn validate(&self) -> Result<(), ConfigError<T>> {
         self.backstepping.validate()?;
         let check = Check(Section::Gains);
         check.non_negative_each("k_s_att", self.k_s_att.as_slice())?;
@@ -110,7 +110,7 @@ impl<T: Real> Cascade<T, BsmcLaws<T>> {
         params: &Params<T>,
         gains: BsmcGains<T>,
         limits: Limits<T>,
-    ) -> Result<Self, ConfigError> {
+    ) -> Result<Self, ConfigError<T>> {
         gains.validate()?;
         let b = &gains.backstepping;
         let (pos, att) = backstepping_axes(
@@ -123,7 +123,7 @@ impl<T: Real> Cascade<T, BsmcLaws<T>> {
     }
 
     /// BSMC with [`BsmcGains::paper`] and the default limits.
-    pub fn paper(params: &Params<T>) -> Result<Self, ConfigError> {
+    pub fn paper(params: &Params<T>) -> Result<Self, ConfigError<T>> {
         Self::new(params, BsmcGains::paper(), Limits::for_params(params))
     }
 

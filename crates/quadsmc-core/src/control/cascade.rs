@@ -68,9 +68,9 @@ use crate::control::command_filter::CommandFilter;
 use crate::control::controller::{
     in_range, usable, AttitudeSetpoint, ControlOutput, Controller, Estimates, LimitFlags,
 };
-use crate::control::errors::{attitude_errors, attitude_regressors, position_errors, AxisError};
 use crate::control::measurement::Measurement;
 use crate::control::mixer::{residual, Mixer};
+use crate::control::tracking::{attitude_errors, attitude_regressors, position_errors, AxisError};
 use crate::params::Params;
 use crate::real::Real;
 use crate::select;
@@ -163,7 +163,8 @@ pub trait Laws<T: Real>: Copy {
     }
 }
 
-/// Which attitude command the position loop uses.
+/// Which attitude command the position loop uses, and whether the limits
+/// act.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum CommandMode {
@@ -174,6 +175,24 @@ pub enum CommandMode {
     /// The paper's formulas verbatim, with no limit at all
     /// ([`attitude_command::as_printed`]).
     AsPrinted,
+}
+
+impl CommandMode {
+    /// Both modes, by [`CommandMode::name`].
+    pub const ALL: [Self; 2] = [Self::Robust, Self::AsPrinted];
+
+    /// The name scenario files and Python use: `robust` or `as-printed`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Robust => "robust",
+            Self::AsPrinted => "as-printed",
+        }
+    }
+
+    /// The mode of a [`CommandMode::name`].
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|m| m.name() == name)
+    }
 }
 
 /// What the cascade itself is built from, beside the vehicle and the laws.
@@ -232,7 +251,7 @@ impl<T: Real, L: Laws<T>> Cascade<T, L> {
         laws: L,
         pos: [L::Position; 3],
         att: [L::Attitude; 3],
-    ) -> Result<Self, ConfigError> {
+    ) -> Result<Self, ConfigError<T>> {
         params.validate()?;
         options.limits.validate()?;
         options.adaptation.validate()?;
@@ -373,6 +392,13 @@ impl<T: Real, L: Laws<T>> Cascade<T, L> {
     }
 }
 
+/// Whether the attitude and its rates are in range (what the attitude loop
+/// reads of a measurement).
+#[inline(always)]
+fn attitude_measured<T: Real>(m: &Measurement<T>) -> bool {
+    usable(&[&m.att, &m.euler_rates], &[], T::one())
+}
+
 /// One attitude axis: the law's input, held at ±`limit` in the robust
 /// mode, then the law's adaptation (told whether it was held); returns
 /// (u, s, saturated).
@@ -423,11 +449,8 @@ impl<T: Real, L: Laws<T>> Controller<T> for Cascade<T, L> {
         dt: T,
     ) -> ControlOutput<T> {
         // What the attitude loop reads (s_pos only passes through).
-        let ok = usable(
-            &[&m.att, &m.euler_rates, &sp.attitude],
-            &[sp.thrust, sp.yaw_rate, sp.yaw_acc],
-            dt,
-        );
+        let ok = attitude_measured(m)
+            && usable(&[&sp.attitude], &[sp.thrust, sp.yaw_rate, sp.yaw_acc], dt);
         if !ok {
             return ControlOutput::safe(self.weight());
         }
@@ -438,6 +461,9 @@ impl<T: Real, L: Laws<T>> Controller<T> for Cascade<T, L> {
     }
 
     fn step(&mut self, m: &Measurement<T>, reference: &Reference<T>, dt: T) -> ControlOutput<T> {
+        // The union of the two loops' checks, written out as one
+        // branch-free pass: built from the two (a short-circuit between
+        // them) it cost the firmware 67 instructions a PC step.
         let ok = usable(
             &[
                 &m.pos,

@@ -24,8 +24,11 @@ pub struct LimitFlags {
     pub adaptation_frozen: bool,
     /// The measurement, reference, setpoint or dt was not usable (NaN,
     /// infinite, a component beyond [`MAX_INPUT_MAGNITUDE`], dt ≤ 0 or
-    /// dt > [`MAX_DT`]): the output is the documented safe one and the
-    /// controller's state did not change.
+    /// dt > [`MAX_DT`]): the step gave its documented safe output and the
+    /// state of the loop that refused did not change. In two-rate use an
+    /// attitude output carries the flag of its setpoint too: it then flew
+    /// the position loop's safe setpoint (hover thrust, level, yaw held),
+    /// and the attitude loop itself advanced.
     pub invalid_input: bool,
 }
 
@@ -159,6 +162,32 @@ impl<T: Real> Estimates<T> {
 /// No step panics: unusable input gives the documented safe output, sets
 /// [`LimitFlags::invalid_input`] and leaves the controller's state
 /// unchanged.
+///
+/// Two loops at two rates, as a flight stack runs them (position at
+/// 100 Hz, attitude at 500 Hz, the Crazyflie's split), with the setpoint
+/// held between position steps:
+///
+/// ```
+/// use nalgebra::Vector3;
+/// use quadsmc_core::{Controller, Hover, Measurement, Params, Sbc, State, Trajectory};
+///
+/// let params = Params::<f32>::paper();
+/// let mut sbc = Sbc::paper(&params).expect("the paper's parameters are valid");
+/// let hover = Hover { pos: Vector3::new(0.0, 0.0, 1.0), yaw: 0.0 }.reference(0.0);
+/// let m = Measurement::from_state(&State::zero());
+/// let mut setpoint = sbc.position_step(&m, &hover, 0.01);
+/// for tick in 0..10 {
+///     if tick % 5 == 0 {
+///         setpoint = sbc.position_step(&m, &hover, 0.01); // 100 Hz
+///     }
+///     let out = sbc.attitude_step(&m, &setpoint, 0.002); // 500 Hz
+///     assert!(out.inputs.x > params.weight() && !out.limits.invalid_input);
+/// }
+/// // A NaN in the measurement: the documented safe output, state kept.
+/// let mut bad = m;
+/// bad.pos.x = f32::NAN;
+/// assert!(sbc.step(&bad, &hover, 0.002).limits.invalid_input);
+/// ```
 pub trait Controller<T: Real> {
     /// One position step of period `dt` (s): the thrust and attitude that
     /// track `reference` from measurement `m`. Unusable input gives

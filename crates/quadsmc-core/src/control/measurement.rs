@@ -79,9 +79,10 @@ impl<T: Real> From<&State<T>> for Measurement<T> {
 /// ψ̇ =     (sinφ·q     + cosφ·r)/cosθ
 /// ```
 ///
-/// W is singular at θ = ±90°: there the rates grow without bound, and a
-/// controller given them returns its safe output (their magnitude passes
-/// [`crate::control::controller::MAX_INPUT_MAGNITUDE`]).
+/// W is singular at θ = ±90°, where the Euler angles themselves are: near
+/// it φ̇ and ψ̇ grow as 1/cosθ, and once they pass
+/// [`crate::control::controller::MAX_INPUT_MAGNITUDE`] a controller given
+/// them returns its safe output.
 pub fn euler_rates<T: Real>(att: &Vector3<T>, body_rates: &Vector3<T>) -> Vector3<T> {
     let (s_phi, c_phi) = math::sin_cos(att.x);
     let (s_theta, c_theta) = math::sin_cos(att.y);

@@ -17,6 +17,20 @@ use crate::select;
 /// u3 = b(w1 − w3)            (enters the model as (l/Iy)·u3)
 /// u4 = d(−w1 + w2 − w3 + w4)
 /// ```
+///
+/// From inputs to rotor speeds and back:
+///
+/// ```
+/// use nalgebra::Vector4;
+/// use quadsmc_core::{Mixer, Params};
+///
+/// let params = Params::<f64>::paper();
+/// let mixer = Mixer::new(&params);
+/// let hover = Vector4::new(params.weight(), 0.0, 0.0, 0.0);
+/// let rotors = mixer.rotor_speeds(&hover);
+/// assert!(!rotors.clipped && rotors.speeds.iter().all(|w| (w - rotors.speeds.x).abs() < 1e-9));
+/// assert!((mixer.inputs(&rotors.speeds) - hover).norm() < 1e-9);
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Mixer<T: Real> {

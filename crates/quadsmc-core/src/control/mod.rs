@@ -8,13 +8,14 @@
 pub mod adaptation;
 pub mod asmc;
 pub mod attitude_command;
+pub mod backstepping;
 pub mod bsmc;
 pub mod cascade;
 pub mod command_filter;
 pub mod controller;
-pub mod errors;
 pub mod measurement;
 pub mod mixer;
 pub mod nominal;
 pub mod pc;
 pub mod sbc;
+pub mod tracking;

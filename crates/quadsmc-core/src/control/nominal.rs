@@ -1,12 +1,11 @@
-//! The nominal-model laws the three baselines share: the surface and
-//! desired acceleration of backstepping or sliding mode on one channel, the
-//! exact switch sign(σ), and the attitude model the laws invert.
+//! The nominal model the three baselines invert, and the channel law they
+//! share: the surface and desired acceleration of backstepping or sliding
+//! mode on one channel, the exact switch sign(σ), the attitude model and
+//! the position drag.
 
 use nalgebra::Vector3;
 
-use crate::control::adaptation::AdaptStep;
-use crate::control::cascade::{AttitudeLaw, Demand, PositionLaw};
-use crate::control::errors::AxisError;
+use crate::control::tracking::AxisError;
 use crate::params::Params;
 use crate::real::Real;
 
@@ -94,98 +93,4 @@ impl<T: Real> AttitudeModel<T> {
 pub fn position_drag<T: Real>(params: &Params<T>) -> [T; 3] {
     let c = params.coeffs();
     [c.a9, c.a10, c.a11]
-}
-
-/// A backstepping position axis (SBC, and BSMC with its switch):
-///
-/// ```text
-/// z1 = e,  z2 = ė + k1·z1
-/// v  = q̈d − k1·ė − z1 − k2·z2 + a·q̇ − k_s·sign(z2)
-/// ```
-///
-/// (a the axis' drag per unit mass, k_s = 0 for SBC), so that on the
-/// nominal model ż2 = −z1 − k2·z2 − k_s·sign(z2).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct BacksteppingPosition<T: Real> {
-    /// k1 (1/s).
-    pub k1: T,
-    /// k2 (1/s).
-    pub k2: T,
-    /// k_s (m/s²), 0 without a switch.
-    pub k_s: T,
-    /// a9, a10 or a11 of the controller's model (1/s).
-    pub drag: T,
-}
-
-impl<T: Real> PositionLaw<T> for BacksteppingPosition<T> {
-    #[inline(always)]
-    fn demand<const LEAKY: bool>(
-        &mut self,
-        e: &AxisError<T>,
-        _step: &AdaptStep<T, LEAKY>,
-    ) -> Demand<T> {
-        let (v, s) = channel(e, self.k1, self.k2, Design::Backstepping);
-        Demand {
-            v: v + self.drag * e.rate - self.k_s * sign(s),
-            s,
-        }
-    }
-}
-
-/// A backstepping attitude axis (SBC, and BSMC with its switch):
-///
-/// ```text
-/// u = (q̈d − k1·ė − z1 − k2·z2 − w·r)/b − k_s·sign(z2)
-/// ```
-///
-/// which cancels the nominal coupling, gyroscopic and drag terms w·r
-/// ([`AttitudeModel::inverse`]).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct BacksteppingAttitude<T: Real> {
-    /// k1 (1/s).
-    pub k1: T,
-    /// k2 (1/s).
-    pub k2: T,
-    /// k_s (N, N, N·m), 0 without a switch.
-    pub k_s: T,
-    /// The axis' nominal model.
-    pub model: AttitudeModel<T>,
-}
-
-impl<T: Real> AttitudeLaw<T> for BacksteppingAttitude<T> {
-    #[inline(always)]
-    fn input(&self, e: &AxisError<T>, r: &Vector3<T>) -> Demand<T> {
-        let (v, s) = channel(e, self.k1, self.k2, Design::Backstepping);
-        Demand {
-            v: self.model.inverse(v, r) - self.k_s * sign(s),
-            s,
-        }
-    }
-}
-
-/// The backstepping axes of a vehicle for per-loop gains k1, k2 and
-/// switching gains k_s (position [x, y, z], attitude [φ, θ, ψ]).
-pub fn backstepping_axes<T: Real>(
-    params: &Params<T>,
-    pos: [Vector3<T>; 3],
-    att: [Vector3<T>; 3],
-) -> ([BacksteppingPosition<T>; 3], [BacksteppingAttitude<T>; 3]) {
-    let [k1p, k2p, ksp] = pos;
-    let [k1a, k2a, ksa] = att;
-    let [dx, dy, dz] = position_drag(params);
-    let [m_phi, m_theta, m_psi] = AttitudeModel::of(params);
-    let p = |k1, k2, k_s, drag| BacksteppingPosition { k1, k2, k_s, drag };
-    let a = |k1, k2, k_s, model| BacksteppingAttitude { k1, k2, k_s, model };
-    (
-        [
-            p(k1p.x, k2p.x, ksp.x, dx),
-            p(k1p.y, k2p.y, ksp.y, dy),
-            p(k1p.z, k2p.z, ksp.z, dz),
-        ],
-        [
-            a(k1a.x, k2a.x, ksa.x, m_phi),
-            a(k1a.y, k2a.y, ksa.y, m_theta),
-            a(k1a.z, k2a.z, ksa.z, m_psi),
-        ],
-    )
 }

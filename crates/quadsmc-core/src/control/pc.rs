@@ -20,22 +20,17 @@ use crate::control::cascade::{
     AttitudeLaw, Cascade, CascadeOptions, CommandMode, Demand, Laws, PositionLaw,
 };
 use crate::control::controller::{Estimates, MAX_ESTIMATES};
-use crate::control::errors::AxisError;
+use crate::control::tracking::AxisError;
 use crate::params::Params;
 use crate::real::{lit, Real};
 use crate::select;
 
-/// Which version of the laws runs.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-pub enum PcMode {
-    /// Exact attitude inverse, limits, projection, adaptation paused under
-    /// saturation.
-    #[default]
-    Robust,
-    /// The paper's formulas as printed, no limits and no bounds.
-    AsPrinted,
-}
+/// Which version of the laws runs: [`CommandMode::Robust`] (exact attitude
+/// inverse, limits, projection, adaptation paused under saturation) or
+/// [`CommandMode::AsPrinted`] (the paper's formulas as printed, no limits
+/// and no bounds). The cascade's command mode, named for PC, which is the
+/// one controller that offers both.
+pub type PcMode = CommandMode;
 
 /// Gains of PC. Table 3 gives c, γ, β and η; λ and the filter bandwidth
 /// are ours (see each field).
@@ -84,7 +79,7 @@ impl<T: Real> PcGains<T> {
 
 impl<T: Real> PcGains<T> {
     /// Checks that every gain is finite and > 0.
-    pub fn validate(&self) -> Result<(), ConfigError> {
+    pub fn validate(&self) -> Result<(), ConfigError<T>> {
         let check = Check(Section::Gains);
         check.positive_each("c_att", self.c_att.as_slice())?;
         check.positive_each("c_pos", self.c_pos.as_slice())?;
@@ -144,7 +139,7 @@ impl<T: Real> Default for PcBounds<T> {
 impl<T: Real> PcBounds<T> {
     /// Checks that every bound is finite and ≥ 0, and 0 < `d4_ratio[0]` <
     /// `d4_ratio[1]`.
-    pub fn validate(&self) -> Result<(), ConfigError> {
+    pub fn validate(&self) -> Result<(), ConfigError<T>> {
         let check = Check(Section::Bounds);
         check.non_negative("param_rel", self.param_rel)?;
         check.positive_each("d4_ratio", self.d4_ratio.as_slice())?;
@@ -480,7 +475,7 @@ impl<T: Real> Cascade<T, PcLaws<T>> {
         adaptation: AdaptationOptions<T>,
         limits: Limits<T>,
         mode: PcMode,
-    ) -> Result<Self, ConfigError> {
+    ) -> Result<Self, ConfigError<T>> {
         params.validate()?;
         gains.validate()?;
         bounds.validate()?;
@@ -546,11 +541,7 @@ impl<T: Real> Cascade<T, PcLaws<T>> {
         ];
         let options = CascadeOptions {
             adaptation,
-            command: if robust {
-                CommandMode::Robust
-            } else {
-                CommandMode::AsPrinted
-            },
+            command: mode,
             ..CascadeOptions::new(limits, gains.filter_omega)
         };
         let laws = PcLaws {
@@ -563,7 +554,7 @@ impl<T: Real> Cascade<T, PcLaws<T>> {
 
     /// PC with the paper's gains, default bounds and limits, no adaptation
     /// options, in `mode`.
-    pub fn paper(params: &Params<T>, mode: PcMode) -> Result<Self, ConfigError> {
+    pub fn paper(params: &Params<T>, mode: PcMode) -> Result<Self, ConfigError<T>> {
         Self::new(
             params,
             PcGains::paper(),

@@ -10,8 +10,8 @@ use nalgebra::Vector3;
 
 use crate::config::{Check, ConfigError, Section};
 use crate::control::attitude_command::Limits;
+use crate::control::backstepping::{backstepping_axes, BacksteppingAttitude, BacksteppingPosition};
 use crate::control::cascade::{Cascade, CascadeOptions, Laws};
-use crate::control::nominal::{backstepping_axes, BacksteppingAttitude, BacksteppingPosition};
 use crate::params::Params;
 use crate::real::{lit, Real};
 
@@ -48,7 +48,7 @@ impl<T: Real> SbcGains<T> {
     }
 
     /// Checks that every gain is finite and > 0.
-    pub fn validate(&self) -> Result<(), ConfigError> {
+    pub fn validate(&self) -> Result<(), ConfigError<T>> {
         let check = Check(Section::Gains);
         check.positive_each("k1_att", self.k1_att.as_slice())?;
         check.positive_each("k2_att", self.k2_att.as_slice())?;
@@ -110,7 +110,7 @@ impl<T: Real> Cascade<T, SbcLaws<T>> {
         params: &Params<T>,
         gains: SbcGains<T>,
         limits: Limits<T>,
-    ) -> Result<Self, ConfigError> {
+    ) -> Result<Self, ConfigError<T>> {
         gains.validate()?;
         let zero = Vector3::zeros();
         let (pos, att) = backstepping_axes(
@@ -123,7 +123,7 @@ impl<T: Real> Cascade<T, SbcLaws<T>> {
     }
 
     /// SBC with the default gains and limits.
-    pub fn paper(params: &Params<T>) -> Result<Self, ConfigError> {
+    pub fn paper(params: &Params<T>) -> Result<Self, ConfigError<T>> {
         Self::new(params, SbcGains::paper(), Limits::for_params(params))
     }
 

@@ -96,7 +96,7 @@ enum Command {
     /// and print status, settling time, RMS error, disturbance rejection and
     /// chattering per controller and scenario.
     Robustness {
-        /// Print a markdown table (as pasted in the README).
+        /// Print a markdown table (as pasted in docs/robustness.md).
         #[arg(long)]
         markdown: bool,
     },

@@ -93,13 +93,19 @@ pub(crate) fn attitude_errors<T: Real>(
 }
 
 /// An angle wrapped to (−π, π]: x − 2π·⌈(x − π)/2π⌉, and x itself, to the
-/// bit, when it is already inside.
+/// bit, when it is already inside. The rounding of the product can leave
+/// the result an ulp past π; one more turn brings it inside.
 #[inline]
 pub fn wrap_angle<T: Real>(x: T) -> T {
     let pi = T::pi();
     if x > pi || x <= -pi {
         let two_pi: T = lit(core::f64::consts::TAU);
-        x - two_pi * ((x - pi) / two_pi).ceil()
+        let wrapped = x - two_pi * ((x - pi) / two_pi).ceil();
+        if wrapped > pi {
+            wrapped - two_pi
+        } else {
+            wrapped
+        }
     } else {
         x
     }
@@ -134,7 +140,7 @@ mod tests {
         }
         assert_eq!(wrap_angle(-PI), PI);
         let deg = PI / 180.0;
-        // +179° against −179°: the error is −2°, not +358°.
+        // Vehicle at −179°, reference at +179°: ψ − ψd = −358°, wrapped +2°.
         let e = wrap_angle(-179.0 * deg - 179.0 * deg);
         assert!((e - 2.0 * deg).abs() < 1e-12, "{e}");
         assert!((wrap_angle(7.0 * PI) - PI).abs() < 1e-12);
