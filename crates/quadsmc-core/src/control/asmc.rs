@@ -13,7 +13,9 @@ use crate::control::adaptation::{AdaptStep, AdaptationOptions};
 use crate::control::attitude_command::Limits;
 use crate::control::cascade::{AttitudeLaw, Cascade, CascadeOptions, Demand, Laws, PositionLaw};
 use crate::control::controller::Estimates;
-use crate::control::nominal::{channel, position_drag, sign, AttitudeModel, Design};
+use crate::control::nominal::{
+    position_drag, switched_demand, switched_input, AttitudeModel, Design,
+};
 use crate::control::tracking::AxisError;
 use crate::params::Params;
 use crate::real::{lit, Real};
@@ -152,11 +154,15 @@ impl<T: Real> PositionLaw<T> for AsmcPosition<T> {
         e: &AxisError<T>,
         _step: &AdaptStep<T, LEAKY>,
     ) -> Demand<T> {
-        let (v, s) = channel(e, self.lambda, self.c, Design::SlidingMode);
-        Demand {
-            v: v + self.drag * e.rate - self.switch.k_hat * sign(s),
-            s,
-        }
+        let k_hat = self.switch.k_hat;
+        switched_demand(
+            e,
+            self.lambda,
+            self.c,
+            self.drag,
+            k_hat,
+            Design::SlidingMode,
+        )
     }
 
     #[inline(always)]
@@ -196,11 +202,8 @@ pub struct AsmcAttitude<T: Real> {
 impl<T: Real> AttitudeLaw<T> for AsmcAttitude<T> {
     #[inline(always)]
     fn input(&self, e: &AxisError<T>, r: &Vector3<T>) -> Demand<T> {
-        let (v, s) = channel(e, self.lambda, self.c, Design::SlidingMode);
-        Demand {
-            v: self.model.inverse(v, r) - self.switch.k_hat * sign(s),
-            s,
-        }
+        let (k_hat, model) = (self.switch.k_hat, &self.model);
+        switched_input(e, r, self.lambda, self.c, model, k_hat, Design::SlidingMode)
     }
 
     #[inline(always)]

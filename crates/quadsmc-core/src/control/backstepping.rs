@@ -5,7 +5,9 @@ use nalgebra::Vector3;
 
 use crate::control::adaptation::AdaptStep;
 use crate::control::cascade::{AttitudeLaw, Demand, PositionLaw};
-use crate::control::nominal::{channel, position_drag, sign, AttitudeModel, Design};
+use crate::control::nominal::{
+    position_drag, switched_demand, switched_input, AttitudeModel, Design,
+};
 use crate::control::tracking::AxisError;
 use crate::params::Params;
 use crate::real::Real;
@@ -38,11 +40,8 @@ impl<T: Real> PositionLaw<T> for BacksteppingPosition<T> {
         e: &AxisError<T>,
         _step: &AdaptStep<T, LEAKY>,
     ) -> Demand<T> {
-        let (v, s) = channel(e, self.k1, self.k2, Design::Backstepping);
-        Demand {
-            v: v + self.drag * e.rate - self.k_s * sign(s),
-            s,
-        }
+        let (k1, k2) = (self.k1, self.k2);
+        switched_demand(e, k1, k2, self.drag, self.k_s, Design::Backstepping)
     }
 }
 
@@ -69,11 +68,8 @@ pub struct BacksteppingAttitude<T: Real> {
 impl<T: Real> AttitudeLaw<T> for BacksteppingAttitude<T> {
     #[inline(always)]
     fn input(&self, e: &AxisError<T>, r: &Vector3<T>) -> Demand<T> {
-        let (v, s) = channel(e, self.k1, self.k2, Design::Backstepping);
-        Demand {
-            v: self.model.inverse(v, r) - self.k_s * sign(s),
-            s,
-        }
+        let (k1, k2, model) = (self.k1, self.k2, &self.model);
+        switched_input(e, r, k1, k2, model, self.k_s, Design::Backstepping)
     }
 }
 

@@ -5,6 +5,7 @@
 
 use nalgebra::Vector3;
 
+use crate::control::cascade::Demand;
 use crate::control::tracking::AxisError;
 use crate::params::Params;
 use crate::real::Real;
@@ -51,6 +52,54 @@ pub fn channel<T: Real>(x: &AxisError<T>, k1: T, k2: T, design: Design) -> (T, T
         Design::SlidingMode => v,
     };
     (v, sigma)
+}
+
+/// A baseline's position channel with a switch:
+///
+/// ```text
+/// v = q̈d − k1·ė − κ·e − k2·σ + a·q̇ − k_sw·sign(σ)
+/// ```
+///
+/// ([`channel`]'s v, a the axis' drag per unit mass), the demanded
+/// acceleration without g.
+#[inline(always)]
+pub fn switched_demand<T: Real>(
+    e: &AxisError<T>,
+    k1: T,
+    k2: T,
+    drag: T,
+    k_sw: T,
+    design: Design,
+) -> Demand<T> {
+    let (v, s) = channel(e, k1, k2, design);
+    Demand {
+        v: v + drag * e.rate - k_sw * sign(s),
+        s,
+    }
+}
+
+/// A baseline's attitude channel with a switch:
+///
+/// ```text
+/// u = (q̈d − k1·ė − κ·e − k2·σ − w·r)/b − k_sw·sign(σ)
+/// ```
+///
+/// ([`channel`]'s v through [`AttitudeModel::inverse`]).
+#[inline(always)]
+pub fn switched_input<T: Real>(
+    e: &AxisError<T>,
+    r: &Vector3<T>,
+    k1: T,
+    k2: T,
+    model: &AttitudeModel<T>,
+    k_sw: T,
+    design: Design,
+) -> Demand<T> {
+    let (v, s) = channel(e, k1, k2, design);
+    Demand {
+        v: model.inverse(v, r) - k_sw * sign(s),
+        s,
+    }
 }
 
 /// An attitude axis' nominal model, q̈ = w·r + b·u (r its regressors):
