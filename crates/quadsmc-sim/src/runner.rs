@@ -282,8 +282,8 @@ struct Loops {
 }
 
 impl Loops {
-    fn new(scenario: &Scenario) -> Self {
-        let dt = 1.0 / scenario.control_rate;
+    /// The schedule of `scenario` for a control period `dt`.
+    fn new(scenario: &Scenario, dt: f64) -> Self {
         let weight = scenario.params.weight();
         Self {
             position_every: scenario.position_every,
@@ -337,7 +337,7 @@ pub fn fly<C: Controller<f64>>(
     };
     let dt = 1.0 / scenario.control_rate;
     let steps = (scenario.duration * scenario.control_rate).round() as usize;
-    let mut loops = Loops::new(scenario);
+    let mut loops = Loops::new(scenario, dt);
     let names = controller.estimate_names();
     // The logged steps are counted rather than found by k % log_every: a
     // 64-bit division per step (and a panic for a log_every of 0).

@@ -65,12 +65,6 @@ impl<T: Real> Measurement<T> {
     }
 }
 
-impl<T: Real> From<&State<T>> for Measurement<T> {
-    fn from(state: &State<T>) -> Self {
-        Self::from_state(state)
-    }
-}
-
 /// Body rates ω = [p, q, r] to Euler-angle rates, Θ̇ = W(φ, θ)·ω:
 ///
 /// ```text

@@ -344,7 +344,9 @@ impl<T: Real> PositionLaw<T> for PcPosition<T> {
         saturated: bool,
         step: &AdaptStep<T, LEAKY>,
     ) {
-        if (self.robust && saturated) || !step.active(s) {
+        // `saturated` is only ever set in the robust mode (the as-printed
+        // command has no limits).
+        if saturated || !step.active(s) {
             return;
         }
         let (ch, init) = (&mut self.estimate, &self.initial);
