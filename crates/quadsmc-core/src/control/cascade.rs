@@ -235,8 +235,13 @@ pub struct Cascade<T: Real, L: Laws<T>> {
     robust: bool,
     roll_filter: CommandFilter<T>,
     pitch_filter: CommandFilter<T>,
-    /// Ω of the last command, from the controller's own mixer model (a
-    /// flight controller knows the rotor speeds it commands).
+    /// Ω of the last command, from the rotor speeds the controller's own
+    /// mixer model commands for it, each inside [Ω_min, Ω_max] (a flight
+    /// controller knows the speeds it sends, and sends none its motors
+    /// cannot run). Unlimited speeds, √max(wᵢ, 0), made Ω a small
+    /// difference of speeds up to 10⁴ rad/s with an infinite slope at
+    /// wᵢ = 0, and the motor-fault flight depend on rounding
+    /// (docs/reproduction.md).
     omega_r: T,
 }
 
@@ -364,7 +369,7 @@ impl<T: Real, L: Laws<T>> Cascade<T, L> {
         let (u4, s_psi, sat_psi) = attitude_axis(a_psi, &e_psi, &r_psi, tm.z, robust, step);
 
         let inputs = Vector4::new(sp.thrust, u2, u3, u4);
-        self.omega_r = residual(&self.mixer.unlimited_speeds(&inputs));
+        self.omega_r = residual(&self.mixer.rotor_speeds(&inputs).speeds);
         let torque = [sat_phi, sat_theta, sat_psi];
         let mut limits = sp.limits;
         limits.torque = torque;

@@ -103,10 +103,15 @@ impl<T: Real> Default for PcGains<T> {
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct PcBounds<T: Real> {
-    /// d̂1..d̂3 of each axis stay within `nominal ± param_rel·(|nominal| + 0.01/b)`
-    /// (b the axis' input gain), param_rel ≥ 0: ±100 % of the model by
-    /// default, with a floor for coefficients whose nominal value is 0 or
-    /// tiny (a7, Jr/l).
+    /// d̂1..d̂3 of each axis stay within `nominal ± param_rel·(|nominal| + floor)`,
+    /// param_rel ≥ 0: ±100 % of the model by default. The floor gives room
+    /// to coefficients whose nominal value is 0 or tiny (a7, Jr/l) and is
+    /// sized by what the term can add to the input: 0.01/b (b the axis'
+    /// input gain) for d̂1 and d̂3, whose regressors are rates, and
+    /// 0.01/(b·Ω_max) for the gyroscopic d̂2, whose regressor θ̇·Ω carries a
+    /// rotor speed of up to Ω_max. A floor of 0.01/b on d̂2 let d̂2·θ̇·Ω
+    /// reach 8·10³ N on the paper's run, the run's largest input, and made
+    /// the flight depend on rounding (docs/reproduction.md).
     pub param_rel: T,
     /// d̂4 ≈ 1/b stays within [lo, hi]·(1/b_nominal) = [0.5, 2], 0 < lo < hi:
     /// it must keep its sign, or the input gain flips.
@@ -489,8 +494,11 @@ impl<T: Real> Cascade<T, PcLaws<T>> {
         };
         let box_of = |ch: &AttitudeChannel<T>| {
             let inv_b = ch.d_hat.w;
-            let floor = inv_b * lit(0.01);
-            let width = ch.d_hat.map(|d| bounds.param_rel * (d.abs() + floor));
+            let scale = Vector4::new(T::one(), params.omega_max, T::one(), T::one());
+            let floor = scale.map(|r| inv_b * lit(0.01) / r);
+            let width = ch
+                .d_hat
+                .zip_map(&floor, |d, f| bounds.param_rel * (d.abs() + f));
             let mut lo = ch.d_hat - width;
             let mut hi = ch.d_hat + width;
             lo.w = inv_b * bounds.d4_ratio.x;
