@@ -117,20 +117,19 @@ fn the_robustness_scenarios_are_built_in_and_fly() {
     }
 }
 
-/// PC with the paper's gains needs 150 Hz or more here: at 100 and 125 Hz
-/// (with the scenario's sensor noise) its roll reaches 1.4 rad and the run
-/// completes or diverges on a 1-ulp change of the arithmetic, so those
-/// rates are not asserted for PC. SBC flies at every rate.
+/// Both controllers fly at every rate. PC at 100 and 125 Hz (with the
+/// scenario's sensor noise) used to reach 1.4 rad of roll and complete or
+/// diverge on a 1-ulp change of the arithmetic; since d̂2's projection box
+/// and Ω were fixed (issue 15) it completes with max |φ| 0.66 and 0.64 rad,
+/// and the same RMS (0.0438, 0.0426 m) with the initial roll moved by
+/// 10⁻¹² or 10⁻⁹ rad.
 #[test]
 fn control_rates_from_100_hz_to_8_khz_work() {
-    for rate in [100.0, 150.0, 250.0, 1000.0, 8000.0] {
+    for rate in [100.0, 125.0, 150.0, 250.0, 1000.0, 8000.0] {
         let mut s = Scenario::load("paper-noisy").unwrap();
         s.control_rate = rate;
         s.duration = 8.0;
         for kind in [ControllerKind::Pc, ControllerKind::Sbc] {
-            if kind == ControllerKind::Pc && rate < 150.0 {
-                continue;
-            }
             let run = simulate(&s, kind).unwrap();
             assert_eq!(run.status, Status::Completed, "{kind} at {rate} Hz");
             assert_eq!(run.signals.t.len(), (8.0 * rate) as usize + 1);
