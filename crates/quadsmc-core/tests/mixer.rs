@@ -3,7 +3,7 @@
 
 use approx::assert_relative_eq;
 use nalgebra::Vector4;
-use quadsmc_core::control::mixer::residual;
+use quadsmc_core::control::mixer::{residual, InverseMixer};
 use quadsmc_core::{Actuator, Mixer, Params, Real};
 
 fn round_trip<T: Real>(tol: f64) {
@@ -74,4 +74,31 @@ fn unreachable_inputs_are_clipped_and_flagged() {
     assert!(!ideal.clipped);
     assert_eq!(ideal.inputs, yaw);
     assert_relative_eq!(ideal.omega_r, residual(&ideal.rotor_speeds));
+}
+
+/// The cascade's Ω comes from `InverseMixer::commanded_speeds`: the speeds
+/// of `Mixer::rotor_speeds`, within [Ω_min, Ω_max], bit for bit, for
+/// reachable inputs, inputs past either limit, and a non-zero Ω_min.
+#[test]
+fn commanded_speeds_are_the_held_rotor_speeds() {
+    let mut params = Params::<f64>::paper();
+    for omega_min in [0.0, 150.0] {
+        params.omega_min = omega_min;
+        let mixer = Mixer::new(&params);
+        let inverse = InverseMixer::new(&mixer);
+        for u in [
+            Vector4::new(params.weight(), 0.0, 0.0, 0.0),
+            Vector4::new(25.0, 2.0, -1.5, 0.1),
+            Vector4::new(100.0, 0.0, 0.0, 0.0),
+            Vector4::new(20.0, -800.0, 600.0, 3.0),
+            Vector4::new(0.0, 0.0, 0.0, 0.0),
+        ] {
+            let held = mixer.rotor_speeds(&u);
+            let commanded = inverse.commanded_speeds(&u);
+            assert_eq!(commanded, held.speeds, "{u:?}");
+            assert!(commanded
+                .iter()
+                .all(|&s| s >= params.omega_min && s <= params.omega_max));
+        }
+    }
 }

@@ -69,7 +69,7 @@ use crate::control::controller::{
     in_range, usable, AttitudeSetpoint, ControlOutput, Controller, Estimates, LimitFlags,
 };
 use crate::control::measurement::Measurement;
-use crate::control::mixer::{residual, Mixer};
+use crate::control::mixer::{residual, InverseMixer, Mixer};
 use crate::control::tracking::{attitude_errors, attitude_regressors, position_errors, AxisError};
 use crate::params::Params;
 use crate::real::Real;
@@ -229,7 +229,7 @@ pub struct Cascade<T: Real, L: Laws<T>> {
     att: [L::Attitude; 3],
     mass: T,
     g: T,
-    mixer: Mixer<T>,
+    mixer: InverseMixer<T>,
     limits: PreparedLimits<T>,
     adaptation: AdaptationOptions<T>,
     robust: bool,
@@ -267,7 +267,7 @@ impl<T: Real, L: Laws<T>> Cascade<T, L> {
             att,
             mass: params.mass,
             g: params.g,
-            mixer: Mixer::new(params),
+            mixer: InverseMixer::new(&Mixer::new(params)),
             limits: PreparedLimits::new(options.limits),
             adaptation: options.adaptation,
             robust: options.command == CommandMode::Robust,
@@ -369,7 +369,7 @@ impl<T: Real, L: Laws<T>> Cascade<T, L> {
         let (u4, s_psi, sat_psi) = attitude_axis(a_psi, &e_psi, &r_psi, tm.z, robust, step);
 
         let inputs = Vector4::new(sp.thrust, u2, u3, u4);
-        self.omega_r = residual(&self.mixer.rotor_speeds(&inputs).speeds);
+        self.omega_r = residual(&self.mixer.commanded_speeds(&inputs));
         let torque = [sat_phi, sat_theta, sat_psi];
         let mut limits = sp.limits;
         limits.torque = torque;

@@ -69,25 +69,10 @@ impl<T: Real> Mixer<T> {
         }
     }
 
-    /// The squared rotor speeds wᵢ = Ωᵢ² that produce `u` exactly (the
-    /// inverse of the map above); some may be negative when `u` is not
-    /// reachable:
-    ///
-    /// ```text
-    /// w1 = (u1/b − u4/d)/4 + u3/(2b),  w3 = (u1/b − u4/d)/4 − u3/(2b)
-    /// w2 = (u1/b + u4/d)/4 − u2/(2b),  w4 = (u1/b + u4/d)/4 + u2/(2b)
-    /// ```
-    ///
-    /// computed with 1/b and 1/d (two divisions, off the inputs' path,
-    /// instead of six on it).
+    /// The squared rotor speeds wᵢ = Ωᵢ² that produce `u` exactly, see
+    /// [`InverseMixer::squared_speeds`].
     pub fn squared_speeds(&self, u: &Vector4<T>) -> Vector4<T> {
-        let inv_b = T::one() / self.thrust_factor;
-        let inv_d = T::one() / self.drag_factor;
-        let (quarter, half): (T, T) = (lit(0.25), lit(0.5));
-        let odd = (u.x * inv_b - u.w * inv_d) * quarter;
-        let even = (u.x * inv_b + u.w * inv_d) * quarter;
-        let (pitch, roll) = (u.z * inv_b * half, u.y * inv_b * half);
-        Vector4::new(odd + pitch, even - roll, odd - pitch, even + roll)
+        InverseMixer::new(self).squared_speeds(u)
     }
 
     /// The rotor speeds for `u`, each held inside `[omega_min, omega_max]`;
@@ -118,5 +103,53 @@ impl<T: Real> Mixer<T> {
             b * (w.x - w.z),
             d * (-w.x + w.y - w.z + w.w),
         )
+    }
+}
+
+/// The map from inputs to rotor speeds, prepared once for a loop that runs
+/// it every step: 1/b, 1/d and the squared speed limits.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct InverseMixer<T: Real> {
+    inv_b: T,
+    inv_d: T,
+    w_min: T,
+    w_max: T,
+}
+
+impl<T: Real> InverseMixer<T> {
+    /// The inverse of `mixer`.
+    pub fn new(mixer: &Mixer<T>) -> Self {
+        Self {
+            inv_b: T::one() / mixer.thrust_factor,
+            inv_d: T::one() / mixer.drag_factor,
+            w_min: mixer.omega_min * mixer.omega_min,
+            w_max: mixer.omega_max * mixer.omega_max,
+        }
+    }
+
+    /// The squared rotor speeds wᵢ = Ωᵢ² that produce `u` exactly (the
+    /// inverse of [`Mixer`]'s map); some may be negative when `u` is not
+    /// reachable:
+    ///
+    /// ```text
+    /// w1 = (u1/b − u4/d)/4 + u3/(2b),  w3 = (u1/b − u4/d)/4 − u3/(2b)
+    /// w2 = (u1/b + u4/d)/4 − u2/(2b),  w4 = (u1/b + u4/d)/4 + u2/(2b)
+    /// ```
+    #[inline(always)]
+    pub fn squared_speeds(&self, u: &Vector4<T>) -> Vector4<T> {
+        let (quarter, half): (T, T) = (lit(0.25), lit(0.5));
+        let odd = (u.x * self.inv_b - u.w * self.inv_d) * quarter;
+        let even = (u.x * self.inv_b + u.w * self.inv_d) * quarter;
+        let (pitch, roll) = (u.z * self.inv_b * half, u.y * self.inv_b * half);
+        Vector4::new(odd + pitch, even - roll, odd - pitch, even + roll)
+    }
+
+    /// The speeds to command for `u`: each √wᵢ with wᵢ held inside
+    /// [Ω_min², Ω_max²], the speeds of [`Mixer::rotor_speeds`] without
+    /// its flag.
+    #[inline(always)]
+    pub fn commanded_speeds(&self, u: &Vector4<T>) -> Vector4<T> {
+        self.squared_speeds(u)
+            .map(|w| select::clamp(w, self.w_min, self.w_max).sqrt())
     }
 }
