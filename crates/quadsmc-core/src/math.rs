@@ -42,8 +42,9 @@
 //!
 //! Outside those domains the functions stay total (no panic): NaN in, NaN
 //! out; `asin` of \|x\| > 1 is NaN; `exp` saturates to +∞ / 0.
-//! `sqrt` is not listed: the f32 square root is native everywhere (the FPU's
-//! `vsqrt.f32` / `libm::sqrtf` works in f32).
+//! `sqrt` is not listed: it is correctly rounded in both precisions, on a
+//! hard-float ARM target (Cortex-M4F and up) by the FPU's `vsqrt.f32`
+//! ([`f32_native::sqrt`]), elsewhere by nalgebra's (std's or libm's).
 
 /// The elementary functions used by the core, with an implementation per
 /// precision (see the module documentation). Implemented for `f32` and
@@ -71,6 +72,8 @@ pub trait Elementary: Sized + Copy {
     fn el_asin(self) -> Self;
     /// eˣ.
     fn el_exp(self) -> Self;
+    /// √x, correctly rounded; NaN for x < 0.
+    fn el_sqrt(self) -> Self;
 }
 
 impl Elementary for f64 {
@@ -106,6 +109,10 @@ impl Elementary for f64 {
     fn el_exp(self) -> Self {
         nalgebra::ComplexField::exp(self)
     }
+    #[inline(always)]
+    fn el_sqrt(self) -> Self {
+        nalgebra::ComplexField::sqrt(self)
+    }
 }
 
 impl Elementary for f32 {
@@ -132,6 +139,10 @@ impl Elementary for f32 {
     #[inline]
     fn el_exp(self) -> Self {
         f32_native::exp(self)
+    }
+    #[inline(always)]
+    fn el_sqrt(self) -> Self {
+        f32_native::sqrt(self)
     }
 }
 
@@ -175,6 +186,11 @@ pub fn asin<T: Elementary>(x: T) -> T {
 pub fn exp<T: Elementary>(x: T) -> T {
     x.el_exp()
 }
+/// √x in the working precision, correctly rounded.
+#[inline(always)]
+pub fn sqrt<T: Elementary>(x: T) -> T {
+    x.el_sqrt()
+}
 
 /// The f32-native kernels: f32 arithmetic only (no f64, no table), so
 /// they compile to single-precision FPU instructions on a Cortex-M4F.
@@ -188,6 +204,45 @@ pub mod f32_native {
     const PIO2_2: f32 = 4.837_512_969_970_703e-4;
     const PIO2_3: f32 = 7.549_789_954_891_882e-8;
     const TWO_OVER_PI: f32 = core::f32::consts::FRAC_2_PI;
+
+    /// √x, correctly rounded (IEEE 754), NaN for x < 0: on a hard-float
+    /// ARM target the FPU's `vsqrt.f32`, one instruction, where nalgebra
+    /// without `std` calls `libm::sqrtf`, a software routine of about 55
+    /// instructions; both round correctly, so the results are the same bits
+    /// (a firmware run prints the host's errors, `tests/firmware.rs`).
+    #[cfg(all(target_arch = "arm", target_abi = "eabihf"))]
+    #[inline(always)]
+    #[allow(unsafe_code)]
+    pub fn sqrt(x: f32) -> f32 {
+        let bits: u32;
+        // SAFETY: the three instructions move x into s15, take its square
+        // root there and move the result out; s15 is declared clobbered.
+        // They touch no memory, no stack and no condition flags (only the
+        // FPSCR's cumulative exception bits, which nothing here reads), and
+        // every hard-float ARM target has them (VFPv2 and later). The value
+        // passes through a core register because Rust's `sreg` operands
+        // need the double-precision `vfp2` feature, which a Cortex-M4F's
+        // single-precision FPU does not have.
+        unsafe {
+            core::arch::asm!(
+                "vmov s15, {x}",
+                "vsqrt.f32 s15, s15",
+                "vmov {y}, s15",
+                x = in(reg) x.to_bits(),
+                y = lateout(reg) bits,
+                out("s15") _,
+                options(pure, nomem, nostack, preserves_flags),
+            );
+        }
+        f32::from_bits(bits)
+    }
+
+    /// √x, correctly rounded (IEEE 754), NaN for x < 0.
+    #[cfg(not(all(target_arch = "arm", target_abi = "eabihf")))]
+    #[inline(always)]
+    pub fn sqrt(x: f32) -> f32 {
+        nalgebra::ComplexField::sqrt(x)
+    }
 
     /// Nearest integer of `v` (ties away from zero), for |v| < 2³¹.
     #[inline(always)]
@@ -342,7 +397,7 @@ pub mod f32_native {
         }
         let (t, z, large) = if a > 0.5 {
             let z = 0.5 * (1.0 - a);
-            (nalgebra::ComplexField::sqrt(z), z, true)
+            (sqrt(z), z, true)
         } else {
             (a, a * a, false)
         };

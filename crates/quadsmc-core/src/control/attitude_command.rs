@@ -132,17 +132,17 @@ impl<T: Real> PreparedLimits<T> {
         let h = if norm_sq > select::min(tilt_room_sq, thrust_room_sq) {
             tilt_limited = tilt_room_sq <= thrust_room_sq;
             thrust_limited |= !tilt_limited;
-            let h_max = select::min(tilt_room, thrust_room_sq.sqrt());
-            h * (h_max / norm_sq.sqrt())
+            let h_max = select::min(tilt_room, math::sqrt(thrust_room_sq));
+            h * (h_max / math::sqrt(norm_sq))
         } else {
             h
         };
         let (s_psi, c_psi) = math::sin_cos(yaw_d);
         let across = s_psi * h.x - c_psi * h.y;
         let along = c_psi * h.x + s_psi * h.y;
-        let tilt_plane = (along * along + uz * uz).sqrt();
+        let tilt_plane = math::sqrt(along * along + uz * uz);
         AttitudeCommand {
-            thrust: (h.norm_squared() + uz * uz).sqrt(),
+            thrust: math::sqrt(h.norm_squared() + uz * uz),
             roll: math::atan2(across, tilt_plane),
             pitch: math::atan2(along, uz),
             tilt_limited,

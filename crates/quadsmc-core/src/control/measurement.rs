@@ -123,7 +123,7 @@ pub fn euler_angles<T: Real>(q: &UnitQuaternion<T>) -> Vector3<T> {
     let two: T = lit(2.0);
     let one = T::one();
     let (roll_sin, roll_cos) = (two * (w * x + y * z), one - two * (x * x + y * y));
-    let cos_theta = (roll_sin * roll_sin + roll_cos * roll_cos).sqrt();
+    let cos_theta = math::sqrt(roll_sin * roll_sin + roll_cos * roll_cos);
     Vector3::new(
         math::atan2(roll_sin, roll_cos),
         math::atan2(two * (w * y - z * x), cos_theta),

@@ -4,6 +4,7 @@
 
 use nalgebra::Vector4;
 
+use crate::math;
 use crate::params::Params;
 use crate::real::{lit, Real};
 use crate::select;
@@ -82,7 +83,7 @@ impl<T: Real> Mixer<T> {
         let hi = self.omega_max * self.omega_max;
         let w = self.squared_speeds(u);
         let clipped = w.iter().any(|&wi| !(wi >= lo && wi <= hi));
-        let speeds = w.map(|wi| select::clamp(wi, lo, hi).sqrt());
+        let speeds = w.map(|wi| math::sqrt(select::clamp(wi, lo, hi)));
         RotorSpeeds { speeds, clipped }
     }
 
@@ -90,7 +91,7 @@ impl<T: Real> Mixer<T> {
     /// at zero only, so the gyroscopic Ω of an ideal actuator is defined.
     pub fn unlimited_speeds(&self, u: &Vector4<T>) -> Vector4<T> {
         self.squared_speeds(u)
-            .map(|wi| select::max(wi, T::zero()).sqrt())
+            .map(|wi| math::sqrt(select::max(wi, T::zero())))
     }
 
     /// The inputs a set of rotor speeds produces (the forward map above).
@@ -150,6 +151,6 @@ impl<T: Real> InverseMixer<T> {
     #[inline(always)]
     pub fn commanded_speeds(&self, u: &Vector4<T>) -> Vector4<T> {
         self.squared_speeds(u)
-            .map(|w| select::clamp(w, self.w_min, self.w_max).sqrt())
+            .map(|w| math::sqrt(select::clamp(w, self.w_min, self.w_max)))
     }
 }
