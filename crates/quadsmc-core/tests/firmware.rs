@@ -8,8 +8,9 @@
 //! output (`examples/firmware-cortex-m4/check.sh` sets it), every printed
 //! error must agree with the host's within [`TOLERANCE_M`] +
 //! [`TOLERANCE_REL`]·|e|. Both runs use the same f32-native elementary
-//! functions; they differ in codegen and in `sqrt` (FPU vs libm), so they
-//! agree closely but need not be bitwise equal.
+//! functions and a correctly rounded `sqrt` (the host's, the M4F's
+//! `vsqrt.f32`); they differ in codegen (the order and fusion of
+//! operations), so they agree closely but need not be bitwise equal.
 
 use nalgebra::Vector3;
 use quadsmc_core::model::integrator::step_plant;
