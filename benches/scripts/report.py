@@ -325,6 +325,17 @@ version evaluated Δ(t) three times a step instead of the runner's two and
 measured 5.05–5.14 ms. Placed in the scenario bench's binary, it made
 `scenario/paper/pc` measure slower (6.34–6.84 against 6.15–6.36 ms, the two
 binaries alternated), so it has a binary of its own.
+
+Sitting 6 (issue 15: d̂2's projection box, Ω from the held rotor speeds,
+the FPU's square root on the M4F). The PC f64 step, criterion, six
+alternated pairs of 6f14b4e and this build on a busy machine: median
+ratio new/old 1.00 (medians 88–183 ns old, 90–108 ns new); callgrind on
+`profile_step.rs`, per step (11 rounds less 1, over 10 240 steps): 916 →
+907 instructions. On the Cortex-M4F the held speeds' four clamps cost
+10 instructions a step once 1/b, 1/d and the squared limits were prepared
+at construction (`InverseMixer`; 63 before), and the FPU's `vsqrt.f32` in
+place of `libm::sqrtf` (about 55 instructions, six calls a step) took the
+step from 1 570 to 1 288 instructions.
 """
 
 

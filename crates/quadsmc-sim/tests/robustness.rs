@@ -120,7 +120,7 @@ fn the_robustness_scenarios_are_built_in_and_fly() {
 /// Both controllers fly at every rate. PC at 100 and 125 Hz (with the
 /// scenario's sensor noise) used to reach 1.4 rad of roll and complete or
 /// diverge on a 1-ulp change of the arithmetic; since d̂2's projection box
-/// and Ω were fixed (issue 15) it completes with max |φ| 0.66 and 0.64 rad,
+/// and Ω were fixed (issue 15) it completes with max |φ| 0.67 and 0.64 rad,
 /// and the same RMS (0.0438, 0.0426 m) with the initial roll moved by
 /// 10⁻¹² or 10⁻⁹ rad.
 #[test]
