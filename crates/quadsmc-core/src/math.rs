@@ -206,9 +206,10 @@ pub mod f32_native {
     const TWO_OVER_PI: f32 = core::f32::consts::FRAC_2_PI;
 
     /// √x, correctly rounded (IEEE 754), NaN for x < 0: on a hard-float
-    /// ARM target the FPU's `vsqrt.f32`, one instruction, where nalgebra
-    /// without `std` calls `libm::sqrtf`, a software routine of about 55
-    /// instructions; both round correctly, so the results are the same bits
+    /// ARM target the FPU's `vsqrt.f32` (five instructions with the moves
+    /// in and out), where nalgebra without `std` calls `libm::sqrtf`, a
+    /// software routine of about 55; both round correctly, so the results
+    /// are the same bits
     /// (a firmware run prints the host's errors, `tests/firmware.rs`).
     #[cfg(all(target_arch = "arm", target_abi = "eabihf"))]
     #[inline(always)]
@@ -221,8 +222,8 @@ pub mod f32_native {
         // FPSCR's cumulative exception bits, which nothing here reads), and
         // every hard-float ARM target has them (VFPv2 and later). The value
         // passes through a core register because Rust's `sreg` operands
-        // need the double-precision `vfp2` feature, which a Cortex-M4F's
-        // single-precision FPU does not have.
+        // require the `vfp2` target feature, which thumbv7em-none-eabihf
+        // (the Cortex-M4F's single-precision FPU) does not enable.
         unsafe {
             core::arch::asm!(
                 "vmov s15, {x}",

@@ -221,3 +221,34 @@ fn reset_returns_to_the_constructed_controller() {
     pc.reset();
     assert_eq!(pc, fresh);
 }
+
+/// The gyroscopic d̂2 of roll and pitch is boxed by what its term can add
+/// to the input: nominal ± (|nominal| + 0.01/(b·Ω_max)), Jr/l = 3·10⁻⁴ for
+/// the paper's vehicle. The floor of d̂1 and d̂3, 0.01/b, on d̂2 let
+/// d̂2·θ̇·Ω reach 8·10³ N and PC's flight depend on rounding (issue 15).
+#[test]
+fn the_gyroscopic_estimate_is_boxed_by_its_regressor_size() {
+    let params = Params::<f64>::paper();
+    let pc = ProposedController::paper(&params, PcMode::Robust).unwrap();
+    let bounds = pc.estimate_bounds();
+    let c = params.coeffs();
+    for (index, a, b) in [(1, c.a2, c.b1), (5, c.a5, c.b2)] {
+        let nominal = a / b;
+        let floor = 0.01 / (b * params.omega_max);
+        let width = nominal.abs() + floor;
+        let (lo, hi) = bounds[index];
+        assert!(
+            (lo - (nominal - width)).abs() < 1e-15,
+            "{}",
+            ESTIMATE_NAMES[index]
+        );
+        assert!(
+            (hi - (nominal + width)).abs() < 1e-15,
+            "{}",
+            ESTIMATE_NAMES[index]
+        );
+        assert!((nominal.abs() - params.jr / params.arm_length).abs() < 1e-15);
+        // The term d̂2·rate·Ω at 1 rad/s and |Ω| = 2·Ω_max stays below 1 N.
+        assert!(lo.abs().max(hi.abs()) * 2.0 * params.omega_max < 1.0);
+    }
+}
