@@ -1,4 +1,5 @@
-//! The models a simulator needs around a controller: the paper's plant,
+//! The models a simulator needs around a controller: the paper's plant, a
+//! rigid-body plant with rotors and motor lag,
 //! the actuator models, the RK4 integrator, trajectories, disturbances,
 //! wind and turbulence (with their random numbers) and actuator faults.
 
@@ -7,6 +8,7 @@ pub mod disturbance;
 pub mod faults;
 pub mod integrator;
 pub mod plant;
+pub mod rigid_body;
 pub mod rng;
 pub mod trajectory;
 pub mod wind;
