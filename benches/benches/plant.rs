@@ -1,11 +1,13 @@
-//! The plant derivative, one RK4 step and the mixer.
+//! The plant derivative, one RK4 step and the mixer; the rigid-body
+//! plant's derivative and RK4 step beside the paper plant's.
 
 use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use nalgebra::Vector4;
+use nalgebra::{UnitQuaternion, Vector4};
 use quadsmc_benches::{cycle, paper_inputs};
 use quadsmc_core::model::integrator::step_plant;
+use quadsmc_core::model::rigid_body::{Frame, MotorLag, RigidBody, RigidBodyState};
 use quadsmc_core::{Actuator, Lumped, Mixer, PaperSinusoids, Params, Plant};
 
 fn plant(c: &mut Criterion) {
@@ -38,6 +40,46 @@ fn plant(c: &mut Criterion) {
                 &plant,
                 &dist,
                 black_box(&act),
+                black_box(1.0),
+                black_box(s),
+                1e-3,
+                1,
+            ))
+        })
+    });
+    // The same states as a rigid body (Euler rates taken as body rates,
+    // rotors near hover), with motor lag, commanded toward the same u.
+    let lag = MotorLag {
+        tau_up: 0.03,
+        tau_down: 0.03,
+    };
+    let Ok(body) = RigidBody::new(&params, Frame::Plus, Some(lag)) else {
+        return;
+    };
+    let rigid: Vec<_> = states
+        .iter()
+        .map(|s| RigidBodyState {
+            pos: s.pos,
+            vel: s.vel,
+            att: UnitQuaternion::from_euler_angles(s.att.x, s.att.y, s.att.z),
+            rate: s.rate,
+            rotors: Vector4::new(390.0, 400.0, 405.0, 395.0),
+        })
+        .collect();
+    let command = Mixer::new(&params).rotor_speeds(&u).speeds;
+    let mut next_rigid = cycle(&rigid);
+    c.bench_function("plant/rigid_body/derivative/f64", |b| {
+        b.iter(|| {
+            let s = next_rigid()?;
+            Some(body.derivative(black_box(s), black_box(&command), black_box(&delta)))
+        })
+    });
+    c.bench_function("plant/rigid_body/rk4_step/f64", |b| {
+        b.iter(|| {
+            let s = next_rigid()?;
+            Some(body.step(
+                &dist,
+                black_box(&command),
                 black_box(1.0),
                 black_box(s),
                 1e-3,

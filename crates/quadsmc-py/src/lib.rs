@@ -2,11 +2,12 @@
 //! `quadsmc-sim`, with no numerics of their own. The pure-Python side
 //! (`python/quadsmc/`) builds the public API on these functions.
 
-use nalgebra::{Vector3, Vector4};
+use nalgebra::{Quaternion, UnitQuaternion, Vector3, Vector4};
 use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1};
 use pyo3::exceptions::PyException;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
+use quadsmc_core::model::rigid_body::{Frame, MotorLag, RigidBody, RigidBodyState};
 use quadsmc_core::{
     ControlOutput, Limits, Lumped, Measurement, Params, PcGains, PcMode, Plant, Reference, State,
     Trajectory,
@@ -311,6 +312,80 @@ fn plant_derivative<'py>(
     Ok(PyArray1::from_vec(py, d.iter().copied().collect()))
 }
 
+/// The rigid-body plant's state derivative (17,) for a state (17,)
+/// `[x, y, z, vx, vy, vz, qx, qy, qz, qw, p, q, r, Ω1, Ω2, Ω3, Ω4]`
+/// (quaternion body to inertial, scalar last as in SciPy and RotorPy; body
+/// rates), motor commands (4,) and Δ1..Δ6 (6,), in the same layout.
+/// `frame` is "x" (RotorPy's rotor order) or "plus" (the paper's);
+/// `tau_up`, `tau_down` are the motor time constants (s), one alone sets
+/// both, none makes the motors follow their commands at once.
+#[pyfunction]
+#[pyo3(signature = (state, commanded, disturbance=None, params=None, frame="x", tau_up=None, tau_down=None))]
+#[allow(clippy::too_many_arguments)] // one per keyword of quadsmc.rigid_body_derivative
+fn rigid_body_derivative<'py>(
+    py: Python<'py>,
+    state: PyReadonlyArray1<'py, f64>,
+    commanded: PyReadonlyArray1<'py, f64>,
+    disturbance: Option<PyReadonlyArray1<'py, f64>>,
+    params: Option<Bound<'py, PyDict>>,
+    frame: &str,
+    tau_up: Option<f64>,
+    tau_down: Option<f64>,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let x = fixed::<17>(py, "state", &state)?;
+    let cmd = Vector4::from(fixed::<4>(py, "commanded", &commanded)?);
+    let delta = match disturbance {
+        Some(d) => Lumped::from_array(fixed::<6>(py, "disturbance", &d)?),
+        None => Lumped::zero(),
+    };
+    let frame = match frame {
+        "x" => Frame::X,
+        "plus" => Frame::Plus,
+        other => {
+            return Err(input_error(
+                py,
+                format!("frame: {other:?}, must be \"x\" or \"plus\""),
+            ))
+        }
+    };
+    let motors = match (tau_up, tau_down) {
+        (None, None) => None,
+        (Some(up), None) => Some(MotorLag {
+            tau_up: up,
+            tau_down: up,
+        }),
+        (up, Some(down)) => Some(MotorLag {
+            tau_up: up.unwrap_or(down),
+            tau_down: down,
+        }),
+    };
+    let body = RigidBody::new(&params_from_dict(py, params.as_ref())?, frame, motors)
+        .map_err(|e| input_error(py, e))?;
+    let [px, py_, pz, vx, vy, vz, qx, qy, qz, qw, p, q, r, w1, w2, w3, w4] = x;
+    let quaternion = Quaternion::new(qw, qx, qy, qz);
+    if (quaternion.norm() - 1.0).abs() > 1e-6 {
+        return Err(input_error(
+            py,
+            format!("state: quaternion norm {}, must be 1", quaternion.norm()),
+        ));
+    }
+    let s = RigidBodyState {
+        pos: Vector3::new(px, py_, pz),
+        vel: Vector3::new(vx, vy, vz),
+        att: UnitQuaternion::new_unchecked(quaternion),
+        rate: Vector3::new(p, q, r),
+        rotors: Vector4::new(w1, w2, w3, w4),
+    };
+    let d = body.derivative(&s, &cmd, &delta);
+    let mut out = Vec::with_capacity(17);
+    out.extend_from_slice(d.pos.as_slice());
+    out.extend_from_slice(d.vel.as_slice());
+    out.extend_from_slice(&[d.att.i, d.att.j, d.att.k, d.att.w]);
+    out.extend_from_slice(d.rate.as_slice());
+    out.extend_from_slice(d.rotors.as_slice());
+    Ok(PyArray1::from_vec(py, out))
+}
+
 fn vec3(
     py: Python<'_>,
     d: &Bound<'_, PyDict>,
@@ -548,6 +623,7 @@ fn _quadsmc(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(scenarios, m)?)?;
     m.add_function(wrap_pyfunction!(paper_params, m)?)?;
     m.add_function(wrap_pyfunction!(plant_derivative, m)?)?;
+    m.add_function(wrap_pyfunction!(rigid_body_derivative, m)?)?;
     m.add_function(wrap_pyfunction!(reference, m)?)?;
     m.add_class::<StepController>()?;
     Ok(())

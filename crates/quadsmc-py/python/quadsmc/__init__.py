@@ -19,13 +19,15 @@ from . import _quadsmc
 from .errors import InputError, QuadsmcError, ScenarioError
 
 __all__ = [
-    "Result", "simulate", "compare", "montecarlo", "paper_params", "plant_derivative", "reference",
+    "Result", "simulate", "compare", "montecarlo", "paper_params", "plant_derivative",
+    "rigid_body_derivative", "reference",
     "scenarios", "ProposedController", "Sbc", "Bsmc", "Asmc",
     "QuadsmcError", "ScenarioError", "InputError",
 ]
 
 paper_params = _quadsmc.paper_params
 plant_derivative = _quadsmc.plant_derivative
+rigid_body_derivative = _quadsmc.rigid_body_derivative
 reference = _quadsmc.reference
 scenarios = _quadsmc.scenarios
 

@@ -28,6 +28,15 @@ def plant_derivative(
     disturbance: npt.NDArray[np.float64] | None = ...,
     params: Mapping[str, float] | None = ...,
 ) -> npt.NDArray[np.float64]: ...
+def rigid_body_derivative(
+    state: npt.NDArray[np.float64],
+    commanded: npt.NDArray[np.float64],
+    disturbance: npt.NDArray[np.float64] | None = ...,
+    params: Mapping[str, float] | None = ...,
+    frame: str = ...,
+    tau_up: float | None = ...,
+    tau_down: float | None = ...,
+) -> npt.NDArray[np.float64]: ...
 def reference(t: float, scenario: str = ...) -> dict[str, Any]: ...
 
 class StepController:
