@@ -6,8 +6,9 @@ use std::hint::black_box;
 use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::{UnitQuaternion, Vector4};
 use quadsmc_benches::{cycle, paper_inputs};
+use quadsmc_core::frame::Frame;
 use quadsmc_core::model::integrator::step_plant;
-use quadsmc_core::model::rigid_body::{Frame, MotorLag, RigidBody, RigidBodyState};
+use quadsmc_core::model::rigid_body::{MotorLag, RigidBody, RigidBodyState};
 use quadsmc_core::{Actuator, Lumped, Mixer, PaperSinusoids, Params, Plant};
 
 fn plant(c: &mut Criterion) {

@@ -46,6 +46,7 @@ extern crate std;
 
 pub mod config;
 pub mod control;
+pub mod frame;
 pub mod math;
 pub mod model;
 pub mod params;

@@ -4,7 +4,9 @@
 #![allow(clippy::indexing_slicing, clippy::unwrap_used)]
 
 use nalgebra::{UnitQuaternion, Vector3, Vector4};
-use quadsmc_core::model::rigid_body::{Frame, MotorLag, RigidBody, RigidBodyState};
+use quadsmc_core::frame::Frame;
+use quadsmc_core::model::rigid_body::{MotorLag, RigidBody, RigidBodyState};
+use quadsmc_core::model::vehicle::Vehicle;
 use quadsmc_core::{Lumped, Mixer, NoDisturbance, Params, Plant, State};
 
 fn paper() -> Params<f64> {
@@ -246,4 +248,54 @@ fn bad_time_constants_are_named() {
     };
     let err = RigidBody::new(&paper(), Frame::X, Some(lag)).unwrap_err();
     assert_eq!(err.to_string(), "params.tau_down = 0: must be > 0");
+}
+
+/// Each preset is a valid vehicle that hovers level at equal rotor speeds
+/// inside its limits, with u1 = m·g (the hover thrust of the mixer's model)
+/// and a positive thrust margin.
+#[test]
+fn every_vehicle_preset_hovers_inside_its_rotor_limits() {
+    for name in Vehicle::<f64>::PRESETS {
+        let v = Vehicle::<f64>::preset(name).unwrap();
+        let body = v.rigid_body().unwrap();
+        let hover = v.hover_speed();
+        let p = &v.params;
+        assert!(
+            hover > p.omega_min && hover < p.omega_max,
+            "{name}: {hover}"
+        );
+        let rotors = Vector4::repeat(hover);
+        let (thrust, torque) = body.wrench(&rotors);
+        assert!((thrust - p.weight()).abs() < 1e-12 * p.weight(), "{name}");
+        assert!(torque.norm() < 1e-12, "{name}: {torque:?}");
+        let s = RigidBodyState::at_rest(Vector3::new(0.0, 0.0, 1.0), rotors);
+        let d = body.derivative(&s, &rotors, &Lumped::zero());
+        assert!(d.vel.norm() < 1e-9 && d.rate.norm() < 1e-9, "{name}: {d:?}");
+        let thrust_to_weight = (p.omega_max / hover).powi(2);
+        assert!(thrust_to_weight > 1.5, "{name}: {thrust_to_weight}");
+    }
+    assert!(Vehicle::<f64>::preset("hummingbird").is_none());
+}
+
+/// The sources' figures, as the presets' doc comments state them: the
+/// x500's yaw moment is its moment constant times its motor constant, the
+/// arm the distance of (0.174, 0.174) m; hover 1 789 and 757 rad/s.
+#[test]
+fn presets_hold_their_sources_values() {
+    let x500 = Vehicle::<f64>::x500();
+    assert!((x500.params.drag_factor - 0.016 * 8.54858e-6).abs() < 1e-20);
+    assert!((x500.params.arm_length - (2.0f64 * 0.174 * 0.174).sqrt()).abs() < 1e-15);
+    assert!(
+        (x500.hover_speed() - 757.5).abs() < 0.5,
+        "{}",
+        x500.hover_speed()
+    );
+    let cf = Vehicle::<f64>::crazyflie();
+    assert!(
+        (cf.hover_speed() - 1788.6).abs() < 0.5,
+        "{}",
+        cf.hover_speed()
+    );
+    assert_eq!(cf.frame, Frame::X);
+    assert_eq!(Vehicle::<f64>::paper().params, Params::paper());
 }

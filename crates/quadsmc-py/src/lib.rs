@@ -7,7 +7,8 @@ use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1};
 use pyo3::exceptions::PyException;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
-use quadsmc_core::model::rigid_body::{Frame, MotorLag, RigidBody, RigidBodyState};
+use quadsmc_core::frame::Frame;
+use quadsmc_core::model::rigid_body::{MotorLag, RigidBody, RigidBodyState};
 use quadsmc_core::{
     ControlOutput, Limits, Lumped, Measurement, Params, PcGains, PcMode, Plant, Reference, State,
     Trajectory,

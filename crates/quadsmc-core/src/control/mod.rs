@@ -1,11 +1,13 @@
 //! The controllers and what they need: the [`controller::Controller`]
 //! contract and its [`measurement::Measurement`], the shared
 //! [`cascade::Cascade`], the attitude command and its limits, the command
-//! filter, the adaptation options, the mixer, and the four controllers
+//! filter, the adaptation options, the mixer and the allocation to a
+//! rotor frame, and the four controllers
 //! (PC, SBC, BSMC, ASMC) as sets of per-axis laws. This is what firmware
 //! links.
 
 pub mod adaptation;
+pub mod allocation;
 pub mod asmc;
 pub mod attitude_command;
 pub mod backstepping;

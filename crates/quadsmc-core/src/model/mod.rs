@@ -1,5 +1,5 @@
 //! The models a simulator needs around a controller: the paper's plant, a
-//! rigid-body plant with rotors and motor lag,
+//! rigid-body plant with rotors and motor lag, vehicle presets,
 //! the actuator models, the RK4 integrator, trajectories, disturbances,
 //! wind and turbulence (with their random numbers) and actuator faults.
 
@@ -11,4 +11,5 @@ pub mod plant;
 pub mod rigid_body;
 pub mod rng;
 pub mod trajectory;
+pub mod vehicle;
 pub mod wind;

@@ -25,57 +25,13 @@
 use nalgebra::{Quaternion, SVector, UnitQuaternion, Vector2, Vector3, Vector4};
 
 use crate::config::{Check, ConfigError, Section};
+use crate::frame::Frame;
 use crate::model::disturbance::Disturbance;
 use crate::model::integrator::rk4;
 use crate::params::Params;
 use crate::real::{lit, Real};
 use crate::select;
 use crate::state::Lumped;
-
-/// Where the four rotors sit.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Frame {
-    /// The paper's plus frame, the geometry its mixer implies (z up): rotor
-    /// 1 at (−l, 0), 2 at (0, −l), 3 at (l, 0), 4 at (0, l), reaction torque
-    /// signs (−, +, −, +), so that l·b(Ω4² − Ω2²), l·b(Ω1² − Ω3²) and
-    /// d(−Ω1² + Ω2² − Ω3² + Ω4²) are the roll, pitch and yaw torques of
-    /// [`crate::Mixer`].
-    Plus,
-    /// An X frame in RotorPy's order: rotors at l/√2·(1, 1), (1, −1),
-    /// (−1, −1), (−1, 1), reaction torque signs (+, −, +, −).
-    X,
-}
-
-impl Frame {
-    /// The rotors' positions (xᵢ, yᵢ) for arm length `l`, and the signs sᵢ
-    /// of their reaction torques about +z.
-    fn geometry<T: Real>(self, l: T) -> ([Vector2<T>; 4], Vector4<T>) {
-        let one = T::one();
-        match self {
-            Frame::Plus => (
-                [
-                    Vector2::new(-l, T::zero()),
-                    Vector2::new(T::zero(), -l),
-                    Vector2::new(l, T::zero()),
-                    Vector2::new(T::zero(), l),
-                ],
-                Vector4::new(-one, one, -one, one),
-            ),
-            Frame::X => {
-                let a = l * lit(core::f64::consts::FRAC_1_SQRT_2);
-                (
-                    [
-                        Vector2::new(a, a),
-                        Vector2::new(a, -a),
-                        Vector2::new(-a, -a),
-                        Vector2::new(-a, a),
-                    ],
-                    Vector4::new(one, -one, one, -one),
-                )
-            }
-        }
-    }
-}
 
 /// First-order motor dynamics: the time constants (s) of spinning up and
 /// down, each > 0.

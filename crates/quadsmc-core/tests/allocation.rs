@@ -1,0 +1,93 @@
+//! The allocation to a rotor frame: exact where the rotors reach, and
+//! where they do not, thrust and roll/pitch kept and yaw given up first.
+#![allow(clippy::indexing_slicing, clippy::unwrap_used)]
+
+use nalgebra::Vector4;
+use quadsmc_core::control::allocation::Allocation;
+use quadsmc_core::frame::Frame;
+use quadsmc_core::model::vehicle::Vehicle;
+use quadsmc_core::{Mixer, Params};
+
+fn inside(v: &Vehicle<f64>, speeds: &Vector4<f64>) -> bool {
+    let p = &v.params;
+    speeds
+        .iter()
+        .all(|&s| s >= p.omega_min - 1e-9 && s <= p.omega_max + 1e-9)
+}
+
+/// Reachable inputs come back exactly from the speeds, for every preset;
+/// in the plus frame they are the paper mixer's speeds.
+#[test]
+fn reachable_inputs_are_allocated_exactly() {
+    for name in Vehicle::<f64>::PRESETS {
+        let v = Vehicle::<f64>::preset(name).unwrap();
+        let alloc = Allocation::new(&v.params, v.frame).unwrap();
+        let w = v.params.weight();
+        let torque = v.params.thrust_factor * v.hover_speed().powi(2) * 0.05;
+        let u = Vector4::new(w, torque, -0.5 * torque, 0.02 * torque);
+        let a = alloc.allocate(&u);
+        assert!(!a.saturated(), "{name}: {a:?}");
+        let back = alloc.inputs(&a.speeds);
+        assert!((back - u).amax() < 1e-9 * w, "{name}: {back:?} {u:?}");
+        assert!(inside(&v, &a.speeds));
+    }
+    let p = Params::<f64>::paper();
+    let alloc = Allocation::new(&p, Frame::Plus).unwrap();
+    let u = Vector4::new(22.0, 1.0, -2.0, 0.1);
+    let mixer = Mixer::new(&p).rotor_speeds(&u).speeds;
+    assert!((alloc.allocate(&u).speeds - mixer).amax() < 1e-9);
+}
+
+/// A yaw demand past the rotors keeps thrust and roll/pitch exactly and
+/// delivers only the yaw that fits.
+#[test]
+fn yaw_is_given_up_first() {
+    let v = Vehicle::<f64>::x500();
+    let alloc = Allocation::new(&v.params, v.frame).unwrap();
+    let w = v.params.weight();
+    let u = Vector4::new(w, 0.5, -0.3, 5.0);
+    let a = alloc.allocate(&u);
+    assert!(a.yaw > 0.0 && a.yaw < 1.0, "{a:?}");
+    assert_eq!((a.roll_pitch, a.thrust_shift), (1.0, 0.0));
+    let back = alloc.inputs(&a.speeds);
+    assert!((back.x - u.x).abs() < 1e-9 && (back.y - u.y).abs() < 1e-9);
+    assert!((back.z - u.z).abs() < 1e-9, "{back:?}");
+    assert!((back.w - a.yaw * u.w).abs() < 1e-9, "{back:?}");
+    assert!(inside(&v, &a.speeds));
+}
+
+/// Roll and pitch past the rotors' spread are scaled together, direction
+/// kept; the thrust moves only as far as it must to fit them, and yaw
+/// gets what room is left.
+#[test]
+fn roll_and_pitch_keep_their_direction_and_thrust_shifts_least() {
+    let v = Vehicle::<f64>::crazyflie();
+    let alloc = Allocation::new(&v.params, v.frame).unwrap();
+    let w = v.params.weight();
+    let u = Vector4::new(w, 1.0, 0.5, 0.001);
+    let a = alloc.allocate(&u);
+    assert!(a.roll_pitch < 1.0 && a.roll_pitch > 0.0, "{a:?}");
+    let back = alloc.inputs(&a.speeds);
+    assert!((back.y / back.z - 2.0).abs() < 1e-9, "{back:?}");
+    assert!((back.x - (w + a.thrust_shift)).abs() < 1e-9 * w);
+    assert!(a.yaw < 1e-12, "{a:?}");
+    assert!(inside(&v, &a.speeds));
+    // Full-scale roll and pitch fit only around mid-range thrust: asking
+    // for the weight gets the thrust moved by the least that fits.
+    let (lo, hi) = (v.params.omega_min.powi(2), v.params.omega_max.powi(2));
+    let w2 = a.speeds.map(|s| s * s);
+    assert!((w2.max() - hi).abs() < 1e-6 * hi || (w2.min() - lo).abs() < 1e-6 * hi);
+}
+
+/// Thrust past the rotors' total is cut to what they give, torques kept.
+#[test]
+fn thrust_past_the_rotors_is_cut_to_their_total() {
+    let v = Vehicle::<f64>::x500();
+    let alloc = Allocation::new(&v.params, v.frame).unwrap();
+    let full = 4.0 * v.params.thrust_factor * v.params.omega_max.powi(2);
+    let a = alloc.allocate(&Vector4::new(2.0 * full, 0.0, 0.0, 0.0));
+    assert!((a.thrust_shift + full).abs() < 1e-9 * full, "{a:?}");
+    assert!(a.speeds.iter().all(|&s| (s - v.params.omega_max).abs() < 1e-9));
+    let nan = alloc.allocate(&Vector4::new(f64::NAN, 0.0, 0.0, 0.0));
+    assert!(nan.speeds.iter().all(|&s| s == v.params.omega_min), "{nan:?}");
+}
