@@ -57,8 +57,8 @@ fn yaw_is_given_up_first() {
 }
 
 /// Roll and pitch past the rotors' spread are scaled together, direction
-/// kept; the thrust moves only as far as it must to fit them, and yaw
-/// gets what room is left.
+/// kept; the thrust is lowered only as far as it helps them (to the level
+/// where both limits bind), and yaw gets what room is left.
 #[test]
 fn roll_and_pitch_keep_their_direction_and_thrust_shifts_least() {
     let v = Vehicle::<f64>::crazyflie();
@@ -72,11 +72,31 @@ fn roll_and_pitch_keep_their_direction_and_thrust_shifts_least() {
     assert!((back.x - (w + a.thrust_shift)).abs() < 1e-9 * w);
     assert!(a.yaw < 1e-12, "{a:?}");
     assert!(inside(&v, &a.speeds));
-    // Full-scale roll and pitch fit only around mid-range thrust: asking
-    // for the weight gets the thrust moved by the least that fits.
+    // Hover is above mid-range for this vehicle: the level comes down to
+    // the middle, where the largest and the smallest rotor both touch.
+    assert!(a.thrust_shift < 0.0, "{a:?}");
     let (lo, hi) = (v.params.omega_min.powi(2), v.params.omega_max.powi(2));
     let w2 = a.speeds.map(|s| s * s);
-    assert!((w2.max() - hi).abs() < 1e-6 * hi || (w2.min() - lo).abs() < 1e-6 * hi);
+    assert!(
+        (w2.max() - hi).abs() < 1e-6 * hi && (w2.min() - lo).abs() < 1e-6 * hi,
+        "{w2:?}"
+    );
+}
+
+/// At low thrust the allocation does not climb to make room: roll and
+/// pitch are cut to what the rotors give at the asked thrust (airmode
+/// off), which a first-step paper command on its own vehicle needs.
+#[test]
+fn thrust_is_never_raised_to_make_room() {
+    let p = Params::<f64>::paper();
+    let alloc = Allocation::new(&p, Frame::Plus).unwrap();
+    let u = Vector4::new(0.5 * p.weight(), -47.0, -56.0, -12.0);
+    let a = alloc.allocate(&u);
+    assert_eq!(a.thrust_shift, 0.0, "{a:?}");
+    assert!(a.roll_pitch > 0.0 && a.roll_pitch < 1.0, "{a:?}");
+    let back = alloc.inputs(&a.speeds);
+    assert!((back.x - u.x).abs() < 1e-9, "{back:?}");
+    assert!((back.y * u.z - back.z * u.y).abs() < 1e-9, "{back:?}");
 }
 
 /// Thrust past the rotors' total is cut to what they give, torques kept.
@@ -87,7 +107,13 @@ fn thrust_past_the_rotors_is_cut_to_their_total() {
     let full = 4.0 * v.params.thrust_factor * v.params.omega_max.powi(2);
     let a = alloc.allocate(&Vector4::new(2.0 * full, 0.0, 0.0, 0.0));
     assert!((a.thrust_shift + full).abs() < 1e-9 * full, "{a:?}");
-    assert!(a.speeds.iter().all(|&s| (s - v.params.omega_max).abs() < 1e-9));
-    let nan = alloc.allocate(&Vector4::new(f64::NAN, 0.0, 0.0, 0.0));
-    assert!(nan.speeds.iter().all(|&s| s == v.params.omega_min), "{nan:?}");
+    assert!(a
+        .speeds
+        .iter()
+        .all(|&s| (s - v.params.omega_max).abs() < 1e-9));
+    for bad in [f64::NAN, f64::INFINITY] {
+        let a = alloc.allocate(&Vector4::new(1.0, bad, 0.0, 0.0));
+        assert!(a.speeds.iter().all(|&s| s == v.params.omega_min), "{a:?}");
+        assert_eq!((a.roll_pitch, a.yaw), (0.0, 0.0));
+    }
 }

@@ -5,6 +5,7 @@
 //! traces ([`trace`]), the four-controller comparison of the paper's
 //! Table 4 ([`compare`]) and the `quadsmc` command-line tool.
 
+pub mod body;
 pub mod compare;
 pub mod controllers;
 pub mod gain_rule;

@@ -5,15 +5,15 @@
 use std::cell::Cell;
 use std::f64::consts::FRAC_PI_2;
 
-use quadsmc_core::model::integrator::step_plant;
 use quadsmc_core::model::wind::drag_disturbance;
 use quadsmc_core::{
-    Actuator, AttitudeSetpoint, ControlOutput, Controller, Disturbance, Lumped, Measurement, Mixer,
-    Pcg32, Plant, State, Trajectory, Wind,
+    AttitudeSetpoint, ControlOutput, Controller, Disturbance, Lumped, Measurement, Pcg32, State,
+    Trajectory, Wind,
 };
 
+use crate::body::Body;
 use crate::controllers::ControllerKind;
-use crate::scenario::{ActuatorKind, Scenario, SensorSpec};
+use crate::scenario::{Scenario, SensorSpec};
 use crate::trace::Trace;
 
 /// Why a run stopped early.
@@ -329,12 +329,6 @@ pub fn fly<C: Controller<f64>>(
     kind: ControllerKind,
     mut controller: C,
 ) -> Run {
-    let plant = Plant::new(scenario.plant());
-    let mixer = Mixer::new(scenario.plant());
-    let actuator = match scenario.actuator {
-        ActuatorKind::Ideal => Actuator::Ideal(mixer),
-        ActuatorKind::Mixer => Actuator::Limited(mixer),
-    };
     let dt = 1.0 / scenario.control_rate;
     let steps = (scenario.duration * scenario.control_rate).round() as usize;
     let mut loops = Loops::new(scenario, dt);
@@ -345,8 +339,22 @@ pub fn fly<C: Controller<f64>>(
     let mut next_log = 0;
     let mut trace = Trace::with_capacity(headers(names), steps / log_every + 2);
     let mut signals = Signals::with_capacity(steps + 1);
-    let mut state = scenario.initial;
     let mut status = Status::Completed;
+    // A validated scenario always has a body (see `Body::new`).
+    let Some(mut body) = Body::new(scenario) else {
+        status = Status::Diverged {
+            t: 0.0,
+            reason: DivergenceReason::NotFinite,
+        };
+        return Run {
+            controller: kind,
+            status,
+            trace,
+            signals,
+            final_estimates: Vec::new(),
+            weight: scenario.plant().weight(),
+        };
+    };
     let mut wind = scenario
         .wind
         .map(|w| Wind::new(w.mean, w.gust, w.turbulence, scenario.seed));
@@ -356,6 +364,7 @@ pub fn fly<C: Controller<f64>>(
     for k in 0..=steps {
         let t = k as f64 * dt;
         let reference = scenario.trajectory.reference(t);
+        let state = body.euler_state();
         let pos_error = (state.pos - reference.pos).norm();
         if let Some(reason) = divergence(&state, pos_error, scenario.position_error_max) {
             status = Status::Diverged { t, reason };
@@ -363,11 +372,11 @@ pub fn fly<C: Controller<f64>>(
         }
         let measured = match sensors.as_mut() {
             Some(sensors) => Measurement::from_state(&sensors.measure(&state)),
-            None => Measurement::from_state(&state),
+            None => body.measurement(),
         };
         let out = loops.tick(&mut controller, &measured, &reference, dt);
-        let act = actuator.apply(&out.inputs);
-        let act = scenario.faults.apply(t, &mixer, &act);
+        body.actuate(scenario, t, &out.inputs);
+        let rotors = body.rotors();
         let wind_delta = wind
             .as_mut()
             .map(|w| drag_disturbance(scenario.plant(), &w.step(dt)));
@@ -400,8 +409,8 @@ pub fn fly<C: Controller<f64>>(
                     row.extend_from_slice(v.as_slice());
                 }
                 row.extend_from_slice(out.inputs.as_slice());
-                row.extend_from_slice(act.rotor_speeds.as_slice());
-                row.push(act.omega_r);
+                row.extend_from_slice(rotors.speeds.as_slice());
+                row.push(rotors.omega_r);
                 row.extend_from_slice(out.s_pos.as_slice());
                 row.extend_from_slice(out.s_att.as_slice());
                 let mut delta = delta_t;
@@ -422,21 +431,18 @@ pub fn fly<C: Controller<f64>>(
         if k == steps {
             break;
         }
-        state = match wind_delta {
-            Some(wind) => step_plant(
-                &plant,
+        match wind_delta {
+            Some(wind) => body.advance(
                 &WithWind {
                     base: &disturbance,
                     wind,
                 },
-                &act,
                 t,
-                &state,
                 dt,
                 scenario.substeps,
             ),
-            None => step_plant(&plant, &disturbance, &act, t, &state, dt, scenario.substeps),
-        };
+            None => body.advance(&disturbance, t, dt, scenario.substeps),
+        }
     }
     Run {
         controller: kind,

@@ -12,6 +12,9 @@ use quadsmc_core::{
 use serde::Deserialize;
 
 use quadsmc_core::control::controller::MAX_DT;
+use quadsmc_core::frame::Frame;
+use quadsmc_core::model::rigid_body::MotorLag;
+use quadsmc_core::model::vehicle::Vehicle;
 
 use crate::controllers::{AnyController, ControllerKind};
 
@@ -102,6 +105,7 @@ struct RawScenario {
     position_rate: Option<f64>,
     attitude_rate: Option<f64>,
     physics_rate: Option<f64>,
+    plant: Option<String>,
     log_every: Option<i64>,
     seed: Option<u64>,
     vehicle: Option<RawVehicle>,
@@ -172,6 +176,9 @@ struct RawSensors {
 #[serde(deny_unknown_fields)]
 struct RawVehicle {
     preset: Option<String>,
+    frame: Option<String>,
+    tau_up: Option<f64>,
+    tau_down: Option<f64>,
     mass: Option<f64>,
     arm_length: Option<f64>,
     ix: Option<f64>,
@@ -455,6 +462,24 @@ pub struct Scenario {
     pub faults: Faults<f64>,
     /// Sensor noise and delay (`None`: the controller sees the true state).
     pub sensors: Option<SensorSpec>,
+    /// The plant the runner flies.
+    pub plant: PlantModel,
+}
+
+/// The plant of a scenario (`plant = "paper" | "rigid-body"`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum PlantModel {
+    /// The paper's Euler-angle model behind the `[actuator]` (the default).
+    Paper,
+    /// The rigid body of [`quadsmc_core::model::rigid_body`] with the
+    /// vehicle's frame and motors, its rotors commanded through
+    /// [`quadsmc_core::control::allocation::Allocation`].
+    RigidBody {
+        /// Where the rotors sit.
+        frame: Frame,
+        /// Motor lag (`None`: motors follow their command at once).
+        motors: Option<MotorLag<f64>>,
+    },
 }
 
 impl Scenario {
@@ -544,17 +569,17 @@ fn positive_vector(field: &str, v: [f64; 3]) -> Result<Vector3<f64>, ScenarioErr
 }
 
 impl RawVehicle {
-    fn validate(self) -> Result<Params<f64>, ScenarioError> {
-        let mut p = match self.preset.as_deref() {
-            None | Some("paper") => Params::paper(),
-            Some(other) => {
-                return Err(invalid(
-                    "vehicle.preset",
-                    format!("\"{other}\""),
-                    "must be \"paper\"",
-                ))
-            }
+    /// The preset with the given keys in place of its values.
+    fn validate(self) -> Result<Vehicle<f64>, ScenarioError> {
+        let name = self.preset.as_deref().unwrap_or("paper");
+        let Some(mut v) = Vehicle::preset(name) else {
+            return Err(invalid(
+                "vehicle.preset",
+                format!("\"{name}\""),
+                "must be \"paper\", \"crazyflie\" or \"x500\"",
+            ));
         };
+        let p = &mut v.params;
         let fields = [
             (self.mass, &mut p.mass),
             (self.arm_length, &mut p.arm_length),
@@ -579,8 +604,34 @@ impl RawVehicle {
                 *slot = v;
             }
         }
-        p.validate().map_err(|e| config_error(e, None))?;
-        Ok(p)
+        v.params.validate().map_err(|e| config_error(e, None))?;
+        v.frame = match self.frame.as_deref() {
+            None => v.frame,
+            Some("plus") => Frame::Plus,
+            Some("x") => Frame::X,
+            Some(other) => {
+                return Err(invalid(
+                    "vehicle.frame",
+                    format!("\"{other}\""),
+                    "must be \"plus\" or \"x\"",
+                ))
+            }
+        };
+        // One time constant alone sets both.
+        let lag = match (self.tau_up, self.tau_down) {
+            (None, None) => v.motors,
+            (up, down) => {
+                let (up, down) = (up.or(down), down.or(up));
+                let up = positive("vehicle.tau_up", up.unwrap_or(f64::NAN))?;
+                let down = positive("vehicle.tau_down", down.unwrap_or(f64::NAN))?;
+                Some(MotorLag {
+                    tau_up: up,
+                    tau_down: down,
+                })
+            }
+        };
+        v.motors = lag;
+        Ok(v)
     }
 }
 
@@ -709,7 +760,8 @@ impl RawScenario {
         if log_every < 1 {
             return Err(invalid("log_every", log_every, "must be >= 1"));
         }
-        let params = self.vehicle.unwrap_or_default().validate()?;
+        let vehicle = self.vehicle.unwrap_or_default().validate()?;
+        let params = vehicle.params;
         let controller = self.controller.unwrap_or_default();
         let kind = match controller.name.as_deref() {
             None => ControllerKind::Pc,
@@ -862,6 +914,36 @@ impl RawScenario {
             None => None,
             Some(s) => Some(s.validate()?),
         };
+        let plant = match self.plant.as_deref() {
+            None | Some("paper") => PlantModel::Paper,
+            Some("rigid-body") => {
+                if let Some(a) = &self.actuator {
+                    return Err(invalid(
+                        "actuator.kind",
+                        format!("\"{}\"", a.kind),
+                        "must be left out with plant = \"rigid-body\", which allocates to its rotors",
+                    ));
+                }
+                if !faults.is_empty() {
+                    return Err(invalid(
+                        "fault",
+                        "[[fault]]",
+                        "is not modelled on the rigid-body plant yet",
+                    ));
+                }
+                PlantModel::RigidBody {
+                    frame: vehicle.frame,
+                    motors: vehicle.motors,
+                }
+            }
+            Some(other) => {
+                return Err(invalid(
+                    "plant",
+                    format!("\"{other}\""),
+                    "must be \"paper\" or \"rigid-body\"",
+                ))
+            }
+        };
         Ok(Scenario {
             name: self.name.unwrap_or_else(|| "unnamed".to_string()),
             description: self.description.unwrap_or_default(),
@@ -887,6 +969,7 @@ impl RawScenario {
             wind,
             faults,
             sensors,
+            plant,
         })
     }
 }

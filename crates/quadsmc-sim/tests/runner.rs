@@ -198,3 +198,36 @@ fn loop_rates_must_divide_the_control_rate() {
     let s = Scenario::from_toml(&ok).unwrap();
     assert_eq!((s.position_every, s.attitude_every), (4, 2));
 }
+
+/// `hover-gust` on the rigid-body plant (the paper's vehicle, plus frame,
+/// its rotors' limits through the allocation, the measurement through
+/// the attitude quaternion and gyro rates) against the paper's plant. At
+/// hover, where the Euler-rate model holds, SBC, ASMC and PC keep their
+/// RMS error (measured: the same to four digits, 0.0017, 0.0012 and
+/// 0.0013 m); 2 % bounds it. BSMC is not compared: at hover its switching
+/// inputs chatter at |u2|, |u3| ≈ 1 400 N, about 90 times what the rotors
+/// give (l·b·Ω_max² = 3.1 N·m of torque, u2 = 15 N); the allocation cuts
+/// them, BSMC loses its attitude after 3 s and the measured RMS is 13 m.
+#[test]
+fn hover_on_the_rigid_body_plant_matches_the_paper_plant() {
+    let text = include_str!("../../../scenarios/hover-gust.toml");
+    let paper = Scenario::from_toml(text).unwrap();
+    let start = text.find("[actuator]").unwrap();
+    let end = start + text[start..].find("\n\n").unwrap_or(text.len() - start);
+    let rigid_text = format!("plant = \"rigid-body\"\n{}{}", &text[..start], &text[end..]);
+    let rigid = Scenario::from_toml(&rigid_text).unwrap();
+    for kind in [
+        ControllerKind::Sbc,
+        ControllerKind::Asmc,
+        ControllerKind::Pc,
+    ] {
+        let a = summarize(&simulate(&paper, kind).unwrap(), &paper.metrics);
+        let b = summarize(&simulate(&rigid, kind).unwrap(), &rigid.metrics);
+        assert_eq!(b.status, "completed", "{kind}");
+        let (x, y) = (a.rms_position_error_m, b.rms_position_error_m);
+        assert!(
+            (x - y).abs() < 0.02 * x,
+            "{kind}: paper {x}, rigid body {y}"
+        );
+    }
+}

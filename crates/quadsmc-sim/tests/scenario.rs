@@ -76,8 +76,24 @@ fn malformed_scenarios_name_the_field_and_the_value() {
             "field `vehicle.mass` = -2: must be > 0",
         ),
         (
-            edited("preset = \"paper\"", "preset = \"crazyflie\""),
-            "field `vehicle.preset` = \"crazyflie\": must be \"paper\"",
+            edited("preset = \"paper\"", "preset = \"hummingbird\""),
+            "field `vehicle.preset` = \"hummingbird\": must be \"paper\", \"crazyflie\" or \"x500\"",
+        ),
+        (
+            edited("preset = \"paper\"", "preset = \"paper\"\nframe = \"h\""),
+            "field `vehicle.frame` = \"h\": must be \"plus\" or \"x\"",
+        ),
+        (
+            edited("preset = \"paper\"", "preset = \"paper\"\ntau_up = 0.0"),
+            "field `vehicle.tau_up` = 0: must be > 0",
+        ),
+        (
+            edited("seed = 0", "seed = 0\nplant = \"euler\""),
+            "field `plant` = \"euler\": must be \"paper\" or \"rigid-body\"",
+        ),
+        (
+            edited("seed = 0", "seed = 0\nplant = \"rigid-body\""),
+            "field `actuator.kind` = \"ideal\": must be left out with plant = \"rigid-body\", which allocates to its rotors",
         ),
         (
             edited("name = \"pc\"", "name = \"pid\""),

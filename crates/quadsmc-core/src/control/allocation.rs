@@ -1,23 +1,24 @@
 //! Control allocation: the controllers' inputs as rotor speeds of a frame,
-//! inside the rotors' limits, giving up yaw first, then collective thrust,
-//! then roll and pitch together (direction kept), in the spirit of PX4's
-//! sequential desaturation.
+//! inside the rotors' limits, giving up yaw first, then roll and pitch
+//! together (direction kept), and never raising the collective thrust to
+//! make room: PX4's sequential desaturation with airmode off.
 //!
 //! The inputs u = [u1, u2, u3, u4] ask for the thrust and body torques
 //! (T, τ) = (u1, l·u2, l·u3, u4) (the paper's inputs, whatever the frame).
 //! With wᵢ = Ωᵢ² and the frame's effectiveness (T, τ) = B·w (see
-//! [`crate::frame`]), A = B⁻¹ and the columns a_T, a_x, a_y, a_z
-//! of A:
+//! [`crate::frame`]), A = B⁻¹ and its columns a_T, a_x, a_y, a_z (a_T is
+//! uniform for the symmetric frames here, so the thrust moves every rotor
+//! alike), the speeds are w = c·1 + k·(a_x·τx + a_y·τy) + s·a_z·τz with
 //!
 //! ```text
-//! 1. roll and pitch:  w = a_T·T + k·(a_x·τx + a_y·τy),  k = 1, or the largest
-//!                     k ≤ 1 whose spread of w fits [Ω_min², Ω_max²]
-//! 2. thrust:          w += δ·a_T, the smallest |δ| that brings w inside
-//! 3. yaw:             w += s·a_z·τz, the largest s ∈ [0, 1] that keeps it inside
+//! c0 = a_T·T, the level the thrust asks for; r = a_x·τx + a_y·τy, its extremes r⁺ ≥ 0 ≥ r⁻
+//! 1. level:  c = c0, lowered toward c* = (hi·(−r⁻) + lo·r⁺)/(r⁺ − r⁻) only as far
+//!            as roll and pitch need (never raised, except up to lo), within [lo, hi]
+//! 2. roll and pitch:  k = min(1, (hi − c)/r⁺, (c − lo)/(−r⁻))
+//! 3. yaw:  the largest s ∈ [0, 1] that keeps every wᵢ in [lo, hi]
 //! ```
 //!
-//! (the frames here are symmetric, so a_T is uniform and the thrust shift
-//! moves every rotor alike). A reachable input is allocated exactly.
+//! with [lo, hi] = [Ω_min², Ω_max²]. A reachable input is allocated exactly.
 
 use nalgebra::{Matrix4, Vector4};
 
@@ -80,42 +81,53 @@ impl<T: Real> Allocation<T> {
 
     /// The rotor speeds for the inputs `u` (steps 1–3 of the module
     /// documentation). The controllers' outputs are finite (or their safe
-    /// output); a NaN in `u` gives Ω_min on the rotors it reaches and NaN
-    /// shares.
+    /// output); an input with a NaN or infinite component gets every rotor
+    /// at Ω_min and zero shares.
     pub fn allocate(&self, u: &Vector4<T>) -> Allocated<T> {
         let (lo, hi) = (self.w_min, self.w_max);
+        if !u.iter().all(|x| x.is_finite()) {
+            return Allocated {
+                speeds: Vector4::repeat(math::sqrt(lo)),
+                roll_pitch: T::zero(),
+                thrust_shift: T::zero(),
+                yaw: T::zero(),
+            };
+        }
         let col = |j: usize| self.inverse.column(j).into_owned();
         let (a_t, a_x, a_y, a_z) = (col(0), col(1), col(2), col(3));
         let l = self.arm_length;
-        let base = a_t * u.x;
-        let tilt = a_x * (l * u.y) + a_y * (l * u.z);
-        let spread = |v: &Vector4<T>| v.max() - v.min();
-        let room = hi - lo;
-        let tilt_spread = spread(&tilt);
-        let roll_pitch = if tilt_spread > room {
-            room / tilt_spread
-        } else {
-            T::one()
-        };
-        let mut w = base + tilt * roll_pitch;
-        // a_T is uniform: shift every rotor by the same amount.
         let per_newton = a_t.mean();
-        let shift_up = select::max(lo - w.min(), T::zero());
-        let shift_down = select::max(w.max() - hi, T::zero());
-        let dw = shift_up - shift_down;
-        w += Vector4::repeat(dw);
-        let thrust_shift = dw / per_newton;
+        let c0 = per_newton * u.x;
+        let r = a_x * (l * u.y) + a_y * (l * u.z);
+        let (r_hi, r_lo) = (
+            select::max(r.max(), T::zero()),
+            select::min(r.min(), T::zero()),
+        );
+        let span = r_hi - r_lo;
+        let balanced = if span > T::zero() {
+            (hi * -r_lo + lo * r_hi) / span
+        } else {
+            c0
+        };
+        let level = select::max(select::min(c0, balanced), select::min(c0, hi - r_hi));
+        let c = select::clamp(level, lo, hi);
+        let mut roll_pitch = T::one();
+        if r_hi > T::zero() {
+            roll_pitch = select::min(roll_pitch, (hi - c) / r_hi);
+        }
+        if r_lo < T::zero() {
+            roll_pitch = select::min(roll_pitch, (c - lo) / -r_lo);
+        }
+        let roll_pitch = select::clamp(roll_pitch, T::zero(), T::one());
+        let mut w = Vector4::repeat(c) + r * roll_pitch;
         let yaw_dir = a_z * u.w;
         let mut yaw = T::one();
         for (wi, di) in w.iter().zip(yaw_dir.iter()) {
-            let limit = if *di > T::zero() {
-                (hi - *wi) / *di
+            if *di > T::zero() {
+                yaw = select::min(yaw, (hi - *wi) / *di);
             } else if *di < T::zero() {
-                (lo - *wi) / *di
-            } else {
-                T::one()
-            };
-            yaw = select::min(yaw, limit);
+                yaw = select::min(yaw, (lo - *wi) / *di);
+            }
         }
         let yaw = select::clamp(yaw, T::zero(), T::one());
         w += yaw_dir * yaw;
@@ -123,7 +135,7 @@ impl<T: Real> Allocation<T> {
         Allocated {
             speeds,
             roll_pitch,
-            thrust_shift,
+            thrust_shift: (c - c0) / per_newton,
             yaw,
         }
     }

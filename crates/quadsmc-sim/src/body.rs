@@ -1,0 +1,182 @@
+//! What the runner flies: the paper's Euler-angle plant behind the
+//! scenario's actuator and faults, or the rigid-body plant behind the
+//! allocation to its rotors. Both show the runner the same Euler-angle
+//! state (for the metrics, the trace and the sensors) and take the
+//! controller's inputs held over one control period.
+
+use nalgebra::{UnitQuaternion, Vector4};
+use quadsmc_core::control::allocation::Allocation;
+use quadsmc_core::control::measurement::{body_rates, euler_angles, euler_rates};
+use quadsmc_core::model::integrator::step_plant;
+use quadsmc_core::model::rigid_body::{RigidBody, RigidBodyState};
+use quadsmc_core::{Actuator, Disturbance, Measurement, Mixer, Plant, State};
+
+use crate::scenario::{ActuatorKind, PlantModel, Scenario};
+
+/// The rotors as the trace reports them for one control period.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Rotors {
+    /// Ω1..Ω4 (rad/s).
+    pub speeds: Vector4<f64>,
+    /// The residual Ω of the gyroscopic terms (rad/s).
+    pub omega_r: f64,
+}
+
+/// The flown vehicle and its state.
+#[derive(Clone, Debug)]
+#[allow(clippy::large_enum_variant)] // one per run, on the stack: boxing would add an allocation
+pub enum Body {
+    /// The paper's model.
+    Paper {
+        /// The plant.
+        plant: Plant<f64>,
+        /// Between the controller and the plant.
+        actuator: Actuator<f64>,
+        /// The plant's mixer, for the faults.
+        mixer: Mixer<f64>,
+        /// The state.
+        state: State<f64>,
+        /// What the actuator delivers over the period (set by `actuate`).
+        actuation: quadsmc_core::Actuation<f64>,
+    },
+    /// The rigid body.
+    Rigid {
+        /// The plant.
+        body: RigidBody<f64>,
+        /// From the controller's inputs to rotor commands.
+        allocation: Allocation<f64>,
+        /// The state.
+        state: RigidBodyState<f64>,
+        /// The rotor command held over the period.
+        command: Vector4<f64>,
+    },
+}
+
+impl Body {
+    /// The body of `scenario` at its initial state. A rigid body starts
+    /// with the Euler state's attitude and rates and its rotors at the
+    /// hover speed. `None` when the rigid body's parameters or allocation
+    /// are not valid (a validated scenario's are).
+    pub fn new(scenario: &Scenario) -> Option<Self> {
+        let p = scenario.plant();
+        let s = scenario.initial;
+        Some(match scenario.plant {
+            PlantModel::Paper => {
+                let mixer = Mixer::new(p);
+                let actuator = match scenario.actuator {
+                    ActuatorKind::Ideal => Actuator::Ideal(mixer),
+                    ActuatorKind::Mixer => Actuator::Limited(mixer),
+                };
+                Body::Paper {
+                    plant: Plant::new(p),
+                    actuation: actuator.apply(&Vector4::new(p.weight(), 0.0, 0.0, 0.0)),
+                    actuator,
+                    mixer,
+                    state: s,
+                }
+            }
+            PlantModel::RigidBody { frame, motors } => {
+                let body = RigidBody::new(p, frame, motors).ok()?;
+                let hover = (p.weight() / (4.0 * p.thrust_factor)).sqrt();
+                let state = RigidBodyState {
+                    pos: s.pos,
+                    vel: s.vel,
+                    att: UnitQuaternion::from_euler_angles(s.att.x, s.att.y, s.att.z),
+                    rate: body_rates(&s.att, &s.rate),
+                    rotors: Vector4::repeat(hover),
+                };
+                Body::Rigid {
+                    body,
+                    allocation: Allocation::new(p, frame)?,
+                    state,
+                    command: Vector4::repeat(hover),
+                }
+            }
+        })
+    }
+
+    /// The state in the paper's form: Euler angles (ZYX) and their rates.
+    pub fn euler_state(&self) -> State<f64> {
+        match self {
+            Body::Paper { state, .. } => *state,
+            Body::Rigid { state, .. } => {
+                let att = euler_angles(&state.att);
+                State {
+                    pos: state.pos,
+                    att,
+                    vel: state.vel,
+                    rate: euler_rates(&att, &state.rate),
+                }
+            }
+        }
+    }
+
+    /// What an exact sensor set measures: the paper's state as it is, the
+    /// rigid body's through the attitude quaternion and the gyro's body
+    /// rates (as a flight stack feeds the controller).
+    pub fn measurement(&self) -> Measurement<f64> {
+        match self {
+            Body::Paper { state, .. } => Measurement::from_state(state),
+            Body::Rigid { state, .. } => {
+                Measurement::from_quaternion(state.pos, state.vel, &state.att, state.rate)
+            }
+        }
+    }
+
+    /// Holds the controller's inputs `u` over the period starting at `t`:
+    /// through the actuator and faults, or the allocation.
+    pub fn actuate(&mut self, scenario: &Scenario, t: f64, u: &Vector4<f64>) {
+        match self {
+            Body::Paper {
+                actuator,
+                mixer,
+                actuation,
+                ..
+            } => *actuation = scenario.faults.apply(t, mixer, &actuator.apply(u)),
+            Body::Rigid {
+                allocation,
+                command,
+                ..
+            } => *command = allocation.allocate(u).speeds,
+        }
+    }
+
+    /// The rotors over this period: the actuator's speeds, or the rigid
+    /// body's at the start of the period.
+    pub fn rotors(&self) -> Rotors {
+        match self {
+            Body::Paper { actuation, .. } => Rotors {
+                speeds: actuation.rotor_speeds,
+                omega_r: actuation.omega_r,
+            },
+            Body::Rigid { body, state, .. } => Rotors {
+                speeds: state.rotors,
+                omega_r: body.residual(&state.rotors),
+            },
+        }
+    }
+
+    /// Advances by `period` in `substeps` RK4 steps under `disturbance`.
+    pub fn advance<D: Disturbance<f64> + ?Sized>(
+        &mut self,
+        disturbance: &D,
+        t: f64,
+        period: f64,
+        substeps: u32,
+    ) {
+        match self {
+            Body::Paper {
+                plant,
+                state,
+                actuation,
+                ..
+            } => *state = step_plant(plant, disturbance, actuation, t, state, period, substeps),
+            Body::Rigid {
+                body,
+                state,
+                command,
+                ..
+            } => *state = body.step(disturbance, command, t, state, period, substeps),
+        }
+    }
+}
