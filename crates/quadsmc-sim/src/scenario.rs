@@ -931,6 +931,23 @@ impl RawScenario {
                         "is not modelled on the rigid-body plant yet",
                     ));
                 }
+                if let Some(lag) = &vehicle.motors {
+                    // RK4 of Ω̇ = (Ω_cmd − Ω)/τ is stable for h/τ < 2.78;
+                    // one step per time constant keeps it accurate too.
+                    let h = 1.0 / (control_rate * substeps as f64);
+                    for (field, tau) in [
+                        ("vehicle.tau_up", lag.tau_up),
+                        ("vehicle.tau_down", lag.tau_down),
+                    ] {
+                        if tau < h {
+                            return Err(invalid(
+                                field,
+                                tau,
+                                "must be at least the physics step 1/physics_rate",
+                            ));
+                        }
+                    }
+                }
                 PlantModel::RigidBody {
                     frame: vehicle.frame,
                     motors: vehicle.motors,

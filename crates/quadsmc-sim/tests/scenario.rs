@@ -88,6 +88,12 @@ fn malformed_scenarios_name_the_field_and_the_value() {
             "field `vehicle.tau_up` = 0: must be > 0",
         ),
         (
+            edited("seed = 0", "seed = 0\nplant = \"rigid-body\"")
+                .replace("[actuator]\nkind = \"ideal\"", "")
+                .replace("preset = \"paper\"", "preset = \"paper\"\ntau_up = 1e-4"),
+            "field `vehicle.tau_up` = 0.0001: must be at least the physics step 1/physics_rate",
+        ),
+        (
             edited("seed = 0", "seed = 0\nplant = \"euler\""),
             "field `plant` = \"euler\": must be \"paper\" or \"rigid-body\"",
         ),
