@@ -1,10 +1,13 @@
 //! One whole paper scenario (20 s, 1 kHz control, RK4 physics, trace at the
 //! default decimation) per controller, at one rate and with the position
-//! loop at 100 Hz and the attitude loop at 500 Hz.
+//! loop at 100 Hz and the attitude loop at 500 Hz; and `hover-gust` (20 s)
+//! on the paper's plant and on the rigid-body plant of the same vehicle.
 
 use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, Criterion};
+use quadsmc_core::frame::Frame;
+use quadsmc_sim::scenario::PlantModel;
 use quadsmc_sim::{simulate, summarize, ControllerKind, Scenario};
 
 fn scenario(c: &mut Criterion) {
@@ -30,6 +33,21 @@ fn scenario(c: &mut Criterion) {
         });
     }
     group.finish();
+    if let Ok(hover) = Scenario::load("hover-gust") {
+        let mut rigid = hover.clone();
+        rigid.plant = PlantModel::RigidBody {
+            frame: Frame::Plus,
+            motors: None,
+        };
+        let mut group = c.benchmark_group("scenario/hover-gust");
+        group.sample_size(20);
+        for (name, s) in [("pc/paper-plant", &hover), ("pc/rigid-body", &rigid)] {
+            group.bench_function(name, |b| {
+                b.iter(|| black_box(simulate(black_box(s), ControllerKind::Pc)))
+            });
+        }
+        group.finish();
+    }
     let Ok(run) = simulate(&paper, ControllerKind::Pc) else {
         return;
     };

@@ -9,7 +9,10 @@ use quadsmc_core::control::allocation::Allocation;
 use quadsmc_core::control::measurement::{body_rates, euler_angles, euler_rates};
 use quadsmc_core::model::integrator::step_plant;
 use quadsmc_core::model::rigid_body::{RigidBody, RigidBodyState};
-use quadsmc_core::{Actuator, Disturbance, Measurement, Mixer, Plant, State};
+use quadsmc_core::{Actuator, Disturbance, Mixer, Plant, State};
+
+#[cfg(doc)]
+use quadsmc_core::Measurement;
 
 use crate::scenario::{ActuatorKind, PlantModel, Scenario};
 
@@ -95,7 +98,11 @@ impl Body {
         })
     }
 
-    /// The state in the paper's form: Euler angles (ZYX) and their rates.
+    /// The state in the paper's form: Euler angles (ZYX) and their rates;
+    /// the rigid body's through its quaternion and body rates, the
+    /// conversion of [`Measurement::from_quaternion`], so that a controller
+    /// fed [`Measurement::from_state`] of it sees what a flight stack's
+    /// attitude estimate and gyro give.
     pub fn euler_state(&self) -> State<f64> {
         match self {
             Body::Paper { state, .. } => *state,
@@ -107,18 +114,6 @@ impl Body {
                     vel: state.vel,
                     rate: euler_rates(&att, &state.rate),
                 }
-            }
-        }
-    }
-
-    /// What an exact sensor set measures: the paper's state as it is, the
-    /// rigid body's through the attitude quaternion and the gyro's body
-    /// rates (as a flight stack feeds the controller).
-    pub fn measurement(&self) -> Measurement<f64> {
-        match self {
-            Body::Paper { state, .. } => Measurement::from_state(state),
-            Body::Rigid { state, .. } => {
-                Measurement::from_quaternion(state.pos, state.vel, &state.att, state.rate)
             }
         }
     }

@@ -372,7 +372,7 @@ pub fn fly<C: Controller<f64>>(
         }
         let measured = match sensors.as_mut() {
             Some(sensors) => Measurement::from_state(&sensors.measure(&state)),
-            None => body.measurement(),
+            None => Measurement::from_state(&state),
         };
         let out = loops.tick(&mut controller, &measured, &reference, dt);
         body.actuate(scenario, t, &out.inputs);

@@ -200,8 +200,8 @@ fn loop_rates_must_divide_the_control_rate() {
 }
 
 /// `hover-gust` on the rigid-body plant (the paper's vehicle, plus frame,
-/// its rotors' limits through the allocation, the measurement through
-/// the attitude quaternion and gyro rates) against the paper's plant. At
+/// its rotors' limits through the allocation, the measurement converted
+/// from the attitude quaternion and body rates) against the paper's plant. At
 /// hover, where the Euler-rate model holds, SBC, ASMC and PC keep their
 /// RMS error (measured: the same to four digits, 0.0017, 0.0012 and
 /// 0.0013 m); 2 % bounds it. BSMC is not compared: at hover its switching
