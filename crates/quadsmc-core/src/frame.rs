@@ -3,7 +3,7 @@
 //! ([`crate::model::rigid_body`]) and the allocation
 //! ([`crate::control::allocation`]).
 
-use nalgebra::{Vector2, Vector4};
+use nalgebra::{Matrix4, Vector2, Vector4};
 
 use crate::real::{lit, Real};
 
@@ -24,7 +24,7 @@ pub enum Frame {
 impl Frame {
     /// The rotors' positions (xᵢ, yᵢ) for arm length `l`, and the signs sᵢ
     /// of their reaction torques about +z.
-    pub(crate) fn geometry<T: Real>(self, l: T) -> ([Vector2<T>; 4], Vector4<T>) {
+    fn geometry<T: Real>(self, l: T) -> ([Vector2<T>; 4], Vector4<T>) {
         let one = T::one();
         match self {
             Frame::Plus => (
@@ -49,5 +49,23 @@ impl Frame {
                 )
             }
         }
+    }
+
+    /// The effectiveness B of the frame for arm length `l`, thrust factor
+    /// `b` and drag factor `d`: (T, τx, τy, τz) = B·(Ω1², …, Ω4²), column i
+    /// (b, yᵢ·b, −xᵢ·b, sᵢ·d) for rotor i at (xᵢ, yᵢ) with reaction torque
+    /// sign sᵢ.
+    pub fn effectiveness<T: Real>(self, l: T, b: T, d: T) -> Matrix4<T> {
+        let (positions, signs) = self.geometry(l);
+        let mut m = Matrix4::zeros();
+        for (i, (r, s)) in positions.iter().zip(signs.iter()).enumerate() {
+            m.set_column(i, &Vector4::new(b, r.y * b, -r.x * b, *s * d));
+        }
+        m
+    }
+
+    /// The signs sᵢ of the rotors' reaction torques about +z.
+    pub fn yaw_signs<T: Real>(self) -> Vector4<T> {
+        self.geometry(T::one()).1
     }
 }

@@ -1,24 +1,34 @@
 //! The closed loop allocates nothing per step: the runner sets up the trace
 //! and the metric signals with their final size before the first step.
 //! A counting allocator shows that a 2 s and a 4 s run make the same
-//! number of allocations, so the extra 2000 steps made none.
+//! number of allocations, so the extra 2000 steps made none. It counts on
+//! the test's own thread only: the test harness's other threads allocate
+//! at times of their own, which made the count flaky (6 failures in 30).
 #![allow(unsafe_code)] // a GlobalAlloc is unsafe to implement
 #![allow(clippy::unwrap_used)] // tests: a failure is the point
 
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
 
 use quadsmc_sim::{simulate, ControllerKind, Scenario};
 
 struct Counting;
 
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+thread_local! {
+    /// Allocations made by this thread (a const-initialised `Cell`, so
+    /// reading it never allocates).
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn count() {
+    ALLOCATIONS.with(|n| n.set(n.get() + 1));
+}
 
 // SAFETY: every call is passed on unchanged to the system allocator; the
 // counter is only read, never used to decide anything.
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        count();
         // SAFETY: same contract as our caller's.
         unsafe { System.alloc(layout) }
     }
@@ -27,7 +37,7 @@ unsafe impl GlobalAlloc for Counting {
         unsafe { System.dealloc(ptr, layout) }
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        count();
         // SAFETY: same contract as our caller's.
         unsafe { System.realloc(ptr, layout, new_size) }
     }
@@ -37,9 +47,9 @@ unsafe impl GlobalAlloc for Counting {
 static GLOBAL: Counting = Counting;
 
 fn allocations_of_a_run(scenario: &Scenario, kind: ControllerKind) -> usize {
-    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    let before = ALLOCATIONS.with(Cell::get);
     let run = simulate(scenario, kind).unwrap();
-    let after = ALLOCATIONS.load(Ordering::Relaxed);
+    let after = ALLOCATIONS.with(Cell::get);
     drop(run);
     after - before
 }

@@ -64,12 +64,8 @@ impl<T: Real> Allocation<T> {
     /// The allocation of the vehicle `params` with its rotors in `frame`,
     /// or `None` when B is singular (it is not for a valid `Params`).
     pub fn new(params: &Params<T>, frame: Frame) -> Option<Self> {
-        let (positions, signs) = frame.geometry(params.arm_length);
-        let (b, d) = (params.thrust_factor, params.drag_factor);
-        let mut effectiveness = Matrix4::zeros();
-        for (i, (r, s)) in positions.iter().zip(signs.iter()).enumerate() {
-            effectiveness.set_column(i, &Vector4::new(b, r.y * b, -r.x * b, *s * d));
-        }
+        let effectiveness =
+            frame.effectiveness(params.arm_length, params.thrust_factor, params.drag_factor);
         Some(Self {
             inverse: effectiveness.try_inverse()?,
             effectiveness,

@@ -22,7 +22,7 @@
 //! coupling the Euler-rate model drops. The state is
 //! [`RigidBodyState`]; [`RigidBody::step`] integrates it by RK4.
 
-use nalgebra::{Quaternion, SVector, UnitQuaternion, Vector2, Vector3, Vector4};
+use nalgebra::{Matrix4, Quaternion, SVector, UnitQuaternion, Vector3, Vector4};
 
 use crate::config::{Check, ConfigError, Section};
 use crate::frame::Frame;
@@ -102,11 +102,10 @@ pub struct RigidBody<T: Real> {
     jr: T,
     drag_lin: Vector3<T>,
     drag_rot: Vector3<T>,
-    thrust_factor: T,
-    drag_factor: T,
     omega_min: T,
     omega_max: T,
-    positions: [Vector2<T>; 4],
+    /// (T, τ) = B·(Ω1², …, Ω4²).
+    effectiveness: Matrix4<T>,
     yaw_signs: Vector4<T>,
     motors: Option<MotorLag<T>>,
 }
@@ -126,7 +125,6 @@ impl<T: Real> RigidBody<T> {
             check.positive("tau_up", lag.tau_up)?;
             check.positive("tau_down", lag.tau_down)?;
         }
-        let (positions, yaw_signs) = frame.geometry(params.arm_length);
         Ok(Self {
             mass: params.mass,
             g: params.g,
@@ -135,12 +133,14 @@ impl<T: Real> RigidBody<T> {
             jr: params.jr,
             drag_lin: Vector3::new(params.k_x, params.k_y, params.k_z),
             drag_rot: Vector3::new(params.k_phi, params.k_theta, params.k_psi),
-            thrust_factor: params.thrust_factor,
-            drag_factor: params.drag_factor,
             omega_min: params.omega_min,
             omega_max: params.omega_max,
-            positions,
-            yaw_signs,
+            effectiveness: frame.effectiveness(
+                params.arm_length,
+                params.thrust_factor,
+                params.drag_factor,
+            ),
+            yaw_signs: frame.yaw_signs(),
             motors,
         })
     }
@@ -154,19 +154,8 @@ impl<T: Real> RigidBody<T> {
     /// Collective thrust Σ b·Ωᵢ² (N) and body torque τ_rotors (N·m) of the
     /// rotor speeds `rotors`.
     pub fn wrench(&self, rotors: &Vector4<T>) -> (T, Vector3<T>) {
-        let mut thrust = T::zero();
-        let mut torque = Vector3::zeros();
-        for ((omega, r), s) in rotors
-            .iter()
-            .zip(&self.positions)
-            .zip(self.yaw_signs.iter())
-        {
-            let w = *omega * *omega;
-            let f = self.thrust_factor * w;
-            thrust += f;
-            torque += Vector3::new(r.y * f, -r.x * f, *s * self.drag_factor * w);
-        }
-        (thrust, torque)
+        let w = self.effectiveness * rotors.component_mul(rotors);
+        (w.x, Vector3::new(w.y, w.z, w.w))
     }
 
     /// The residual rotor speed Ω = −Σ sᵢ·Ωᵢ of the gyroscopic torque
