@@ -9,8 +9,11 @@ use crate::params::Params;
 use crate::real::{lit, Real};
 use crate::select;
 
-/// The plus-configuration mixer: rotor 1 on +x, 2 on +y, 3 on −x, 4 on −y;
-/// rotors 1 and 3 spin one way, 2 and 4 the other. With wᵢ = Ωᵢ²:
+/// The plus-configuration mixer: rotor 1 on +x, 2 on +y, 3 on −x, 4 on −y
+/// as the paper labels them (labels that fit an x-forward, z-down frame;
+/// in this crate's z-up frame the same torques put rotor 1 at −x and 2 at
+/// −y, see [`crate::frame::Frame::Plus`]); rotors 1 and 3 spin one way, 2
+/// and 4 the other. With wᵢ = Ωᵢ²:
 ///
 /// ```text
 /// u1 = b(w1 + w2 + w3 + w4)
