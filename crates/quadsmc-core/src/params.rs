@@ -217,4 +217,10 @@ impl<T: Real> Params<T> {
     pub fn weight(&self) -> T {
         self.mass * self.g
     }
+
+    /// The rotor speed at which four rotors together carry the weight,
+    /// √(m·g/(4b)) (rad/s).
+    pub fn hover_speed(&self) -> T {
+        (self.weight() / (lit::<T>(4.0) * self.thrust_factor)).sqrt()
+    }
 }

@@ -23,7 +23,7 @@ fn reachable_inputs_are_allocated_exactly() {
         let v = Vehicle::<f64>::preset(name).unwrap();
         let alloc = Allocation::new(&v.params, v.frame).unwrap();
         let w = v.params.weight();
-        let torque = v.params.thrust_factor * v.hover_speed().powi(2) * 0.05;
+        let torque = v.params.thrust_factor * v.params.hover_speed().powi(2) * 0.05;
         let u = Vector4::new(w, torque, -0.5 * torque, 0.02 * torque);
         let a = alloc.allocate(&u);
         assert!(!a.saturated(), "{name}: {a:?}");

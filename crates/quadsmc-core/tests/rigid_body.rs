@@ -13,16 +13,12 @@ fn paper() -> Params<f64> {
     Params::paper()
 }
 
-fn hover_speed(p: &Params<f64>) -> f64 {
-    (p.weight() / (4.0 * p.thrust_factor)).sqrt()
-}
-
 #[test]
 fn each_frame_hovers_at_equal_rotor_speeds() {
     let p = paper();
     for frame in [Frame::Plus, Frame::X] {
         let body = RigidBody::new(&p, frame, None).unwrap();
-        let rotors = Vector4::repeat(hover_speed(&p));
+        let rotors = Vector4::repeat(p.hover_speed());
         let s = RigidBodyState::at_rest(Vector3::new(0.0, 0.0, 1.0), rotors);
         let d = body.derivative(&s, &rotors, &Lumped::zero());
         assert!(d.vel.norm() < 1e-12, "{frame:?}: {:?}", d.vel);
@@ -55,7 +51,7 @@ fn the_plus_frame_produces_the_paper_mixers_inputs() {
 fn the_x_frame_turns_the_way_its_geometry_says() {
     let p = paper();
     let body = RigidBody::new(&p, Frame::X, None).unwrap();
-    let h = hover_speed(&p);
+    let h = p.hover_speed();
     let more = |i: usize| {
         let mut w = Vector4::repeat(h);
         w[i] += 50.0;
@@ -258,7 +254,7 @@ fn every_vehicle_preset_hovers_inside_its_rotor_limits() {
     for name in Vehicle::<f64>::PRESETS {
         let v = Vehicle::<f64>::preset(name).unwrap();
         let body = v.rigid_body().unwrap();
-        let hover = v.hover_speed();
+        let hover = v.params.hover_speed();
         let p = &v.params;
         assert!(
             hover > p.omega_min && hover < p.omega_max,
@@ -286,15 +282,15 @@ fn presets_hold_their_sources_values() {
     assert!((x500.params.drag_factor - 0.016 * 8.54858e-6).abs() < 1e-20);
     assert!((x500.params.arm_length - (2.0f64 * 0.174 * 0.174).sqrt()).abs() < 1e-15);
     assert!(
-        (x500.hover_speed() - 757.5).abs() < 0.5,
+        (x500.params.hover_speed() - 757.5).abs() < 0.5,
         "{}",
-        x500.hover_speed()
+        x500.params.hover_speed()
     );
     let cf = Vehicle::<f64>::crazyflie();
     assert!(
-        (cf.hover_speed() - 1788.6).abs() < 0.5,
+        (cf.params.hover_speed() - 1788.6).abs() < 0.5,
         "{}",
-        cf.hover_speed()
+        cf.params.hover_speed()
     );
     assert_eq!(cf.frame, Frame::X);
     assert_eq!(Vehicle::<f64>::paper().params, Params::paper());

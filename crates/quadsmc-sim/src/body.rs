@@ -80,7 +80,7 @@ impl Body {
             }
             PlantModel::RigidBody { frame, motors } => {
                 let body = RigidBody::new(p, frame, motors).ok()?;
-                let hover = (p.weight() / (4.0 * p.thrust_factor)).sqrt();
+                let hover = p.hover_speed();
                 let state = RigidBodyState {
                     pos: s.pos,
                     vel: s.vel,

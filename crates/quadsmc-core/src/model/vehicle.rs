@@ -139,10 +139,4 @@ impl<T: Real> Vehicle<T> {
     pub fn rigid_body(&self) -> Result<RigidBody<T>, ConfigError<T>> {
         RigidBody::new(&self.params, self.frame, self.motors)
     }
-
-    /// The rotor speed at which the four rotors together carry the weight,
-    /// √(m·g/(4b)) (rad/s).
-    pub fn hover_speed(&self) -> T {
-        (self.params.weight() / (lit::<T>(4.0) * self.params.thrust_factor)).sqrt()
-    }
 }
