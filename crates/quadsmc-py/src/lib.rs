@@ -349,17 +349,7 @@ fn rigid_body_derivative<'py>(
             ))
         }
     };
-    let motors = match (tau_up, tau_down) {
-        (None, None) => None,
-        (Some(up), None) => Some(MotorLag {
-            tau_up: up,
-            tau_down: up,
-        }),
-        (up, Some(down)) => Some(MotorLag {
-            tau_up: up.unwrap_or(down),
-            tau_down: down,
-        }),
-    };
+    let motors = MotorLag::from_given(tau_up, tau_down);
     let body = RigidBody::new(&params_from_dict(py, params.as_ref())?, frame, motors)
         .map_err(|e| input_error(py, e))?;
     let [px, py_, pz, vx, vy, vz, qx, qy, qz, qw, p, q, r, w1, w2, w3, w4] = x;

@@ -617,20 +617,11 @@ impl RawVehicle {
                 ))
             }
         };
-        // One time constant alone sets both.
-        let lag = match (self.tau_up, self.tau_down) {
-            (None, None) => v.motors,
-            (up, down) => {
-                let (up, down) = (up.or(down), down.or(up));
-                let up = positive("vehicle.tau_up", up.unwrap_or(f64::NAN))?;
-                let down = positive("vehicle.tau_down", down.unwrap_or(f64::NAN))?;
-                Some(MotorLag {
-                    tau_up: up,
-                    tau_down: down,
-                })
-            }
-        };
-        v.motors = lag;
+        if let Some(lag) = MotorLag::from_given(self.tau_up, self.tau_down) {
+            positive("vehicle.tau_up", lag.tau_up)?;
+            positive("vehicle.tau_down", lag.tau_down)?;
+            v.motors = Some(lag);
+        }
         Ok(v)
     }
 }

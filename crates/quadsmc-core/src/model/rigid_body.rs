@@ -44,6 +44,19 @@ pub struct MotorLag<T: Real> {
     pub tau_down: T,
 }
 
+impl<T: Real> MotorLag<T> {
+    /// The lag of the time constants given: one alone sets both, none
+    /// gives `None` (motors that follow their command at once). Not
+    /// checked here; [`RigidBody::new`] checks them.
+    pub fn from_given(tau_up: Option<T>, tau_down: Option<T>) -> Option<Self> {
+        let (up, down) = (tau_up.or(tau_down)?, tau_down.or(tau_up)?);
+        Some(Self {
+            tau_up: up,
+            tau_down: down,
+        })
+    }
+}
+
 /// The state of the rigid-body plant (SI units, inertial frame z up).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RigidBodyState<T: Real> {
