@@ -9,11 +9,10 @@
 //! 0.013 and 0.058 rad and its motor-fault RMS between 1.05 and 6.31 m.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::indexing_slicing)]
 
-use nalgebra::Vector3;
 use quadsmc_core::model::integrator::step_plant;
 use quadsmc_core::{
-    Actuator, Controller, Fault, Faults, Helix, Measurement, Mixer, PaperSinusoids, Params, PcMode,
-    Plant, ProposedController, Real, State, Trajectory,
+    Actuator, Controller, Helix, Measurement, Mixer, Params, PcMode, Plant, ProposedController,
+    Real, State, Trajectory,
 };
 use quadsmc_sim::runner::Signals;
 use quadsmc_sim::trace::Trace;
@@ -87,45 +86,27 @@ fn pc_on_the_motor_fault_scenario_does_not_depend_on_rounding() {
     assert_insensitive("paper-motor-fault");
 }
 
-/// The paper scenario (helix, Table 3 initial state, the paper's
-/// sinusoids, ideal actuator, 20 s at 1 kHz, one RK4 step per control
-/// step), optionally with `paper-motor-fault`'s fault, flown in f64 with
-/// PC computing in precision `T`, as firmware in f32 flies a vehicle: the
-/// measurement is rounded to `T` on the way in, the inputs are widened on
-/// the way out.
-fn fly_with_pc_in<T: Real>(motor_fault: bool, duration: f64) -> Run {
+/// `scenario` (the paper's helix, vehicle and sinusoids, ideal actuator,
+/// its initial state and faults, one RK4 step per control step) flown in
+/// f64 with PC computing in precision `T`, as firmware in f32 flies a
+/// vehicle: the measurement and the reference (the paper's helix, in `T`)
+/// are rounded to `T` on the way in, the inputs widened on the way out.
+fn fly_with_pc_in<T: Real>(scenario: &Scenario) -> Run {
     let narrow = |x: f64| -> T { nalgebra::convert(x) };
     let wide = |x: T| -> f64 { nalgebra::convert_unchecked(x) };
-    let params = Params::<f64>::paper();
-    let plant = Plant::new(&params);
-    let mixer = Mixer::new(&params);
+    let params = scenario.plant();
+    let plant = Plant::new(params);
+    let mixer = Mixer::new(params);
     let actuator = Actuator::Ideal(mixer);
-    let mut faults = Faults::none();
-    if motor_fault {
-        faults
-            .push(Fault::LossOfEffectiveness {
-                motor: 0,
-                fraction: 0.3,
-                t0: 10.0,
-            })
-            .unwrap();
-    }
-    let trajectory = Helix::<f64>::paper();
     let trajectory_t = Helix::<T>::paper();
-    let disturbance = PaperSinusoids::paper();
     let mut pc = ProposedController::paper(&Params::<T>::paper(), PcMode::Robust).unwrap();
-    let mut state = State {
-        pos: Vector3::new(0.5, 0.5, 0.0),
-        att: Vector3::repeat(0.05),
-        vel: Vector3::new(0.0, 0.0, 0.01),
-        rate: Vector3::zeros(),
-    };
-    let dt = 1e-3;
-    let steps = (duration / dt).round() as usize;
+    let mut state = scenario.initial;
+    let dt = 1.0 / scenario.control_rate;
+    let steps = (scenario.duration / dt).round() as usize;
     let mut signals = Signals::with_capacity(steps + 1);
     for k in 0..=steps {
         let t = k as f64 * dt;
-        let reference = trajectory.reference(t);
+        let reference = scenario.trajectory.reference(t);
         let measured = Measurement::from_state(&State {
             pos: state.pos.map(narrow),
             att: state.att.map(narrow),
@@ -145,8 +126,8 @@ fn fly_with_pc_in<T: Real>(motor_fault: bool, duration: f64) -> Run {
         if k == steps {
             break;
         }
-        let act = faults.apply(t, &mixer, &actuator.apply(&inputs));
-        state = step_plant(&plant, &disturbance, &act, t, &state, dt, 1);
+        let act = scenario.faults.apply(t, &mixer, &actuator.apply(&inputs));
+        state = step_plant(&plant, &scenario.disturbance, &act, t, &state, dt, 1);
         assert!(state.is_finite(), "diverged at step {k}");
     }
     Run {
@@ -167,24 +148,18 @@ fn fly_with_pc_in<T: Real>(motor_fault: bool, duration: f64) -> Run {
 /// own numbers, checked first, so the f32 run flies the scenario the
 /// simulator does. Measured: largest change 4.9·10⁻⁶ on the paper run
 /// (20 s) and 2.6·10⁻⁵ on the motor fault up to its departure.
-fn assert_f32_agrees_with_f64(name: &str, motor_fault: bool, duration: f64) {
+fn assert_f32_agrees_with_f64(name: &str, duration: f64) {
     let mut scenario = Scenario::load(name).unwrap();
     scenario.duration = duration;
     let settings = scenario.metrics;
     let run = simulate(&scenario, ControllerKind::Pc).unwrap();
     let sim = table4(&summarize(&run, &settings));
-    let wide = table4(&summarize(
-        &fly_with_pc_in::<f64>(motor_fault, duration),
-        &settings,
-    ));
+    let wide = table4(&summarize(&fly_with_pc_in::<f64>(&scenario), &settings));
     assert!(
         worst_relative(sim, wide) < 1e-9,
         "{name}: the f64 loop {wide:?} is not the simulator's {sim:?}"
     );
-    let narrow = table4(&summarize(
-        &fly_with_pc_in::<f32>(motor_fault, duration),
-        &settings,
-    ));
+    let narrow = table4(&summarize(&fly_with_pc_in::<f32>(&scenario), &settings));
     let change = worst_relative(wide, narrow);
     println!("{name} {duration}: f32 against f64: {change:.2e} ({wide:?} / {narrow:?})");
     assert!(
@@ -196,7 +171,7 @@ fn assert_f32_agrees_with_f64(name: &str, motor_fault: bool, duration: f64) {
 
 #[test]
 fn pc_in_f32_flies_the_paper_scenario_as_in_f64() {
-    assert_f32_agrees_with_f64("paper", false, 20.0);
+    assert_f32_agrees_with_f64("paper", 20.0);
 }
 
 /// The motor-fault run up to PC's departure at 15.8 s. The departure (a
@@ -211,5 +186,5 @@ const MOTOR_FAULT_DEPARTURE_S: f64 = 15.5;
 
 #[test]
 fn pc_in_f32_flies_the_motor_fault_scenario_as_in_f64_until_it_departs() {
-    assert_f32_agrees_with_f64("paper-motor-fault", true, MOTOR_FAULT_DEPARTURE_S);
+    assert_f32_agrees_with_f64("paper-motor-fault", MOTOR_FAULT_DEPARTURE_S);
 }
