@@ -618,9 +618,9 @@ impl RawVehicle {
             }
         };
         if let Some(lag) = MotorLag::from_given(self.tau_up, self.tau_down) {
-            positive("vehicle.tau_up", lag.tau_up)?;
-            positive("vehicle.tau_down", lag.tau_down)?;
             v.motors = Some(lag);
+            // The core's check of the time constants, named by its path.
+            v.rigid_body().map_err(|e| config_error(e, None))?;
         }
         Ok(v)
     }
