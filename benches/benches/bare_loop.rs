@@ -17,7 +17,7 @@ use quadsmc_sim::{AnyController, ControllerKind, Scenario};
 /// model, which the runner adds; the flight is the runner's, bit for bit.
 /// Returns the final x so the loop is not optimised away.
 fn bare_loop(scenario: &Scenario) -> f64 {
-    let Ok(AnyController::Pc(mut pc)) = AnyController::build(ControllerKind::Pc, scenario) else {
+    let Ok(AnyController::Pc(mut pc)) = scenario.controller_for(ControllerKind::Pc) else {
         return f64::NAN;
     };
     let plant = Plant::new(scenario.plant());

@@ -1,5 +1,6 @@
-//! One whole paper scenario (20 s, 1 kHz control, RK4 physics, trace at the
-//! default decimation) per controller, at one rate and with the position
+//! One whole paper scenario (20 s, 1 kHz control, RK4 physics, metrics
+//! online, no trace kept) per controller, and with PC its trace kept in
+//! memory or streamed as CSV (to `io::sink`), at one rate and with the position
 //! loop at 100 Hz and the attitude loop at 500 Hz; `hover-gust` (20 s)
 //! on the paper's plant and on the rigid-body plant of the same vehicle;
 //! and `x500-helix` (20 s, rigid body with motor lag, allocation, 100/500
@@ -10,7 +11,8 @@ use std::hint::black_box;
 use criterion::{criterion_group, criterion_main, Criterion};
 use quadsmc_core::frame::Frame;
 use quadsmc_sim::scenario::PlantModel;
-use quadsmc_sim::{simulate, summarize, ControllerKind, Scenario};
+use quadsmc_sim::sink::CsvSink;
+use quadsmc_sim::{simulate, simulate_into, simulate_traced, ControllerKind, Scenario};
 
 fn scenario(c: &mut Criterion) {
     let Ok(paper) = Scenario::load("paper") else {
@@ -60,12 +62,22 @@ fn scenario(c: &mut Criterion) {
         }
         group.finish();
     }
-    let Ok(run) = simulate(&paper, ControllerKind::Pc) else {
-        return;
-    };
-    c.bench_function("summarize/paper/pc", |b| {
-        b.iter(|| black_box(summarize(black_box(&run), &paper.metrics)))
+    let mut group = c.benchmark_group("scenario/paper-trace");
+    group.sample_size(20);
+    group.bench_function("pc/memory", |b| {
+        b.iter(|| black_box(simulate_traced(black_box(&paper), ControllerKind::Pc)))
     });
+    group.bench_function("pc/csv", |b| {
+        b.iter(|| {
+            let mut sink = CsvSink::new(std::io::sink());
+            black_box(simulate_into(
+                black_box(&paper),
+                ControllerKind::Pc,
+                &mut sink,
+            ))
+        })
+    });
+    group.finish();
 }
 
 criterion_group!(benches, scenario);

@@ -21,10 +21,10 @@ fn main() {
             std::process::exit(1);
         };
         times.push(start.elapsed().as_secs_f64() * 1e3);
-        rows += run.trace.len();
+        rows += run.summary.samples;
     }
     let (fastest, median) = fastest_and_median(times);
     println!(
-        "paper scenario, PC: fastest {fastest:.2} ms, median {median:.2} ms over {rounds} runs ({rows} rows)"
+        "paper scenario, PC: fastest {fastest:.2} ms, median {median:.2} ms over {rounds} runs ({rows} control steps)"
     );
 }

@@ -2,7 +2,7 @@
 //! the paper's scenario, so the timed code sees the values it sees in flight.
 
 use quadsmc_core::{Measurement, Real, Reference, State, Trajectory};
-use quadsmc_sim::{simulate, ControllerKind, Scenario};
+use quadsmc_sim::{simulate_traced, ControllerKind, Scenario};
 
 /// One recorded control-step input.
 #[derive(Clone, Copy, Debug)]
@@ -21,10 +21,9 @@ pub fn paper_inputs<T: Real>(count: usize) -> Vec<StepInput<T>> {
     let Ok(scenario) = Scenario::load("paper") else {
         return Vec::new();
     };
-    let Ok(run) = simulate(&scenario, ControllerKind::Pc) else {
+    let Ok((_, trace)) = simulate_traced(&scenario, ControllerKind::Pc) else {
         return Vec::new();
     };
-    let trace = &run.trace;
     let names = [
         "x",
         "y",

@@ -17,7 +17,8 @@ use quadsmc_sim::compare::{comparison, run_all};
 use quadsmc_sim::controllers::{AnyController, Tuning};
 use quadsmc_sim::montecarlo::{parse_list, Column, MonteCarlo, MonteCarloError};
 use quadsmc_sim::scenario::BUILT_IN;
-use quadsmc_sim::{simulate, summarize, ControllerKind, Run, Scenario};
+use quadsmc_sim::trace::Trace;
+use quadsmc_sim::{simulate_traced, ControllerKind, Run, Scenario};
 
 /// Raises `quadsmc.errors.<name>` with `message`.
 fn error(py: Python<'_>, name: &str, message: impl std::fmt::Display) -> PyErr {
@@ -70,21 +71,16 @@ fn json_to_py<'py>(py: Python<'py>, text: &str) -> PyResult<Bound<'py, PyAny>> {
 /// not copied) with its column names (units stripped), and the metrics
 /// (same keys as the CLI's JSON, through the same serialiser). The Python
 /// side slices the columns into named arrays.
-fn run_to_dict<'py>(
-    py: Python<'py>,
-    scenario: &Scenario,
-    run: Run,
-) -> PyResult<Bound<'py, PyDict>> {
+fn run_to_dict<'py>(py: Python<'py>, run: Run, trace: Trace) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
-    let summary = summarize(&run, &scenario.metrics);
-    let text = serde_json::to_string(&summary).map_err(|e| input_error(py, e))?;
+    let text = serde_json::to_string(&run.summary).map_err(|e| input_error(py, e))?;
     d.set_item("metrics", json_to_py(py, &text)?)?;
-    d.set_item("status", summary.status)?;
+    d.set_item("status", run.summary.status)?;
     d.set_item("controller", run.controller.name())?;
     let names: Vec<&str> = run.final_estimates.iter().map(|(n, _)| *n).collect();
     d.set_item("estimate_names", names)?;
-    let rows = run.trace.len();
-    let (headers, data) = run.trace.into_parts();
+    let rows = trace.len();
+    let (headers, data) = trace.into_parts();
     let width = headers.len();
     let names: Vec<&str> = headers
         .iter()
@@ -110,14 +106,14 @@ fn _simulate<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let scenario = load(py, source, is_json, duration)?;
     let kind = kind(py, controller, scenario.controller)?;
-    let run = py
-        .detach(|| simulate(&scenario, kind))
+    let (run, trace) = py
+        .detach(|| simulate_traced(&scenario, kind))
         .map_err(|e| scenario_error(py, e))?;
-    run_to_dict(py, &scenario, run)
+    run_to_dict(py, run, trace)
 }
 
 /// For `benches/scripts/python_overhead.py`: the seconds the same work as
-/// `_simulate` takes in Rust alone (load, fly, summarize), so the overhead
+/// `_simulate` takes in Rust alone (load, fly with the trace in memory), so the overhead
 /// of the bindings can be measured in the same process, call for call.
 #[pyfunction]
 #[pyo3(signature = (source, is_json, controller=None))]
@@ -130,9 +126,8 @@ fn _rust_run_seconds(
     let start = std::time::Instant::now();
     let scenario = load(py, source, is_json, None)?;
     let kind = kind(py, controller, scenario.controller)?;
-    let run = simulate(&scenario, kind).map_err(|e| scenario_error(py, e))?;
-    let summary = summarize(&run, &scenario.metrics);
-    drop(std::hint::black_box((run, summary)));
+    let run = simulate_traced(&scenario, kind).map_err(|e| scenario_error(py, e))?;
+    drop(std::hint::black_box(run));
     Ok(start.elapsed().as_secs_f64())
 }
 
@@ -141,7 +136,7 @@ fn _rust_run_seconds(
 fn _compare(py: Python<'_>, source: &str, is_json: bool) -> PyResult<String> {
     let scenario = load(py, source, is_json, None)?;
     let c = py
-        .detach(|| run_all(&scenario).map(|runs| comparison(&scenario, &runs)))
+        .detach(|| run_all(&scenario, None).map(|runs| comparison(&scenario, &runs)))
         .map_err(|e| scenario_error(py, e))?;
     serde_json::to_string(&c).map_err(|e| input_error(py, e))
 }
@@ -650,7 +645,9 @@ impl StepController {
             // The controller the simulator would fly in that scenario: its
             // vehicle, gain rule, `[controller.*]` tables, mode and limits.
             let scenario = load(py, source, is_json, None)?;
-            let inner = AnyController::build(kind, &scenario).map_err(|e| scenario_error(py, e))?;
+            let inner = scenario
+                .controller_for(kind)
+                .map_err(|e| scenario_error(py, e))?;
             return Ok(Self { inner });
         }
         let mode = PcMode::from_name(mode).ok_or_else(|| {

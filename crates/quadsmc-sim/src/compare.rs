@@ -6,12 +6,11 @@ use std::fmt::Write;
 
 use serde::Serialize;
 
-use quadsmc_core::ConfigError;
-
-use crate::controllers::{simulate, ControllerKind};
-use crate::runner::Run;
+use crate::controllers::ControllerKind;
+use crate::output::Output;
+use crate::runner::{simulate, simulate_to_file, Run, SimError};
 use crate::scenario::Scenario;
-use crate::summary::{shown, summarize, Summary};
+use crate::summary::{shown, Summary};
 
 /// The paper's Table 4, per controller in [`ControllerKind::ALL`] order
 /// (SBC, BSMC, ASMC, PC): settling time, attitude overshoot, chattering,
@@ -48,12 +47,21 @@ pub struct Comparison {
     pub controllers: BTreeMap<String, Summary>,
 }
 
-/// Flies all four controllers, two at a time on separate threads.
-pub fn run_all(scenario: &Scenario) -> Result<Vec<Run>, ConfigError<f64>> {
+/// Flies all four controllers, each on a thread of its own; with `traces`
+/// (one file per controller, in [`ControllerKind::ALL`] order) each run's
+/// trace is streamed to its file, written whole or not at all.
+pub fn run_all(scenario: &Scenario, traces: Option<&[Output; 4]>) -> Result<Vec<Run>, SimError> {
     std::thread::scope(|scope| {
         let handles: Vec<_> = ControllerKind::ALL
             .into_iter()
-            .map(|kind| scope.spawn(move || simulate(scenario, kind)))
+            .enumerate()
+            .map(|(i, kind)| {
+                let file = traces.and_then(|files| files.get(i));
+                scope.spawn(move || match file {
+                    Some(file) => simulate_to_file(scenario, kind, file),
+                    None => simulate(scenario, kind),
+                })
+            })
             .collect();
         handles
             .into_iter()
@@ -68,12 +76,7 @@ pub fn comparison(scenario: &Scenario, runs: &[Run]) -> Comparison {
         scenario: scenario.name.clone(),
         controllers: runs
             .iter()
-            .map(|r| {
-                (
-                    r.controller.name().to_string(),
-                    summarize(r, &scenario.metrics),
-                )
-            })
+            .map(|r| (r.controller.name().to_string(), r.summary.clone()))
             .collect(),
     }
 }

@@ -11,8 +11,6 @@ use quadsmc_core::{
 };
 
 use crate::gain_rule;
-use crate::runner::{fly, Run};
-use crate::scenario::Scenario;
 
 /// Which controller flies.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -180,18 +178,6 @@ impl AnyController {
         })
     }
 
-    /// The controller `kind` with the scenario's vehicle (as the
-    /// controller's model), gains, mode and limits.
-    pub fn build(kind: ControllerKind, scenario: &Scenario) -> Result<Self, ConfigError<f64>> {
-        Self::new(
-            kind,
-            &scenario.params,
-            &scenario.tuning,
-            scenario.mode,
-            scenario.limits,
-        )
-    }
-
     /// Which of the four it is.
     pub fn kind(&self) -> ControllerKind {
         match self {
@@ -210,26 +196,5 @@ impl AnyController {
             Self::Bsmc(c) => c,
             Self::Asmc(c) => c,
         }
-    }
-}
-
-/// Flies `scenario` with the controller `kind` (see [`AnyController::build`]);
-/// the loop is monomorphised per controller, with no dispatch per step.
-/// A scenario that passed validation always builds; the error is for one
-/// changed after it.
-pub fn simulate(scenario: &Scenario, kind: ControllerKind) -> Result<Run, ConfigError<f64>> {
-    Ok(simulate_with(
-        scenario,
-        AnyController::build(kind, scenario)?,
-    ))
-}
-
-/// Flies `scenario` with a controller already built.
-pub fn simulate_with(scenario: &Scenario, controller: AnyController) -> Run {
-    match controller {
-        AnyController::Pc(c) => fly(scenario, ControllerKind::Pc, c),
-        AnyController::Sbc(c) => fly(scenario, ControllerKind::Sbc, c),
-        AnyController::Bsmc(c) => fly(scenario, ControllerKind::Bsmc, c),
-        AnyController::Asmc(c) => fly(scenario, ControllerKind::Asmc, c),
     }
 }

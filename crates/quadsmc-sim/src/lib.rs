@@ -1,24 +1,32 @@
 //! # quadsmc-sim
 //!
 //! Scenarios from TOML ([`scenario`]), the closed loop with its rates
-//! ([`runner`]), the metrics of a run ([`metrics`], [`summary`]), CSV
-//! traces ([`trace`]), the four-controller comparison of the paper's
-//! Table 4 ([`compare`]) and the `quadsmc` command-line tool.
+//! ([`runner`]), where its rows go ([`sink`], [`trace`], [`columns`]), the
+//! metrics of a run taken online ([`metrics`], [`online`], [`chattering`],
+//! [`summary`]), the four-controller comparison of the paper's Table 4
+//! ([`compare`]), Monte Carlo batches ([`montecarlo`]) and the `quadsmc`
+//! command-line tool.
 
 pub mod body;
+pub mod chattering;
+pub mod columns;
 pub mod compare;
 pub mod controllers;
 pub mod gain_rule;
 pub mod metrics;
 pub mod montecarlo;
+pub mod online;
 pub mod output;
 pub mod runner;
 pub mod scenario;
+pub mod sink;
 pub mod summary;
 pub mod trace;
 
-pub use controllers::{simulate, AnyController, ControllerKind};
+pub use controllers::{AnyController, ControllerKind};
 pub use montecarlo::{Batch, Distribution, MonteCarlo, MonteCarloError, Variation};
-pub use runner::{Run, Status};
+pub use runner::{
+    simulate, simulate_into, simulate_to_file, simulate_traced, Run, SimError, Status,
+};
 pub use scenario::{Scenario, ScenarioError};
-pub use summary::{summarize, Summary};
+pub use summary::Summary;

@@ -40,9 +40,11 @@ use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::controllers::{simulate_with, AnyController, ControllerKind};
+use crate::controllers::{AnyController, ControllerKind};
+use crate::runner::fly_any;
 use crate::scenario::{DisturbanceSpec, DisturbanceSum, Scenario};
-use crate::summary::{summarize, Summary};
+use crate::sink::Discard;
+use crate::summary::Summary;
 
 /// The most runs of one batch: each run's row (its draws and metrics,
 /// a few hundred bytes) is kept in memory for the CSV and the statistics,
@@ -452,12 +454,10 @@ impl MonteCarlo {
             return Err(MonteCarloError::Runs(runs));
         }
         check_domain(&scenario.params, &variations)?;
-        let controller =
-            AnyController::build(controller, scenario).map_err(MonteCarloError::Controller)?;
-        let mut scenario = scenario.clone();
-        // The metrics use the full-rate signals, never the trace: log only
-        // the first step.
-        scenario.log_every = usize::MAX;
+        let controller = scenario
+            .controller_for(controller)
+            .map_err(MonteCarloError::Controller)?;
+        let scenario = scenario.clone();
         Ok(Self {
             scenario,
             controller,
@@ -513,11 +513,11 @@ impl MonteCarlo {
     /// Flies run `index` and summarises it.
     pub fn fly(&self, index: usize) -> Row {
         let (drawn, scenario) = self.draw(index);
-        let run = simulate_with(&scenario, self.controller.clone());
+        let Ok(run) = fly_any(&scenario, self.controller.clone(), &mut Discard);
         Row {
             run: index,
             drawn,
-            summary: summarize(&run, &scenario.metrics),
+            summary: run.summary,
         }
     }
 

@@ -71,24 +71,25 @@ impl Output {
 
     /// Writes the file whole: `fill` writes into a buffered temporary file
     /// beside it, which replaces the path only when `fill`, the flush and
-    /// the sync succeeded.
-    pub fn write<E: Into<std::io::Error>>(
+    /// the sync succeeded. Returns what `fill` returned.
+    pub fn write<T, E: Into<std::io::Error>>(
         &self,
-        fill: impl FnOnce(&mut BufWriter<&mut std::fs::File>) -> Result<(), E>,
-    ) -> Result<(), OutputError> {
+        fill: impl FnOnce(&mut BufWriter<&mut std::fs::File>) -> Result<T, E>,
+    ) -> Result<T, OutputError> {
         let failed = |source| OutputError::Write {
             path: self.path.clone(),
             source,
         };
         let mut tmp = tempfile::NamedTempFile::new_in(directory_of(&self.path)).map_err(failed)?;
-        {
+        let value = {
             let mut out = BufWriter::new(tmp.as_file_mut());
-            fill(&mut out).map_err(|e| failed(e.into()))?;
+            let value = fill(&mut out).map_err(|e| failed(e.into()))?;
             out.flush().map_err(failed)?;
-        }
+            value
+        };
         tmp.as_file().sync_all().map_err(failed)?;
         tmp.persist(&self.path).map_err(|e| failed(e.error))?;
-        Ok(())
+        Ok(value)
     }
 }
 

@@ -1,19 +1,26 @@
 //! The closed loop: a fixed-rate controller with zero-order hold, the
-//! actuator model, and RK4 plant sub-steps; it records a trace and the
-//! full-rate signals the metrics need.
+//! actuator model, and RK4 plant sub-steps. Each control step feeds the
+//! online metrics; each logged step's row goes to a [`Sink`] as it is
+//! made. Nothing the loop keeps grows with the run's length.
 
 use std::cell::Cell;
+use std::convert::Infallible;
 use std::f64::consts::FRAC_PI_2;
+use std::io;
 
 use quadsmc_core::model::wind::drag_disturbance;
 use quadsmc_core::{
-    AttitudeSetpoint, ControlOutput, Controller, Disturbance, Lumped, Measurement, Pcg32, State,
-    Trajectory, Wind,
+    AttitudeSetpoint, ConfigError, ControlOutput, Controller, Disturbance, Lumped, Measurement,
+    Pcg32, State, Trajectory, Wind,
 };
 
 use crate::body::Body;
-use crate::controllers::ControllerKind;
-use crate::scenario::{Scenario, SensorSpec};
+use crate::columns::{fill_row, headers, Logged};
+use crate::controllers::{AnyController, ControllerKind};
+use crate::output::{Output, OutputError};
+use crate::scenario::{Scenario, ScenarioError, SensorSpec};
+use crate::sink::{CsvSink, Discard, Sink};
+use crate::summary::{Metrics, Sample, Summary};
 use crate::trace::Trace;
 
 /// Why a run stopped early.
@@ -52,40 +59,6 @@ pub enum Status {
     },
 }
 
-/// Full-rate signals for the metrics (one sample per control step, whatever
-/// the trace's decimation).
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct Signals {
-    /// Time (s).
-    pub t: Vec<f64>,
-    /// Position error ‖ξ − ξ_d‖ (m).
-    pub pos_error: Vec<f64>,
-    /// Attitude errors Θ − Θ_d (rad), per axis.
-    pub att_error: [Vec<f64>; 3],
-    /// Commanded inputs u1..u4.
-    pub inputs: [Vec<f64>; 4],
-    /// Tilt of the thrust axis from vertical, acos(cos φ·cos θ) (rad).
-    pub tilt: Vec<f64>,
-    /// Whether the rotors could not deliver the inputs (see
-    /// [`crate::body::Rotors::limited`]).
-    pub rotor_limited: Vec<bool>,
-}
-
-impl Signals {
-    /// Empty signals with room for `n` samples, so the loop never allocates.
-    pub fn with_capacity(n: usize) -> Self {
-        let v = || Vec::with_capacity(n);
-        Self {
-            t: v(),
-            pos_error: v(),
-            att_error: [v(), v(), v()],
-            inputs: [v(), v(), v(), v()],
-            tilt: v(),
-            rotor_limited: Vec::with_capacity(n),
-        }
-    }
-}
-
 /// One flown scenario.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Run {
@@ -93,14 +66,100 @@ pub struct Run {
     pub controller: ControllerKind,
     /// How it ended.
     pub status: Status,
-    /// The logged trace.
-    pub trace: Trace,
-    /// Full-rate signals for the metrics.
-    pub signals: Signals,
+    /// Its metrics (the keys of `quadsmc run --json`).
+    pub summary: Summary,
     /// The controller's estimate names and final values.
     pub final_estimates: Vec<(&'static str, f64)>,
-    /// The hover thrust m·g of the vehicle (N).
-    pub weight: f64,
+    /// Rows handed to the sink.
+    pub rows: usize,
+}
+
+/// Why a scenario could not be flown as asked.
+#[derive(Debug, thiserror::Error)]
+pub enum SimError {
+    /// The scenario's controller cannot be built (a scenario changed after
+    /// its validation).
+    #[error("{0}")]
+    Controller(ConfigError<f64>),
+    /// The run was asked for something its limits refuse (an in-memory
+    /// trace too long).
+    #[error(transparent)]
+    Scenario(#[from] ScenarioError),
+    /// The sink failed (writing a trace).
+    #[error("writing the trace: {0}")]
+    Sink(#[from] io::Error),
+    /// The trace's file could not be written whole.
+    #[error(transparent)]
+    Output(#[from] OutputError),
+}
+
+impl From<Infallible> for SimError {
+    fn from(never: Infallible) -> Self {
+        match never {}
+    }
+}
+
+impl From<ConfigError<f64>> for SimError {
+    fn from(e: ConfigError<f64>) -> Self {
+        Self::Controller(e)
+    }
+}
+
+/// Flies `scenario` with the controller `kind` (see
+/// [`Scenario::controller_for`]) for its summary only: no row is kept.
+pub fn simulate(scenario: &Scenario, kind: ControllerKind) -> Result<Run, SimError> {
+    simulate_into(scenario, kind, &mut Discard)
+}
+
+/// Flies `scenario` with the controller `kind`, its rows handed to `sink`.
+pub fn simulate_into<S: Sink>(
+    scenario: &Scenario,
+    kind: ControllerKind,
+    sink: &mut S,
+) -> Result<Run, SimError>
+where
+    SimError: From<S::Error>,
+{
+    let controller = scenario.controller_for(kind)?;
+    Ok(fly_any(scenario, controller, sink)?)
+}
+
+/// Flies `scenario` with the controller `kind` and keeps its trace in
+/// memory, after checking the trace fits [`Scenario::check_trace_in_memory`].
+pub fn simulate_traced(
+    scenario: &Scenario,
+    kind: ControllerKind,
+) -> Result<(Run, Trace), SimError> {
+    let rows = scenario.check_trace_in_memory()?;
+    let mut trace = Trace::with_capacity(rows);
+    let run = simulate_into(scenario, kind, &mut trace)?;
+    Ok((run, trace))
+}
+
+/// Flies `scenario` with the controller `kind`, streaming its trace to the
+/// CSV file `out` (whole or not at all, see [`Output::write`]).
+pub fn simulate_to_file(
+    scenario: &Scenario,
+    kind: ControllerKind,
+    out: &Output,
+) -> Result<Run, SimError> {
+    let controller = scenario.controller_for(kind)?;
+    Ok(out.write(|w| fly_any(scenario, controller, &mut CsvSink::new(w)))?)
+}
+
+/// Flies `scenario` with a controller already built; the loop is
+/// monomorphised per controller, with no dispatch per step.
+pub fn fly_any<S: Sink>(
+    scenario: &Scenario,
+    controller: AnyController,
+    sink: &mut S,
+) -> Result<Run, S::Error> {
+    match controller {
+        AnyController::Pc(c) => fly(scenario, ControllerKind::Pc, c, sink),
+        AnyController::Sbc(c) => fly(scenario, ControllerKind::Sbc, c, sink),
+        AnyController::Bsmc(c) => fly(scenario, ControllerKind::Bsmc, c, sink),
+        AnyController::Asmc(c) => fly(scenario, ControllerKind::Asmc, c, sink),
+    }
 }
 
 /// What the controller measures: the true state plus Gaussian noise
@@ -212,69 +271,6 @@ impl<D: Disturbance<f64>> Disturbance<f64> for WithWind<'_, D> {
     }
 }
 
-/// The trace's headers for a controller with the given estimate names.
-fn headers(estimates: &[&str]) -> Vec<String> {
-    let fixed = [
-        "t [s]",
-        "x [m]",
-        "y [m]",
-        "z [m]",
-        "phi [rad]",
-        "theta [rad]",
-        "psi [rad]",
-        "vx [m/s]",
-        "vy [m/s]",
-        "vz [m/s]",
-        "phi_dot [rad/s]",
-        "theta_dot [rad/s]",
-        "psi_dot [rad/s]",
-        "x_d [m]",
-        "y_d [m]",
-        "z_d [m]",
-        "phi_d [rad]",
-        "theta_d [rad]",
-        "psi_d [rad]",
-        "vx_d [m/s]",
-        "vy_d [m/s]",
-        "vz_d [m/s]",
-        "phi_dot_d [rad/s]",
-        "theta_dot_d [rad/s]",
-        "psi_dot_d [rad/s]",
-        "u1 [N]",
-        "u2 [N]",
-        "u3 [N]",
-        "u4 [N m]",
-        "omega1 [rad/s]",
-        "omega2 [rad/s]",
-        "omega3 [rad/s]",
-        "omega4 [rad/s]",
-        "omega_r [rad/s]",
-        "s_x [m/s]",
-        "s_y [m/s]",
-        "s_z [m/s]",
-        "s_phi [rad/s]",
-        "s_theta [rad/s]",
-        "s_psi [rad/s]",
-        "delta1 [N]",
-        "delta2 [N]",
-        "delta3 [N m]",
-        "delta4 [m/s2]",
-        "delta5 [m/s2]",
-        "delta6 [m/s2]",
-        "tilt_limited [-]",
-        "thrust_limited [-]",
-        "adaptation_frozen [-]",
-        "rotor_limited [-]",
-        "roll_pitch_delivered [-]",
-        "yaw_delivered [-]",
-    ];
-    fixed
-        .iter()
-        .map(|h| h.to_string())
-        .chain(estimates.iter().map(|e| format!("{e} [-]")))
-        .collect()
-}
-
 /// When the two loops run: the position step every `position_every` ticks
 /// of the control period, the attitude step every `attitude_every` ticks,
 /// each with its own period, their outputs held in between (zero-order
@@ -333,37 +329,49 @@ impl Loops {
     }
 }
 
-/// Flies `scenario` with `controller` and records everything.
-pub fn fly<C: Controller<f64>>(
+/// Flies `scenario` with `controller`: every control step feeds the
+/// metrics, every `log_every`-th step's row goes to `sink` (none are made
+/// when it wants none). A sink error stops the run and is returned.
+pub fn fly<C: Controller<f64>, S: Sink>(
     scenario: &Scenario,
     kind: ControllerKind,
     mut controller: C,
-) -> Run {
+    sink: &mut S,
+) -> Result<Run, S::Error> {
     let dt = 1.0 / scenario.control_rate;
     let steps = (scenario.duration * scenario.control_rate).round() as usize;
     let mut loops = Loops::new(scenario, dt);
     let names = controller.estimate_names();
+    let logging = sink.wants_rows();
     // The logged steps are counted rather than found by k % log_every: a
     // 64-bit division per step (and a panic for a log_every of 0).
     let log_every = scenario.log_every.max(1);
     let mut next_log = 0;
-    let mut trace = Trace::with_capacity(headers(names), steps / log_every + 2);
-    let mut signals = Signals::with_capacity(steps + 1);
+    let headers = headers(names);
+    let mut row = Vec::with_capacity(headers.len());
+    let mut rows = 0;
+    sink.begin(&headers)?;
+    let mut metrics = Metrics::new(
+        &scenario.metrics,
+        scenario.plant().weight(),
+        scenario.control_rate,
+    );
     let mut status = Status::Completed;
+    let mut end = None;
     // A validated scenario always has a body (see `Body::new`).
     let Some(mut body) = Body::new(scenario) else {
-        status = Status::Diverged {
+        sink.finish()?;
+        let status = Status::Diverged {
             t: 0.0,
             reason: DivergenceReason::NotFinite,
         };
-        return Run {
+        return Ok(Run {
             controller: kind,
             status,
-            trace,
-            signals,
+            summary: metrics.finish(status, None, &[]),
             final_estimates: Vec::new(),
-            weight: scenario.plant().weight(),
-        };
+            rows,
+        });
     };
     let mut wind = scenario
         .wind
@@ -395,57 +403,34 @@ pub fn fly<C: Controller<f64>>(
             .map(|w| drag_disturbance(scenario.plant(), &w.step(dt)));
         let delta_t = disturbance.delta(t);
 
-        signals.t.push(t);
-        signals.pos_error.push(pos_error);
-        for ((sig, a), r) in signals
-            .att_error
-            .iter_mut()
-            .zip(state.att.iter())
-            .zip(out.attitude_ref.iter())
-        {
-            sig.push(a - r);
-        }
-        for (sig, u) in signals.inputs.iter_mut().zip(out.inputs.iter()) {
-            sig.push(*u);
-        }
         let cos_tilt = state.att.x.cos() * state.att.y.cos();
-        signals.tilt.push(cos_tilt.clamp(-1.0, 1.0).acos());
-        signals.rotor_limited.push(rotors.limited);
-        if k == next_log {
+        metrics.sample(&Sample {
+            t,
+            pos_error,
+            att_error: (state.att - out.attitude_ref).into(),
+            inputs: out.inputs.into(),
+            tilt: cos_tilt.clamp(-1.0, 1.0).acos(),
+            rotor_limited: rotors.limited,
+        });
+        end = Some(t);
+        if logging && k == next_log {
             next_log = next_log.saturating_add(log_every);
-            trace.push_with(|row| {
-                row.push(t);
-                row.extend_from_slice(state.to_vector().as_slice());
-                for v in [
-                    &reference.pos,
-                    &out.attitude_ref,
-                    &reference.vel,
-                    &out.attitude_rate_ref,
-                ] {
-                    row.extend_from_slice(v.as_slice());
-                }
-                row.extend_from_slice(out.inputs.as_slice());
-                row.extend_from_slice(rotors.speeds.as_slice());
-                row.push(rotors.omega_r);
-                row.extend_from_slice(out.s_pos.as_slice());
-                row.extend_from_slice(out.s_att.as_slice());
-                let mut delta = delta_t;
-                if let Some(w) = &wind_delta {
-                    delta.att += w.att;
-                    delta.pos += w.pos;
-                }
-                row.extend_from_slice(&delta.to_array());
-                let flag = |b: bool| if b { 1.0 } else { 0.0 };
-                row.extend_from_slice(&[
-                    flag(out.limits.tilt),
-                    flag(out.limits.thrust),
-                    flag(out.limits.adaptation_frozen),
-                    flag(rotors.limited),
-                    rotors.delivered.0,
-                    rotors.delivered.1,
-                ]);
-                row.extend_from_slice(controller.estimates().as_slice());
-            });
+            let mut delta = delta_t;
+            if let Some(w) = &wind_delta {
+                delta.att += w.att;
+                delta.pos += w.pos;
+            }
+            let logged = Logged {
+                t,
+                state: &state,
+                reference: &reference,
+                out: &out,
+                rotors: &rotors,
+                delta,
+            };
+            fill_row(&mut row, &logged, controller.estimates().as_slice());
+            sink.row(&row)?;
+            rows += 1;
         }
         if k == steps {
             break;
@@ -463,18 +448,19 @@ pub fn fly<C: Controller<f64>>(
             None => body.advance(&disturbance, t, dt, scenario.substeps),
         }
     }
-    Run {
+    sink.finish()?;
+    let final_estimates: Vec<(&'static str, f64)> = names
+        .iter()
+        .copied()
+        .zip(controller.estimates().as_slice().iter().copied())
+        .collect();
+    Ok(Run {
         controller: kind,
         status,
-        trace,
-        signals,
-        final_estimates: names
-            .iter()
-            .copied()
-            .zip(controller.estimates().as_slice().iter().copied())
-            .collect(),
-        weight: scenario.plant().weight(),
-    }
+        summary: metrics.finish(status, end, &final_estimates),
+        final_estimates,
+        rows,
+    })
 }
 
 /// Whether the state, at position error ‖ξ − ξ_d‖ = `pos_error`, has left

@@ -83,14 +83,20 @@ pub const ROBUSTNESS: [&str; 6] = [
 ];
 
 /// The most control steps one run may take, round(duration ×
-/// control_rate): a run keeps its full-rate signals in memory for the
-/// metrics, about 90 bytes a step, so 2·10⁷ steps (5.6 h at 1 kHz) hold
-/// 1.8 GB.
-pub const MAX_STEPS: f64 = 2.0e7;
+/// control_rate). A run's memory does not grow with its length; this
+/// bounds its time: 10⁹ steps (11.6 days of flight at 1 kHz) take about
+/// half an hour at 1 to 2 µs a step.
+pub const MAX_STEPS: f64 = 1.0e9;
 
-/// The most rows a run's trace may hold in memory (one row per
-/// `log_every` control steps, about 600 bytes each): 2·10⁶ rows, 1.2 GB.
+/// The most rows a trace kept in memory may hold (Python's `simulate`,
+/// one row per `log_every` control steps, about 450 bytes each): 2·10⁶
+/// rows, 0.9 GB. A trace streamed to a file has no such limit.
 pub const MAX_TRACE_ROWS: f64 = 2.0e6;
+
+/// The most samples one chattering segment may hold
+/// (`metrics.chattering_segment_s` × control_rate): 2¹⁸, 16 MB of buffers
+/// for the four inputs.
+pub const MAX_SEGMENT_SAMPLES: f64 = 262_144.0;
 
 /// The real vehicles' scenarios (`quadsmc vehicles`, docs/vehicles.md).
 pub const VEHICLES: [&str; 7] = [
@@ -356,6 +362,7 @@ struct RawMetrics {
     steady_state_s: Option<f64>,
     band_m: Option<f64>,
     chattering_cutoff_hz: Option<f64>,
+    chattering_segment_s: Option<f64>,
 }
 
 #[derive(Debug, Default, Deserialize)]
@@ -483,6 +490,9 @@ pub struct MetricSettings {
     pub band_m: f64,
     /// Chattering: the share of input power above this frequency (Hz).
     pub chattering_cutoff_hz: f64,
+    /// Chattering: the length of the segments its spectra are taken over
+    /// (s; see [`crate::chattering`]).
+    pub chattering_segment_s: f64,
 }
 
 /// A validated scenario.
@@ -566,15 +576,44 @@ pub enum PlantModel {
 
 impl Scenario {
     /// Flies `duration` s instead of the file's, refused as the file's
-    /// would be (finite, > 0, within [`MAX_STEPS`] and [`MAX_TRACE_ROWS`]).
+    /// would be (finite, > 0, within [`MAX_STEPS`]).
     pub fn set_duration(&mut self, duration: f64) -> Result<(), ScenarioError> {
-        check_sizes(
-            positive("duration", duration)?,
-            self.control_rate,
-            self.log_every,
-        )?;
+        check_steps(positive("duration", duration)?, self.control_rate)?;
         self.duration = duration;
         Ok(())
+    }
+
+    /// The rows of the run's trace, one per `log_every` control steps.
+    pub fn trace_rows(&self) -> f64 {
+        let steps = (self.duration * self.control_rate).round();
+        (steps / self.log_every.max(1) as f64).floor() + 1.0
+    }
+
+    /// The rows of the trace when it fits [`MAX_TRACE_ROWS`] in memory;
+    /// else the error says which `log_every` keeps it under, or to stream
+    /// it to a file.
+    pub fn check_trace_in_memory(&self) -> Result<usize, ScenarioError> {
+        let rows = self.trace_rows();
+        if rows > MAX_TRACE_ROWS {
+            let steps = (self.duration * self.control_rate).round();
+            let needed = (steps / (MAX_TRACE_ROWS - 1.0)).ceil();
+            return Err(invalid(
+                "log_every",
+                self.log_every,
+                &format!(
+                    "keeps {rows:e} trace rows in memory, more than {MAX_TRACE_ROWS:e}; \
+                     a log_every of at least {needed} keeps the run under it, \
+                     or stream the trace to a file (`quadsmc run --out`)"
+                ),
+            ));
+        }
+        Ok(rows as usize)
+    }
+
+    /// The controller `kind` with this scenario's vehicle (as the
+    /// controller's model), gains, mode and limits.
+    pub fn controller_for(&self, kind: ControllerKind) -> Result<AnyController, ConfigError<f64>> {
+        AnyController::new(kind, &self.params, &self.tuning, self.mode, self.limits)
     }
 
     /// The parameters of the flown vehicle (plant, actuator and hover
@@ -794,10 +833,8 @@ impl RawPcGains {
     }
 }
 
-/// Whether a run of `duration` s at `control_rate` Hz, logging every
-/// `log_every`-th step, fits [`MAX_STEPS`] and [`MAX_TRACE_ROWS`]; the
-/// error says what to change.
-fn check_sizes(duration: f64, control_rate: f64, log_every: usize) -> Result<(), ScenarioError> {
+/// Whether a run of `duration` s at `control_rate` Hz fits [`MAX_STEPS`].
+fn check_steps(duration: f64, control_rate: f64) -> Result<(), ScenarioError> {
     // Both factors are finite and > 0: the product is > 0, or +inf.
     let steps = (duration * control_rate).round();
     if steps > MAX_STEPS {
@@ -806,23 +843,29 @@ fn check_sizes(duration: f64, control_rate: f64, log_every: usize) -> Result<(),
             duration,
             &format!(
                 "makes {steps:e} control steps at {control_rate} Hz, more than the {MAX_STEPS:e} \
-                 one run may take (its signals are kept in memory)"
-            ),
-        ));
-    }
-    let rows = (steps / log_every as f64).floor() + 1.0;
-    if rows > MAX_TRACE_ROWS {
-        let needed = (steps / (MAX_TRACE_ROWS - 1.0)).ceil();
-        return Err(invalid(
-            "log_every",
-            log_every,
-            &format!(
-                "keeps {rows:e} trace rows in memory, more than {MAX_TRACE_ROWS:e}; \
-                 a log_every of at least {needed} keeps the run under it"
+                 one run may take"
             ),
         ));
     }
     Ok(())
+}
+
+/// The chattering segment of `seconds` when it holds 4 to
+/// [`MAX_SEGMENT_SAMPLES`] samples at `control_rate`.
+fn segment_length(seconds: f64, control_rate: f64) -> Result<f64, ScenarioError> {
+    let field = "metrics.chattering_segment_s";
+    let samples = (positive(field, seconds)? * control_rate).round();
+    if !(4.0..=MAX_SEGMENT_SAMPLES).contains(&samples) {
+        return Err(invalid(
+            field,
+            seconds,
+            &format!(
+                "makes segments of {samples:e} samples at {control_rate} Hz: \
+                 must be 4 to {MAX_SEGMENT_SAMPLES}"
+            ),
+        ));
+    }
+    Ok(seconds)
 }
 
 /// `ratio` as a whole number in 1..=1000, or `None`.
@@ -928,7 +971,7 @@ impl RawScenario {
             return Err(invalid("log_every", log_every, "must be >= 1"));
         }
         let log_every = usize::try_from(log_every).unwrap_or(usize::MAX);
-        check_sizes(duration, control_rate, log_every)?;
+        check_steps(duration, control_rate)?;
         let vehicle = self.vehicle.unwrap_or_default().validate()?;
         let params = vehicle.params;
         let controller = self.controller.unwrap_or_default();
@@ -1091,6 +1134,10 @@ impl RawScenario {
             chattering_cutoff_hz: positive(
                 "metrics.chattering_cutoff_hz",
                 m.chattering_cutoff_hz.unwrap_or(50.0),
+            )?,
+            chattering_segment_s: segment_length(
+                m.chattering_segment_s.unwrap_or(1.0),
+                control_rate,
             )?,
         };
         let position_error_max = positive(

@@ -1,13 +1,14 @@
 //! The numbers of a run: status and the metrics of [`crate::metrics`]
-//! applied to the run's full-rate signals, with the windows of the
+//! taken online from every control step, with the windows of the
 //! scenario's [`MetricSettings`].
 
 use std::collections::BTreeMap;
 
 use serde::Serialize;
 
-use crate::metrics;
-use crate::runner::{Run, Status};
+use crate::chattering::SegmentedShare;
+use crate::online::{IntegralOfSquare, MaxAbs, Overshoot, Rms, Settling, TotalVariation};
+use crate::runner::Status;
 use crate::scenario::MetricSettings;
 
 /// Status and metrics of one run (the keys of `quadsmc run --json`).
@@ -21,6 +22,8 @@ pub struct Summary {
     pub diverged_at_s: Option<f64>,
     /// Why it stopped, if it did.
     pub divergence_reason: Option<&'static str>,
+    /// Control steps measured (one sample of every metric each).
+    pub samples: usize,
     /// First time after which ‖e_pos‖ stays within 5 % of its initial value (s).
     pub settling_time_s: Option<f64>,
     /// First time after which ‖e_pos‖ stays within the fixed band `band_m` (s).
@@ -32,12 +35,13 @@ pub struct Summary {
     pub rms_position_error_m: Option<f64>,
     /// Max of ‖e_pos‖ over t ≥ transient_s (m).
     pub max_position_error_m: Option<f64>,
-    /// Largest overshoot past zero of eφ, eθ, eψ (rad), see [`metrics::overshoot`].
+    /// Largest overshoot past zero of eφ, eθ, eψ (rad), see [`crate::metrics::overshoot`].
     pub attitude_overshoot_rad: f64,
     /// Largest |eφ|, |eθ|, |eψ| over the whole run (rad).
     pub attitude_error_peak_rad: f64,
     /// Largest share, over u1..u4, of input power above the cut-off frequency,
-    /// over t ≥ transient_s (0 = smooth, 1 = all chatter).
+    /// over t ≥ transient_s, estimated segment by segment
+    /// ([`crate::chattering`]; 0 = smooth, 1 = all chatter).
     pub chattering_index: Option<f64>,
     /// Total variation per second of u1..u4 over t ≥ transient_s (N/s, N/s, N/s, N·m/s).
     pub input_total_variation: [Option<f64>; 4],
@@ -59,80 +63,161 @@ pub struct Summary {
     pub final_estimates: BTreeMap<String, f64>,
 }
 
-/// The summary of a run.
-pub fn summarize(run: &Run, settings: &MetricSettings) -> Summary {
-    let s = &run.signals;
-    let t = &s.t;
-    // Samples are in time order: the window t ≥ transient_s starts at k0.
-    let k0 = t.partition_point(|&x| x < settings.transient_s);
-    fn from(x: &[f64], k0: usize) -> &[f64] {
-        x.get(k0..).unwrap_or(&[])
+/// What the metrics read from one control step.
+#[derive(Clone, Copy, Debug)]
+pub struct Sample {
+    /// Time (s).
+    pub t: f64,
+    /// Position error ‖ξ − ξ_d‖ (m).
+    pub pos_error: f64,
+    /// Attitude errors Θ − Θ_d (rad), per axis.
+    pub att_error: [f64; 3],
+    /// Commanded inputs u1..u4.
+    pub inputs: [f64; 4],
+    /// Tilt of the thrust axis from vertical, acos(cos φ·cos θ) (rad).
+    pub tilt: f64,
+    /// Whether the rotors could not deliver the inputs (see
+    /// [`crate::body::Rotors::limited`]).
+    pub rotor_limited: bool,
+}
+
+/// The metrics of a run, taken one control step at a time
+/// ([`crate::online`], [`crate::chattering`]): memory fixed when it is
+/// made, whatever the run's length.
+pub struct Metrics {
+    settings: MetricSettings,
+    weight: f64,
+    samples: usize,
+    settling: Settling,
+    settling_band: Settling,
+    rms: Rms,
+    max: MaxAbs,
+    rejection: Rms,
+    overshoot: [Overshoot; 3],
+    attitude_peak: [MaxAbs; 3],
+    chattering: SegmentedShare<4>,
+    variation: [TotalVariation; 4],
+    effort: IntegralOfSquare,
+    last_pos_error: f64,
+    max_tilt: f64,
+    rotor_limited: usize,
+}
+
+impl Metrics {
+    /// The metrics of `settings` for a vehicle of weight m·g = `weight`
+    /// (N), sampled at `sample_rate_hz`.
+    pub fn new(settings: &MetricSettings, weight: f64, sample_rate_hz: f64) -> Self {
+        let after = settings.transient_s;
+        let segment = (settings.chattering_segment_s * sample_rate_hz).round() as usize;
+        Self {
+            settings: *settings,
+            weight,
+            samples: 0,
+            settling: Settling::within_fraction(0.05),
+            settling_band: Settling::within(settings.band_m),
+            rms: Rms::between(after, f64::INFINITY),
+            max: MaxAbs::after(after),
+            rejection: Rms::between(settings.steady_state_s, f64::INFINITY),
+            overshoot: [Overshoot::default(); 3],
+            attitude_peak: [MaxAbs::after(f64::NEG_INFINITY); 3],
+            chattering: SegmentedShare::new(
+                after,
+                sample_rate_hz,
+                settings.chattering_cutoff_hz,
+                segment,
+            ),
+            variation: [TotalVariation::after(after); 4],
+            effort: IntegralOfSquare::default(),
+            last_pos_error: f64::NAN,
+            max_tilt: 0.0,
+            rotor_limited: 0,
+        }
     }
-    let transient_t = from(t, k0);
-    let rate = if t.len() > 1 {
-        (t.len() - 1) as f64
-            / (t.last().copied().unwrap_or(0.0) - t.first().copied().unwrap_or(0.0))
-    } else {
-        0.0
-    };
-    let chattering_index = s
-        .inputs
-        .iter()
-        .map(|u| metrics::high_frequency_share(from(u, k0), rate, settings.chattering_cutoff_hz))
-        .try_fold(0.0, |most: f64, share| share.map(|v| most.max(v)));
-    let input_total_variation = s
-        .inputs
-        .each_ref()
-        .map(|u| metrics::total_variation_rate(transient_t, from(u, k0)));
-    let [u1, u2, u3, u4] = &s.inputs;
-    let effort_signal: Vec<f64> = u1
-        .iter()
-        .zip(u2)
-        .zip(u3)
-        .zip(u4)
-        .map(|(((a, b), c), d)| ((a - run.weight).powi(2) + b * b + c * c + d * d).sqrt())
-        .collect();
-    let (status, diverged_at_s, divergence_reason) = match run.status {
-        Status::Completed => ("completed", None, None),
-        Status::Diverged { t, reason } => ("diverged", Some(t), Some(reason.name())),
-    };
-    Summary {
-        status,
-        diverged: diverged_at_s.is_some(),
-        diverged_at_s,
-        divergence_reason,
-        settling_time_s: metrics::settling_time_relative(t, &s.pos_error, 0.05),
-        settling_time_band_s: metrics::settling_time(t, &s.pos_error, settings.band_m),
-        band_m: settings.band_m,
-        rms_position_error_m: metrics::rms_after(t, &s.pos_error, settings.transient_s),
-        max_position_error_m: metrics::max_abs_after(t, &s.pos_error, settings.transient_s),
-        attitude_overshoot_rad: s
-            .att_error
-            .iter()
-            .map(|e| metrics::overshoot(e))
-            .fold(0.0, f64::max),
-        attitude_error_peak_rad: s
-            .att_error
-            .iter()
-            .filter_map(|e| metrics::max_abs_after(t, e, f64::NEG_INFINITY))
-            .fold(0.0, f64::max),
-        chattering_index,
-        input_total_variation,
-        disturbance_rejection_rms_m: metrics::rms_after(t, &s.pos_error, settings.steady_state_s),
-        short_of_windows: short_of_windows(t.last().copied(), settings),
-        control_effort: metrics::integral_of_square(t, &effort_signal),
-        final_position_error_m: s.pos_error.last().copied().unwrap_or(f64::NAN),
-        max_tilt_deg: s.tilt.iter().copied().fold(0.0, f64::max).to_degrees(),
-        rotor_limit_share: if s.rotor_limited.is_empty() {
-            0.0
-        } else {
-            s.rotor_limited.iter().filter(|&&b| b).count() as f64 / s.rotor_limited.len() as f64
-        },
-        final_estimates: run
-            .final_estimates
-            .iter()
-            .map(|(n, v)| (n.to_string(), *v))
-            .collect(),
+
+    /// Takes one control step's sample; samples come in time order.
+    pub fn sample(&mut self, s: &Sample) {
+        let t = s.t;
+        self.samples += 1;
+        self.settling.push(t, s.pos_error);
+        self.settling_band.push(t, s.pos_error);
+        self.rms.push(t, s.pos_error);
+        self.max.push(t, s.pos_error);
+        self.rejection.push(t, s.pos_error);
+        for ((overshoot, peak), e) in self
+            .overshoot
+            .iter_mut()
+            .zip(self.attitude_peak.iter_mut())
+            .zip(s.att_error)
+        {
+            overshoot.push(e);
+            peak.push(t, e);
+        }
+        self.chattering.push(t, &s.inputs);
+        for (variation, u) in self.variation.iter_mut().zip(s.inputs) {
+            variation.push(t, u);
+        }
+        let [u1, u2, u3, u4] = s.inputs;
+        let deviation = ((u1 - self.weight).powi(2) + u2 * u2 + u3 * u3 + u4 * u4).sqrt();
+        self.effort.push(t, deviation);
+        self.last_pos_error = s.pos_error;
+        self.max_tilt = self.max_tilt.max(s.tilt);
+        self.rotor_limited += usize::from(s.rotor_limited);
+    }
+
+    /// The summary of a run that ended with `status` at time `end` (the
+    /// last sample's), its controller ending with `final_estimates`.
+    pub fn finish(
+        self,
+        status: Status,
+        end: Option<f64>,
+        final_estimates: &[(&'static str, f64)],
+    ) -> Summary {
+        let (status, diverged_at_s, divergence_reason) = match status {
+            Status::Completed => ("completed", None, None),
+            Status::Diverged { t, reason } => ("diverged", Some(t), Some(reason.name())),
+        };
+        let settings = self.settings;
+        Summary {
+            status,
+            diverged: diverged_at_s.is_some(),
+            diverged_at_s,
+            divergence_reason,
+            samples: self.samples,
+            settling_time_s: self.settling.value(),
+            settling_time_band_s: self.settling_band.value(),
+            band_m: settings.band_m,
+            rms_position_error_m: self.rms.value(),
+            max_position_error_m: self.max.value(),
+            attitude_overshoot_rad: self
+                .overshoot
+                .iter()
+                .map(Overshoot::value)
+                .fold(0.0, f64::max),
+            attitude_error_peak_rad: self
+                .attitude_peak
+                .iter()
+                .filter_map(MaxAbs::value)
+                .fold(0.0, f64::max),
+            chattering_index: self
+                .chattering
+                .finish()
+                .map(|shares| shares.into_iter().fold(0.0, f64::max)),
+            input_total_variation: self.variation.map(|v| v.value()),
+            disturbance_rejection_rms_m: self.rejection.value(),
+            short_of_windows: short_of_windows(end, &settings),
+            control_effort: self.effort.value(),
+            final_position_error_m: self.last_pos_error,
+            max_tilt_deg: self.max_tilt.to_degrees(),
+            rotor_limit_share: if self.samples == 0 {
+                0.0
+            } else {
+                self.rotor_limited as f64 / self.samples as f64
+            },
+            final_estimates: final_estimates
+                .iter()
+                .map(|(n, v)| (n.to_string(), *v))
+                .collect(),
+        }
     }
 }
 

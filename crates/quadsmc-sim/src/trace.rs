@@ -1,6 +1,9 @@
-//! The trace of a run and its CSV file.
+//! The trace of a run kept in memory, and its CSV file.
 
+use std::convert::Infallible;
 use std::io::Write;
+
+use crate::sink::Sink;
 
 /// Named columns of equal length, one row per logged control step, stored
 /// row after row in one buffer: logging a step is one copy of its row.
@@ -10,23 +13,18 @@ pub struct Trace {
     pub headers: Vec<String>,
     /// The rows, each `headers.len()` values long, one after the other.
     data: Vec<f64>,
+    /// The rows to make room for when the headers arrive.
+    room: usize,
 }
 
 impl Trace {
-    /// An empty trace with the given headers and room for `rows` rows.
-    pub fn with_capacity(headers: Vec<String>, rows: usize) -> Self {
-        let data = Vec::with_capacity(rows * headers.len());
-        Self { headers, data }
-    }
-
-    /// Appends one row written in place by `fill`, which pushes the row's
-    /// values onto the end of the buffer it is given (no row is built
-    /// elsewhere and copied). A longer row is cut and a shorter one padded
-    /// with NaN, so the layout never shifts.
-    pub fn push_with(&mut self, fill: impl FnOnce(&mut Vec<f64>)) {
-        let start = self.data.len();
-        fill(&mut self.data);
-        self.data.resize(start + self.headers.len(), f64::NAN);
+    /// An empty trace that makes room for `rows` rows when it learns the
+    /// headers, so that filling it never reallocates.
+    pub fn with_capacity(rows: usize) -> Self {
+        Self {
+            room: rows,
+            ..Self::default()
+        }
     }
 
     /// Number of rows.
@@ -78,16 +76,41 @@ impl Trace {
     }
 }
 
+/// The in-memory sink: rows are appended as they come. A row longer than
+/// the headers is cut and a shorter one padded with NaN, so the layout
+/// never shifts.
+impl Sink for Trace {
+    type Error = Infallible;
+    fn begin(&mut self, headers: &[String]) -> Result<(), Infallible> {
+        self.headers = headers.to_vec();
+        self.data.clear();
+        self.data
+            .reserve_exact(self.room.saturating_mul(self.headers.len()));
+        Ok(())
+    }
+    fn row(&mut self, row: &[f64]) -> Result<(), Infallible> {
+        let width = self.headers.len();
+        self.data.extend(row.iter().take(width));
+        self.data.extend((row.len()..width).map(|_| f64::NAN));
+        Ok(())
+    }
+    fn finish(&mut self) -> Result<(), Infallible> {
+        Ok(())
+    }
+}
+
 #[cfg(test)]
+#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
 
     #[test]
     fn rows_are_cut_or_padded_to_the_headers() {
-        let mut trace = Trace::with_capacity(vec!["t [s]".into(), "x [m]".into()], 3);
-        trace.push_with(|row| row.extend_from_slice(&[0.0, 1.0]));
-        trace.push_with(|row| row.extend_from_slice(&[0.1, 2.0, 99.0]));
-        trace.push_with(|row| row.push(0.2));
+        let mut trace = Trace::default();
+        trace.begin(&["t [s]".into(), "x [m]".into()]).unwrap();
+        trace.row(&[0.0, 1.0]).unwrap();
+        trace.row(&[0.1, 2.0, 99.0]).unwrap();
+        trace.row(&[0.2]).unwrap();
         assert_eq!(trace.len(), 3);
         assert_eq!(trace.column("t"), Some(vec![0.0, 0.1, 0.2]));
         let x = trace.column("x").unwrap_or_default();

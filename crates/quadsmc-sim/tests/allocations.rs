@@ -1,7 +1,10 @@
-//! The closed loop allocates nothing per step: the runner sets up the trace
-//! and the metric signals with their final size before the first step.
-//! A counting allocator shows that a 2 s and a 4 s run make the same
-//! number of allocations, so the extra 2000 steps made none. It counts on
+//! The closed loop allocates nothing per step: the runner sets up the
+//! metrics' buffers (the chattering segment) before the first step, keeps
+//! no trace unless asked, and an in-memory trace is sized before the first
+//! step. A counting allocator shows that a 2 s and a 4 s run make the
+//! same number of allocations, so the extra 2000 steps made none; and the
+//! same for 12 s and 19 s runs, whose metric windows hold 7 and 14
+//! chattering segments, with and without a trace. It counts on
 //! the test's own thread only: the test harness's other threads allocate
 //! at times of their own, which made the count flaky (6 failures in 30).
 #![allow(unsafe_code)] // a GlobalAlloc is unsafe to implement
@@ -10,7 +13,7 @@
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
-use quadsmc_sim::{simulate, ControllerKind, Scenario};
+use quadsmc_sim::{simulate, simulate_traced, ControllerKind, Scenario};
 
 struct Counting;
 
@@ -52,6 +55,34 @@ fn allocations_of_a_run(scenario: &Scenario, kind: ControllerKind) -> usize {
     let after = ALLOCATIONS.with(Cell::get);
     drop(run);
     after - before
+}
+
+fn allocations_of_a_traced_run(scenario: &Scenario) -> usize {
+    let before = ALLOCATIONS.with(Cell::get);
+    let run = simulate_traced(scenario, ControllerKind::Pc).unwrap();
+    let after = ALLOCATIONS.with(Cell::get);
+    drop(run);
+    after - before
+}
+
+#[test]
+fn the_metrics_and_the_trace_allocate_nothing_per_step() {
+    let paper = Scenario::load("paper").unwrap();
+    let of = |duration: f64| Scenario {
+        duration,
+        ..paper.clone()
+    };
+    allocations_of_a_run(&of(12.0), ControllerKind::Pc);
+    let (a, b) = (
+        allocations_of_a_run(&of(12.0), ControllerKind::Pc),
+        allocations_of_a_run(&of(19.0), ControllerKind::Pc),
+    );
+    assert_eq!(a, b, "{a} allocations for 12 s, {b} for 19 s");
+    let (a, b) = (
+        allocations_of_a_traced_run(&of(12.0)),
+        allocations_of_a_traced_run(&of(19.0)),
+    );
+    assert_eq!(a, b, "traced: {a} allocations for 12 s, {b} for 19 s");
 }
 
 #[test]

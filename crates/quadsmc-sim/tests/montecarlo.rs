@@ -5,7 +5,7 @@
 
 use quadsmc_sim::montecarlo::{parse_list, percentile, Column, Range, Target, METRICS};
 use quadsmc_sim::scenario::DisturbanceSum;
-use quadsmc_sim::{simulate, summarize, ControllerKind, MonteCarlo, Scenario, Variation};
+use quadsmc_sim::{simulate, ControllerKind, MonteCarlo, Scenario, Variation};
 
 mod common;
 use common::quadsmc;
@@ -271,7 +271,7 @@ fn drawn_values_lie_in_their_ranges() {
 #[test]
 fn with_no_variation_every_run_is_the_plain_simulation() {
     let s = paper(1.0);
-    let plain = summarize(&simulate(&s, ControllerKind::Sbc).unwrap(), &s.metrics);
+    let plain = simulate(&s, ControllerKind::Sbc).unwrap().summary;
     let b = MonteCarlo::new(&s, ControllerKind::Sbc, Vec::new(), 3, 0).unwrap();
     let result = b.run(Some(2), &|| ()).unwrap();
     assert!(result.drawn_names.is_empty());
@@ -299,8 +299,7 @@ fn the_plant_flies_the_drawn_vehicle_and_the_controller_the_nominal_one() {
         },
         ..s.clone()
     };
-    let summary =
-        |sc: &Scenario| summarize(&simulate(sc, ControllerKind::Pc).unwrap(), &sc.metrics);
+    let summary = |sc: &Scenario| simulate(sc, ControllerKind::Pc).unwrap().summary;
     assert_eq!(row.drawn, [2.6]);
     assert_eq!(row.summary, summary(&mismatched));
     assert_ne!(row.summary, summary(&known));
@@ -317,7 +316,7 @@ fn disturbance_scale_multiplies_every_term() {
     };
     assert_eq!(
         row.summary,
-        summarize(&simulate(&calm, ControllerKind::Pc).unwrap(), &calm.metrics)
+        simulate(&calm, ControllerKind::Pc).unwrap().summary
     );
 }
 

@@ -132,7 +132,7 @@ fn control_rates_from_100_hz_to_8_khz_work() {
         for kind in [ControllerKind::Pc, ControllerKind::Sbc] {
             let run = simulate(&s, kind).unwrap();
             assert_eq!(run.status, Status::Completed, "{kind} at {rate} Hz");
-            assert_eq!(run.signals.t.len(), (8.0 * rate) as usize + 1);
+            assert_eq!(run.summary.samples, (8.0 * rate) as usize + 1);
         }
     }
 }

@@ -2,7 +2,8 @@
 //! trace that makes any change to the numerics visible.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-use quadsmc_sim::{simulate, summarize, ControllerKind, Scenario, Status};
+use quadsmc_sim::sink::CsvSink;
+use quadsmc_sim::{simulate, simulate_into, simulate_traced, ControllerKind, Scenario, Status};
 
 /// Bounds measured on the paper scenario (robust settings, `quadsmc
 /// compare paper`), with margin; they guard against regressions, they are
@@ -13,9 +14,9 @@ use quadsmc_sim::{simulate, summarize, ControllerKind, Scenario, Status};
 fn every_controller_flies_the_paper_scenario_without_diverging() {
     let scenario = Scenario::load("paper").unwrap();
     for kind in ControllerKind::ALL {
-        let run = simulate(&scenario, kind).unwrap();
+        let (run, trace) = simulate_traced(&scenario, kind).unwrap();
         assert_eq!(run.status, Status::Completed, "{kind}");
-        let s = summarize(&run, &scenario.metrics);
+        let s = &run.summary;
         let settling = s.settling_time_s.expect("settles");
         assert!(settling < 5.0, "{kind}: settling {settling} s");
         assert!(
@@ -23,8 +24,9 @@ fn every_controller_flies_the_paper_scenario_without_diverging() {
             "{kind}: max error {}",
             s.max_position_error_m.unwrap()
         );
-        assert_eq!(run.trace.len(), 20_001);
-        assert_eq!(run.signals.t.len(), 20_001);
+        assert_eq!(trace.len(), 20_001);
+        assert_eq!(run.rows, 20_001);
+        assert_eq!(s.samples, 20_001);
     }
 }
 
@@ -33,14 +35,8 @@ fn every_controller_flies_the_paper_scenario_without_diverging() {
 #[test]
 fn bsmc_chatters_and_pc_does_not() {
     let scenario = Scenario::load("paper").unwrap();
-    let pc = summarize(
-        &simulate(&scenario, ControllerKind::Pc).unwrap(),
-        &scenario.metrics,
-    );
-    let bsmc = summarize(
-        &simulate(&scenario, ControllerKind::Bsmc).unwrap(),
-        &scenario.metrics,
-    );
+    let pc = simulate(&scenario, ControllerKind::Pc).unwrap().summary;
+    let bsmc = simulate(&scenario, ControllerKind::Bsmc).unwrap().summary;
     assert!(
         pc.chattering_index.unwrap() < 0.01,
         "{}",
@@ -83,16 +79,21 @@ fn log_decimation_thins_the_trace_only() {
         ..thin.clone()
     };
     let (a, b) = (
-        simulate(&thin, ControllerKind::Pc).unwrap(),
-        simulate(&full, ControllerKind::Pc).unwrap(),
+        simulate_traced(&thin, ControllerKind::Pc).unwrap(),
+        simulate_traced(&full, ControllerKind::Pc).unwrap(),
     );
-    assert_eq!(a.trace.len(), 201);
-    assert_eq!(b.trace.len(), 2001);
-    assert_eq!(summarize(&a, &thin.metrics), summarize(&b, &full.metrics));
+    assert_eq!(a.1.len(), 201);
+    assert_eq!(b.1.len(), 2001);
+    assert_eq!(a.0.summary, b.0.summary);
+    // Without a trace the metrics are the same too.
+    assert_eq!(
+        simulate(&thin, ControllerKind::Pc).unwrap().summary,
+        a.0.summary
+    );
     // A `log_every` of 0 set in code (TOML refuses it) logs every step,
     // where `k % log_every` used to panic; usize::MAX logs the first only.
     for (log_every, rows) in [(0, 2001), (usize::MAX, 1)] {
-        let run = simulate(
+        let (_, trace) = simulate_traced(
             &Scenario {
                 log_every,
                 ..thin.clone()
@@ -100,12 +101,12 @@ fn log_decimation_thins_the_trace_only() {
             ControllerKind::Pc,
         )
         .unwrap();
-        assert_eq!(run.trace.len(), rows, "log_every {log_every}");
+        assert_eq!(trace.len(), rows, "log_every {log_every}");
     }
 }
 
-/// 50 ms of the paper scenario with PC, every 5th step, against a stored
-/// CSV. Set `QUADSMC_UPDATE_GOLDEN=1` to rewrite it after an intended
+/// 50 ms of the paper scenario with PC, every 5th step, streamed as CSV,
+/// against a stored CSV. Set `QUADSMC_UPDATE_GOLDEN=1` to rewrite it after an intended
 /// change of the numerics, and say why in the commit.
 #[test]
 fn short_paper_run_matches_the_golden_trace() {
@@ -113,9 +114,8 @@ fn short_paper_run_matches_the_golden_trace() {
         .replace("log_every = 1 ", "log_every = 5 ")
         .replace("duration = 20.0", "duration = 0.05");
     let scenario = Scenario::from_toml(&text).unwrap();
-    let run = simulate(&scenario, ControllerKind::Pc).unwrap();
     let mut csv = Vec::new();
-    run.trace.write_csv(&mut csv).unwrap();
+    simulate_into(&scenario, ControllerKind::Pc, &mut CsvSink::new(&mut csv)).unwrap();
     let path = concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/tests/golden/paper_pc_50ms.csv"
@@ -160,8 +160,8 @@ fn two_rates_fly_the_paper_scenario_with_every_controller() {
     for kind in ControllerKind::ALL {
         let run = simulate(&scenario, kind).unwrap();
         assert_eq!(run.status, Status::Completed, "{kind}");
-        let s = summarize(&run, &scenario.metrics);
-        let reference = summarize(&simulate(&one_rate, kind).unwrap(), &one_rate.metrics);
+        let s = &run.summary;
+        let reference = simulate(&one_rate, kind).unwrap().summary;
         let (rms, rms_1k) = (
             s.rms_position_error_m.unwrap(),
             reference.rms_position_error_m.unwrap(),
@@ -232,8 +232,8 @@ fn hover_on_the_rigid_body_plant_matches_the_paper_plant() {
         ControllerKind::Asmc,
         ControllerKind::Pc,
     ] {
-        let a = summarize(&simulate(&paper, kind).unwrap(), &paper.metrics);
-        let b = summarize(&simulate(&rigid, kind).unwrap(), &rigid.metrics);
+        let a = simulate(&paper, kind).unwrap().summary;
+        let b = simulate(&rigid, kind).unwrap().summary;
         assert_eq!(b.status, "completed", "{kind}");
         let (x, y) = (
             a.rms_position_error_m.unwrap(),

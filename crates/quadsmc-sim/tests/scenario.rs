@@ -215,18 +215,22 @@ fn malformed_scenarios_name_the_field_and_the_value() {
         ),
         (
             edited("duration = 20.0", "duration = 1e9"),
-            "field `duration` = 1000000000: makes 1e12 control steps at 1000 Hz, more than the 2e7 one run may take (its signals are kept in memory)",
+            "field `duration` = 1000000000: makes 1e12 control steps at 1000 Hz, more than the 1e9 one run may take",
         ),
         (
-            edited("duration = 20.0", "duration = 3600.0"),
-            "field `log_every` = 1: keeps 3.600001e6 trace rows in memory, more than 2e6; a log_every of at least 2 keeps the run under it",
-        ),
-        (
-            edited("duration = 20.0", "duration = 1e7")
+            edited("duration = 20.0", "duration = 1e8")
                 .replace("control_rate = 1000.0", "control_rate = 100.0")
                 .replace("physics_rate = 1000.0", "physics_rate = 100.0")
                 .replace("log_every = 1 ", "log_every = 4611686018427387904 "),
-            "field `duration` = 10000000: makes 1e9 control steps at 100 Hz, more than the 2e7 one run may take (its signals are kept in memory)",
+            "field `duration` = 100000000: makes 1e10 control steps at 100 Hz, more than the 1e9 one run may take",
+        ),
+        (
+            edited("", "[metrics]\nchattering_segment_s = 1000.0"),
+            "field `metrics.chattering_segment_s` = 1000: makes segments of 1e6 samples at 1000 Hz: must be 4 to 262144",
+        ),
+        (
+            edited("", "[metrics]\nchattering_segment_s = 0.001"),
+            "field `metrics.chattering_segment_s` = 0.001: makes segments of 1e0 samples at 1000 Hz: must be 4 to 262144",
         ),
         (
             // The rule needs rotors that lift the vehicle.

@@ -14,9 +14,8 @@ use quadsmc_core::{
     Actuator, Controller, Helix, Measurement, Mixer, Params, PcMode, Plant, ProposedController,
     Real, State, Trajectory,
 };
-use quadsmc_sim::runner::Signals;
-use quadsmc_sim::trace::Trace;
-use quadsmc_sim::{simulate, summarize, ControllerKind, Run, Scenario, Status, Summary};
+use quadsmc_sim::summary::{Metrics, Sample};
+use quadsmc_sim::{simulate, ControllerKind, Scenario, Status, Summary};
 
 /// The perturbations of the initial roll (rad) the issue names.
 const PERTURBATIONS: [f64; 5] = [1e-12, -1e-12, 1e-9, -1e-9, 1e-6];
@@ -39,7 +38,7 @@ fn pc_metrics(name: &str, d_roll: f64) -> [f64; 3] {
     s.initial.att.x += d_roll;
     let run = simulate(&s, ControllerKind::Pc).unwrap();
     assert_eq!(run.status, Status::Completed, "{name}, roll {d_roll:e}");
-    table4(&summarize(&run, &s.metrics))
+    table4(&run.summary)
 }
 
 /// The largest relative difference of two metric triples.
@@ -91,7 +90,7 @@ fn pc_on_the_motor_fault_scenario_does_not_depend_on_rounding() {
 /// f64 with PC computing in precision `T`, as firmware in f32 flies a
 /// vehicle: the measurement and the reference (the paper's helix, in `T`)
 /// are rounded to `T` on the way in, the inputs widened on the way out.
-fn fly_with_pc_in<T: Real>(scenario: &Scenario) -> Run {
+fn fly_with_pc_in<T: Real>(scenario: &Scenario) -> Summary {
     let narrow = |x: f64| -> T { nalgebra::convert(x) };
     let wide = |x: T| -> f64 { nalgebra::convert_unchecked(x) };
     let params = scenario.plant();
@@ -103,7 +102,7 @@ fn fly_with_pc_in<T: Real>(scenario: &Scenario) -> Run {
     let mut state = scenario.initial;
     let dt = 1.0 / scenario.control_rate;
     let steps = (scenario.duration / dt).round() as usize;
-    let mut signals = Signals::with_capacity(steps + 1);
+    let mut metrics = Metrics::new(&scenario.metrics, params.weight(), scenario.control_rate);
     for k in 0..=steps {
         let t = k as f64 * dt;
         let reference = scenario.trajectory.reference(t);
@@ -115,14 +114,14 @@ fn fly_with_pc_in<T: Real>(scenario: &Scenario) -> Run {
         });
         let out = pc.step(&measured, &trajectory_t.reference(narrow(t)), narrow(dt));
         let inputs = out.inputs.map(wide);
-        signals.t.push(t);
-        signals.pos_error.push((state.pos - reference.pos).norm());
-        for i in 0..3 {
-            signals.att_error[i].push(state.att[i] - wide(out.attitude_ref[i]));
-        }
-        for i in 0..4 {
-            signals.inputs[i].push(inputs[i]);
-        }
+        metrics.sample(&Sample {
+            t,
+            pos_error: (state.pos - reference.pos).norm(),
+            att_error: std::array::from_fn(|i| state.att[i] - wide(out.attitude_ref[i])),
+            inputs: inputs.into(),
+            tilt: 0.0,
+            rotor_limited: false,
+        });
         if k == steps {
             break;
         }
@@ -130,14 +129,7 @@ fn fly_with_pc_in<T: Real>(scenario: &Scenario) -> Run {
         state = step_plant(&plant, &scenario.disturbance, &act, t, &state, dt, 1);
         assert!(state.is_finite(), "diverged at step {k}");
     }
-    Run {
-        controller: ControllerKind::Pc,
-        status: Status::Completed,
-        trace: Trace::with_capacity(Vec::new(), 0),
-        signals,
-        final_estimates: Vec::new(),
-        weight: params.weight(),
-    }
+    metrics.finish(Status::Completed, Some(steps as f64 * dt), &[])
 }
 
 /// f32 against f64, the same loop. f32 rounds every operation of the
@@ -151,15 +143,14 @@ fn fly_with_pc_in<T: Real>(scenario: &Scenario) -> Run {
 fn assert_f32_agrees_with_f64(name: &str, duration: f64) {
     let mut scenario = Scenario::load(name).unwrap();
     scenario.duration = duration;
-    let settings = scenario.metrics;
     let run = simulate(&scenario, ControllerKind::Pc).unwrap();
-    let sim = table4(&summarize(&run, &settings));
-    let wide = table4(&summarize(&fly_with_pc_in::<f64>(&scenario), &settings));
+    let sim = table4(&run.summary);
+    let wide = table4(&fly_with_pc_in::<f64>(&scenario));
     assert!(
         worst_relative(sim, wide) < 1e-9,
         "{name}: the f64 loop {wide:?} is not the simulator's {sim:?}"
     );
-    let narrow = table4(&summarize(&fly_with_pc_in::<f32>(&scenario), &settings));
+    let narrow = table4(&fly_with_pc_in::<f32>(&scenario));
     let change = worst_relative(wide, narrow);
     println!("{name} {duration}: f32 against f64: {change:.2e} ({wide:?} / {narrow:?})");
     assert!(

@@ -5,11 +5,11 @@
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use quadsmc_sim::scenario::VEHICLES;
-use quadsmc_sim::{simulate, summarize, ControllerKind, Scenario, Summary};
+use quadsmc_sim::{simulate, ControllerKind, Scenario, Summary};
 
 fn fly(name: &str, kind: ControllerKind) -> Summary {
     let s = Scenario::load(name).unwrap();
-    summarize(&simulate(&s, kind).unwrap(), &s.metrics)
+    simulate(&s, kind).unwrap().summary
 }
 
 /// Issue 16's numbers that must hold: on both helices every controller

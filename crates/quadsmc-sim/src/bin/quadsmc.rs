@@ -15,7 +15,7 @@ use quadsmc_sim::montecarlo::{self, parse_list, MonteCarlo};
 use quadsmc_sim::output::Output;
 use quadsmc_sim::scenario::{BUILT_IN, ROBUSTNESS, VEHICLES};
 use quadsmc_sim::summary::{shown, Summary};
-use quadsmc_sim::{simulate, summarize, ControllerKind, Run, Scenario};
+use quadsmc_sim::{simulate, simulate_to_file, ControllerKind, Scenario};
 
 #[derive(Parser)]
 #[command(
@@ -179,11 +179,6 @@ fn output(path: &Path, force: bool) -> Result<Output, Failure> {
     Output::prepare(path, force).map_err(bad_input)
 }
 
-/// Writes `run`'s trace to `out`, whole or not at all.
-fn write_trace(run: &Run, out: &Output) -> Result<(), Failure> {
-    out.write(|w| run.trace.write_csv(w)).map_err(bad_input)
-}
-
 fn to_json<T: serde::Serialize>(value: &T) -> Result<String, Failure> {
     serde_json::to_string_pretty(value).map_err(|e| Failure(2, format!("cannot encode JSON: {e}")))
 }
@@ -300,7 +295,7 @@ fn scenario_table(names: &[&str], columns: &[Column], markdown: bool) -> Result<
     let mut rows: Vec<Vec<String>> = Vec::new();
     for name in names {
         let scenario = load(name, None)?;
-        let runs = run_all(&scenario).map_err(bad_input)?;
+        let runs = run_all(&scenario, None).map_err(bad_input)?;
         let c = comparison(&scenario, &runs);
         for kind in ControllerKind::ALL {
             let Some(s) = c.controllers.get(kind.name()) else {
@@ -368,11 +363,12 @@ fn dispatch(command: Command) -> Result<(), Failure> {
                 Some(path) => Some(output(path, force)?),
                 None => None,
             };
-            let run = simulate(&scenario, kind).map_err(bad_input)?;
-            if let Some(trace) = &trace {
-                write_trace(&run, trace)?;
+            let run = match &trace {
+                Some(file) => simulate_to_file(&scenario, kind, file),
+                None => simulate(&scenario, kind),
             }
-            let summary = summarize(&run, &scenario.metrics);
+            .map_err(bad_input)?;
+            let summary = run.summary;
             if json {
                 say(to_json(&summary)?)?;
             } else {
@@ -403,21 +399,17 @@ fn dispatch(command: Command) -> Result<(), Failure> {
             // Every output is checked before the four runs.
             let outputs = match &out {
                 Some(dir) => {
-                    let mut files = Vec::with_capacity(ControllerKind::ALL.len());
-                    for kind in ControllerKind::ALL {
-                        files.push(output(&dir.join(format!("{kind}.csv")), force)?);
-                    }
-                    Some((files, output(&dir.join("summary.json"), force)?))
+                    let [a, b, c, d] = ControllerKind::ALL
+                        .map(|kind| output(&dir.join(format!("{kind}.csv")), force));
+                    Some(([a?, b?, c?, d?], output(&dir.join("summary.json"), force)?))
                 }
                 None => None,
             };
-            let runs = run_all(&scenario).map_err(bad_input)?;
+            let traces = outputs.as_ref().map(|(files, _)| files);
+            let runs = run_all(&scenario, traces).map_err(bad_input)?;
             let c = comparison(&scenario, &runs);
             let text = to_json(&c)?;
-            if let Some((files, summary)) = &outputs {
-                for (run, file) in runs.iter().zip(files) {
-                    write_trace(run, file)?;
-                }
+            if let Some((_, summary)) = &outputs {
                 summary
                     .write(|w| w.write_all(text.as_bytes()))
                     .map_err(bad_input)?;

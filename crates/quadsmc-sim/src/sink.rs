@@ -1,0 +1,98 @@
+//! Where a run's logged rows go as they are produced: nowhere
+//! ([`Discard`]), into memory ([`crate::trace::Trace`], only where arrays
+//! are asked for), or out to a CSV file as they come ([`CsvSink`]). The
+//! runner never keeps rows itself, so a run's memory does not grow with its
+//! length unless its caller asked for a trace in memory.
+
+use std::convert::Infallible;
+use std::io::{self, Write};
+
+/// A consumer of the trace's rows.
+pub trait Sink {
+    /// What can go wrong ([`Infallible`] for sinks in memory).
+    type Error;
+
+    /// Whether rows are wanted at all: when false the runner builds none.
+    fn wants_rows(&self) -> bool {
+        true
+    }
+
+    /// Called once, before the first row, with the column headers.
+    fn begin(&mut self, headers: &[String]) -> Result<(), Self::Error>;
+
+    /// One logged row, `headers.len()` values long. An error stops the run.
+    fn row(&mut self, row: &[f64]) -> Result<(), Self::Error>;
+
+    /// Called once after the last row (flush here).
+    fn finish(&mut self) -> Result<(), Self::Error>;
+}
+
+/// Keeps nothing: runs that only want their summary.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Discard;
+
+impl Sink for Discard {
+    type Error = Infallible;
+    fn wants_rows(&self) -> bool {
+        false
+    }
+    fn begin(&mut self, _headers: &[String]) -> Result<(), Infallible> {
+        Ok(())
+    }
+    fn row(&mut self, _row: &[f64]) -> Result<(), Infallible> {
+        Ok(())
+    }
+    fn finish(&mut self) -> Result<(), Infallible> {
+        Ok(())
+    }
+}
+
+/// Writes the header row, then each row as it comes, as CSV through a
+/// buffer (the `csv` crate's).
+pub struct CsvSink<W: Write> {
+    writer: csv::Writer<W>,
+}
+
+impl<W: Write> CsvSink<W> {
+    /// A sink writing to `out`.
+    pub fn new(out: W) -> Self {
+        Self {
+            writer: csv::Writer::from_writer(out),
+        }
+    }
+}
+
+impl<W: Write> Sink for CsvSink<W> {
+    type Error = io::Error;
+    fn begin(&mut self, headers: &[String]) -> io::Result<()> {
+        Ok(self.writer.write_record(headers)?)
+    }
+    fn row(&mut self, row: &[f64]) -> io::Result<()> {
+        Ok(self.writer.serialize(row)?)
+    }
+    fn finish(&mut self) -> io::Result<()> {
+        self.writer.flush()
+    }
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn csv_sink_writes_headers_then_rows() {
+        let mut bytes = Vec::new();
+        {
+            let mut sink = CsvSink::new(&mut bytes);
+            sink.begin(&["t [s]".into(), "x [m]".into()]).unwrap();
+            sink.row(&[0.0, 1.5]).unwrap();
+            sink.row(&[0.001, -2.0]).unwrap();
+            sink.finish().unwrap();
+        }
+        assert_eq!(
+            String::from_utf8(bytes).unwrap(),
+            "t [s],x [m]\n0.0,1.5\n0.001,-2.0\n"
+        );
+    }
+}
