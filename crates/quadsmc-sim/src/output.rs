@@ -80,7 +80,7 @@ impl Output {
             path: self.path.clone(),
             source,
         };
-        let mut tmp = tempfile::NamedTempFile::new_in(directory_of(&self.path)).map_err(failed)?;
+        let mut tmp = temporary_beside(&self.path).map_err(failed)?;
         let value = {
             let mut out = BufWriter::new(tmp.as_file_mut());
             let value = fill(&mut out).map_err(|e| failed(e.into()))?;
@@ -91,6 +91,19 @@ impl Output {
         tmp.persist(&self.path).map_err(|e| failed(e.error))?;
         Ok(value)
     }
+}
+
+/// A temporary file in `path`'s directory, created as any new file is
+/// (mode 0666 less the umask on Unix: `tempfile`'s own 0600 would make
+/// every output private once renamed into place).
+fn temporary_beside(path: &Path) -> std::io::Result<tempfile::NamedTempFile> {
+    let mut builder = tempfile::Builder::new();
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        builder.permissions(std::fs::Permissions::from_mode(0o666));
+    }
+    builder.tempfile_in(directory_of(path))
 }
 
 /// The directory a file goes in (`.` for a bare file name).

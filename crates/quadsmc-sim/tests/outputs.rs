@@ -113,3 +113,26 @@ fn a_failed_write_leaves_the_old_file_and_no_partial_one() {
     assert_eq!(std::fs::read_to_string(&path).unwrap(), "old");
     assert_eq!(files(&d), ["trace.csv"], "no temporary file is left");
 }
+
+/// An output gets the permissions of any new file (0666 less the umask),
+/// not the temporary file's private 0600.
+#[cfg(unix)]
+#[test]
+fn outputs_are_created_like_any_new_file() {
+    use std::os::unix::fs::PermissionsExt;
+    let d = dir("mode");
+    let plain = d.join("plain");
+    std::fs::File::create(&plain).unwrap();
+    let out = d.join("trace.csv");
+    let (code, _, err) = quadsmc(&[
+        "run",
+        "paper",
+        "--duration",
+        "0.01",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let mode = |p: &Path| std::fs::metadata(p).unwrap().permissions().mode() & 0o777;
+    assert_eq!(mode(&out), mode(&plain));
+}
