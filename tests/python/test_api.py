@@ -223,7 +223,7 @@ def test_sizes_are_refused_before_anything_is_allocated():
         quadsmc.simulate("paper", duration=3600.0)
     with pytest.raises(quadsmc.ScenarioError, match=r"field `duration`"):
         quadsmc.simulate({"duration": 1e12, "control_rate": 1000.0})
-    with pytest.raises(quadsmc.InputError, match=r"runs = 1000001: must be in 1..=1000000"):
+    with pytest.raises(quadsmc.InputError, match=r"runs = 1000001: more than the 1000000 rows a batch may return in memory"):
         quadsmc.montecarlo("paper", runs=1_000_001, duration=0.01)
     with pytest.raises(quadsmc.InputError, match=r"threads = 100000: must be in 1..="):
         quadsmc.montecarlo("paper", runs=2, threads=100_000, duration=0.01)

@@ -37,7 +37,9 @@ pub struct SegmentedShare<const N: usize> {
     cutoff_hz: f64,
     /// L: samples per segment.
     segment: usize,
-    plan: Arc<dyn Fft<f64>>,
+    /// The FFT of length L, made with the buffers at the first sample in
+    /// the window (a run that ends before t0 makes none).
+    plan: Option<Arc<dyn Fft<f64>>>,
     /// The Hann window of length L.
     window: Vec<f64>,
     /// The current segment's samples per channel, `filled` of them so far.
@@ -64,23 +66,21 @@ fn hann(n: usize) -> Vec<f64> {
 impl<const N: usize> SegmentedShare<N> {
     /// The share above `cutoff_hz` of channels sampled at `sample_rate_hz`,
     /// over t ≥ `t0`, in segments of `segment` samples (at least 4). All
-    /// memory and the FFT plan are made here.
+    /// memory and the FFT plan are made once, at the first sample at or
+    /// after t0.
     pub fn new(t0: f64, sample_rate_hz: f64, cutoff_hz: f64, segment: usize) -> Self {
-        let segment = segment.max(4);
-        let plan = FftPlanner::new().plan_fft_forward(segment);
-        let scratch = vec![Complex::default(); plan.get_inplace_scratch_len()];
         Self {
             t0,
             sample_rate_hz,
             cutoff_hz,
-            segment,
-            plan,
-            window: hann(segment),
-            buffers: std::array::from_fn(|_| vec![0.0; segment]),
+            segment: segment.max(4),
+            plan: None,
+            window: Vec::new(),
+            buffers: std::array::from_fn(|_| Vec::new()),
             filled: 0,
             segments: 0,
-            spectrum: vec![Complex::default(); segment],
-            scratch,
+            spectrum: Vec::new(),
+            scratch: Vec::new(),
             above: [0.0; N],
             count: 0,
             mean: [0.0; N],
@@ -88,10 +88,24 @@ impl<const N: usize> SegmentedShare<N> {
         }
     }
 
+    /// The plan, the window and the buffers of one segment.
+    fn prepare(&mut self) {
+        let l = self.segment;
+        let plan = FftPlanner::new().plan_fft_forward(l);
+        self.scratch = vec![Complex::default(); plan.get_inplace_scratch_len()];
+        self.window = hann(l);
+        self.buffers = std::array::from_fn(|_| vec![0.0; l]);
+        self.spectrum = vec![Complex::default(); l];
+        self.plan = Some(plan);
+    }
+
     /// Takes the channels' samples `u` at time t.
     pub fn push(&mut self, t: f64, u: &[f64; N]) {
         if t < self.t0 {
             return;
+        }
+        if self.plan.is_none() {
+            self.prepare();
         }
         self.count += 1;
         let count = self.count as f64;
@@ -111,17 +125,25 @@ impl<const N: usize> SegmentedShare<N> {
         }
         self.filled += 1;
         if self.filled == self.segment {
-            let (plan, window) = (Arc::clone(&self.plan), std::mem::take(&mut self.window));
-            self.add_segment(plan.as_ref(), &window);
-            self.window = window;
-            self.segments += 1;
-            // The next segment starts H samples on: keep the last L − H.
-            let hop = self.segment / 2;
-            for buffer in &mut self.buffers {
-                buffer.copy_within(hop.., 0);
-            }
-            self.filled = self.segment - hop;
+            self.end_segment();
         }
+    }
+
+    /// Adds the whole segment just filled, and keeps its last L − H samples
+    /// as the start of the next one, H samples on.
+    fn end_segment(&mut self) {
+        let Some(plan) = self.plan.clone() else {
+            return;
+        };
+        let window = std::mem::take(&mut self.window);
+        self.add_segment(plan.as_ref(), &window);
+        self.window = window;
+        self.segments += 1;
+        let hop = self.segment / 2;
+        for buffer in &mut self.buffers {
+            buffer.copy_within(hop.., 0);
+        }
+        self.filled = self.segment - hop;
     }
 
     /// Adds the power above the cut-off of the first `filled` buffered

@@ -171,12 +171,31 @@ fn ranges_that_can_draw_an_invalid_vehicle_are_refused_before_flying() {
     let zero = MonteCarlo::new(&paper(1.0), ControllerKind::Pc, Vec::new(), 0, 0);
     assert_eq!(
         zero.map(|_| ()).map_err(|e| e.to_string()),
-        Err("runs = 0: must be in 1..=1000000 (every row of a batch is kept in memory)".into())
+        Err("runs = 0: must be in 1..=1000000000".into())
     );
-    let many = MonteCarlo::new(&paper(1.0), ControllerKind::Pc, Vec::new(), 1_000_001, 0);
+    let many = MonteCarlo::new(
+        &paper(1.0),
+        ControllerKind::Pc,
+        Vec::new(),
+        1_000_000_001,
+        0,
+    );
     assert!(
         many.is_err(),
         "more than MAX_RUNS must be refused before anything runs"
+    );
+    // Any batch streams; only one returned in memory is held to 10⁶ rows,
+    // refused before a run flies.
+    let big = MonteCarlo::new(&paper(1.0), ControllerKind::Pc, Vec::new(), 1_000_001, 0).unwrap();
+    assert_eq!(
+        big.run(Some(1), &|| ())
+            .map(|_| ())
+            .map_err(|e| e.to_string()),
+        Err(
+            "runs = 1000001: more than the 1000000 rows a batch may return in memory; \
+             stream larger batches to a file (`quadsmc montecarlo --out DIR`)"
+                .into()
+        )
     );
     let b = batch("", 1, 0);
     let most = std::thread::available_parallelism().map_or(1, usize::from);
@@ -428,10 +447,7 @@ fn cli_bad_variation_exits_2_naming_the_spec() {
     let (code, _, err) = quadsmc(&["montecarlo", "paper", "--runs", "0"]);
     assert_eq!(
         (code, err.trim()),
-        (
-            2,
-            "quadsmc: runs = 0: must be in 1..=1000000 (every row of a batch is kept in memory)"
-        )
+        (2, "quadsmc: runs = 0: must be in 1..=1000000000")
     );
 }
 
@@ -485,4 +501,145 @@ fn cli_writes_one_csv_row_per_run_and_the_distribution() {
     let (code, table, _) = quadsmc(&["montecarlo", "paper", "--runs", "2", "--duration", "0.5"]);
     assert_eq!(code, 0);
     assert!(table.contains("completed 2, diverged 0"), "{table}");
+}
+
+/// Rows come in run order whatever finishes first; a stop lets the runs in
+/// flight finish, so the rows taken are always runs 0..flown.
+#[test]
+fn a_stopped_stream_hands_over_runs_0_to_flown_in_order() {
+    use std::sync::atomic::{AtomicBool, Ordering};
+    let b = batch("mass=±10%", 40, 3);
+    let all = b.run(Some(2), &|| ()).unwrap();
+    let stop = AtomicBool::new(false);
+    let mut taken = Vec::new();
+    let streamed = b
+        .stream(Some(2), &stop, &mut |row| {
+            taken.push(row.clone());
+            if taken.len() == 5 {
+                stop.store(true, Ordering::Relaxed);
+            }
+            Ok(())
+        })
+        .unwrap();
+    assert!(streamed.interrupted);
+    assert!((5..40).contains(&streamed.flown), "{}", streamed.flown);
+    assert_eq!(taken.len(), streamed.flown);
+    assert_eq!(taken[..], all.rows[..streamed.flown]);
+    // An error from the taker stops the batch and names the run.
+    let failed = b.stream(Some(2), &AtomicBool::new(false), &mut |row| {
+        if row.run == 2 {
+            Err("disk full".into())
+        } else {
+            Ok(())
+        }
+    });
+    assert_eq!(
+        failed.map_err(|e| e.to_string()),
+        Err("run 2: disk full".into())
+    );
+}
+
+/// The statistics keep at most EXACT_CAP values per metric: exact up to
+/// it, a uniform sample beyond, with exact counts either way.
+#[test]
+fn statistics_are_exact_up_to_the_cap_and_sampled_beyond() {
+    use quadsmc_sim::montecarlo::{Row, Statistics, EXACT_CAP};
+    let row = batch("", 1, 0).fly(0);
+    let mut exact = Statistics::new("paper", ControllerKind::Pc, 0, Vec::new(), 10);
+    let mut big = Statistics::new("paper", ControllerKind::Pc, 0, Vec::new(), 3 * EXACT_CAP);
+    for i in 0..3 * EXACT_CAP {
+        let mut r: Row = row.clone();
+        r.run = i;
+        // final_position_error_m = i / N, uniform on [0, 1).
+        r.summary.final_position_error_m = i as f64 / (3 * EXACT_CAP) as f64;
+        if i < 10 {
+            exact.add(&r);
+        }
+        big.add(&r);
+    }
+    let d = exact.distribution();
+    assert_eq!(d.percentiles, "exact");
+    let median = d.metrics["final_position_error_m"].median.unwrap();
+    assert!((median - 4.5 / (3 * EXACT_CAP) as f64).abs() < 1e-15);
+    let d = big.distribution();
+    assert_eq!(
+        d.percentiles,
+        format!("estimated from a uniform sample of {EXACT_CAP} values per metric")
+    );
+    let spread = d.metrics["final_position_error_m"];
+    assert_eq!(spread.count, 3 * EXACT_CAP);
+    // A sample of 10⁵ from U[0, 1): each quantile within 0.01 of q.
+    for (q, v) in [(0.05, spread.p5), (0.5, spread.median), (0.95, spread.p95)] {
+        assert!((v.unwrap() - q).abs() < 0.01, "q = {q}: {v:?}");
+    }
+}
+
+/// Ctrl-C (SIGINT) during `quadsmc montecarlo --out`: exit 130, and the
+/// CSV holds a header and exactly the finished runs, 0..n in order.
+#[cfg(unix)]
+#[test]
+fn sigint_leaves_a_complete_csv_of_the_finished_runs() {
+    use std::time::{Duration, Instant};
+    let dir = std::env::temp_dir().join(format!("quadsmc-sigint-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let child = std::process::Command::new(env!("CARGO_BIN_EXE_quadsmc"))
+        .args([
+            "montecarlo",
+            "paper",
+            "--runs",
+            "100000",
+            "--duration",
+            "1",
+            "--out",
+        ])
+        .arg(&dir)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Wait until runs are flying (the temporary CSV exists and has rows),
+    // then interrupt.
+    let start = Instant::now();
+    while start.elapsed() < Duration::from_secs(20) {
+        let busy = std::fs::read_dir(&dir)
+            .map(|entries| {
+                entries
+                    .flatten()
+                    .any(|e| e.metadata().is_ok_and(|m| m.len() > 4096))
+            })
+            .unwrap_or(false);
+        if busy {
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let status = std::process::Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(130), "{stderr}");
+    let text = std::fs::read_to_string(dir.join("montecarlo.csv")).unwrap();
+    let runs: Vec<usize> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').next().unwrap().parse().unwrap())
+        .collect();
+    assert!(
+        !runs.is_empty() && runs.len() < 100_000,
+        "{} rows",
+        runs.len()
+    );
+    assert_eq!(runs, (0..runs.len()).collect::<Vec<_>>());
+    assert!(text.ends_with('\n'));
+    let flown = format!(
+        "interrupted: {} of 100000 runs flown, their rows kept",
+        runs.len()
+    );
+    assert!(stderr.contains(&flown), "{stderr}");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains(&format!("interrupted: {} of 100000 runs flown", runs.len())));
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -6,12 +6,14 @@
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 use std::time::Instant;
 
 use clap::{Parser, Subcommand};
 use indicatif::ProgressBar;
 use quadsmc_sim::compare::{comparison, run_all, table};
-use quadsmc_sim::montecarlo::{self, parse_list, MonteCarlo};
+use quadsmc_sim::montecarlo::{self, parse_list, CsvRows, MonteCarlo};
 use quadsmc_sim::output::Output;
 use quadsmc_sim::scenario::{BUILT_IN, ROBUSTNESS, VEHICLES};
 use quadsmc_sim::summary::{shown, Summary};
@@ -183,8 +185,13 @@ fn to_json<T: serde::Serialize>(value: &T) -> Result<String, Failure> {
     serde_json::to_string_pretty(value).map_err(|e| Failure(2, format!("cannot encode JSON: {e}")))
 }
 
-/// `quadsmc montecarlo`: the batch, its CSV, the table or JSON, and exit 1
-/// when any run diverged.
+/// The exit status of a batch stopped by Ctrl-C: 128 + SIGINT, as a shell
+/// reports a process the signal ended.
+const INTERRUPTED: u8 = 130;
+
+/// `quadsmc montecarlo`: the batch streamed into its CSV as the runs
+/// finish, the table or JSON, and exit 1 when any run diverged, 130 when
+/// Ctrl-C stopped it (the runs that finished are in the CSV and the table).
 #[allow(clippy::too_many_arguments)] // one per command-line option
 fn montecarlo(
     scenario: &str,
@@ -212,32 +219,64 @@ fn montecarlo(
     let variations = parse_list(vary.as_deref().unwrap_or("")).map_err(bad_input)?;
     let seed = seed.unwrap_or(scenario.seed);
     let batch = MonteCarlo::new(&scenario, kind, variations, runs, seed).map_err(bad_input)?;
+    let stop = Arc::new(AtomicBool::new(false));
+    {
+        let stop = Arc::clone(&stop);
+        ctrlc::set_handler(move || stop.store(true, Ordering::Relaxed))
+            .map_err(|e| Failure(2, format!("cannot catch Ctrl-C: {e}")))?;
+    }
     let bar = if std::io::stderr().is_terminal() {
         ProgressBar::new(runs as u64)
     } else {
         ProgressBar::hidden()
     };
+    let mut statistics = batch.statistics();
     let start = Instant::now();
-    let result = batch.run(threads, &|| bar.inc(1)).map_err(bad_input)?;
+    let streamed = match &csv {
+        Some(file) => file
+            .write(|w| -> Result<_, std::io::Error> {
+                let mut rows = CsvRows::new(w, &batch.drawn_names())?;
+                let streamed = batch
+                    .stream(threads, &stop, &mut |row| {
+                        statistics.add(row);
+                        bar.inc(1);
+                        rows.write(row).map_err(|e| e.to_string())
+                    })
+                    .map_err(std::io::Error::other)?;
+                rows.flush()?;
+                Ok(streamed)
+            })
+            .map_err(bad_input)?,
+        None => batch
+            .stream(threads, &stop, &mut |row| {
+                statistics.add(row);
+                bar.inc(1);
+                Ok(())
+            })
+            .map_err(bad_input)?,
+    };
     let elapsed = start.elapsed().as_secs_f64();
     bar.finish_and_clear();
-    if let Some(csv) = &csv {
-        csv.write(|w| result.write_csv(w)).map_err(bad_input)?;
-    }
-    let d = result.distribution();
+    let d = statistics.distribution();
+    let flown = streamed.flown;
     if json {
         say(to_json(&d)?)?;
     } else {
         say(montecarlo::table(&d).trim_end_matches('\n'))?;
         say(format!(
-            "{runs} runs in {elapsed:.2} s ({:.1} runs/s)",
-            runs as f64 / elapsed.max(f64::MIN_POSITIVE)
+            "{flown} runs in {elapsed:.2} s ({:.1} runs/s)",
+            flown as f64 / elapsed.max(f64::MIN_POSITIVE)
         ))?;
         if let Some(csv) = &csv {
             say(format!("rows written to {}", csv.path().display()))?;
         }
     }
-    if d.diverged == 0 {
+    if streamed.interrupted {
+        Err(Failure(
+            INTERRUPTED,
+            format!("interrupted: {flown} of {runs} runs flown, their rows kept"),
+        ))
+    } else if d.diverged == 0 {
         Ok(())
     } else {
         Err(Failure(

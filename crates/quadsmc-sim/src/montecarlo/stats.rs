@@ -1,0 +1,286 @@
+//! A batch's distribution: median and percentiles of each metric over the
+//! completed runs, from state whose size is capped whatever the batch's.
+//!
+//! Up to [`EXACT_CAP`] values per metric the percentiles are exact (every
+//! value is kept). Beyond it they are estimated from a uniform random
+//! sample of [`EXACT_CAP`] of the values, kept by reservoir sampling
+//! (Vitter's Algorithm R, seeded from the batch seed; the rows come in run
+//! order, so the sample and the estimate are the same for any number of
+//! threads). The distribution says which ([`Distribution::percentiles`]);
+//! counts are always exact.
+
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::Serialize;
+
+use super::rows::Row;
+use crate::controllers::ControllerKind;
+use crate::summary::Summary;
+
+/// The values kept per metric: exact percentiles up to this many, a
+/// uniform sample of this many beyond (0.8 MB per metric).
+pub const EXACT_CAP: usize = 100_000;
+
+/// A metric of the batch table: its name (the [`Summary`] key) and how to
+/// read it from a summary (`None` when the run has no value).
+pub type Metric = (&'static str, fn(&Summary) -> Option<f64>);
+
+/// The metrics of each row and of the distribution, in column order.
+pub const METRICS: [Metric; 11] = [
+    ("settling_time_s", |s| s.settling_time_s),
+    ("settling_time_band_s", |s| s.settling_time_band_s),
+    ("rms_position_error_m", |s| s.rms_position_error_m),
+    ("max_position_error_m", |s| s.max_position_error_m),
+    ("attitude_overshoot_rad", |s| Some(s.attitude_overshoot_rad)),
+    ("attitude_error_peak_rad", |s| {
+        Some(s.attitude_error_peak_rad)
+    }),
+    ("chattering_index", |s| s.chattering_index),
+    ("u2_total_variation", |s| s.input_total_variation[1]),
+    ("disturbance_rejection_rms_m", |s| {
+        s.disturbance_rejection_rms_m
+    }),
+    ("control_effort", |s| Some(s.control_effort)),
+    ("final_position_error_m", |s| Some(s.final_position_error_m)),
+];
+
+/// The `q`-quantile (q in [0, 1]) of `values` with linear interpolation
+/// between closest ranks: with the values sorted, x₍ₖ₎ + (h − k)·(x₍ₖ₊₁₎ − x₍ₖ₎)
+/// where h = (n − 1)·q and k = ⌊h⌋ (numpy's default). `None` for no values.
+pub fn percentile(values: &[f64], q: f64) -> Option<f64> {
+    let mut sorted = values.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    let last = sorted.len().checked_sub(1)?;
+    let h = last as f64 * q.clamp(0.0, 1.0);
+    let k = h.floor() as usize;
+    let low = *sorted.get(k)?;
+    let high = sorted.get(k + 1).copied().unwrap_or(low);
+    Some(low + (h - k as f64) * (high - low))
+}
+
+/// Median and 5th and 95th percentiles of one metric (see [`percentile`]).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Spread {
+    /// The 50th percentile.
+    pub median: Option<f64>,
+    /// The 5th percentile.
+    pub p5: Option<f64>,
+    /// The 95th percentile.
+    pub p95: Option<f64>,
+    /// How many completed runs have a value (a run that never settles has
+    /// no settling time).
+    pub count: usize,
+}
+
+impl Spread {
+    /// The spread of `values` (all of them, or a sample of `count`).
+    fn of_sample(values: &[f64], count: usize) -> Self {
+        Self {
+            count,
+            ..Self::of(values)
+        }
+    }
+
+    /// The spread of `values`.
+    pub fn of(values: &[f64]) -> Self {
+        Self {
+            median: percentile(values, 0.5),
+            p5: percentile(values, 0.05),
+            p95: percentile(values, 0.95),
+            count: values.len(),
+        }
+    }
+}
+
+/// What a batch measured, as printed by [`table`] and by
+/// `quadsmc montecarlo --json`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Distribution {
+    /// The scenario's name.
+    pub scenario: String,
+    /// Who flew.
+    pub controller: &'static str,
+    /// The batch seed.
+    pub seed: u64,
+    /// The variations as written.
+    pub variations: Vec<String>,
+    /// Runs asked for.
+    pub requested: usize,
+    /// Runs flown (fewer than asked when interrupted).
+    pub runs: usize,
+    /// Whether the batch was stopped before its last run.
+    pub interrupted: bool,
+    /// `exact`, or how the percentiles were estimated.
+    pub percentiles: String,
+    /// Runs that flew the whole duration.
+    pub completed: usize,
+    /// Runs that diverged.
+    pub diverged: usize,
+    /// The spread of each of [`METRICS`] over the completed runs.
+    pub metrics: BTreeMap<&'static str, Spread>,
+}
+
+/// The values of one metric: all of them up to [`EXACT_CAP`], then a
+/// uniform sample of that many.
+#[derive(Clone, Debug)]
+struct Reservoir {
+    kept: Vec<f64>,
+    seen: usize,
+}
+
+impl Reservoir {
+    /// Takes `x`: kept while there is room, then in place of a kept value
+    /// with probability EXACT_CAP / seen (Algorithm R).
+    fn add(&mut self, x: f64, rng: &mut ChaCha8Rng) {
+        self.seen += 1;
+        if self.kept.len() < EXACT_CAP {
+            self.kept.push(x);
+        } else {
+            let j = rng.random_range(0..self.seen);
+            if let Some(slot) = self.kept.get_mut(j) {
+                *slot = x;
+            }
+        }
+    }
+}
+
+/// The distribution of a batch, fed one row at a time in run order.
+#[derive(Clone, Debug)]
+pub struct Statistics {
+    scenario: String,
+    controller: ControllerKind,
+    seed: u64,
+    variations: Vec<String>,
+    requested: usize,
+    runs: usize,
+    completed: usize,
+    values: Vec<Reservoir>,
+    rng: ChaCha8Rng,
+}
+
+impl Statistics {
+    /// No row yet, for a batch of `requested` runs of `scenario` flown by
+    /// `controller` with `variations` drawn from `seed`.
+    pub fn new(
+        scenario: &str,
+        controller: ControllerKind,
+        seed: u64,
+        variations: Vec<String>,
+        requested: usize,
+    ) -> Self {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        // Not a run's stream: runs draw from streams 0..runs.
+        rng.set_stream(u64::MAX);
+        Self {
+            scenario: scenario.to_string(),
+            controller,
+            seed,
+            variations,
+            requested,
+            runs: 0,
+            completed: 0,
+            values: METRICS
+                .iter()
+                .map(|_| Reservoir {
+                    kept: Vec::new(),
+                    seen: 0,
+                })
+                .collect(),
+            rng,
+        }
+    }
+
+    /// Takes the next row.
+    pub fn add(&mut self, row: &Row) {
+        self.runs += 1;
+        let s = &row.summary;
+        if s.diverged {
+            return;
+        }
+        self.completed += 1;
+        for (reservoir, (_, get)) in self.values.iter_mut().zip(METRICS) {
+            if let Some(x) = get(s).filter(|x| x.is_finite()) {
+                reservoir.add(x, &mut self.rng);
+            }
+        }
+    }
+
+    /// The distribution of the rows taken.
+    pub fn distribution(&self) -> Distribution {
+        let sampled = self.values.iter().any(|r| r.seen > r.kept.len());
+        Distribution {
+            scenario: self.scenario.clone(),
+            controller: self.controller.name(),
+            seed: self.seed,
+            variations: self.variations.clone(),
+            requested: self.requested,
+            runs: self.runs,
+            interrupted: self.runs < self.requested,
+            percentiles: if sampled {
+                format!("estimated from a uniform sample of {EXACT_CAP} values per metric")
+            } else {
+                "exact".to_string()
+            },
+            completed: self.completed,
+            diverged: self.runs - self.completed,
+            metrics: METRICS
+                .iter()
+                .zip(&self.values)
+                .map(|((name, _), r)| (*name, Spread::of_sample(&r.kept, r.seen)))
+                .collect(),
+        }
+    }
+}
+
+/// A number for the table: 4 decimals, or 4 significant digits in
+/// scientific notation when very large or very small.
+fn cell(x: Option<f64>) -> String {
+    match x {
+        None => "-".to_string(),
+        Some(v) if v != 0.0 && !(1e-3..1e5).contains(&v.abs()) => format!("{v:.3e}"),
+        Some(v) => format!("{v:.4}"),
+    }
+}
+
+/// The distribution as a text table, metrics in [`METRICS`] order.
+pub fn table(d: &Distribution) -> String {
+    let mut s = String::new();
+    let varied = if d.variations.is_empty() {
+        "nothing".to_string()
+    } else {
+        d.variations.join(", ")
+    };
+    let _ = writeln!(
+        s,
+        "Monte Carlo, scenario `{}`, controller {}: {} runs, seed {}, varied: {varied}",
+        d.scenario, d.controller, d.runs, d.seed
+    );
+    if d.interrupted {
+        let _ = writeln!(s, "interrupted: {} of {} runs flown", d.runs, d.requested);
+    }
+    let _ = writeln!(s, "completed {}, diverged {}", d.completed, d.diverged);
+    if d.percentiles != "exact" {
+        let _ = writeln!(s, "percentiles {}", d.percentiles);
+    }
+    let _ = writeln!(
+        s,
+        "{:<30}{:>12}{:>12}{:>12}{:>7}",
+        "metric (completed runs)", "median", "5 %", "95 %", "n"
+    );
+    for (name, _) in METRICS {
+        if let Some(m) = d.metrics.get(name) {
+            let _ = writeln!(
+                s,
+                "{name:<30}{:>12}{:>12}{:>12}{:>7}",
+                cell(m.median),
+                cell(m.p5),
+                cell(m.p95),
+                m.count
+            );
+        }
+    }
+    s
+}
