@@ -194,3 +194,31 @@ fn mean_wind_and_gust_through_the_drag_model() {
     approx::assert_relative_eq!(delta.pos.y, 2.0 * p.k_y / p.mass);
     approx::assert_relative_eq!(delta.pos.z, 3.0 * p.k_z / p.mass);
 }
+
+/// MIL-F-8785C's low-altitude model at h = 1000 ft, where its
+/// 0.177 + 0.000823·h is 1: σ_u = σ_v = σ_w = 0.1·W20 and L_u = L_v = L_w
+/// = h; and at the 10 ft floor for anything lower.
+#[test]
+fn dryden_low_altitude_at_1000_ft_has_equal_axes() {
+    let moderate = Dryden::<f64>::low_altitude(30.0, 304.8, 5.0);
+    let sigma = 3.0 * 0.514_444;
+    for i in 0..3 {
+        assert!(
+            (moderate.sigma[i] - sigma).abs() < 1e-12,
+            "{:?}",
+            moderate.sigma
+        );
+        assert!(
+            (moderate.length[i] - 304.8).abs() < 1e-9,
+            "{:?}",
+            moderate.length
+        );
+    }
+    assert_eq!(moderate.airspeed, 5.0);
+    assert_eq!(
+        Dryden::<f64>::low_altitude(30.0, 0.0, 5.0),
+        Dryden::<f64>::low_altitude(30.0, 3.048, 5.0)
+    );
+    let low = Dryden::<f64>::low_altitude(30.0, 3.048, 5.0);
+    assert!(low.sigma.x > low.sigma.z && low.length.x > low.length.z);
+}

@@ -3,7 +3,7 @@
 //! Scenarios from TOML ([`scenario`]), the closed loop with its rates
 //! ([`runner`]), where its rows go ([`sink`], [`trace`], [`columns`]), the
 //! metrics of a run taken online ([`metrics`], [`online`], [`chattering`],
-//! [`summary`]), the four-controller comparison of the paper's Table 4
+//! [`summary`], [`status`]), the four-controller comparison of the paper's Table 4
 //! ([`compare`]), Monte Carlo batches ([`montecarlo`]) and the `quadsmc`
 //! command-line tool.
 
@@ -20,13 +20,13 @@ pub mod output;
 pub mod runner;
 pub mod scenario;
 pub mod sink;
+pub mod status;
 pub mod summary;
 pub mod trace;
 
 pub use controllers::{AnyController, ControllerKind};
 pub use montecarlo::{Batch, Distribution, MonteCarlo, MonteCarloError, Variation};
-pub use runner::{
-    simulate, simulate_into, simulate_to_file, simulate_traced, Run, SimError, Status,
-};
+pub use runner::{simulate, simulate_into, simulate_to_file, simulate_traced, Run, SimError};
 pub use scenario::{Scenario, ScenarioError};
+pub use status::Status;
 pub use summary::Summary;

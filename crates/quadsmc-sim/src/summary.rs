@@ -8,8 +8,8 @@ use serde::Serialize;
 
 use crate::chattering::SegmentedShare;
 use crate::online::{IntegralOfSquare, MaxAbs, Overshoot, Rms, Settling, TotalVariation};
-use crate::runner::Status;
 use crate::scenario::MetricSettings;
+use crate::status::Status;
 
 /// Status and metrics of one run (the keys of `quadsmc run --json`).
 #[derive(Clone, Debug, PartialEq, Serialize)]

@@ -47,6 +47,32 @@ pub struct Dryden<T: Real> {
 }
 
 impl<T: Real> Dryden<T> {
+    /// The low-altitude model of MIL-F-8785C for a turbulence level W20
+    /// (wind speed at 20 ft, `w20_knots` = 15, 30, 45 kt for light,
+    /// moderate, severe) at `altitude` m (h in feet, at least 10 ft), seen
+    /// at `airspeed` m/s:
+    ///
+    /// ```text
+    /// σ_w = 0.1·W20,  σ_u = σ_v = σ_w / (0.177 + 0.000823·h)^0.4,
+    /// L_w = h,        L_u = L_v = h / (0.177 + 0.000823·h)^1.2
+    /// ```
+    ///
+    /// per inertial axis (x, y horizontal, z vertical), in m/s and m.
+    pub fn low_altitude(w20_knots: T, altitude: T, airspeed: T) -> Self {
+        let foot: T = lit(0.3048);
+        let knot: T = lit(0.514_444);
+        let h = (altitude / foot).max(lit(10.0));
+        let sigma_w = lit::<T>(0.1) * w20_knots * knot;
+        let q = lit::<T>(0.177) + lit::<T>(0.000823) * h;
+        let sigma_uv = sigma_w / q.powf(lit(0.4));
+        let l_uv = h / q.powf(lit(1.2)) * foot;
+        Self {
+            sigma: Vector3::new(sigma_uv, sigma_uv, sigma_w),
+            length: Vector3::new(l_uv, l_uv, h * foot),
+            airspeed,
+        }
+    }
+
     /// The pole a = exp(−V·dt/L) of each axis for a period `dt`.
     pub fn poles(&self, dt: T) -> Vector3<T> {
         self.length.map(|l| {

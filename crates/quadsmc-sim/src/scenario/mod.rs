@@ -1,0 +1,333 @@
+//! Scenarios: what to fly, read from TOML. The file is parsed into raw
+//! serde structs (`deny_unknown_fields`) and then validated into
+//! [`Scenario`]; every error names the field path and the bad value.
+//!
+//! The module's parts: [`schema`] (the raw serde structs), [`validate`]
+//! (raw into checked, every error naming its field), [`spec`] (the checked
+//! parts of a scenario) and this file (the built-in scenarios, the limits,
+//! the errors, [`Scenario`] and its loading).
+
+mod schema;
+pub mod spec;
+mod validate;
+
+use std::path::Path;
+
+use quadsmc_core::{ConfigError, Faults, Limits, Params, PcMode, State};
+
+use quadsmc_core::frame::Frame;
+use quadsmc_core::model::rigid_body::MotorLag;
+
+use crate::controllers::{AnyController, ControllerKind, GainRule, Tuning};
+
+use schema::RawScenario;
+pub use spec::*;
+use validate::{check_steps, positive};
+
+/// The built-in scenarios, by name, with their TOML text.
+pub const BUILT_IN: [(&str, &str); 13] = [
+    ("paper", include_str!("../../../../scenarios/paper.toml")),
+    (
+        "paper-wind",
+        include_str!("../../../../scenarios/paper-wind.toml"),
+    ),
+    (
+        "paper-motor-fault",
+        include_str!("../../../../scenarios/paper-motor-fault.toml"),
+    ),
+    (
+        "paper-heavy",
+        include_str!("../../../../scenarios/paper-heavy.toml"),
+    ),
+    (
+        "paper-noisy",
+        include_str!("../../../../scenarios/paper-noisy.toml"),
+    ),
+    (
+        "hover-gust",
+        include_str!("../../../../scenarios/hover-gust.toml"),
+    ),
+    (
+        "crazyflie-hover",
+        include_str!("../../../../scenarios/crazyflie-hover.toml"),
+    ),
+    (
+        "crazyflie-helix",
+        include_str!("../../../../scenarios/crazyflie-helix.toml"),
+    ),
+    (
+        "crazyflie-step",
+        include_str!("../../../../scenarios/crazyflie-step.toml"),
+    ),
+    (
+        "x500-helix",
+        include_str!("../../../../scenarios/x500-helix.toml"),
+    ),
+    (
+        "x500-wind",
+        include_str!("../../../../scenarios/x500-wind.toml"),
+    ),
+    (
+        "x500-motor-fault",
+        include_str!("../../../../scenarios/x500-motor-fault.toml"),
+    ),
+    (
+        "x500-heavy",
+        include_str!("../../../../scenarios/x500-heavy.toml"),
+    ),
+];
+
+/// The robustness scenarios of `quadsmc robustness` (docs/robustness.md).
+pub const ROBUSTNESS: [&str; 6] = [
+    "paper",
+    "paper-wind",
+    "paper-motor-fault",
+    "paper-heavy",
+    "paper-noisy",
+    "hover-gust",
+];
+
+/// The most control steps one run may take, round(duration ×
+/// control_rate). A run's memory does not grow with its length; this
+/// bounds its time: 10⁹ steps (11.6 days of flight at 1 kHz) take about
+/// half an hour at 1 to 2 µs a step.
+pub const MAX_STEPS: f64 = 1.0e9;
+
+/// The most rows a trace kept in memory may hold (Python's `simulate`,
+/// one row per `log_every` control steps, about 450 bytes each): 2·10⁶
+/// rows, 0.9 GB. A trace streamed to a file has no such limit.
+pub const MAX_TRACE_ROWS: f64 = 2.0e6;
+
+/// The most samples one chattering segment may hold
+/// (`metrics.chattering_segment_s` × control_rate): 2¹⁸, 16 MB of buffers
+/// for the four inputs.
+pub const MAX_SEGMENT_SAMPLES: f64 = 262_144.0;
+
+/// The real vehicles' scenarios (`quadsmc vehicles`, docs/vehicles.md).
+pub const VEHICLES: [&str; 7] = [
+    "crazyflie-hover",
+    "crazyflie-helix",
+    "crazyflie-step",
+    "x500-helix",
+    "x500-wind",
+    "x500-motor-fault",
+    "x500-heavy",
+];
+
+/// Why a scenario could not be used.
+#[derive(Debug, thiserror::Error)]
+pub enum ScenarioError {
+    /// The file could not be read.
+    #[error("cannot read scenario file `{path}`: {source}")]
+    Io {
+        /// The file.
+        path: String,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// Not valid TOML, or not the schema: unknown key, wrong type, missing field.
+    #[error("field `{field}`: {message}")]
+    Parse {
+        /// Dotted path of the field (`.` for the document).
+        field: String,
+        /// What the parser said, with the value it saw.
+        message: String,
+    },
+    /// Parsed, but a value is out of its domain.
+    #[error("field `{field}` = {value}: {reason}")]
+    Invalid {
+        /// Dotted path of the field.
+        field: String,
+        /// The value as written.
+        value: String,
+        /// What it must be.
+        reason: String,
+    },
+    /// Neither a built-in name nor an existing file.
+    #[error("unknown scenario `{0}`: not a built-in ({1}) nor a file")]
+    Unknown(String, String),
+}
+
+fn invalid(field: &str, value: impl std::fmt::Display, reason: &str) -> ScenarioError {
+    ScenarioError::Invalid {
+        field: field.to_string(),
+        value: value.to_string(),
+        reason: reason.to_string(),
+    }
+}
+
+/// A validated scenario.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scenario {
+    /// Short name.
+    pub name: String,
+    /// One line on what it is.
+    pub description: String,
+    /// Simulated time (s).
+    pub duration: f64,
+    /// Control rate (Hz): the runner's tick, at which measurements are
+    /// taken and the plant's inputs held.
+    pub control_rate: f64,
+    /// The position loop runs every `position_every` ticks (position_rate =
+    /// control_rate / position_every).
+    pub position_every: usize,
+    /// The attitude loop runs every `attitude_every` ticks.
+    pub attitude_every: usize,
+    /// RK4 plant steps per control period.
+    pub substeps: u32,
+    /// Keep every n-th control step in the trace.
+    pub log_every: usize,
+    /// Seed of the scenario's random parts.
+    pub seed: u64,
+    /// The vehicle, as the controller models it (and as the plant flies
+    /// it, unless `plant_params` says otherwise).
+    pub params: Params<f64>,
+    /// The vehicle the plant actually flies, when it differs from the
+    /// controller's model `params` (model mismatch, as in Monte Carlo
+    /// batches); `None` in every scenario read from a file. See
+    /// [`Scenario::plant`].
+    pub plant_params: Option<Params<f64>>,
+    /// The controller `run` flies by default.
+    pub controller: ControllerKind,
+    /// PC's mode.
+    pub mode: PcMode,
+    /// Which rule gave the gains (before the file's own values).
+    pub gain_rule: GainRule,
+    /// The gains every controller is built from.
+    pub tuning: Tuning,
+    /// What to follow.
+    pub trajectory: TrajectorySpec,
+    /// What pushes the vehicle off.
+    pub disturbance: DisturbanceSum,
+    /// Where it starts.
+    pub initial: State<f64>,
+    /// Ideal or limited actuators.
+    pub actuator: ActuatorKind,
+    /// Output limits shared by every controller.
+    pub limits: Limits<f64>,
+    /// Metric windows.
+    pub metrics: MetricSettings,
+    /// A run diverges when the position error exceeds this (m).
+    pub position_error_max: f64,
+    /// Wind (`None`: still air).
+    pub wind: Option<WindSpec>,
+    /// Actuator faults (applied to the plant's rotors).
+    pub faults: Faults<f64>,
+    /// Sensor noise and delay (`None`: the controller sees the true state).
+    pub sensors: Option<SensorSpec>,
+    /// The plant the runner flies.
+    pub plant: PlantModel,
+}
+
+/// The plant of a scenario (`plant = "paper" | "rigid-body"`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum PlantModel {
+    /// The paper's Euler-angle model behind the `[actuator]` (the default).
+    Paper,
+    /// The rigid body of [`quadsmc_core::model::rigid_body`] with the
+    /// vehicle's frame and motors, its rotors commanded through
+    /// [`quadsmc_core::control::allocation::Allocation`].
+    RigidBody {
+        /// Where the rotors sit.
+        frame: Frame,
+        /// Motor lag (`None`: motors follow their command at once).
+        motors: Option<MotorLag<f64>>,
+    },
+}
+
+impl Scenario {
+    /// Flies `duration` s instead of the file's, refused as the file's
+    /// would be (finite, > 0, within [`MAX_STEPS`]).
+    pub fn set_duration(&mut self, duration: f64) -> Result<(), ScenarioError> {
+        check_steps(positive("duration", duration)?, self.control_rate)?;
+        self.duration = duration;
+        Ok(())
+    }
+
+    /// The rows of the run's trace, one per `log_every` control steps.
+    pub fn trace_rows(&self) -> f64 {
+        let steps = (self.duration * self.control_rate).round();
+        (steps / self.log_every.max(1) as f64).floor() + 1.0
+    }
+
+    /// The rows of the trace when it fits [`MAX_TRACE_ROWS`] in memory;
+    /// else the error says which `log_every` keeps it under, or to stream
+    /// it to a file.
+    pub fn check_trace_in_memory(&self) -> Result<usize, ScenarioError> {
+        let rows = self.trace_rows();
+        if rows > MAX_TRACE_ROWS {
+            let steps = (self.duration * self.control_rate).round();
+            let needed = (steps / (MAX_TRACE_ROWS - 1.0)).ceil();
+            return Err(invalid(
+                "log_every",
+                self.log_every,
+                &format!(
+                    "keeps {rows:e} trace rows in memory, more than {MAX_TRACE_ROWS:e}; \
+                     a log_every of at least {needed} keeps the run under it, \
+                     or stream the trace to a file (`quadsmc run --out`)"
+                ),
+            ));
+        }
+        Ok(rows as usize)
+    }
+
+    /// The controller `kind` with this scenario's vehicle (as the
+    /// controller's model), gains, mode and limits.
+    pub fn controller_for(&self, kind: ControllerKind) -> Result<AnyController, ConfigError<f64>> {
+        AnyController::new(kind, &self.params, &self.tuning, self.mode, self.limits)
+    }
+
+    /// The parameters of the flown vehicle (plant, actuator and hover
+    /// weight): `plant_params` when set, else the model `params`.
+    pub fn plant(&self) -> &Params<f64> {
+        self.plant_params.as_ref().unwrap_or(&self.params)
+    }
+
+    /// A built-in scenario by name, or else a TOML file by path.
+    pub fn load(name_or_path: &str) -> Result<Self, ScenarioError> {
+        if let Some((_, text)) = BUILT_IN.iter().find(|(n, _)| *n == name_or_path) {
+            return Self::from_toml(text);
+        }
+        let path = Path::new(name_or_path);
+        if !path.exists() {
+            let names: Vec<&str> = BUILT_IN.iter().map(|(n, _)| *n).collect();
+            return Err(ScenarioError::Unknown(
+                name_or_path.to_string(),
+                names.join(", "),
+            ));
+        }
+        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
+            path: name_or_path.to_string(),
+            source,
+        })?;
+        Self::from_toml(&text)
+    }
+
+    /// Parses and validates a scenario written as JSON, with the same schema
+    /// as the TOML files (the form a Python dict takes on its way in).
+    pub fn from_json(text: &str) -> Result<Self, ScenarioError> {
+        let mut de = serde_json::Deserializer::from_str(text);
+        let raw: RawScenario =
+            serde_path_to_error::deserialize(&mut de).map_err(|e| ScenarioError::Parse {
+                field: e.path().to_string(),
+                message: e.into_inner().to_string(),
+            })?;
+        raw.validate()
+    }
+
+    /// Parses and validates TOML text.
+    pub fn from_toml(text: &str) -> Result<Self, ScenarioError> {
+        let de = toml::Deserializer::parse(text).map_err(|e| ScenarioError::Parse {
+            field: ".".to_string(),
+            message: e.message().to_string(),
+        })?;
+        let raw: RawScenario = serde_path_to_error::deserialize(de).map_err(|e| {
+            let field = e.path().to_string();
+            ScenarioError::Parse {
+                field,
+                message: e.into_inner().message().to_string(),
+            }
+        })?;
+        raw.validate()
+    }
+}
