@@ -4,7 +4,7 @@
 //! loop at 100 Hz and the attitude loop at 500 Hz; `hover-gust` (20 s)
 //! on the paper's plant and on the rigid-body plant of the same vehicle;
 //! and `x500-helix` (20 s, rigid body with motor lag, allocation, 100/500
-//! Hz) per controller.
+//! Hz) per controller; and one hour of the paper scenario with PC.
 
 use std::hint::black_box;
 
@@ -78,6 +78,19 @@ fn scenario(c: &mut Criterion) {
         })
     });
     group.finish();
+    // An hour of the paper scenario, no trace kept: its cost per step
+    // against the 20 s run's (`scenario/paper/pc`) shows that a run's cost
+    // grows with its length in time only.
+    let mut hour = paper.clone();
+    if hour.set_duration(3600.0).is_ok() {
+        let mut group = c.benchmark_group("scenario/paper-3600s");
+        group.sample_size(10);
+        group.measurement_time(std::time::Duration::from_secs(35));
+        group.bench_function("pc", |b| {
+            b.iter(|| black_box(simulate(black_box(&hour), ControllerKind::Pc)))
+        });
+        group.finish();
+    }
 }
 
 criterion_group!(benches, scenario);

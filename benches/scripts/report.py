@@ -1,6 +1,7 @@
 """Regenerates BENCHMARKS.md: runs the criterion benches, the Python
-overhead script and a Monte Carlo scaling run, and writes every median with
-the machine it was measured on. `make bench-report` runs it.
+overhead script, a Monte Carlo scaling run and the long-run memory
+measurements, and writes every median with the machine it was measured on.
+`make bench-report` runs it.
 
     .venv/bin/python benches/scripts/report.py [--quick]
 """
@@ -21,6 +22,10 @@ ROOT = Path(__file__).resolve().parents[2]
 CRITERION = ROOT / "target" / "criterion"
 QUADSMC = ROOT / "target" / "release" / "quadsmc"
 STEPS = 20_001  # control steps of the 20 s paper scenario at 1 kHz
+HOUR_STEPS = 3_600_001  # and of one hour
+
+# Peak resident memory limits of issue 17 (MB), by command.
+RSS_LIMITS_MB = {"run": 50.0, "montecarlo": 100.0}
 
 # The budgets of the performance issue, by criterion id (ns).
 TARGETS = {"control_step/pc/f64": 60.0, "scenario/paper/pc": 5e6}
@@ -388,6 +393,39 @@ def montecarlo_scaling(runs: int, repeats: int = 5) -> list[tuple[int, float]]:
     return [(threads, statistics.median(times)) for threads, times in samples.items()]
 
 
+def peak_rss(args: list[str]) -> tuple[float, float]:
+    """(wall seconds, peak resident MB) of one `quadsmc` process, from the
+    kernel's accounting of that child (wait4), its output discarded."""
+    print("+ quadsmc", " ".join(args), file=sys.stderr)
+    start = time.perf_counter()
+    child = subprocess.Popen([str(QUADSMC), *args], cwd=ROOT, stdout=subprocess.DEVNULL)
+    _, status, usage = os.wait4(child.pid, 0)
+    wall = time.perf_counter() - start
+    code = os.waitstatus_to_exitcode(status)
+    if code not in (0, 1):
+        raise SystemExit(f"quadsmc {' '.join(args)} exited {code}")
+    return wall, usage.ru_maxrss / 1024.0  # ru_maxrss is in KiB on Linux
+
+
+def long_runs() -> list[tuple[str, float, float, float]]:
+    """(command, wall s, peak MB, limit MB) of the long runs of issue 17."""
+    trace = ROOT / "target" / "soak-bench.csv"
+    cases = [
+        ("run paper --controller pc --duration 20 --json", None, "run"),
+        ("run paper --controller pc --duration 3600 --json", None, "run"),
+        ("run paper --controller pc --duration 36000 --json", None, "run"),
+        (f"run paper --controller pc --duration 3600 --json --out {trace} --force", trace, "run"),
+        ("montecarlo paper --runs 1000000 --duration 0.01 --json", None, "montecarlo"),
+    ]
+    rows = []
+    for command, output, kind in cases:
+        wall, mb = peak_rss(command.split())
+        if output is not None:
+            output.unlink(missing_ok=True)  # 4.6 GB
+        rows.append((command.replace(str(ROOT) + "/", ""), wall, mb, RSS_LIMITS_MB[kind]))
+    return rows
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="shorter criterion runs")
@@ -397,9 +435,10 @@ def main() -> int:
     run(["cargo", "build", "--release", "-p", "quadsmc-sim", "--bin", "quadsmc"])
     medians = criterion_medians()
     py = json.loads(run([sys.executable, "benches/scripts/python_overhead.py"], capture_output=True).stdout)
-    summary = medians.get("summarize/paper/pc")
+    traced = medians.get("scenario/paper-trace/pc/memory")
     mc_runs = 64
     mc = montecarlo_scaling(mc_runs)
+    long = long_runs()
 
     lines = ["# Benchmarks", "", "Regenerate with `make bench-report` (about 5 minutes). Machine:", "", f"    {machine()}", "",
              "Medians of criterion runs (`cargo bench -p quadsmc-benches`); these", "machines are shared, so compare numbers from one run only.", "",
@@ -411,8 +450,14 @@ def main() -> int:
     paper = medians.get("scenario/paper/pc")
     lines += [""]
     if paper:
-        lines += [f"Closed-loop steps per second (PC, paper scenario, RK4, trace at every step): "
+        lines += [f"Closed-loop steps per second (PC, paper scenario, RK4, metrics online, no trace kept): "
                   f"{STEPS / (paper / 1e9) / 1e6:.2f} million.", ""]
+    hour = medians.get("scenario/paper-3600s/pc")
+    if paper and hour:
+        ratio = (hour / HOUR_STEPS) / (paper / STEPS)
+        lines += [f"Per-step cost of one hour (`scenario/paper-3600s/pc`, {fmt_ns(hour / HOUR_STEPS)} a step) "
+                  f"against the 20 s run ({fmt_ns(paper / STEPS)} a step): {ratio:.2f}× "
+                  f"(target ≤ 1.2×: {'met' if ratio <= 1.2 else 'missed'}).", ""]
     bare = medians.get("bare_loop/paper/pc")
     if paper and bare:
         lines += [f"The same flight as a bare loop of the core's parts (`bare_loop/paper/pc`: reference, PC, "
@@ -423,12 +468,12 @@ def main() -> int:
         lines += [f"PC step f32/f64 time ratio: {pc32 / pc64:.2f} (target: ≤ 1).", ""]
     lines += ["## Python", "",
               f"- `quadsmc.simulate(\"paper\")`: {py['python_simulate_paper_ms']:.2f} ms (median of 30), which includes the run and its metrics.",
-              f"- Against the same work done by Rust alone (load, fly, summarize; `_quadsmc._rust_run_seconds`), "
+              f"- Against the same work done by Rust alone (load, fly with the trace in memory; `_quadsmc._rust_run_seconds`), "
               f"timed call for call in the same process so the machine's drift cancels: "
               f"{py['python_over_rust_same_process']:.2f}× (median of 30 ratios; target: ≤ 1.10×).",
-              f"- For reference, the criterion medians of the Rust run ({py['rust_runner_paper_ms']:.2f} ms) and its metrics "
-              f"({summary / 1e6:.2f} ms) come from other minutes of the report: "
-              f"{py['python_simulate_paper_ms'] / (py['rust_runner_paper_ms'] + summary / 1e6):.2f}×.",
+              f"- For reference, the criterion median of the same run in Rust (`scenario/paper-trace/pc/memory`, "
+              f"{fmt_ns(traced or float('nan'))}) comes from other minutes of the report: "
+              f"{py['python_simulate_paper_ms'] / ((traced or float('nan')) / 1e6):.2f}×.",
               f"- `ProposedController.step()` from Python: {py['python_update_us']:.2f} µs per call, against {fmt_ns(pc64 or float('nan'))} in Rust: the call, argument checks and dict building dominate.",
               "", "## Monte Carlo", "",
               f"`quadsmc montecarlo paper --runs {mc_runs} --vary mass=±20%,disturbance_scale=0..2` (20 s runs; "
@@ -438,6 +483,13 @@ def main() -> int:
         lines.append(f"| {threads} | {secs:.2f} s | {mc_runs / secs:.1f} |")
     if len(mc) == 2:
         lines += ["", f"Speed-up 1 → 2 threads: {mc[0][1] / mc[1][1]:.2f}× (target ≥ 1.8×)."]
+    lines += ["", "## Long runs in bounded memory", "",
+              "Each command one process; peak resident memory from the kernel's accounting of that "
+              "process (wait4), with the limits of issue 17:", "",
+              "| command | wall | peak RSS | limit |", "|---|---|---|---|"]
+    for command, wall, mb, limit in long:
+        verdict = "met" if mb <= limit else "missed"
+        lines.append(f"| `quadsmc {command}` | {wall:.2f} s | {mb:.1f} MB | ≤ {limit:.0f} MB: {verdict} |")
     lines += ["", "## Analysis", "", ANALYSIS, "## History", "", HISTORY]
     (ROOT / "BENCHMARKS.md").write_text("\n".join(lines))
     print("wrote BENCHMARKS.md", file=sys.stderr)
