@@ -53,9 +53,9 @@ run read 6.0–7.3 ms, the PC step 88–133 ns and the 1 → 2 thread speed-up
 | PC control step, f32 | 82 ns (0.88 × f64) | ≤ f64: met |
 | SBC / BSMC / ASMC step, f64 | 59 / 65 / 78 ns (127 / 127 / 198 before two fixes: see below) | |
 | plant derivative / one RK4 step | 20 / 116 ns | |
-| paper scenario, 20 s at 1 kHz, RK4, trace at every step, PC | 6.2 ms (3.2 M steps/s) | ≤ 5 ms: missed |
+| paper scenario, 20 s at 1 kHz, RK4, trace at every step, PC (before issue 17) | 6.2 ms (3.2 M steps/s) | ≤ 5 ms: missed |
 | the same flight as a bare loop: reference, PC, actuator, RK4, nothing else (`bare_loop/paper/pc`) | 5.0 ms | |
-| its metrics (`summarize`) | 2.2 ms | |
+| its metrics (`summarize`, before issue 17; now online, inside the run) | 2.2 ms | |
 | `quadsmc.simulate("paper")` from Python | 9.1 ms; 1.00 × the same work in Rust alone, timed call for call in one process | ≤ 1.1 ×: met |
 | `ProposedController.step()` from Python | 4.2 µs per call | |
 | Monte Carlo, 64 paper runs, 1 → 2 threads | 111 → 203 runs/s, 1.83 × | ≥ 1.8 ×: met |
@@ -197,6 +197,20 @@ speed-up) are met.
 """
 
 HISTORY = """\
+Issue 17 (streaming runs, online metrics, Monte Carlo in bounded memory),
+one sitting, the binaries of 5ba05cc (before) and 17dbe24 (after)
+alternated 30 times, `quadsmc run paper --controller pc --json` as a whole
+process (load, fly, metrics, JSON): 29.9 → 14.6 ms (median ratio 0.46).
+Before, the run kept its trace (11.7 MB) and eleven full-rate signals and
+then took one 15 001-point FFT per input; now no row is built unless a sink
+wants it, the metrics are accumulators updated each step, and the
+chattering index is 29 FFTs of 1 000 points. One hour of flight (`--duration
+3600 --json`): 10.2 s and 2.95 GB before, 3.0 s and 5 MB after; ten hours
+4.9 MB. `montecarlo paper --runs 1000000 --duration 0.01`: 2.7 GB before,
+16 MB and 20 s after (52 s in a first version that planned an FFT and
+filled a Hann window for every run, even one ending before the metric
+window; they are now made at the first sample in the window).
+
 Each change measured by `cargo bench -p quadsmc-benches` before and after, in
 one sitting (medians):
 
@@ -393,17 +407,30 @@ def montecarlo_scaling(runs: int, repeats: int = 5) -> list[tuple[int, float]]:
     return [(threads, statistics.median(times)) for threads, times in samples.items()]
 
 
+GNU_TIME = Path("/usr/bin/time")
+
+
 def peak_rss(args: list[str]) -> tuple[float, float]:
-    """(wall seconds, peak resident MB) of one `quadsmc` process, from the
-    kernel's accounting of that child (wait4), its output discarded."""
+    """(wall seconds, peak resident MB) of one `quadsmc` process, its output
+    discarded. Linux records a process's peak from before its exec too, so a
+    child spawned from this interpreter would report at least the
+    interpreter's own RSS (about 14 MB): GNU time (`/usr/bin/time`, a small
+    C program) launches it when present; else the kernel's accounting of the
+    child (wait4) is used and the floor stays in the figure."""
     print("+ quadsmc", " ".join(args), file=sys.stderr)
+    command = [str(QUADSMC), *args]
+    if GNU_TIME.exists():
+        command = [str(GNU_TIME), "-f", "%M", *command]
     start = time.perf_counter()
-    child = subprocess.Popen([str(QUADSMC), *args], cwd=ROOT, stdout=subprocess.DEVNULL)
+    child = subprocess.Popen(command, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     _, status, usage = os.wait4(child.pid, 0)
     wall = time.perf_counter() - start
+    err = child.stderr.read() if child.stderr else ""
     code = os.waitstatus_to_exitcode(status)
     if code not in (0, 1):
-        raise SystemExit(f"quadsmc {' '.join(args)} exited {code}")
+        raise SystemExit(f"quadsmc {' '.join(args)} exited {code}: {err}")
+    if GNU_TIME.exists():
+        return wall, float(err.strip().splitlines()[-1]) / 1024.0  # KiB
     return wall, usage.ru_maxrss / 1024.0  # ru_maxrss is in KiB on Linux
 
 
@@ -484,8 +511,10 @@ def main() -> int:
     if len(mc) == 2:
         lines += ["", f"Speed-up 1 → 2 threads: {mc[0][1] / mc[1][1]:.2f}× (target ≥ 1.8×)."]
     lines += ["", "## Long runs in bounded memory", "",
-              "Each command one process; peak resident memory from the kernel's accounting of that "
-              "process (wait4), with the limits of issue 17:", "",
+              "Each command one process; peak resident memory measured by "
+              + ("GNU time" if GNU_TIME.exists() else "the kernel's accounting of the child (wait4), which includes the "
+                 "launching interpreter's RSS as a floor")
+              + ", with the limits of issue 17:", "",
               "| command | wall | peak RSS | limit |", "|---|---|---|---|"]
     for command, wall, mb, limit in long:
         verdict = "met" if mb <= limit else "missed"

@@ -1,6 +1,6 @@
 //! # quadsmc-sim
 //!
-//! Scenarios from TOML ([`scenario`]), the closed loop with its rates
+//! Scenarios from TOML ([`scenario`]), the sensors ([`sensors`]), the closed loop with its rates
 //! ([`runner`]), where its rows go ([`sink`], [`trace`], [`columns`]), the
 //! metrics of a run taken online ([`metrics`], [`online`], [`chattering`],
 //! [`summary`], [`status`]), the four-controller comparison of the paper's Table 4
@@ -19,6 +19,7 @@ pub mod online;
 pub mod output;
 pub mod runner;
 pub mod scenario;
+pub mod sensors;
 pub mod sink;
 pub mod status;
 pub mod summary;

@@ -11,14 +11,15 @@ use std::io;
 use quadsmc_core::model::wind::drag_disturbance;
 use quadsmc_core::{
     AttitudeSetpoint, ConfigError, ControlOutput, Controller, Disturbance, Lumped, Measurement,
-    Pcg32, State, Trajectory, Wind,
+    Trajectory, Wind,
 };
 
 use crate::body::Body;
 use crate::columns::{fill_row, headers, Logged};
 use crate::controllers::{AnyController, ControllerKind};
 use crate::output::{Output, OutputError};
-use crate::scenario::{Scenario, ScenarioError, SensorSpec};
+use crate::scenario::{Scenario, ScenarioError};
+use crate::sensors::Sensors;
 use crate::sink::{CsvSink, Discard, Sink};
 use crate::status::{DivergenceReason, Status};
 use crate::summary::{Metrics, Sample, Summary};
@@ -124,64 +125,6 @@ pub fn fly_any<S: Sink>(
         AnyController::Sbc(c) => fly(scenario, ControllerKind::Sbc, c, sink),
         AnyController::Bsmc(c) => fly(scenario, ControllerKind::Bsmc, c, sink),
         AnyController::Asmc(c) => fly(scenario, ControllerKind::Asmc, c, sink),
-    }
-}
-
-/// What the controller measures: the true state plus Gaussian noise
-/// (seeded, per component), delayed by `delay_steps` control periods
-/// through a ring buffer allocated once, before the loop. Until `k`
-/// samples exist the oldest available one (the first measurement) is
-/// returned.
-#[derive(Clone, Debug)]
-pub struct Sensors {
-    spec: SensorSpec,
-    rng: Pcg32,
-    ring: Vec<State<f64>>,
-    head: usize,
-    filled: usize,
-}
-
-impl Sensors {
-    /// Sensors for `spec`, seeded by `seed`.
-    pub fn new(spec: SensorSpec, seed: u64) -> Self {
-        Self {
-            spec,
-            rng: Pcg32::new(seed, 0x5345_4e53), // "SENS"
-            ring: vec![State::zero(); spec.delay_steps + 1],
-            head: 0,
-            filled: 0,
-        }
-    }
-
-    /// Samples the true state now and returns the measurement the
-    /// controller sees now (the sample of `delay_steps` calls ago).
-    pub fn measure(&mut self, truth: &State<f64>) -> State<f64> {
-        let s = self.spec;
-        let rng = &mut self.rng;
-        let mut noisy = |v: &nalgebra::Vector3<f64>, std: f64| {
-            if std > 0.0 {
-                v.map(|x| x + std * rng.gaussian::<f64>())
-            } else {
-                *v
-            }
-        };
-        let sample = State {
-            pos: noisy(&truth.pos, s.position_std),
-            att: noisy(&truth.att, s.attitude_std),
-            vel: noisy(&truth.vel, s.velocity_std),
-            rate: noisy(&truth.rate, s.rates_std),
-        };
-        let n = self.ring.len();
-        if self.filled == 0 {
-            self.ring.iter_mut().for_each(|slot| *slot = sample);
-        }
-        if let Some(slot) = self.ring.get_mut(self.head) {
-            *slot = sample;
-        }
-        self.filled = (self.filled + 1).min(n);
-        self.head = (self.head + 1) % n;
-        // The slot after the newest is the oldest: written n − 1 = k calls ago.
-        self.ring.get(self.head % n).copied().unwrap_or(sample)
     }
 }
 

@@ -4,8 +4,8 @@
 
 use nalgebra::Vector3;
 use quadsmc_core::State;
-use quadsmc_sim::runner::Sensors;
 use quadsmc_sim::scenario::{SensorSpec, ROBUSTNESS};
+use quadsmc_sim::sensors::Sensors;
 use quadsmc_sim::{simulate, ControllerKind, Scenario, Status};
 
 fn state(k: usize) -> State<f64> {
