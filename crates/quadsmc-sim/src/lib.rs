@@ -1,11 +1,11 @@
 //! # quadsmc-sim
 //!
-//! Scenarios from TOML ([`scenario`]), the sensors ([`sensors`]), the closed loop with its rates
-//! ([`runner`]), where its rows go ([`sink`], [`trace`], [`columns`]), the
-//! metrics of a run taken online ([`metrics`], [`online`], [`chattering`],
-//! [`summary`], [`status`]), the four-controller comparison of the paper's Table 4
-//! ([`compare`]), Monte Carlo batches ([`montecarlo`]) and the `quadsmc`
-//! command-line tool.
+//! Scenarios from TOML ([`scenario`]), the sensors ([`sensors`]), the
+//! closed loop with its rates ([`runner`]), where its rows go ([`sink`],
+//! [`trace`], [`columns`]), the metrics of a run taken online
+//! ([`metrics`], [`online`], [`chattering`], [`summary`], [`status`]), the
+//! four-controller comparison of the paper's Table 4 ([`compare`]), Monte
+//! Carlo batches ([`montecarlo`]) and the `quadsmc` command-line tool.
 
 pub mod body;
 pub mod chattering;

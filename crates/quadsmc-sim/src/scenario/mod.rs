@@ -2,7 +2,7 @@
 //! serde structs (`deny_unknown_fields`) and then validated into
 //! [`Scenario`]; every error names the field path and the bad value.
 //!
-//! The module's parts: [`schema`] (the raw serde structs), [`validate`]
+//! The module's parts: `schema` (the raw serde structs), `validate`
 //! (raw into checked, every error naming its field), [`spec`] (the checked
 //! parts of a scenario) and this file (the built-in scenarios, the limits,
 //! the errors, [`Scenario`] and its loading).
