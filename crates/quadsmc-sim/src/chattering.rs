@@ -18,7 +18,8 @@
 //! Samples after the last whole segment (fewer than H) count in σ² only, as
 //! in Welch's method; a record shorter than one segment is the one
 //! segment. Memory is L samples per channel whatever the run's length, and
-//! one FFT plan serves every segment. The window keeps the edges of a slow
+//! one FFT plan serves every whole segment (a record shorter than one
+//! segment plans its own length, once). The window keeps the edges of a slow
 //! input's segments from leaking power above the cut-off: the whole-record
 //! definition used before, [`crate::metrics::high_frequency_share`], has no
 //! window, and its edges alone gave SBC and PC 3.7·10⁻⁴ on the paper's

@@ -3,6 +3,7 @@
 
 use std::collections::BTreeMap;
 use std::fmt::Write;
+use std::sync::atomic::AtomicBool;
 
 use serde::Serialize;
 
@@ -49,23 +50,28 @@ pub struct Comparison {
 
 /// Flies all four controllers, each on a thread of its own; with `traces`
 /// (one file per controller, in [`ControllerKind::ALL`] order) each run's
-/// trace is streamed to its file, written whole or not at all.
-pub fn run_all(scenario: &Scenario, traces: Option<&[Output; 4]>) -> Result<Vec<Run>, SimError> {
+/// trace is streamed to its file, written whole or not at all, and
+/// `stop` ends the runs writing them (see [`simulate_to_file`]). A panic in
+/// a run is passed on.
+pub fn run_all(
+    scenario: &Scenario,
+    traces: Option<(&[Output; 4], &AtomicBool)>,
+) -> Result<Vec<Run>, SimError> {
     std::thread::scope(|scope| {
         let handles: Vec<_> = ControllerKind::ALL
             .into_iter()
             .enumerate()
             .map(|(i, kind)| {
-                let file = traces.and_then(|files| files.get(i));
+                let file = traces.and_then(|(files, stop)| Some((files.get(i)?, stop)));
                 scope.spawn(move || match file {
-                    Some(file) => simulate_to_file(scenario, kind, file),
+                    Some((file, stop)) => simulate_to_file(scenario, kind, file, stop),
                     None => simulate(scenario, kind),
                 })
             })
             .collect();
         handles
             .into_iter()
-            .filter_map(|h| h.join().ok())
+            .map(|h| h.join().unwrap_or_else(|e| std::panic::resume_unwind(e)))
             .collect::<Result<Vec<_>, _>>()
     })
 }

@@ -1,4 +1,8 @@
-//! Performance metrics of closed-loop runs.
+//! Performance metrics of closed-loop runs, as functions of whole records:
+//! the definitions. The simulator computes them online, sample by sample
+//! ([`crate::online`], bit for bit the same numbers), and the chattering
+//! index by Welch's method ([`crate::chattering`]); these functions are the
+//! reference the online ones are tested against.
 //!
 //! Every metric is a pure function over sampled signals given as `&[f64]`
 //! slices. Time vectors `t` are in seconds and strictly increasing; they may
@@ -139,7 +143,10 @@ pub fn total_variation_rate(t: &[f64], u: &[f64]) -> Option<f64> {
     Some(variation / duration)
 }
 
-/// Share of the power of `u` at frequencies above `cutoff_hz`.
+/// Share of the power of `u` at frequencies above `cutoff_hz`, from one
+/// FFT of the whole record with no taper: the chattering index's definition
+/// before [`crate::chattering`]. The record's untapered edges leak power
+/// above the cut-off when a slow input does not end where it began.
 ///
 /// `u` must be sampled uniformly at `sample_rate_hz` (fₛ). Definition, with
 /// N = number of samples and ū = mean of u:

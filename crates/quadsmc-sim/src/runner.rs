@@ -7,6 +7,7 @@ use std::cell::Cell;
 use std::convert::Infallible;
 use std::f64::consts::FRAC_PI_2;
 use std::io;
+use std::sync::atomic::AtomicBool;
 
 use quadsmc_core::model::wind::drag_disturbance;
 use quadsmc_core::{
@@ -20,7 +21,7 @@ use crate::controllers::{AnyController, ControllerKind};
 use crate::output::{Output, OutputError};
 use crate::scenario::{Scenario, ScenarioError};
 use crate::sensors::Sensors;
-use crate::sink::{CsvSink, Discard, Sink};
+use crate::sink::{CsvSink, Discard, Sink, Stoppable};
 use crate::status::{DivergenceReason, Status};
 use crate::summary::{Metrics, Sample, Summary};
 use crate::trace::Trace;
@@ -103,14 +104,22 @@ pub fn simulate_traced(
 }
 
 /// Flies `scenario` with the controller `kind`, streaming its trace to the
-/// CSV file `out` (whole or not at all, see [`Output::write`]).
+/// CSV file `out` (whole or not at all, see [`Output::write`]). Setting
+/// `stop` ends the run at its next logged row, and no file is written.
 pub fn simulate_to_file(
     scenario: &Scenario,
     kind: ControllerKind,
     out: &Output,
+    stop: &AtomicBool,
 ) -> Result<Run, SimError> {
     let controller = scenario.controller_for(kind)?;
-    Ok(out.write(|w| fly_any(scenario, controller, &mut CsvSink::new(w)))?)
+    Ok(out.write(|w| {
+        let mut sink = Stoppable {
+            inner: CsvSink::new(w),
+            stop,
+        };
+        fly_any(scenario, controller, &mut sink)
+    })?)
 }
 
 /// Flies `scenario` with a controller already built; the loop is

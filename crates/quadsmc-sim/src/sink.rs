@@ -6,6 +6,7 @@
 
 use std::convert::Infallible;
 use std::io::{self, Write};
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// A consumer of the trace's rows.
 pub trait Sink {
@@ -75,6 +76,35 @@ impl<W: Write> Sink for CsvSink<W> {
     }
 }
 
+/// A sink that ends the run once `stop` is set (Ctrl-C): its next row
+/// fails with [`io::ErrorKind::Interrupted`], so a file being written is
+/// dropped whole rather than left half-written.
+pub struct Stoppable<'a, S> {
+    /// The sink that takes the rows.
+    pub inner: S,
+    /// Set from elsewhere (a signal handler) to stop.
+    pub stop: &'a AtomicBool,
+}
+
+impl<S: Sink<Error = io::Error>> Sink for Stoppable<'_, S> {
+    type Error = io::Error;
+    fn wants_rows(&self) -> bool {
+        self.inner.wants_rows()
+    }
+    fn begin(&mut self, headers: &[String]) -> io::Result<()> {
+        self.inner.begin(headers)
+    }
+    fn row(&mut self, row: &[f64]) -> io::Result<()> {
+        if self.stop.load(Ordering::Relaxed) {
+            return Err(io::Error::new(io::ErrorKind::Interrupted, "interrupted"));
+        }
+        self.inner.row(row)
+    }
+    fn finish(&mut self) -> io::Result<()> {
+        self.inner.finish()
+    }
+}
+
 #[cfg(test)]
 #[allow(clippy::unwrap_used)]
 mod tests {
@@ -94,5 +124,19 @@ mod tests {
             String::from_utf8(bytes).unwrap(),
             "t [s],x [m]\n0.0,1.5\n0.001,-2.0\n"
         );
+    }
+
+    #[test]
+    fn a_stoppable_sink_refuses_rows_once_stopped() {
+        let stop = AtomicBool::new(false);
+        let mut sink = Stoppable {
+            inner: CsvSink::new(Vec::new()),
+            stop: &stop,
+        };
+        sink.begin(&["t [s]".into()]).unwrap();
+        sink.row(&[0.0]).unwrap();
+        stop.store(true, Ordering::Relaxed);
+        let e = sink.row(&[0.001]).unwrap_err();
+        assert_eq!(e.kind(), io::ErrorKind::Interrupted);
     }
 }

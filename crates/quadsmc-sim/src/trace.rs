@@ -1,7 +1,7 @@
-//! The trace of a run kept in memory, and its CSV file.
+//! The trace of a run kept in memory (for arrays: Python, tests); a trace
+//! for a file streams through [`crate::sink::CsvSink`] instead.
 
 use std::convert::Infallible;
-use std::io::Write;
 
 use crate::sink::Sink;
 
@@ -62,17 +62,6 @@ impl Trace {
     /// another owner (numpy) without a copy.
     pub fn into_parts(self) -> (Vec<String>, Vec<f64>) {
         (self.headers, self.data)
-    }
-
-    /// Writes the trace as CSV: the header row, then one row per sample.
-    pub fn write_csv<W: Write>(&self, out: W) -> Result<(), csv::Error> {
-        let mut w = csv::Writer::from_writer(out);
-        w.write_record(&self.headers)?;
-        for row in self.rows() {
-            w.serialize(row)?;
-        }
-        w.flush()?;
-        Ok(())
     }
 }
 

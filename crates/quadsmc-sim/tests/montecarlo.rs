@@ -643,3 +643,25 @@ fn sigint_leaves_a_complete_csv_of_the_finished_runs() {
     assert!(stdout.contains(&format!("interrupted: {} of 100000 runs flown", runs.len())));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A panic while taking a row (or in a run) ends every thread and is
+/// passed on, even with the other threads waiting on the window, rather
+/// than leaving the batch waiting for a row that will not come.
+#[test]
+#[allow(clippy::panic)]
+fn a_panic_in_the_batch_is_passed_on_not_waited_for() {
+    use std::sync::atomic::AtomicBool;
+    let mut s = paper(0.001);
+    s.log_every = 1;
+    let b = MonteCarlo::new(&s, ControllerKind::Sbc, Vec::new(), 20_000, 0).unwrap();
+    let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        b.stream(Some(2), &AtomicBool::new(false), &mut |row| {
+            std::thread::sleep(std::time::Duration::from_micros(200));
+            if row.run == 100 {
+                panic!("taker fails at run 100");
+            }
+            Ok(())
+        })
+    }));
+    assert!(outcome.is_err());
+}

@@ -136,3 +136,52 @@ fn outputs_are_created_like_any_new_file() {
     let mode = |p: &Path| std::fs::metadata(p).unwrap().permissions().mode() & 0o777;
     assert_eq!(mode(&out), mode(&plain));
 }
+
+/// Ctrl-C (SIGINT) while `run --out` streams its trace: exit 130, the
+/// output not written and no temporary file left beside it.
+#[cfg(unix)]
+#[test]
+fn sigint_during_a_streamed_trace_leaves_no_file() {
+    use std::time::{Duration, Instant};
+    let d = dir("sigint");
+    let out = d.join("hour.csv");
+    let child = std::process::Command::new(env!("CARGO_BIN_EXE_quadsmc"))
+        .args(["run", "paper", "--duration", "3600", "--out"])
+        .arg(&out)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Wait until rows are streaming into the temporary file.
+    let start = Instant::now();
+    while start.elapsed() < Duration::from_secs(20) {
+        let busy = std::fs::read_dir(&d)
+            .map(|entries| {
+                entries
+                    .flatten()
+                    .any(|e| e.metadata().is_ok_and(|m| m.len() > 65_536))
+            })
+            .unwrap_or(false);
+        if busy {
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let kill = std::process::Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(kill.success());
+    let result = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&result.stderr);
+    assert_eq!(result.status.code(), Some(130), "{err}");
+    assert_eq!(
+        err.trim(),
+        format!("quadsmc: interrupted: nothing written to {}", out.display())
+    );
+    assert_eq!(
+        files(&d),
+        Vec::<String>::new(),
+        "no output and no temporary file"
+    );
+}

@@ -1,7 +1,10 @@
 //! `quadsmc`: run the paper's scenario and others, compare the four
 //! controllers, fly Monte Carlo batches, list and check scenario files.
 //!
-//! Exit status: 0 on success, 1 when a run diverged, 2 on bad input.
+//! Exit status: 0 on success, 1 when a run diverged, 2 on bad input or an
+//! output that cannot be written, 130 when Ctrl-C stopped the command (a
+//! Monte Carlo batch keeps its finished runs; a trace being written is not
+//! written), 141 when stdout closed early.
 
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
@@ -189,6 +192,30 @@ fn to_json<T: serde::Serialize>(value: &T) -> Result<String, Failure> {
 /// reports a process the signal ended.
 const INTERRUPTED: u8 = 130;
 
+/// A flag that Ctrl-C sets, for commands that write files as they run. A
+/// second Ctrl-C ends the process at once.
+fn interrupt_flag() -> Result<Arc<AtomicBool>, Failure> {
+    let stop = Arc::new(AtomicBool::new(false));
+    let flag = Arc::clone(&stop);
+    ctrlc::set_handler(move || {
+        if flag.swap(true, Ordering::SeqCst) {
+            std::process::exit(i32::from(INTERRUPTED));
+        }
+    })
+    .map_err(|e| Failure(2, format!("cannot catch Ctrl-C: {e}")))?;
+    Ok(stop)
+}
+
+/// The failure of a command whose run ended with `e`: interrupted (130)
+/// when `stop` was set, bad input or output (2) otherwise.
+fn failed(e: impl std::fmt::Display, stop: &AtomicBool, what: &str) -> Failure {
+    if stop.load(Ordering::SeqCst) {
+        Failure(INTERRUPTED, format!("interrupted: {what}"))
+    } else {
+        bad_input(e)
+    }
+}
+
 /// `quadsmc montecarlo`: the batch streamed into its CSV as the runs
 /// finish, the table or JSON, and exit 1 when any run diverged, 130 when
 /// Ctrl-C stopped it (the runs that finished are in the CSV and the table).
@@ -219,12 +246,8 @@ fn montecarlo(
     let variations = parse_list(vary.as_deref().unwrap_or("")).map_err(bad_input)?;
     let seed = seed.unwrap_or(scenario.seed);
     let batch = MonteCarlo::new(&scenario, kind, variations, runs, seed).map_err(bad_input)?;
-    let stop = Arc::new(AtomicBool::new(false));
-    {
-        let stop = Arc::clone(&stop);
-        ctrlc::set_handler(move || stop.store(true, Ordering::Relaxed))
-            .map_err(|e| Failure(2, format!("cannot catch Ctrl-C: {e}")))?;
-    }
+    MonteCarlo::threads(threads).map_err(bad_input)?;
+    let stop = interrupt_flag()?;
     let bar = if std::io::stderr().is_terminal() {
         ProgressBar::new(runs as u64)
     } else {
@@ -403,10 +426,14 @@ fn dispatch(command: Command) -> Result<(), Failure> {
                 None => None,
             };
             let run = match &trace {
-                Some(file) => simulate_to_file(&scenario, kind, file),
-                None => simulate(&scenario, kind),
-            }
-            .map_err(bad_input)?;
+                Some(file) => {
+                    let stop = interrupt_flag()?;
+                    let nothing = format!("nothing written to {}", file.path().display());
+                    simulate_to_file(&scenario, kind, file, &stop)
+                        .map_err(|e| failed(e, &stop, &nothing))?
+                }
+                None => simulate(&scenario, kind).map_err(bad_input)?,
+            };
             let summary = run.summary;
             if json {
                 say(to_json(&summary)?)?;
@@ -444,8 +471,18 @@ fn dispatch(command: Command) -> Result<(), Failure> {
                 }
                 None => None,
             };
-            let traces = outputs.as_ref().map(|(files, _)| files);
-            let runs = run_all(&scenario, traces).map_err(bad_input)?;
+            let stop = match &outputs {
+                Some(_) => interrupt_flag()?,
+                None => Arc::new(AtomicBool::new(false)),
+            };
+            let traces = outputs.as_ref().map(|(files, _)| (files, stop.as_ref()));
+            let runs = run_all(&scenario, traces).map_err(|e| {
+                failed(
+                    e,
+                    &stop,
+                    "the traces that had not finished were not written",
+                )
+            })?;
             let c = comparison(&scenario, &runs);
             let text = to_json(&c)?;
             if let Some((_, summary)) = &outputs {

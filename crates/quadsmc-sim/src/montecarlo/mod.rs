@@ -55,7 +55,7 @@ use crate::runner::fly_any;
 use crate::scenario::Scenario;
 use crate::sink::Discard;
 
-pub use rows::{cells, headers, Batch, Cell, Column, CsvRows, Row};
+pub use rows::{Batch, Cell, Column, CsvRows, Row};
 pub use stats::{percentile, table, Distribution, Metric, Spread, Statistics, EXACT_CAP, METRICS};
 use variation::{check_domain, param_slot, parameter_names, scale_disturbance};
 pub use variation::{parse_list, Range, Target, Variation};
@@ -178,6 +178,26 @@ pub struct MonteCarlo {
     seed: u64,
 }
 
+/// Ends a batch when the thread holding it unwinds (a run or the taker
+/// panicked), so that no thread waits forever for a row that will not come.
+struct HaltOnUnwind<'a> {
+    halt: &'a AtomicBool,
+    taken: &'a (Mutex<usize>, Condvar),
+}
+
+impl Drop for HaltOnUnwind<'_> {
+    fn drop(&mut self) {
+        if std::thread::panicking() {
+            self.halt.store(true, Ordering::Relaxed);
+            // Under the lock, so a thread about to wait sees the flag or
+            // is woken.
+            let (count, moved) = self.taken;
+            let _count = count.lock().unwrap_or_else(|e| e.into_inner());
+            moved.notify_all();
+        }
+    }
+}
+
 /// How a streamed batch ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Streamed {
@@ -212,11 +232,6 @@ impl MonteCarlo {
             runs,
             seed,
         })
-    }
-
-    /// The number of runs.
-    pub fn runs(&self) -> usize {
-        self.runs
     }
 
     /// The names of the drawn values, in row order (see [`Variation::columns`]).
@@ -274,8 +289,8 @@ impl MonteCarlo {
     }
 
     /// The threads to fly on: `threads`, or one per core; more than the
-    /// machine runs at once is refused.
-    fn threads(threads: Option<usize>) -> Result<usize, MonteCarloError> {
+    /// machine runs at once is refused (check it before anything runs).
+    pub fn threads(threads: Option<usize>) -> Result<usize, MonteCarloError> {
         let most = std::thread::available_parallelism().map_or(1, usize::from);
         match threads {
             None => Ok(most),
@@ -287,9 +302,11 @@ impl MonteCarlo {
     /// Flies the runs on `threads` threads (`None`: one per core) and hands
     /// each row to `take`, on the calling thread, in run order, as soon as
     /// it and every run before it have finished. Once `stop` is set no new
-    /// run starts; the runs in flight finish and are handed over, so the
-    /// rows taken are always runs 0..flown. An error from `take` stops the
-    /// batch the same way and is returned.
+    /// run starts; the runs in flight finish and are handed over up to the
+    /// first run that was not flown, so the rows taken are always runs
+    /// 0..flown. An error from `take` stops the batch the same way and is
+    /// returned; a panic in a run or in `take` ends every thread and is
+    /// passed on.
     pub fn stream(
         &self,
         threads: Option<usize>,
@@ -308,27 +325,35 @@ impl MonteCarlo {
             for _ in 0..threads {
                 let send = send.clone();
                 let (next, taken, halt) = (&next, &taken, &halt);
-                scope.spawn(move || loop {
-                    if stop.load(Ordering::Relaxed) || halt.load(Ordering::Relaxed) {
-                        return;
-                    }
-                    let i = next.fetch_add(1, Ordering::Relaxed);
-                    if i >= self.runs {
-                        return;
-                    }
-                    {
-                        let (count, moved) = taken;
-                        let mut count = count.lock().unwrap_or_else(|e| e.into_inner());
-                        while i >= *count + WINDOW * threads && !halt.load(Ordering::Relaxed) {
-                            count = moved.wait(count).unwrap_or_else(|e| e.into_inner());
+                scope.spawn(move || {
+                    let _guard = HaltOnUnwind { halt, taken };
+                    let ended = || stop.load(Ordering::Relaxed) || halt.load(Ordering::Relaxed);
+                    loop {
+                        if ended() {
+                            return;
                         }
-                    }
-                    if halt.load(Ordering::Relaxed) || send.send(self.fly(i)).is_err() {
-                        return;
+                        let i = next.fetch_add(1, Ordering::Relaxed);
+                        if i >= self.runs {
+                            return;
+                        }
+                        {
+                            let (count, moved) = taken;
+                            let mut count = count.lock().unwrap_or_else(|e| e.into_inner());
+                            while i >= *count + WINDOW * threads && !ended() {
+                                count = moved.wait(count).unwrap_or_else(|e| e.into_inner());
+                            }
+                        }
+                        if ended() || send.send(self.fly(i)).is_err() {
+                            return;
+                        }
                     }
                 });
             }
             drop(send);
+            let _guard = HaltOnUnwind {
+                halt: &halt,
+                taken: &taken,
+            };
             let mut pending = BTreeMap::new();
             for row in receive.iter() {
                 pending.insert(row.run, row);

@@ -59,7 +59,7 @@ impl Cell {
 /// The columns' names for a batch drawing `drawn_names`: `run`, the drawn
 /// values, `status`, `divergence_reason`, `diverged_at_s`, then
 /// [`METRICS`]; [`cells`] gives a row's fields in the same order.
-pub fn headers(drawn_names: &[&'static str]) -> Vec<&'static str> {
+fn headers(drawn_names: &[&'static str]) -> Vec<&'static str> {
     ["run"]
         .into_iter()
         .chain(drawn_names.iter().copied())
@@ -69,7 +69,7 @@ pub fn headers(drawn_names: &[&'static str]) -> Vec<&'static str> {
 }
 
 /// The fields of `row`, in the order of [`headers`].
-pub fn cells(row: &Row) -> impl Iterator<Item = Cell> + '_ {
+fn cells(row: &Row) -> impl Iterator<Item = Cell> + '_ {
     let s = &row.summary;
     [Cell::Index(row.run as u64)]
         .into_iter()

@@ -76,21 +76,14 @@ pub struct Spread {
 }
 
 impl Spread {
-    /// The spread of `values` (all of them, or a sample of `count`).
+    /// The spread of `values`: all `count` values of the metric, or a
+    /// uniform sample of them.
     fn of_sample(values: &[f64], count: usize) -> Self {
-        Self {
-            count,
-            ..Self::of(values)
-        }
-    }
-
-    /// The spread of `values`.
-    pub fn of(values: &[f64]) -> Self {
         Self {
             median: percentile(values, 0.5),
             p5: percentile(values, 0.05),
             p95: percentile(values, 0.95),
-            count: values.len(),
+            count,
         }
     }
 }

@@ -244,19 +244,14 @@ impl Scenario {
         Ok(())
     }
 
-    /// The rows of the run's trace, one per `log_every` control steps.
-    pub fn trace_rows(&self) -> f64 {
-        let steps = (self.duration * self.control_rate).round();
-        (steps / self.log_every.max(1) as f64).floor() + 1.0
-    }
-
     /// The rows of the trace when it fits [`MAX_TRACE_ROWS`] in memory;
     /// else the error says which `log_every` keeps it under, or to stream
     /// it to a file.
     pub fn check_trace_in_memory(&self) -> Result<usize, ScenarioError> {
-        let rows = self.trace_rows();
+        // One row per `log_every` control steps, the first step included.
+        let steps = (self.duration * self.control_rate).round();
+        let rows = (steps / self.log_every.max(1) as f64).floor() + 1.0;
         if rows > MAX_TRACE_ROWS {
-            let steps = (self.duration * self.control_rate).round();
             let needed = (steps / (MAX_TRACE_ROWS - 1.0)).ceil();
             return Err(invalid(
                 "log_every",
