@@ -140,7 +140,9 @@ impl Column {
 }
 
 impl Batch {
-    /// The table of the batch, column by column, as [`headers`] names them.
+    /// The table of the batch, column by column, named as in the CSV's
+    /// header line: `run`, the drawn values, `status`, `divergence_reason`,
+    /// `diverged_at_s`, then the metrics.
     pub fn columns(&self) -> Vec<(String, Column)> {
         let names = headers(&self.drawn_names);
         let mut columns: Vec<(String, Column)> = Vec::with_capacity(names.len());
