@@ -2,6 +2,8 @@
 //! `quadsmc-sim`, with no numerics of their own. The pure-Python side
 //! (`python/quadsmc/`) builds the public API on these functions.
 
+use std::sync::atomic::{AtomicBool, Ordering};
+
 use nalgebra::{Quaternion, UnitQuaternion, Vector3, Vector4};
 use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1};
 use pyo3::exceptions::PyException;
@@ -16,7 +18,9 @@ use quadsmc_core::{
 use quadsmc_sim::compare::{comparison, run_all};
 use quadsmc_sim::controllers::{AnyController, Tuning};
 use quadsmc_sim::montecarlo::{parse_list, Column, MonteCarlo, MonteCarloError};
+use quadsmc_sim::runner::fly_any;
 use quadsmc_sim::scenario::BUILT_IN;
+use quadsmc_sim::sink::{Sink, Stopped};
 use quadsmc_sim::trace::Trace;
 use quadsmc_sim::{simulate_traced, ControllerKind, Run, Scenario};
 
@@ -94,7 +98,67 @@ fn run_to_dict<'py>(py: Python<'py>, run: Run, trace: Trace) -> PyResult<Bound<'
     Ok(d)
 }
 
+/// How often a long call, flying without the GIL, takes it back for a
+/// moment to let Python handle its signals (Ctrl-C).
+const SIGNAL_CHECK: std::time::Duration = std::time::Duration::from_millis(50);
+
+/// Python's pending signals, checked at most every [`SIGNAL_CHECK`] with
+/// the GIL taken for the check only; the error a handler raised
+/// (`KeyboardInterrupt`) is kept for the caller to raise.
+struct Signals {
+    checked: std::time::Instant,
+    raised: Option<PyErr>,
+}
+
+impl Signals {
+    fn new() -> Self {
+        Self {
+            checked: std::time::Instant::now(),
+            raised: None,
+        }
+    }
+
+    /// False once a signal handler raised (now or before).
+    fn go_on(&mut self) -> bool {
+        if self.raised.is_none() && self.checked.elapsed() >= SIGNAL_CHECK {
+            self.checked = std::time::Instant::now();
+            self.raised = Python::attach(|py| py.check_signals()).err();
+        }
+        self.raised.is_none()
+    }
+}
+
+/// The in-memory trace of a run that Ctrl-C can stop.
+struct Interruptible {
+    trace: Trace,
+    signals: Signals,
+}
+
+impl Sink for Interruptible {
+    type Error = Stopped;
+    fn begin(&mut self, headers: &[String]) -> Result<(), Stopped> {
+        let Ok(()) = self.trace.begin(headers);
+        Ok(())
+    }
+    fn row(&mut self, row: &[f64]) -> Result<(), Stopped> {
+        let Ok(()) = self.trace.row(row);
+        Ok(())
+    }
+    fn finish(&mut self) -> Result<(), Stopped> {
+        Ok(())
+    }
+    fn proceed(&mut self) -> Result<(), Stopped> {
+        if self.signals.go_on() {
+            Ok(())
+        } else {
+            Err(Stopped)
+        }
+    }
+}
+
 /// Flies a scenario; returns a dict of arrays (wrapped by `quadsmc.Result`).
+/// Ctrl-C stops the run within [`SIGNAL_CHECK`] and raises
+/// `KeyboardInterrupt`; what was flown is dropped.
 #[pyfunction]
 #[pyo3(signature = (source, is_json, controller=None, duration=None))]
 fn _simulate<'py>(
@@ -106,10 +170,24 @@ fn _simulate<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let scenario = load(py, source, is_json, duration)?;
     let kind = kind(py, controller, scenario.controller)?;
-    let (run, trace) = py
-        .detach(|| simulate_traced(&scenario, kind))
+    let rows = scenario
+        .check_trace_in_memory()
         .map_err(|e| scenario_error(py, e))?;
-    run_to_dict(py, run, trace)
+    let controller = scenario
+        .controller_for(kind)
+        .map_err(|e| scenario_error(py, e))?;
+    let mut sink = Interruptible {
+        trace: Trace::with_capacity(rows),
+        signals: Signals::new(),
+    };
+    let flown = py.detach(|| fly_any(&scenario, controller, &mut sink));
+    match (flown, sink.signals.raised) {
+        (Ok(run), _) => run_to_dict(py, run, sink.trace),
+        (Err(Stopped), Some(raised)) => Err(raised),
+        (Err(Stopped), None) => Err(pyo3::exceptions::PyKeyboardInterrupt::new_err(
+            "the run was stopped",
+        )),
+    }
 }
 
 /// For `benches/scripts/python_overhead.py`: the seconds the same work as
@@ -144,7 +222,10 @@ fn _compare(py: Python<'_>, source: &str, is_json: bool) -> PyResult<String> {
 /// A Monte Carlo batch (see `quadsmc_sim::montecarlo`): a dict with one
 /// entry per CSV column (numpy arrays; `status` and `divergence_reason` as
 /// lists of str) and `summary`, the distribution as a dict. The runs fly
-/// without the GIL.
+/// without the GIL. Ctrl-C stops the batch within [`SIGNAL_CHECK`]: the
+/// dict then holds the runs that finished before the first one dropped and
+/// `summary["interrupted"]` is true (`quadsmc.montecarlo` raises
+/// `quadsmc.Interrupted` with it).
 #[pyfunction]
 #[pyo3(signature = (source, is_json, runs, controller=None, vary="", seed=None, threads=None, duration=None))]
 #[allow(clippy::too_many_arguments)] // one per keyword of quadsmc.montecarlo
@@ -172,8 +253,15 @@ fn _montecarlo<'py>(
         MonteCarloError::Runs(_) => input_error(py, e),
         other => scenario_error(py, other),
     })?;
-    let result = py
-        .detach(|| batch.run(threads, &|| ()))
+    let stop = AtomicBool::new(false);
+    let mut signals = Signals::new();
+    let mut poll = || {
+        if !signals.go_on() {
+            stop.store(true, Ordering::Relaxed);
+        }
+    };
+    let (result, _) = py
+        .detach(|| batch.run_until(threads, &stop, &mut poll))
         .map_err(|e| input_error(py, e))?;
     let d = PyDict::new(py);
     for (name, column) in result.columns() {
@@ -187,7 +275,11 @@ fn _montecarlo<'py>(
             Column::Text(v) => d.set_item(name, PyList::new(py, v)?)?,
         }
     }
-    let text = serde_json::to_string(&result.distribution()).map_err(|e| input_error(py, e))?;
+    let mut statistics = batch.statistics();
+    for row in &result.rows {
+        statistics.add(row);
+    }
+    let text = serde_json::to_string(&statistics.distribution()).map_err(|e| input_error(py, e))?;
     d.set_item("summary", json_to_py(py, &text)?)?;
     Ok(d)
 }

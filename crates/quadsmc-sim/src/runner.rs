@@ -21,7 +21,7 @@ use crate::controllers::{AnyController, ControllerKind};
 use crate::output::{Output, OutputError};
 use crate::scenario::{Scenario, ScenarioError};
 use crate::sensors::Sensors;
-use crate::sink::{CsvSink, Discard, Sink, Stoppable};
+use crate::sink::{CsvSink, Discard, Sink, Stoppable, PROCEED_EVERY};
 use crate::status::{DivergenceReason, Status};
 use crate::summary::{Metrics, Sample, Summary};
 use crate::trace::Trace;
@@ -248,7 +248,8 @@ impl Loops {
 
 /// Flies `scenario` with `controller`: every control step feeds the
 /// metrics, every `log_every`-th step's row goes to `sink` (none are made
-/// when it wants none). A sink error stops the run and is returned.
+/// when it wants none), and every [`PROCEED_EVERY`] steps the sink is asked
+/// whether to go on. A sink error stops the run and is returned.
 pub fn fly<C: Controller<f64>, S: Sink>(
     scenario: &Scenario,
     kind: ControllerKind,
@@ -297,6 +298,9 @@ pub fn fly<C: Controller<f64>, S: Sink>(
     let disturbance = Remembered::new(&scenario.disturbance);
 
     for k in 0..=steps {
+        if k % PROCEED_EVERY == 0 {
+            sink.proceed()?;
+        }
         let t = k as f64 * dt;
         let reference = scenario.trajectory.reference(t);
         let state = body.euler_state();

@@ -26,6 +26,52 @@ pub trait Sink {
 
     /// Called once after the last row (flush here).
     fn finish(&mut self) -> Result<(), Self::Error>;
+
+    /// Called every [`PROCEED_EVERY`] control steps, logged or not: an
+    /// error stops the run there (an interrupt, see [`Stoppable`]).
+    fn proceed(&mut self) -> Result<(), Self::Error> {
+        Ok(())
+    }
+}
+
+/// How often, in control steps, the runner asks its sink whether to go on
+/// ([`Sink::proceed`]): about every half millisecond of computing.
+pub const PROCEED_EVERY: usize = 1024;
+
+/// The error of a run its stop flag ended ([`Until`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("stopped")]
+pub struct Stopped;
+
+/// Keeps no row, like [`Discard`], and stops the run once `stop` is set:
+/// a Monte Carlo run in flight when the batch is interrupted.
+#[derive(Clone, Copy, Debug)]
+pub struct Until<'a> {
+    /// Set from elsewhere to stop.
+    pub stop: &'a AtomicBool,
+}
+
+impl Sink for Until<'_> {
+    type Error = Stopped;
+    fn wants_rows(&self) -> bool {
+        false
+    }
+    fn begin(&mut self, _headers: &[String]) -> Result<(), Stopped> {
+        Ok(())
+    }
+    fn row(&mut self, _row: &[f64]) -> Result<(), Stopped> {
+        Ok(())
+    }
+    fn finish(&mut self) -> Result<(), Stopped> {
+        Ok(())
+    }
+    fn proceed(&mut self) -> Result<(), Stopped> {
+        if self.stop.load(Ordering::Relaxed) {
+            Err(Stopped)
+        } else {
+            Ok(())
+        }
+    }
 }
 
 /// Keeps nothing: runs that only want their summary.
@@ -76,9 +122,9 @@ impl<W: Write> Sink for CsvSink<W> {
     }
 }
 
-/// A sink that ends the run once `stop` is set (Ctrl-C): its next row
-/// fails with [`io::ErrorKind::Interrupted`], so a file being written is
-/// dropped whole rather than left half-written.
+/// A sink that ends the run once `stop` is set (Ctrl-C): its next row, or
+/// its next [`Sink::proceed`], fails with [`io::ErrorKind::Interrupted`],
+/// so a file being written is dropped whole rather than left half-written.
 pub struct Stoppable<'a, S> {
     /// The sink that takes the rows.
     pub inner: S,
@@ -95,13 +141,17 @@ impl<S: Sink<Error = io::Error>> Sink for Stoppable<'_, S> {
         self.inner.begin(headers)
     }
     fn row(&mut self, row: &[f64]) -> io::Result<()> {
-        if self.stop.load(Ordering::Relaxed) {
-            return Err(io::Error::new(io::ErrorKind::Interrupted, "interrupted"));
-        }
+        self.proceed()?;
         self.inner.row(row)
     }
     fn finish(&mut self) -> io::Result<()> {
         self.inner.finish()
+    }
+    fn proceed(&mut self) -> io::Result<()> {
+        if self.stop.load(Ordering::Relaxed) {
+            return Err(io::Error::new(io::ErrorKind::Interrupted, "interrupted"));
+        }
+        self.inner.proceed()
     }
 }
 

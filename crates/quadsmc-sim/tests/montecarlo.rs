@@ -503,36 +503,37 @@ fn cli_writes_one_csv_row_per_run_and_the_distribution() {
     assert!(table.contains("completed 2, diverged 0"), "{table}");
 }
 
-/// Rows come in run order whatever finishes first; a stop lets the runs in
-/// flight finish, so the rows taken are always runs 0..flown.
+/// Rows come in run order whatever finishes first; a stop drops the runs
+/// in flight, so the rows taken are always runs 0..flown.
 #[test]
 fn a_stopped_stream_hands_over_runs_0_to_flown_in_order() {
+    use quadsmc_sim::montecarlo::Row;
     use std::sync::atomic::{AtomicBool, Ordering};
     let b = batch("mass=±10%", 40, 3);
     let all = b.run(Some(2), &|| ()).unwrap();
     let stop = AtomicBool::new(false);
     let mut taken = Vec::new();
-    let streamed = b
-        .stream(Some(2), &stop, &mut |row| {
-            taken.push(row.clone());
-            if taken.len() == 5 {
-                stop.store(true, Ordering::Relaxed);
-            }
-            Ok(())
-        })
-        .unwrap();
+    let mut take = |row: &Row| {
+        taken.push(row.clone());
+        if taken.len() == 5 {
+            stop.store(true, Ordering::Relaxed);
+        }
+        Ok(())
+    };
+    let streamed = b.stream(Some(2), &stop, &mut take, &mut || ()).unwrap();
     assert!(streamed.interrupted);
     assert!((5..40).contains(&streamed.flown), "{}", streamed.flown);
     assert_eq!(taken.len(), streamed.flown);
     assert_eq!(taken[..], all.rows[..streamed.flown]);
     // An error from the taker stops the batch and names the run.
-    let failed = b.stream(Some(2), &AtomicBool::new(false), &mut |row| {
+    let mut take = |row: &Row| {
         if row.run == 2 {
             Err("disk full".into())
         } else {
             Ok(())
         }
-    });
+    };
+    let failed = b.stream(Some(2), &AtomicBool::new(false), &mut take, &mut || ());
     assert_eq!(
         failed.map_err(|e| e.to_string()),
         Err("run 2: disk full".into())
@@ -655,13 +656,14 @@ fn a_panic_in_the_batch_is_passed_on_not_waited_for() {
     s.log_every = 1;
     let b = MonteCarlo::new(&s, ControllerKind::Sbc, Vec::new(), 20_000, 0).unwrap();
     let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-        b.stream(Some(2), &AtomicBool::new(false), &mut |row| {
+        let mut take = |row: &quadsmc_sim::montecarlo::Row| {
             std::thread::sleep(std::time::Duration::from_micros(200));
             if row.run == 100 {
                 panic!("taker fails at run 100");
             }
             Ok(())
-        })
+        };
+        b.stream(Some(2), &AtomicBool::new(false), &mut take, &mut || ())
     }));
     assert!(outcome.is_err());
 }

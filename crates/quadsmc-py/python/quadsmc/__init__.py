@@ -16,13 +16,13 @@ from typing import Any, Mapping, Sequence
 import numpy as np
 
 from . import _quadsmc
-from .errors import InputError, QuadsmcError, ScenarioError
+from .errors import InputError, Interrupted, QuadsmcError, ScenarioError
 
 __all__ = [
     "Result", "simulate", "compare", "montecarlo", "paper_params", "plant_derivative",
     "rigid_body_derivative", "euler_state", "reference", "Setpoint",
     "scenarios", "ProposedController", "Sbc", "Bsmc", "Asmc",
-    "QuadsmcError", "ScenarioError", "InputError",
+    "QuadsmcError", "ScenarioError", "InputError", "Interrupted",
 ]
 
 paper_params = _quadsmc.paper_params
@@ -129,7 +129,8 @@ def simulate(scenario: str | os.PathLike | Mapping = "paper", controller: str | 
              duration: float | None = None, **overrides: Any) -> Result:
     """Fly a scenario (built-in name, TOML path, or a dict with the TOML
     schema) with one controller. Keyword overrides replace top-level keys of
-    the scenario (tables are merged), e.g. ``vehicle={"mass": 2.5}``."""
+    the scenario (tables are merged), e.g. ``vehicle={"mass": 2.5}``.
+    Ctrl-C stops the run within 0.05 s and raises ``KeyboardInterrupt``."""
     if duration is not None and (isinstance(duration, bool) or not isinstance(duration, (int, float))):
         raise ScenarioError(f"field `duration` = {duration!r}: must be a number")
     source, is_json = _source(scenario, overrides)
@@ -207,14 +208,23 @@ def montecarlo(scenario: str | os.PathLike | Mapping = "paper", runs: int = 100,
     ``status``, ``divergence_reason``, ``diverged_at_s``, the metrics; NaN
     where a run has no value) and ``"summary"``: median, 5th and 95th
     percentile of each metric over the completed runs and the divergence
-    count. A bad variation raises ``ScenarioError``."""
+    count. A bad variation raises ``ScenarioError``.
+
+    Ctrl-C stops the batch within 0.05 s: no new run starts, the runs in
+    flight are dropped, and ``quadsmc.Interrupted`` (a ``KeyboardInterrupt``)
+    is raised with ``.result``, the runs 0..n-1 that finished, in the same
+    form as the return value."""
     if vary is None:
         vary = ""
     elif not isinstance(vary, str):
         vary = ",".join(vary)
     source, is_json = _source(scenario, overrides)
     d = _quadsmc._montecarlo(source, is_json, runs, controller, vary, seed, threads, duration)
-    return {k: (v if k == "summary" else np.asarray(v)) for k, v in d.items()}
+    result = {k: (v if k == "summary" else np.asarray(v)) for k, v in d.items()}
+    summary = result["summary"]
+    if summary["interrupted"]:
+        raise Interrupted(f"interrupted: {summary['runs']} of {summary['requested']} runs flown", result)
+    return result
 
 
 def _step_controller(cls, kind: str, params, gains, mode: str, scenario, overrides):

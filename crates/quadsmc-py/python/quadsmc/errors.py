@@ -11,3 +11,14 @@ class ScenarioError(QuadsmcError, ValueError):
 
 class InputError(QuadsmcError, ValueError):
     """An argument of the wrong shape, a NaN where none is allowed, or an unknown name."""
+
+
+class Interrupted(KeyboardInterrupt):
+    """Ctrl-C during ``quadsmc.montecarlo``: a ``KeyboardInterrupt`` (so
+    ``except KeyboardInterrupt`` catches it) whose ``result`` holds the runs
+    that finished, as ``montecarlo`` returns them, with
+    ``result["summary"]["interrupted"]`` true."""
+
+    def __init__(self, message: str, result: dict):
+        super().__init__(message)
+        self.result = result

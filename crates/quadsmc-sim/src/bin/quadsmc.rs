@@ -259,24 +259,28 @@ fn montecarlo(
         Some(file) => file
             .write(|w| -> Result<_, std::io::Error> {
                 let mut rows = CsvRows::new(w, &batch.drawn_names())?;
+                let mut take = |row: &_| {
+                    statistics.add(row);
+                    bar.inc(1);
+                    rows.write(row).map_err(|e| e.to_string())
+                };
                 let streamed = batch
-                    .stream(threads, &stop, &mut |row| {
-                        statistics.add(row);
-                        bar.inc(1);
-                        rows.write(row).map_err(|e| e.to_string())
-                    })
+                    .stream(threads, &stop, &mut take, &mut || ())
                     .map_err(std::io::Error::other)?;
                 rows.flush()?;
                 Ok(streamed)
             })
             .map_err(bad_input)?,
-        None => batch
-            .stream(threads, &stop, &mut |row| {
+        None => {
+            let mut take = |row: &_| {
                 statistics.add(row);
                 bar.inc(1);
                 Ok(())
-            })
-            .map_err(bad_input)?,
+            };
+            batch
+                .stream(threads, &stop, &mut take, &mut || ())
+                .map_err(bad_input)?
+        }
     };
     let elapsed = start.elapsed().as_secs_f64();
     bar.finish_and_clear();

@@ -53,7 +53,7 @@ use rand_chacha::ChaCha8Rng;
 use crate::controllers::{AnyController, ControllerKind};
 use crate::runner::fly_any;
 use crate::scenario::Scenario;
-use crate::sink::Discard;
+use crate::sink::{Discard, Until};
 
 pub use rows::{Batch, Cell, Column, CsvRows, Row};
 pub use stats::{percentile, table, Distribution, Metric, Spread, Statistics, EXACT_CAP, METRICS};
@@ -68,6 +68,9 @@ pub const MAX_RUNS: usize = 1_000_000_000;
 /// bytes each, and Python's arrays of them): 10⁶. Larger batches stream
 /// ([`MonteCarlo::stream`], `quadsmc montecarlo --out`).
 pub const MAX_ROWS_IN_MEMORY: usize = 1_000_000;
+
+/// How long [`MonteCarlo::stream`] waits for a row before it polls anyway.
+pub const POLL: std::time::Duration = std::time::Duration::from_millis(50);
 
 /// Finished rows each thread may hold while an earlier run still flies:
 /// beyond it the thread waits, so a slow run never lets the others fill
@@ -288,6 +291,18 @@ impl MonteCarlo {
         }
     }
 
+    /// Flies run `index` unless `stop` is set before it ends (checked every
+    /// [`crate::sink::PROCEED_EVERY`] steps): `None` then.
+    fn fly_until(&self, index: usize, stop: &AtomicBool) -> Option<Row> {
+        let (drawn, scenario) = self.draw(index);
+        let run = fly_any(&scenario, self.controller.clone(), &mut Until { stop }).ok()?;
+        Some(Row {
+            run: index,
+            drawn,
+            summary: run.summary,
+        })
+    }
+
     /// The threads to fly on: `threads`, or one per core; more than the
     /// machine runs at once is refused (check it before anything runs).
     pub fn threads(threads: Option<usize>) -> Result<usize, MonteCarloError> {
@@ -301,17 +316,20 @@ impl MonteCarlo {
 
     /// Flies the runs on `threads` threads (`None`: one per core) and hands
     /// each row to `take`, on the calling thread, in run order, as soon as
-    /// it and every run before it have finished. Once `stop` is set no new
-    /// run starts; the runs in flight finish and are handed over up to the
-    /// first run that was not flown, so the rows taken are always runs
-    /// 0..flown. An error from `take` stops the batch the same way and is
-    /// returned; a panic in a run or in `take` ends every thread and is
-    /// passed on.
+    /// it and every run before it have finished; `poll` is called on the
+    /// calling thread after each row and at least every [`POLL`] (Python
+    /// checks its signals there). Once `stop` is set no new run starts and
+    /// the runs in flight stop within [`crate::sink::PROCEED_EVERY`] steps
+    /// and are dropped: the rows taken are always runs 0..flown, the runs
+    /// before the first one dropped. An error from `take` stops the batch
+    /// and is returned; a panic in a run or in `take` ends every thread and
+    /// is passed on.
     pub fn stream(
         &self,
         threads: Option<usize>,
         stop: &AtomicBool,
         take: &mut dyn FnMut(&Row) -> Result<(), String>,
+        poll: &mut dyn FnMut(),
     ) -> Result<Streamed, MonteCarloError> {
         let threads = Self::threads(threads)?;
         let next = AtomicUsize::new(0);
@@ -343,7 +361,13 @@ impl MonteCarlo {
                                 count = moved.wait(count).unwrap_or_else(|e| e.into_inner());
                             }
                         }
-                        if ended() || send.send(self.fly(i)).is_err() {
+                        if ended() {
+                            return;
+                        }
+                        let Some(row) = self.fly_until(i, stop) else {
+                            return;
+                        };
+                        if send.send(row).is_err() {
                             return;
                         }
                     }
@@ -355,8 +379,14 @@ impl MonteCarlo {
                 taken: &taken,
             };
             let mut pending = BTreeMap::new();
-            for row in receive.iter() {
-                pending.insert(row.run, row);
+            loop {
+                match receive.recv_timeout(POLL) {
+                    Ok(row) => {
+                        pending.insert(row.run, row);
+                    }
+                    Err(mpsc::RecvTimeoutError::Timeout) => {}
+                    Err(mpsc::RecvTimeoutError::Disconnected) => break,
+                }
                 while let Some(row) = pending.remove(&flown) {
                     if failure.is_none() {
                         if let Err(message) = take(&row) {
@@ -372,6 +402,7 @@ impl MonteCarlo {
                     *count.lock().unwrap_or_else(|e| e.into_inner()) = flown;
                     moved.notify_all();
                 }
+                poll();
             }
         });
         match failure {
@@ -391,23 +422,55 @@ impl MonteCarlo {
         threads: Option<usize>,
         on_done: &(dyn Fn() + Sync),
     ) -> Result<Batch, MonteCarloError> {
-        if self.runs > MAX_ROWS_IN_MEMORY {
-            return Err(MonteCarloError::TooManyInMemory(self.runs));
-        }
-        let mut rows = Vec::with_capacity(self.runs);
-        self.stream(threads, &AtomicBool::new(false), &mut |row| {
+        let rows = self.rows_in_memory()?;
+        let never = AtomicBool::new(false);
+        let mut rows = Vec::with_capacity(rows);
+        let mut take = |row: &Row| {
             rows.push(row.clone());
             on_done();
             Ok(())
-        })?;
-        Ok(Batch {
+        };
+        self.stream(threads, &never, &mut take, &mut || ())?;
+        Ok(self.batch(rows))
+    }
+
+    /// [`MonteCarlo::run`] that `stop` can end (`poll` may set it, see
+    /// [`MonteCarlo::stream`]): the rows of runs 0..flown, and how the
+    /// batch ended.
+    pub fn run_until(
+        &self,
+        threads: Option<usize>,
+        stop: &AtomicBool,
+        poll: &mut dyn FnMut(),
+    ) -> Result<(Batch, Streamed), MonteCarloError> {
+        let rows = self.rows_in_memory()?;
+        let mut rows = Vec::with_capacity(rows);
+        let mut take = |row: &Row| {
+            rows.push(row.clone());
+            Ok(())
+        };
+        let streamed = self.stream(threads, stop, &mut take, poll)?;
+        Ok((self.batch(rows), streamed))
+    }
+
+    /// The runs, when a batch of them may be held in memory.
+    fn rows_in_memory(&self) -> Result<usize, MonteCarloError> {
+        if self.runs > MAX_ROWS_IN_MEMORY {
+            return Err(MonteCarloError::TooManyInMemory(self.runs));
+        }
+        Ok(self.runs)
+    }
+
+    /// The batch of `rows` (runs 0..rows.len()).
+    fn batch(&self, rows: Vec<Row>) -> Batch {
+        Batch {
             scenario: self.scenario.name.clone(),
             controller: self.controller.kind(),
             seed: self.seed,
             variations: self.variations.iter().map(|v| v.spec.clone()).collect(),
             drawn_names: self.drawn_names(),
             rows,
-        })
+        }
     }
 
     /// Statistics for this batch's rows, to be fed as they come.
