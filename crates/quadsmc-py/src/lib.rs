@@ -714,7 +714,7 @@ fn euler_state<'py>(
 
 /// A step-level controller for custom loops; the Python classes
 /// `ProposedController`, `Sbc`, `Bsmc` and `Asmc` choose the kind.
-#[pyclass(module = "quadsmc._quadsmc", subclass, unsendable)]
+#[pyclass(module = "quadsmc._quadsmc", subclass)]
 struct StepController {
     inner: AnyController,
 }
