@@ -580,7 +580,6 @@ fn statistics_are_exact_up_to_the_cap_and_sampled_beyond() {
 #[cfg(unix)]
 #[test]
 fn sigint_leaves_a_complete_csv_of_the_finished_runs() {
-    use std::time::{Duration, Instant};
     let dir = std::env::temp_dir().join(format!("quadsmc-sigint-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     let child = std::process::Command::new(env!("CARGO_BIN_EXE_quadsmc"))
@@ -598,27 +597,7 @@ fn sigint_leaves_a_complete_csv_of_the_finished_runs() {
         .stderr(std::process::Stdio::piped())
         .spawn()
         .unwrap();
-    // Wait until runs are flying (the temporary CSV exists and has rows),
-    // then interrupt.
-    let start = Instant::now();
-    while start.elapsed() < Duration::from_secs(20) {
-        let busy = std::fs::read_dir(&dir)
-            .map(|entries| {
-                entries
-                    .flatten()
-                    .any(|e| e.metadata().is_ok_and(|m| m.len() > 4096))
-            })
-            .unwrap_or(false);
-        if busy {
-            break;
-        }
-        std::thread::sleep(Duration::from_millis(20));
-    }
-    let status = std::process::Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(status.success());
+    common::interrupt_once_writing(&child, &dir, 4096);
     let out = child.wait_with_output().unwrap();
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(130), "{stderr}");

@@ -142,7 +142,6 @@ fn outputs_are_created_like_any_new_file() {
 #[cfg(unix)]
 #[test]
 fn sigint_during_a_streamed_trace_leaves_no_file() {
-    use std::time::{Duration, Instant};
     let d = dir("sigint");
     let out = d.join("hour.csv");
     let child = std::process::Command::new(env!("CARGO_BIN_EXE_quadsmc"))
@@ -152,26 +151,7 @@ fn sigint_during_a_streamed_trace_leaves_no_file() {
         .stderr(std::process::Stdio::piped())
         .spawn()
         .unwrap();
-    // Wait until rows are streaming into the temporary file.
-    let start = Instant::now();
-    while start.elapsed() < Duration::from_secs(20) {
-        let busy = std::fs::read_dir(&d)
-            .map(|entries| {
-                entries
-                    .flatten()
-                    .any(|e| e.metadata().is_ok_and(|m| m.len() > 65_536))
-            })
-            .unwrap_or(false);
-        if busy {
-            break;
-        }
-        std::thread::sleep(Duration::from_millis(20));
-    }
-    let kill = std::process::Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(kill.success());
+    common::interrupt_once_writing(&child, &d, 65_536);
     let result = child.wait_with_output().unwrap();
     let err = String::from_utf8_lossy(&result.stderr);
     assert_eq!(result.status.code(), Some(130), "{err}");

@@ -53,7 +53,7 @@ use rand_chacha::ChaCha8Rng;
 use crate::controllers::{AnyController, ControllerKind};
 use crate::runner::fly_any;
 use crate::scenario::Scenario;
-use crate::sink::{Discard, Until};
+use crate::sink::{Discard, Sink, Until};
 
 pub use rows::{Batch, Cell, Column, CsvRows, Row};
 pub use stats::{percentile, table, Distribution, Metric, Spread, Statistics, EXACT_CAP, METRICS};
@@ -282,21 +282,21 @@ impl MonteCarlo {
 
     /// Flies run `index` and summarises it.
     pub fn fly(&self, index: usize) -> Row {
-        let (drawn, scenario) = self.draw(index);
-        let Ok(run) = fly_any(&scenario, self.controller.clone(), &mut Discard);
-        Row {
-            run: index,
-            drawn,
-            summary: run.summary,
-        }
+        let Ok(row) = self.fly_into(index, &mut Discard);
+        row
     }
 
     /// Flies run `index` unless `stop` is set before it ends (checked every
     /// [`crate::sink::PROCEED_EVERY`] steps): `None` then.
     fn fly_until(&self, index: usize, stop: &AtomicBool) -> Option<Row> {
+        self.fly_into(index, &mut Until { stop }).ok()
+    }
+
+    /// Run `index`'s row, flown with `sink` (which may stop it).
+    fn fly_into<S: Sink>(&self, index: usize, sink: &mut S) -> Result<Row, S::Error> {
         let (drawn, scenario) = self.draw(index);
-        let run = fly_any(&scenario, self.controller.clone(), &mut Until { stop }).ok()?;
-        Some(Row {
+        let run = fly_any(&scenario, self.controller.clone(), sink)?;
+        Ok(Row {
             run: index,
             drawn,
             summary: run.summary,

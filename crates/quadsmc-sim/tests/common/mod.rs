@@ -13,3 +13,30 @@ pub fn quadsmc(args: &[&str]) -> (i32, String, String) {
         String::from_utf8_lossy(&out.stderr).into_owned(),
     )
 }
+
+/// Sends `child` SIGINT (what Ctrl-C does) once a file in `dir` holds more
+/// than `bytes` (the output is streaming), or after 20 s.
+#[cfg(unix)]
+#[allow(dead_code)] // each test binary uses a part of this module
+pub fn interrupt_once_writing(child: &std::process::Child, dir: &std::path::Path, bytes: u64) {
+    use std::time::{Duration, Instant};
+    let start = Instant::now();
+    while start.elapsed() < Duration::from_secs(20) {
+        let busy = std::fs::read_dir(dir)
+            .map(|entries| {
+                entries
+                    .flatten()
+                    .any(|e| e.metadata().is_ok_and(|m| m.len() > bytes))
+            })
+            .unwrap_or(false);
+        if busy {
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let status = std::process::Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .expect("kill runs");
+    assert!(status.success(), "kill -INT failed");
+}
