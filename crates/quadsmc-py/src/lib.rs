@@ -17,7 +17,9 @@ use quadsmc_core::{
 };
 use quadsmc_sim::compare::{comparison, run_all};
 use quadsmc_sim::controllers::{AnyController, Tuning};
-use quadsmc_sim::montecarlo::{parse_list, Column, MonteCarlo, MonteCarloError};
+use quadsmc_sim::montecarlo::{
+    parse_list, Column, Distribution, MonteCarlo, MonteCarloError, Statistics, METRICS,
+};
 use quadsmc_sim::runner::fly_any;
 use quadsmc_sim::scenario::BUILT_IN;
 use quadsmc_sim::sink::{Sink, Stopped};
@@ -225,9 +227,11 @@ fn _compare(py: Python<'_>, source: &str, is_json: bool) -> PyResult<String> {
 /// without the GIL. Ctrl-C stops the batch within [`SIGNAL_CHECK`]: the
 /// dict then holds the runs that finished before the first one dropped and
 /// `summary["interrupted"]` is true (`quadsmc.montecarlo` raises
-/// `quadsmc.Interrupted` with it).
+/// `quadsmc.Interrupted` with it). `first` makes it the runs
+/// `first..first + runs` of the batch (a chunk of a Dask campaign), the
+/// summary then that of the chunk.
 #[pyfunction]
-#[pyo3(signature = (source, is_json, runs, controller=None, vary="", seed=None, threads=None, duration=None))]
+#[pyo3(signature = (source, is_json, runs, controller=None, vary="", seed=None, threads=None, duration=None, first=0))]
 #[allow(clippy::too_many_arguments)] // one per keyword of quadsmc.montecarlo
 fn _montecarlo<'py>(
     py: Python<'py>,
@@ -239,20 +243,18 @@ fn _montecarlo<'py>(
     seed: Option<u64>,
     threads: Option<i64>,
     duration: Option<f64>,
+    first: i64,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let count = |name: &str, n: i64| {
-        usize::try_from(n).map_err(|_| input_error(py, format!("{name} = {n}: must be at least 1")))
-    };
-    let runs = count("runs", runs)?;
-    let threads = threads.map(|t| count("threads", t)).transpose()?;
-    let scenario = load(py, source, is_json, duration)?;
-    let kind = kind(py, controller, scenario.controller)?;
-    let variations = parse_list(vary).map_err(|e| scenario_error(py, e))?;
-    let seed = seed.unwrap_or(scenario.seed);
-    let batch = MonteCarlo::new(&scenario, kind, variations, runs, seed).map_err(|e| match e {
-        MonteCarloError::Runs(_) => input_error(py, e),
-        other => scenario_error(py, other),
-    })?;
+    let (batch, _) = batch(py, source, is_json, runs, controller, vary, seed, duration)?;
+    let first = usize::try_from(first)
+        .map_err(|_| input_error(py, format!("first = {first}: must be at least 0")))?;
+    let batch = batch.starting_at(first).map_err(|e| input_error(py, e))?;
+    let threads = threads
+        .map(|t| {
+            usize::try_from(t)
+                .map_err(|_| input_error(py, format!("threads = {t}: must be at least 1")))
+        })
+        .transpose()?;
     let stop = AtomicBool::new(false);
     let mut signals = Signals::new();
     let mut poll = || {
@@ -260,11 +262,19 @@ fn _montecarlo<'py>(
             stop.store(true, Ordering::Relaxed);
         }
     };
-    let (result, _) = py
-        .detach(|| batch.run_until(threads, &stop, &mut poll))
+    // The rows, their columns and their statistics, all without the GIL.
+    let (columns, distribution) = py
+        .detach(|| {
+            let (result, _) = batch.run_until(threads, &stop, &mut poll)?;
+            let mut statistics = batch.statistics();
+            for row in &result.rows {
+                statistics.add(row);
+            }
+            Ok::<_, MonteCarloError>((result.columns(), statistics.distribution()))
+        })
         .map_err(|e| input_error(py, e))?;
     let d = PyDict::new(py);
-    for (name, column) in result.columns() {
+    for (name, column) in columns {
         match column {
             // numpy's usual integer type; an index is far below 2⁶³.
             Column::Index(v) => {
@@ -275,13 +285,114 @@ fn _montecarlo<'py>(
             Column::Text(v) => d.set_item(name, PyList::new(py, v)?)?,
         }
     }
-    let mut statistics = batch.statistics();
-    for row in &result.rows {
-        statistics.add(row);
-    }
-    let text = serde_json::to_string(&statistics.distribution()).map_err(|e| input_error(py, e))?;
-    d.set_item("summary", json_to_py(py, &text)?)?;
+    d.set_item("summary", distribution_to_py(py, &distribution)?)?;
     Ok(d)
+}
+
+/// A batch set up from `quadsmc.montecarlo`'s arguments, and its
+/// scenario's name.
+#[allow(clippy::too_many_arguments)] // one per keyword of quadsmc.montecarlo
+fn batch(
+    py: Python<'_>,
+    source: &str,
+    is_json: bool,
+    runs: i64,
+    controller: Option<&str>,
+    vary: &str,
+    seed: Option<u64>,
+    duration: Option<f64>,
+) -> PyResult<(MonteCarlo, String)> {
+    let runs = usize::try_from(runs)
+        .map_err(|_| input_error(py, format!("runs = {runs}: must be at least 1")))?;
+    let scenario = load(py, source, is_json, duration)?;
+    let kind = kind(py, controller, scenario.controller)?;
+    let variations = parse_list(vary).map_err(|e| scenario_error(py, e))?;
+    let seed = seed.unwrap_or(scenario.seed);
+    let batch = MonteCarlo::new(&scenario, kind, variations, runs, seed).map_err(|e| match e {
+        MonteCarloError::Runs(_) => input_error(py, e),
+        other => scenario_error(py, other),
+    })?;
+    Ok((batch, scenario.name))
+}
+
+fn distribution_to_py<'py>(
+    py: Python<'py>,
+    distribution: &Distribution,
+) -> PyResult<Bound<'py, PyAny>> {
+    let text = serde_json::to_string(distribution).map_err(|e| input_error(py, e))?;
+    json_to_py(py, &text)
+}
+
+/// The distribution of a campaign gathered chunk by chunk (Dask's), the
+/// same as a local batch's for the same rows: `add` takes a chunk's
+/// columns (those `_montecarlo` returns), in run order.
+#[pyclass(module = "quadsmc._quadsmc")]
+struct BatchStatistics(Statistics);
+
+#[pymethods]
+impl BatchStatistics {
+    /// For the batch `_montecarlo` would fly with these arguments.
+    #[new]
+    #[pyo3(signature = (source, is_json, runs, controller=None, vary="", seed=None, duration=None))]
+    #[allow(clippy::too_many_arguments)] // one per keyword of quadsmc.montecarlo
+    fn new(
+        py: Python<'_>,
+        source: &str,
+        is_json: bool,
+        runs: i64,
+        controller: Option<&str>,
+        vary: &str,
+        seed: Option<u64>,
+        duration: Option<f64>,
+    ) -> PyResult<Self> {
+        let (batch, _) = batch(py, source, is_json, runs, controller, vary, seed, duration)?;
+        Ok(Self(batch.statistics()))
+    }
+
+    /// Takes a chunk's rows: its `status` (list of str) and metric
+    /// columns (NaN where a run has no value).
+    fn add(&mut self, py: Python<'_>, columns: &Bound<'_, PyDict>) -> PyResult<()> {
+        let column = |name: &str| -> PyResult<Vec<f64>> {
+            let v = columns
+                .get_item(name)?
+                .ok_or_else(|| input_error(py, format!("rows: no column {name:?}")))?;
+            v.extract()
+                .map_err(|_| input_error(py, format!("rows[{name:?}]: must be numbers")))
+        };
+        let status: Vec<String> = columns
+            .get_item("status")?
+            .ok_or_else(|| input_error(py, "rows: no column \"status\""))?
+            .extract()?;
+        let metrics = METRICS
+            .iter()
+            .map(|(name, _)| column(name))
+            .collect::<PyResult<Vec<_>>>()?;
+        if let Some((name, c)) = METRICS
+            .iter()
+            .zip(&metrics)
+            .find(|(_, c)| c.len() != status.len())
+        {
+            return Err(input_error(
+                py,
+                format!(
+                    "rows[{:?}]: {} values for {} runs",
+                    name.0,
+                    c.len(),
+                    status.len()
+                ),
+            ));
+        }
+        for (i, s) in status.iter().enumerate() {
+            let values = std::array::from_fn(|j| metrics.get(j).and_then(|c| c.get(i)).copied());
+            self.0.add_values(s == "diverged", values);
+        }
+        Ok(())
+    }
+
+    /// The distribution of the rows taken, as `_montecarlo`'s `summary`.
+    fn distribution<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        distribution_to_py(py, &self.0.distribution())
+    }
 }
 
 /// The TOML text of a built-in scenario, or None.
@@ -856,5 +967,6 @@ fn _quadsmc(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(euler_state, m)?)?;
     m.add_class::<StepController>()?;
     m.add_class::<Setpoint>()?;
+    m.add_class::<BatchStatistics>()?;
     Ok(())
 }

@@ -646,3 +646,36 @@ fn a_panic_in_the_batch_is_passed_on_not_waited_for() {
     }));
     assert!(outcome.is_err());
 }
+
+#[test]
+fn chunks_gathered_in_order_are_the_whole_batch_bit_for_bit() {
+    let vary = "mass=±20%,disturbance_scale=0..2,initial_position=±0.3";
+    let whole = batch(vary, 7, 11).run(Some(2), &|| ()).unwrap();
+    let mut gathered = Vec::new();
+    for (first, runs) in [(0, 3), (3, 1), (4, 3)] {
+        let chunk = batch(vary, runs, 11).starting_at(first).unwrap();
+        let rows = chunk.run(Some(1), &|| ()).unwrap().rows;
+        assert_eq!(
+            rows.iter().map(|r| r.run).collect::<Vec<_>>(),
+            (first..first + runs).collect::<Vec<_>>()
+        );
+        gathered.extend(rows);
+    }
+    assert_eq!(gathered.len(), whole.rows.len());
+    for (a, b) in gathered.iter().zip(&whole.rows) {
+        assert_eq!(a.run, b.run);
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&a.drawn), bits(&b.drawn));
+        assert_eq!(
+            serde_json::to_string(&a.summary).unwrap(),
+            serde_json::to_string(&b.summary).unwrap()
+        );
+    }
+    assert_eq!(
+        batch("", 2, 0)
+            .starting_at(999_999_999)
+            .map(|_| ())
+            .map_err(|e| e.to_string()),
+        Err("first = 999999999: runs 999999999..1000000001 go past the 1000000000 runs a batch may have".into())
+    );
+}

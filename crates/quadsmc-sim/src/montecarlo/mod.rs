@@ -152,6 +152,14 @@ pub enum MonteCarloError {
     /// A batch of no runs, or of more than [`MAX_RUNS`].
     #[error("runs = {0}: must be in 1..={MAX_RUNS}")]
     Runs(usize),
+    /// A chunk of runs that ends past [`MAX_RUNS`].
+    #[error("first = {first}: runs {first}..{} go past the {MAX_RUNS} runs a batch may have", first.saturating_add(*runs))]
+    First {
+        /// The chunk's first run index.
+        first: usize,
+        /// Its number of runs.
+        runs: usize,
+    },
     /// More rows than [`MAX_ROWS_IN_MEMORY`] asked for in memory.
     #[error(
         "runs = {0}: more than the {MAX_ROWS_IN_MEMORY} rows a batch may return in memory; \
@@ -177,6 +185,8 @@ pub struct MonteCarlo {
     scenario: Scenario,
     controller: AnyController,
     variations: Vec<Variation>,
+    /// The first run's index: the batch flies runs `first..first + runs`.
+    first: usize,
     runs: usize,
     seed: u64,
 }
@@ -204,7 +214,7 @@ impl Drop for HaltOnUnwind<'_> {
 /// How a streamed batch ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Streamed {
-    /// Runs flown and handed over: runs 0..flown, all of them.
+    /// Runs flown and handed over: the first `flown` runs of the batch, all of them.
     pub flown: usize,
     /// Whether the stop flag ended the batch before its last run.
     pub interrupted: bool,
@@ -232,9 +242,28 @@ impl MonteCarlo {
             scenario: scenario.clone(),
             controller,
             variations,
+            first: 0,
             runs,
             seed,
         })
+    }
+
+    /// The same batch's runs `first..first + runs` instead of `0..runs`:
+    /// a chunk of a larger campaign (Dask's tasks fly one each). Run `i`
+    /// draws the same values whatever chunk flies it, so chunks gathered
+    /// in order give the rows of the whole batch, bit for bit.
+    pub fn starting_at(mut self, first: usize) -> Result<Self, MonteCarloError> {
+        if first
+            .checked_add(self.runs)
+            .is_none_or(|end| end > MAX_RUNS)
+        {
+            return Err(MonteCarloError::First {
+                first,
+                runs: self.runs,
+            });
+        }
+        self.first = first;
+        Ok(self)
     }
 
     /// The names of the drawn values, in row order (see [`Variation::columns`]).
@@ -320,7 +349,7 @@ impl MonteCarlo {
     /// calling thread after each row and at least every [`POLL`] (Python
     /// checks its signals there). Once `stop` is set no new run starts and
     /// the runs in flight stop within [`crate::sink::PROCEED_EVERY`] steps
-    /// and are dropped: the rows taken are always runs 0..flown, the runs
+    /// and are dropped: the rows taken are always the batch's first `flown` runs, the runs
     /// before the first one dropped. An error from `take` stops the batch
     /// and is returned; a panic in a run or in `take` ends every thread and
     /// is passed on.
@@ -364,7 +393,7 @@ impl MonteCarlo {
                         if ended() {
                             return;
                         }
-                        let Some(row) = self.fly_until(i, stop) else {
+                        let Some(row) = self.fly_until(self.first + i, stop) else {
                             return;
                         };
                         if send.send(row).is_err() {
@@ -387,7 +416,7 @@ impl MonteCarlo {
                     Err(mpsc::RecvTimeoutError::Timeout) => {}
                     Err(mpsc::RecvTimeoutError::Disconnected) => break,
                 }
-                while let Some(row) = pending.remove(&flown) {
+                while let Some(row) = pending.remove(&(self.first + flown)) {
                     if failure.is_none() {
                         if let Err(message) = take(&row) {
                             failure = Some(MonteCarloError::Row {
@@ -435,7 +464,7 @@ impl MonteCarlo {
     }
 
     /// [`MonteCarlo::run`] that `stop` can end (`poll` may set it, see
-    /// [`MonteCarlo::stream`]): the rows of runs 0..flown, and how the
+    /// [`MonteCarlo::stream`]): the rows of the first `flown` runs, and how the
     /// batch ended.
     pub fn run_until(
         &self,
@@ -461,7 +490,7 @@ impl MonteCarlo {
         Ok(self.runs)
     }
 
-    /// The batch of `rows` (runs 0..rows.len()).
+    /// The batch of `rows` (the batch's first `rows.len()` runs).
     fn batch(&self, rows: Vec<Row>) -> Batch {
         Batch {
             scenario: self.scenario.name.clone(),

@@ -188,14 +188,21 @@ impl Statistics {
 
     /// Takes the next row.
     pub fn add(&mut self, row: &Row) {
-        self.runs += 1;
         let s = &row.summary;
-        if s.diverged {
+        self.add_values(s.diverged, METRICS.map(|(_, get)| get(s)));
+    }
+
+    /// Takes the next run by its values alone: whether it diverged and
+    /// each of [`METRICS`] (`None` or NaN where it has none), as a
+    /// campaign gathered from its table's columns has them (Dask's).
+    pub fn add_values(&mut self, diverged: bool, values: [Option<f64>; METRICS.len()]) {
+        self.runs += 1;
+        if diverged {
             return;
         }
         self.completed += 1;
-        for (reservoir, (_, get)) in self.values.iter_mut().zip(METRICS) {
-            if let Some(x) = get(s).filter(|x| x.is_finite()) {
+        for (reservoir, value) in self.values.iter_mut().zip(values) {
+            if let Some(x) = value.filter(|x| x.is_finite()) {
                 reservoir.add(x, &mut self.rng);
             }
         }
