@@ -25,7 +25,7 @@ setup-rust:
 ## A venv with the Python package built by maturin (release, editable).
 python:
 	test -x $(PY) || python3 -m venv $(VENV)
-	$(PY) -m pip install -q maturin numpy matplotlib pytest nbclient nbformat ipykernel mpmath rotorpy
+	$(PY) -m pip install -q maturin numpy matplotlib pytest nbclient nbformat ipykernel mpmath rotorpy "dask[distributed]" pyarrow pandas polars tqdm mypy
 	cd crates/quadsmc-py && ../../$(VENV)/bin/maturin develop --release -q
 
 pytest: python

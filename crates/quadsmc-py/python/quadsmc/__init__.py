@@ -195,7 +195,9 @@ def compare(scenario: str | os.PathLike | Mapping = "paper", **overrides: Any) -
 def montecarlo(scenario: str | os.PathLike | Mapping = "paper", runs: int = 100,
                controller: str | None = "pc", vary: str | Sequence[str] | None = None,
                seed: int | None = None, threads: int | None = None,
-               duration: float | None = None, **overrides: Any) -> dict[str, Any]:
+               duration: float | None = None, *, client: Any = None, chunk: int | None = None,
+               out: str | os.PathLike | None = None, progress: bool = False,
+               **overrides: Any) -> dict[str, Any]:
     """Fly ``runs`` randomised copies of a scenario in parallel, as
     ``quadsmc montecarlo``: the plant flies a drawn vehicle while the
     controller keeps the nominal model. ``vary`` is a list of variations or
@@ -213,12 +215,25 @@ def montecarlo(scenario: str | os.PathLike | Mapping = "paper", runs: int = 100,
     Ctrl-C stops the batch within 0.05 s: no new run starts, the runs in
     flight are dropped, and ``quadsmc.Interrupted`` (a ``KeyboardInterrupt``)
     is raised with ``.result``, the runs 0..n-1 that finished, in the same
-    form as the return value."""
+    form as the return value.
+
+    With ``client`` (a ``dask.distributed.Client``) the campaign runs on
+    that cluster in chunks of ``chunk`` runs, with the same rows bit for
+    bit; ``out`` (``.parquet`` or ``.csv``) writes the rows there as the
+    chunks complete instead of keeping them, ``progress`` shows a bar.
+    See ``quadsmc.distributed`` and docs/distributed.md."""
     if vary is None:
         vary = ""
     elif not isinstance(vary, str):
         vary = ",".join(vary)
     source, is_json = _source(scenario, overrides)
+    if client is not None:
+        from . import distributed
+
+        return distributed.campaign(client, source, is_json, runs=runs, controller=controller, vary=vary,
+                                    seed=seed, duration=duration, chunk=chunk, out=out, progress=progress)
+    if chunk is not None or out is not None or progress:
+        raise InputError("chunk, out and progress are for a Dask campaign: give client= too")
     d = _quadsmc._montecarlo(source, is_json, runs, controller, vary, seed, threads, duration)
     result = {k: (v if k == "summary" else np.asarray(v)) for k, v in d.items()}
     summary = result["summary"]
