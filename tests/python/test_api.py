@@ -72,9 +72,9 @@ def test_overrides_merge_into_the_scenario():
 
 def test_paper_params_are_table_3():
     p = quadsmc.paper_params()
-    for key in ["m", "l", "ix", "iy", "iz", "jr", "k_phi", "k_theta", "k_psi", "k_x", "k_y", "k_z", "g", "thrust_factor", "drag_factor"]:
+    for key in ["mass", "arm_length", "ix", "iy", "iz", "jr", "k_phi", "k_theta", "k_psi", "k_x", "k_y", "k_z", "g", "thrust_factor", "drag_factor"]:
         assert key in p
-    assert (p["m"], p["l"], p["ix"], p["iy"], p["iz"], p["k_x"]) == (2.0, 0.2, 1.25, 1.25, 2.5, 0.012)
+    assert (p["mass"], p["arm_length"], p["ix"], p["iy"], p["iz"], p["k_x"]) == (2.0, 0.2, 1.25, 1.25, 2.5, 0.012)
 
 
 def test_plant_derivative_hand_computed_case():
@@ -85,7 +85,7 @@ def test_plant_derivative_hand_computed_case():
     f = quadsmc.plant_derivative(state, u, om, d)
     phi, th, ps = state[3:6]
     dp, dq, dr = state[9:12]
-    m, l, ix, iy, iz, jr, k = p["m"], p["l"], p["ix"], p["iy"], p["iz"], p["jr"], 0.012
+    m, l, ix, iy, iz, jr, k = p["mass"], p["arm_length"], p["ix"], p["iy"], p["iz"], p["jr"], 0.012
     expect_acc = [
         (math.cos(phi) * math.sin(th) * math.cos(ps) + math.sin(phi) * math.sin(ps)) * u[0] / m - k / m * 1.0 + 0.4,
         (math.cos(phi) * math.sin(th) * math.sin(ps) - math.sin(phi) * math.cos(ps)) * u[0] / m - k / m * -2.0 + 0.5,
@@ -132,11 +132,11 @@ def test_errors_are_typed_and_name_the_field():
         quadsmc.plant_derivative(np.zeros(3), np.zeros(4))
     with pytest.raises(quadsmc.InputError, match=r"inputs: contains NaN, must be finite"):
         quadsmc.plant_derivative(np.zeros(12), np.array([1.0, np.nan, 0, 0]))
-    with pytest.raises(quadsmc.InputError, match=r'params: unknown key "mass"'):
-        quadsmc.plant_derivative(np.zeros(12), np.zeros(4), params={"mass": 2.0})
+    with pytest.raises(quadsmc.InputError, match=r'params: unknown key "m": must be one of mass, arm_length'):
+        quadsmc.plant_derivative(np.zeros(12), np.zeros(4), params={"m": 2.0})
     with pytest.raises(quadsmc.InputError, match=r'reference: missing key "acc"'):
         quadsmc.ProposedController().step(np.zeros(12), {"pos": [0, 0, 0], "vel": [0, 0, 0]}, 1e-3)
-    with pytest.raises(quadsmc.InputError, match=r'gains\["c_att"\]: must be 3 numbers'):
+    with pytest.raises(quadsmc.InputError, match=r'gains.c_att: shape \(2,\) given, \(3,\) expected'):
         quadsmc.Sbc(gains={"c_att": [1.0, 2.0]})
     with pytest.raises(quadsmc.InputError, match=r"gains.c_att\[1\] = -2: must be > 0"):
         quadsmc.Sbc(gains={"c_att": [1.0, -2.0, 3.0]})

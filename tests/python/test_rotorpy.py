@@ -18,7 +18,7 @@ def quadsmc_params(rp):
     arm = float(np.linalg.norm(rp["rotor_pos"]["r1"]))
     params = quadsmc.paper_params()
     params.update(
-        m=rp["mass"], l=arm, ix=rp["Ixx"], iy=rp["Iyy"], iz=rp["Izz"], jr=0.0,
+        mass=rp["mass"], arm_length=arm, ix=rp["Ixx"], iy=rp["Iyy"], iz=rp["Izz"], jr=0.0,
         k_phi=0.0, k_theta=0.0, k_psi=0.0, k_x=0.0, k_y=0.0, k_z=0.0, g=9.81,
         thrust_factor=rp["k_eta"], drag_factor=rp["k_m"],
         omega_min=rp["rotor_speed_min"], omega_max=rp["rotor_speed_max"],

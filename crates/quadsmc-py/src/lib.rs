@@ -5,8 +5,13 @@
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use nalgebra::{Quaternion, UnitQuaternion, Vector3, Vector4};
-use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1};
-use pyo3::exceptions::PyException;
+mod convert;
+
+use convert::{
+    dict, entries, finite_number, finite_vector, flag, input_error, number, scenario_error, text,
+    type_error, vector,
+};
+use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use quadsmc_core::frame::Frame;
@@ -25,28 +30,6 @@ use quadsmc_sim::scenario::BUILT_IN;
 use quadsmc_sim::sink::{Sink, Stopped};
 use quadsmc_sim::trace::Trace;
 use quadsmc_sim::{simulate_traced, ControllerKind, Run, Scenario};
-
-/// Raises `quadsmc.errors.<name>` with `message`.
-fn error(py: Python<'_>, name: &str, message: impl std::fmt::Display) -> PyErr {
-    let class = py.import("quadsmc.errors").and_then(|m| m.getattr(name));
-    match class {
-        Ok(class) => PyErr::from_type(
-            class
-                .cast_into()
-                .unwrap_or_else(|_| py.get_type::<PyException>()),
-            message.to_string(),
-        ),
-        Err(e) => e,
-    }
-}
-
-fn scenario_error(py: Python<'_>, e: impl std::fmt::Display) -> PyErr {
-    error(py, "ScenarioError", e)
-}
-
-fn input_error(py: Python<'_>, e: impl std::fmt::Display) -> PyErr {
-    error(py, "InputError", e)
-}
 
 /// A scenario from a built-in name, a file path, or JSON text (`is_json`).
 fn load(py: Python<'_>, source: &str, is_json: bool, duration: Option<f64>) -> PyResult<Scenario> {
@@ -407,20 +390,10 @@ fn scenarios() -> Vec<&'static str> {
     BUILT_IN.iter().map(|(n, _)| *n).collect()
 }
 
-/// The Python name of a parameter: `m` and `l` as in the paper, the
-/// core's field name otherwise.
-fn python_name(field: &'static str) -> &'static str {
-    match field {
-        "mass" => "m",
-        "arm_length" => "l",
-        other => other,
-    }
-}
-
 fn params_to_dict<'py>(py: Python<'py>, p: &Params<f64>) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     for (field, value) in p.fields() {
-        d.set_item(python_name(field), value)?;
+        d.set_item(field, value)?;
     }
     Ok(d)
 }
@@ -431,78 +404,71 @@ fn paper_params(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
     params_to_dict(py, &Params::paper())
 }
 
-/// Parameters from a dict like `paper_params()` (missing keys keep the
-/// paper's values), validated.
-fn params_from_dict(py: Python<'_>, d: Option<&Bound<'_, PyDict>>) -> PyResult<Params<f64>> {
+/// Parameters from a dict like `paper_params()`, keyed by the scenario's
+/// `[vehicle]` names (missing keys keep the paper's values), validated.
+fn params_from_dict(py: Python<'_>, d: Option<&Bound<'_, PyAny>>) -> PyResult<Params<f64>> {
     let mut p = Params::paper();
-    let Some(d) = d else { return Ok(p) };
-    for (key, value) in d.iter() {
-        let key: String = key.extract()?;
-        let v: f64 = value
-            .extract()
-            .map_err(|_| input_error(py, format!("params[{key:?}]: must be a number")))?;
+    let Some(d) = dict(py, "params", d)? else {
+        return Ok(p);
+    };
+    for (key, value) in entries(py, "params", &d)? {
+        let v = number(py, &format!("params.{key}"), &value)?;
+        let names: Vec<&str> = p.fields().iter().map(|(field, _)| *field).collect();
         let slot = p
             .fields_mut()
             .into_iter()
-            .find(|(field, _)| python_name(field) == key)
+            .find(|(field, _)| *field == key)
             .map(|(_, slot)| slot)
-            .ok_or_else(|| input_error(py, format!("params: unknown key {key:?}")))?;
+            .ok_or_else(|| {
+                input_error(
+                    py,
+                    format!(
+                        "params: unknown key {key:?}: must be one of {}",
+                        names.join(", ")
+                    ),
+                )
+            })?;
         *slot = v;
     }
     p.validate().map_err(|e| input_error(py, e))?;
     Ok(p)
 }
 
-fn fixed<const N: usize>(
-    py: Python<'_>,
-    name: &str,
-    a: &PyReadonlyArray1<'_, f64>,
-) -> PyResult<[f64; N]> {
-    let s = a
-        .as_slice()
-        .map_err(|e| input_error(py, format!("{name}: {e}")))?;
-    let v: [f64; N] = s.try_into().map_err(|_| {
-        input_error(
-            py,
-            format!("{name}: shape ({},) given, ({N},) expected", s.len()),
-        )
-    })?;
-    if let Some(bad) = v.iter().find(|x| !x.is_finite()) {
-        return Err(input_error(
-            py,
-            format!("{name}: contains {bad}, must be finite"),
-        ));
-    }
-    Ok(v)
-}
-
 /// The plant's state derivative (12,) for a state (12,), inputs (4,), the
 /// residual rotor speed and Δ1..Δ6 (6,).
 #[pyfunction]
-#[pyo3(signature = (state, inputs, omega_r=0.0, disturbance=None, params=None))]
+#[pyo3(signature = (state, inputs, omega_r=None, disturbance=None, params=None))]
 fn plant_derivative<'py>(
     py: Python<'py>,
-    state: PyReadonlyArray1<'py, f64>,
-    inputs: PyReadonlyArray1<'py, f64>,
-    omega_r: f64,
-    disturbance: Option<PyReadonlyArray1<'py, f64>>,
-    params: Option<Bound<'py, PyDict>>,
+    state: &Bound<'py, PyAny>,
+    inputs: &Bound<'py, PyAny>,
+    omega_r: Option<&Bound<'py, PyAny>>,
+    disturbance: Option<&Bound<'py, PyAny>>,
+    params: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-    let x = State::from_vector(&fixed::<12>(py, "state", &state)?.into());
-    let u = Vector4::from(fixed::<4>(py, "inputs", &inputs)?);
-    if !omega_r.is_finite() {
-        return Err(input_error(
-            py,
-            format!("omega_r: {omega_r}, must be finite"),
-        ));
-    }
-    let delta = match disturbance {
-        Some(d) => Lumped::from_array(fixed::<6>(py, "disturbance", &d)?),
-        None => Lumped::zero(),
-    };
-    let plant = Plant::new(&params_from_dict(py, params.as_ref())?);
+    let x = State::from_vector(&finite_vector::<12>(py, "state", state)?.into());
+    let u = Vector4::from(finite_vector::<4>(py, "inputs", inputs)?);
+    let omega_r = optional(omega_r)
+        .map(|w| finite_number(py, "omega_r", w))
+        .transpose()?
+        .unwrap_or(0.0);
+    let delta = lumped(py, disturbance)?;
+    let plant = Plant::new(&params_from_dict(py, params)?);
     let d = plant.derivative(&x, &u, omega_r, &delta);
     Ok(PyArray1::from_vec(py, d.iter().copied().collect()))
+}
+
+/// Δ1..Δ6 from a (6,) array-like; none when `None`.
+fn lumped(py: Python<'_>, disturbance: Option<&Bound<'_, PyAny>>) -> PyResult<Lumped<f64>> {
+    Ok(match optional(disturbance) {
+        Some(d) => Lumped::from_array(finite_vector::<6>(py, "disturbance", d)?),
+        None => Lumped::zero(),
+    })
+}
+
+/// An optional argument, `None` given or left out alike.
+fn optional<'a, 'py>(value: Option<&'a Bound<'py, PyAny>>) -> Option<&'a Bound<'py, PyAny>> {
+    value.filter(|v| !v.is_none())
 }
 
 /// The attitude of a state's `[qx, qy, qz, qw]` (scalar last), refused
@@ -526,25 +492,31 @@ fn unit_quaternion(py: Python<'_>, [x, y, z, w]: [f64; 4]) -> PyResult<UnitQuate
 /// `tau_up`, `tau_down` are the motor time constants (s), one alone sets
 /// both, none makes the motors follow their commands at once.
 #[pyfunction]
-#[pyo3(signature = (state, commanded, disturbance=None, params=None, frame="x", tau_up=None, tau_down=None))]
+#[pyo3(signature = (state, commanded, disturbance=None, params=None, frame=None, tau_up=None, tau_down=None))]
 #[allow(clippy::too_many_arguments)] // one per keyword of quadsmc.rigid_body_derivative
 fn rigid_body_derivative<'py>(
     py: Python<'py>,
-    state: PyReadonlyArray1<'py, f64>,
-    commanded: PyReadonlyArray1<'py, f64>,
-    disturbance: Option<PyReadonlyArray1<'py, f64>>,
-    params: Option<Bound<'py, PyDict>>,
-    frame: &str,
-    tau_up: Option<f64>,
-    tau_down: Option<f64>,
+    state: &Bound<'py, PyAny>,
+    commanded: &Bound<'py, PyAny>,
+    disturbance: Option<&Bound<'py, PyAny>>,
+    params: Option<&Bound<'py, PyAny>>,
+    frame: Option<&Bound<'py, PyAny>>,
+    tau_up: Option<&Bound<'py, PyAny>>,
+    tau_down: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-    let x = fixed::<17>(py, "state", &state)?;
-    let cmd = Vector4::from(fixed::<4>(py, "commanded", &commanded)?);
-    let delta = match disturbance {
-        Some(d) => Lumped::from_array(fixed::<6>(py, "disturbance", &d)?),
-        None => Lumped::zero(),
+    let x = finite_vector::<17>(py, "state", state)?;
+    let cmd = Vector4::from(finite_vector::<4>(py, "commanded", commanded)?);
+    let delta = lumped(py, disturbance)?;
+    let tau = |name: &str, v: Option<&Bound<'py, PyAny>>| {
+        optional(v).map(|v| number(py, name, v)).transpose()
     };
-    let frame = match frame {
+    let (tau_up, tau_down) = (tau("tau_up", tau_up)?, tau("tau_down", tau_down)?);
+    let frame = match optional(frame)
+        .map(|f| text(py, "frame", f))
+        .transpose()?
+        .as_deref()
+        .unwrap_or("x")
+    {
         "x" => Frame::X,
         "plus" => Frame::Plus,
         other => {
@@ -555,7 +527,7 @@ fn rigid_body_derivative<'py>(
         }
     };
     let motors = MotorLag::from_given(tau_up, tau_down);
-    let body = RigidBody::new(&params_from_dict(py, params.as_ref())?, frame, motors)
+    let body = RigidBody::new(&params_from_dict(py, params)?, frame, motors)
         .map_err(|e| input_error(py, e))?;
     let [px, py_, pz, vx, vy, vz, qx, qy, qz, qw, p, q, r, w1, w2, w3, w4] = x;
     let att = unit_quaternion(py, [qx, qy, qz, qw])?;
@@ -576,46 +548,40 @@ fn rigid_body_derivative<'py>(
     Ok(PyArray1::from_vec(py, out))
 }
 
-fn vec3(
-    py: Python<'_>,
-    d: &Bound<'_, PyDict>,
-    key: &str,
-    required: bool,
-) -> PyResult<Vector3<f64>> {
+fn vec3(py: Python<'_>, d: &Bound<'_, PyDict>, key: &str) -> PyResult<Vector3<f64>> {
     match d.get_item(key)? {
-        Some(v) => {
-            let a: [f64; 3] = v
-                .extract()
-                .map_err(|_| input_error(py, format!("reference[{key:?}]: must be 3 numbers")))?;
-            Ok(Vector3::from(a))
-        }
-        None if required => Err(input_error(py, format!("reference: missing key {key:?}"))),
-        None => Ok(Vector3::zeros()),
+        Some(v) => Ok(Vector3::from(vector::<3>(
+            py,
+            &format!("reference.{key}"),
+            &v,
+        )?)),
+        None => Err(input_error(py, format!("reference: missing key {key:?}"))),
     }
 }
 
 fn scalar(py: Python<'_>, d: &Bound<'_, PyDict>, key: &str) -> PyResult<f64> {
     match d.get_item(key)? {
-        Some(v) => v
-            .extract()
-            .map_err(|_| input_error(py, format!("reference[{key:?}]: must be a number"))),
+        Some(v) => number(py, &format!("reference.{key}"), &v),
         None => Ok(0.0),
     }
 }
 
 /// A reference from a dict with keys pos, vel, acc (3 numbers each), and
 /// optional yaw, yaw_rate, yaw_acc.
-fn reference_from_dict(py: Python<'_>, d: &Bound<'_, PyDict>) -> PyResult<Reference<f64>> {
-    for key in d.keys() {
-        let k: String = key.extract()?;
+fn reference_from_dict(py: Python<'_>, d: &Bound<'_, PyAny>) -> PyResult<Reference<f64>> {
+    let Some(d) = dict(py, "reference", Some(d))? else {
+        return Err(type_error(py, "reference: None is not a dict"));
+    };
+    let d = &d;
+    for (k, _) in entries(py, "reference", d)? {
         if !["pos", "vel", "acc", "yaw", "yaw_rate", "yaw_acc"].contains(&k.as_str()) {
             return Err(input_error(py, format!("reference: unknown key {k:?}")));
         }
     }
     Ok(Reference {
-        pos: vec3(py, d, "pos", true)?,
-        vel: vec3(py, d, "vel", true)?,
-        acc: vec3(py, d, "acc", true)?,
+        pos: vec3(py, d, "pos")?,
+        vel: vec3(py, d, "vel")?,
+        acc: vec3(py, d, "acc")?,
         yaw: scalar(py, d, "yaw")?,
         yaw_rate: scalar(py, d, "yaw_rate")?,
         yaw_acc: scalar(py, d, "yaw_acc")?,
@@ -637,9 +603,17 @@ fn reference_to_dict<'py>(py: Python<'py>, r: &Reference<f64>) -> PyResult<Bound
 /// The reference of a scenario's trajectory at time `t`, as a dict for
 /// `step()`.
 #[pyfunction]
-#[pyo3(signature = (t, scenario="paper"))]
-fn reference<'py>(py: Python<'py>, t: f64, scenario: &str) -> PyResult<Bound<'py, PyDict>> {
-    let s = load(py, scenario, false, None)?;
+#[pyo3(signature = (t, scenario=None))]
+fn reference<'py>(
+    py: Python<'py>,
+    t: &Bound<'py, PyAny>,
+    scenario: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let t = finite_number(py, "t", t)?;
+    let name = optional(scenario)
+        .map(|s| text(py, "scenario", s))
+        .transpose()?;
+    let s = load(py, name.as_deref().unwrap_or("paper"), false, None)?;
     reference_to_dict(py, &s.trajectory.reference(t))
 }
 
@@ -691,15 +665,16 @@ fn output_to_dict<'py>(
 /// lambda_att, lambda_pos, gamma, beta, eta as sequences, filter_omega a
 /// number); missing keys keep Table 3's values. The core's constructors
 /// check the values.
-fn pc_gains_from_dict(py: Python<'_>, d: Option<&Bound<'_, PyDict>>) -> PyResult<PcGains<f64>> {
+fn pc_gains_from_dict(py: Python<'_>, d: Option<&Bound<'_, PyAny>>) -> PyResult<PcGains<f64>> {
     let mut g = PcGains::paper();
-    let Some(d) = d else { return Ok(g) };
-    for (key, value) in d.iter() {
-        let key: String = key.extract()?;
-        let bad = |n: usize| input_error(py, format!("gains[{key:?}]: must be {n} numbers"));
+    let Some(d) = dict(py, "gains", d)? else {
+        return Ok(g);
+    };
+    for (key, value) in entries(py, "gains", &d)? {
+        let name = format!("gains.{key}");
         match key.as_str() {
             "c_att" | "c_pos" | "lambda_att" | "lambda_pos" | "beta" | "eta" => {
-                let v: [f64; 3] = value.extract().map_err(|_| bad(3))?;
+                let v = vector::<3>(py, &name, &value)?;
                 let slot = match key.as_str() {
                     "c_att" => &mut g.c_att,
                     "c_pos" => &mut g.c_pos,
@@ -711,14 +686,9 @@ fn pc_gains_from_dict(py: Python<'_>, d: Option<&Bound<'_, PyDict>>) -> PyResult
                 *slot = Vector3::from(v);
             }
             "gamma" => {
-                let v: [f64; 4] = value.extract().map_err(|_| bad(4))?;
-                g.gamma = Vector4::from(v);
+                g.gamma = Vector4::from(vector::<4>(py, &name, &value)?);
             }
-            "filter_omega" => {
-                g.filter_omega = value
-                    .extract()
-                    .map_err(|_| input_error(py, format!("gains[{key:?}]: must be a number")))?
-            }
+            "filter_omega" => g.filter_omega = number(py, &name, &value)?,
             _ => return Err(input_error(py, format!("gains: unknown key {key:?}"))),
         }
     }
@@ -730,20 +700,14 @@ fn pc_gains_from_dict(py: Python<'_>, d: Option<&Bound<'_, PyDict>>) -> PyResult
 /// the controller answers them with its documented safe output.
 fn measurement(
     py: Python<'_>,
-    state: &PyReadonlyArray1<'_, f64>,
-    body_rates: bool,
+    state: &Bound<'_, PyAny>,
+    body_rates: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<Measurement<f64>> {
-    let s = state
-        .as_slice()
-        .map_err(|e| input_error(py, format!("state: {e}")))?;
-    let v: [f64; 12] = s.try_into().map_err(|_| {
-        input_error(
-            py,
-            format!("state: shape ({},) given, (12,) expected", s.len()),
-        )
-    })?;
-    let x = State::from_vector(&v.into());
-    Ok(if body_rates {
+    let x = State::from_vector(&vector::<12>(py, "state", state)?.into());
+    let body_rates = optional(body_rates)
+        .map(|b| flag(py, "body_rates", b))
+        .transpose()?;
+    Ok(if body_rates.unwrap_or(false) {
         Measurement::from_body_rates(x.pos, x.vel, x.att, x.rate)
     } else {
         Measurement::from_state(&x)
@@ -801,9 +765,10 @@ impl Setpoint {
 #[pyfunction]
 fn euler_state<'py>(
     py: Python<'py>,
-    state: PyReadonlyArray1<'py, f64>,
+    state: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-    let [px, py_, pz, vx, vy, vz, qx, qy, qz, qw, p, q, r] = fixed::<13>(py, "state", &state)?;
+    let [px, py_, pz, vx, vy, vz, qx, qy, qz, qw, p, q, r] =
+        finite_vector::<13>(py, "state", state)?;
     let att = unit_quaternion(py, [qx, qy, qz, qw])?;
     let m = Measurement::from_quaternion(
         Vector3::new(px, py_, pz),
@@ -833,13 +798,13 @@ struct StepController {
 #[pymethods]
 impl StepController {
     #[new]
-    #[pyo3(signature = (kind, params=None, gains=None, mode="robust", scenario=None, is_json=false))]
+    #[pyo3(signature = (kind, params=None, gains=None, mode=None, scenario=None, is_json=false))]
     fn new(
         py: Python<'_>,
         kind: &str,
-        params: Option<Bound<'_, PyDict>>,
-        gains: Option<Bound<'_, PyDict>>,
-        mode: &str,
+        params: Option<&Bound<'_, PyAny>>,
+        gains: Option<&Bound<'_, PyAny>>,
+        mode: Option<&Bound<'_, PyAny>>,
         scenario: Option<&str>,
         is_json: bool,
     ) -> PyResult<Self> {
@@ -853,15 +818,17 @@ impl StepController {
                 .map_err(|e| scenario_error(py, e))?;
             return Ok(Self { inner });
         }
+        let mode = optional(mode).map(|m| text(py, "mode", m)).transpose()?;
+        let mode = mode.as_deref().unwrap_or("robust");
         let mode = PcMode::from_name(mode).ok_or_else(|| {
             input_error(
                 py,
                 format!("mode {mode:?}: must be \"robust\" or \"as-printed\""),
             )
         })?;
-        let params = params_from_dict(py, params.as_ref())?;
+        let params = params_from_dict(py, params)?;
         let tuning = Tuning {
-            pc: pc_gains_from_dict(py, gains.as_ref())?,
+            pc: pc_gains_from_dict(py, gains)?,
             ..Tuning::paper()
         };
         let inner = AnyController::new(kind, &params, &tuning, mode, Limits::for_params(&params))
@@ -874,17 +841,18 @@ impl StepController {
     /// with `body_rates=True`), `reference` dict (see `quadsmc.reference`),
     /// period `dt` (s); returns the inputs and internals, with the
     /// estimates after the step.
-    #[pyo3(signature = (state, reference, dt, body_rates=false))]
+    #[pyo3(signature = (state, reference, dt, body_rates=None))]
     fn step(
         &mut self,
         py: Python<'_>,
-        state: PyReadonlyArray1<'_, f64>,
-        reference: Bound<'_, PyDict>,
-        dt: f64,
-        body_rates: bool,
+        state: &Bound<'_, PyAny>,
+        reference: &Bound<'_, PyAny>,
+        dt: &Bound<'_, PyAny>,
+        body_rates: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Py<PyDict>> {
-        let m = measurement(py, &state, body_rates)?;
-        let r = reference_from_dict(py, &reference)?;
+        let m = measurement(py, state, body_rates)?;
+        let r = reference_from_dict(py, reference)?;
+        let dt = number(py, "dt", dt)?;
         let c = self.inner.as_controller();
         let out = c.step(&m, &r, dt);
         Ok(output_to_dict(py, &out, c)?.unbind())
@@ -893,17 +861,18 @@ impl StepController {
     /// The position loop alone, for two-rate use (a flight stack's 100 Hz
     /// position and 500 Hz attitude): the setpoint the attitude loop holds
     /// until the next position step. Arguments as for `step`.
-    #[pyo3(signature = (state, reference, dt, body_rates=false))]
+    #[pyo3(signature = (state, reference, dt, body_rates=None))]
     fn position_step(
         &mut self,
         py: Python<'_>,
-        state: PyReadonlyArray1<'_, f64>,
-        reference: Bound<'_, PyDict>,
-        dt: f64,
-        body_rates: bool,
+        state: &Bound<'_, PyAny>,
+        reference: &Bound<'_, PyAny>,
+        dt: &Bound<'_, PyAny>,
+        body_rates: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Setpoint> {
-        let m = measurement(py, &state, body_rates)?;
-        let r = reference_from_dict(py, &reference)?;
+        let m = measurement(py, state, body_rates)?;
+        let r = reference_from_dict(py, reference)?;
+        let dt = number(py, "dt", dt)?;
         Ok(Setpoint(
             self.inner.as_controller().position_step(&m, &r, dt),
         ))
@@ -911,18 +880,25 @@ impl StepController {
 
     /// The attitude loop alone: the inputs that hold `setpoint` (the last
     /// `position_step`'s), returned as by `step`.
-    #[pyo3(signature = (state, setpoint, dt, body_rates=false))]
+    #[pyo3(signature = (state, setpoint, dt, body_rates=None))]
     fn attitude_step(
         &mut self,
         py: Python<'_>,
-        state: PyReadonlyArray1<'_, f64>,
-        setpoint: &Setpoint,
-        dt: f64,
-        body_rates: bool,
+        state: &Bound<'_, PyAny>,
+        setpoint: &Bound<'_, PyAny>,
+        dt: &Bound<'_, PyAny>,
+        body_rates: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Py<PyDict>> {
-        let m = measurement(py, &state, body_rates)?;
+        let m = measurement(py, state, body_rates)?;
+        let setpoint = setpoint.cast::<Setpoint>().map_err(|_| {
+            type_error(
+                py,
+                "setpoint: must be the Setpoint a position_step returned",
+            )
+        })?;
+        let dt = number(py, "dt", dt)?;
         let c = self.inner.as_controller();
-        let out = c.attitude_step(&m, &setpoint.0, dt);
+        let out = c.attitude_step(&m, &setpoint.get().0, dt);
         Ok(output_to_dict(py, &out, c)?.unbind())
     }
 
@@ -930,14 +906,27 @@ impl StepController {
     /// anti-windup: `torque` the roll, pitch and yaw torques they cut,
     /// `thrust` whether they changed the collective thrust. The adaptation
     /// of those channels pauses until a later call clears it.
-    #[pyo3(signature = (torque=(false, false, false), thrust=false))]
-    fn set_actuator_saturation(&mut self, torque: (bool, bool, bool), thrust: bool) {
+    #[pyo3(signature = (torque=None, thrust=None))]
+    fn set_actuator_saturation(
+        &mut self,
+        py: Python<'_>,
+        torque: Option<&Bound<'_, PyAny>>,
+        thrust: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<()> {
+        let torque = match optional(torque) {
+            Some(t) => t
+                .extract::<[bool; 3]>()
+                .map_err(|_| type_error(py, "torque: must be 3 bools (roll, pitch, yaw cut)"))?,
+            None => [false; 3],
+        };
+        let thrust = optional(thrust)
+            .map(|t| flag(py, "thrust", t))
+            .transpose()?
+            .unwrap_or(false);
         self.inner
             .as_controller()
-            .set_actuator_saturation(ActuatorSaturation {
-                torque: [torque.0, torque.1, torque.2],
-                thrust,
-            });
+            .set_actuator_saturation(ActuatorSaturation { torque, thrust });
+        Ok(())
     }
 
     /// Back to the constructed state.

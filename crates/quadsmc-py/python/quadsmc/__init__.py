@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import json
 import math
+import numbers
 import os
 import tomllib
 from dataclasses import dataclass, field
@@ -16,13 +17,13 @@ from typing import Any, Mapping, Sequence
 import numpy as np
 
 from . import _quadsmc
-from .errors import InputError, Interrupted, QuadsmcError, ScenarioError
+from .errors import InputError, InputTypeError, Interrupted, QuadsmcError, ScenarioError
 
 __all__ = [
     "Result", "simulate", "compare", "montecarlo", "paper_params", "plant_derivative",
     "rigid_body_derivative", "euler_state", "reference", "Setpoint",
     "scenarios", "ProposedController", "Sbc", "Bsmc", "Asmc",
-    "QuadsmcError", "ScenarioError", "InputError", "Interrupted",
+    "QuadsmcError", "ScenarioError", "InputError", "InputTypeError", "Interrupted",
 ]
 
 paper_params = _quadsmc.paper_params
@@ -78,23 +79,30 @@ def _merge(base: dict, overrides: Mapping) -> dict:
     return out
 
 
+def _plain(v: Any, path: str) -> Any:
+    """A scenario value as JSON takes it: numpy scalars and arrays as
+    Python numbers and lists, tuples as lists. JSON has no NaN or infinity,
+    so a non-finite number is reported here, with its field path, as the
+    Rust side words it."""
+    if isinstance(v, np.ndarray):
+        v = v.tolist()
+    elif isinstance(v, np.generic):
+        v = v.item()
+    if isinstance(v, float) and not math.isfinite(v):
+        shown = "NaN" if math.isnan(v) else ("inf" if v > 0 else "-inf")
+        raise ScenarioError(f"field `{path}` = {shown}: must be finite")
+    if isinstance(v, Mapping):
+        return {str(k): _plain(item, f"{path}.{k}" if path else str(k)) for k, item in v.items()}
+    if isinstance(v, (list, tuple)):
+        return [_plain(item, f"{path}[{i}]") for i, item in enumerate(v)]
+    if v is None or isinstance(v, (bool, int, float, str)):
+        return v
+    raise ScenarioError(f"field `{path}` = {v!r}: not a number, text, list or table")
+
+
 def _to_json(value: Any) -> str:
-    """JSON for the Rust side. JSON has no NaN or infinity, so a non-finite
-    number is reported here, with its field path, as the Rust side words it."""
-
-    def check(v: Any, path: str) -> None:
-        if isinstance(v, float) and not math.isfinite(v):
-            shown = "NaN" if math.isnan(v) else ("inf" if v > 0 else "-inf")
-            raise ScenarioError(f"field `{path}` = {shown}: must be finite")
-        if isinstance(v, Mapping):
-            for k, item in v.items():
-                check(item, f"{path}.{k}" if path else str(k))
-        elif isinstance(v, (list, tuple)):
-            for i, item in enumerate(v):
-                check(item, f"{path}[{i}]")
-
-    check(value, "")
-    return json.dumps(value)
+    """JSON for the Rust side (see ``_plain``)."""
+    return json.dumps(_plain(value, ""))
 
 
 def _source(scenario: str | os.PathLike | Mapping, overrides: Mapping) -> tuple[str, bool]:
@@ -119,6 +127,8 @@ def _scenario_table(name: str) -> dict:
                 text = f.read()
         except OSError as e:
             raise ScenarioError(f"unknown scenario `{name}`: {e}") from None
+        except UnicodeDecodeError as e:
+            raise ScenarioError(f"scenario file `{name}`: not UTF-8 text ({e})") from None
     try:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as e:
@@ -131,10 +141,36 @@ def simulate(scenario: str | os.PathLike | Mapping = "paper", controller: str | 
     schema) with one controller. Keyword overrides replace top-level keys of
     the scenario (tables are merged), e.g. ``vehicle={"mass": 2.5}``.
     Ctrl-C stops the run within 0.05 s and raises ``KeyboardInterrupt``."""
-    if duration is not None and (isinstance(duration, bool) or not isinstance(duration, (int, float))):
-        raise ScenarioError(f"field `duration` = {duration!r}: must be a number")
+    duration = _duration(duration)
+    _controller(controller)
     source, is_json = _source(scenario, overrides)
     return _result(_quadsmc._simulate(source, is_json, controller, duration))
+
+
+def _duration(duration: Any) -> float | None:
+    """A duration override: any real number (numpy's too), or None."""
+    if duration is None:
+        return None
+    if isinstance(duration, bool) or not isinstance(duration, numbers.Real):
+        raise ScenarioError(f"field `duration` = {duration!r}: must be a number")
+    return float(duration)
+
+
+def _controller(controller: Any) -> None:
+    """Refuses a controller name that is not text (the Rust side checks the name)."""
+    if controller is not None and not isinstance(controller, str):
+        raise InputTypeError(f"controller: {controller!r} is not a str (pc, sbc, bsmc or asmc)")
+
+
+def _integer(name: str, value: Any, low: int, high: int | None = None) -> int:
+    """An integer argument (numpy's too) in low..=high."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        raise InputTypeError(f"{name}: {value!r} is not an integer")
+    value = int(value)
+    if value < low or (high is not None and value > high):
+        bound = f"in {low}..={high}" if high is not None else f"at least {low}"
+        raise InputError(f"{name} = {value}: must be {bound}")
+    return value
 
 
 _STATE = ["x", "y", "z", "phi", "theta", "psi", "vx", "vy", "vz", "phi_dot", "theta_dot", "psi_dot"]
@@ -225,7 +261,14 @@ def montecarlo(scenario: str | os.PathLike | Mapping = "paper", runs: int = 100,
     if vary is None:
         vary = ""
     elif not isinstance(vary, str):
+        if not isinstance(vary, (list, tuple)) or not all(isinstance(v, str) for v in vary):
+            raise InputTypeError(f"vary: {vary!r} is not a str or a list of str")
         vary = ",".join(vary)
+    _controller(controller)
+    runs = _integer("runs", runs, 1)
+    seed = None if seed is None else _integer("seed", seed, 0, 2**64 - 1)
+    threads = None if threads is None else _integer("threads", threads, 1)
+    duration = _duration(duration)
     source, is_json = _source(scenario, overrides)
     if client is not None:
         from . import distributed

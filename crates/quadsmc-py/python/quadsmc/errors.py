@@ -10,7 +10,15 @@ class ScenarioError(QuadsmcError, ValueError):
 
 
 class InputError(QuadsmcError, ValueError):
-    """An argument of the wrong shape, a NaN where none is allowed, or an unknown name."""
+    """An argument of the wrong shape, a NaN where none is allowed, or an
+    unknown name; the message names the argument (``state``,
+    ``params.mass``) and what it must be."""
+
+
+class InputTypeError(InputError, TypeError):
+    """An argument that cannot be read as the type asked for (text where
+    numbers go, an object that does not convert to an array); a
+    ``TypeError`` as well as an ``InputError``."""
 
 
 class Interrupted(KeyboardInterrupt):

@@ -301,9 +301,16 @@ impl Scenario {
     /// Parses and validates a scenario written as JSON, with the same schema
     /// as the TOML files (the form a Python dict takes on its way in).
     pub fn from_json(text: &str) -> Result<Self, ScenarioError> {
-        let mut de = serde_json::Deserializer::from_str(text);
+        // Read as a value first: what it then fails on is reported by its
+        // field path alone, with no position in text the user (Python's
+        // dict overrides) never saw.
+        let value: serde_json::Value =
+            serde_json::from_str(text).map_err(|e| ScenarioError::Parse {
+                field: ".".to_string(),
+                message: e.to_string(),
+            })?;
         let raw: RawScenario =
-            serde_path_to_error::deserialize(&mut de).map_err(|e| ScenarioError::Parse {
+            serde_path_to_error::deserialize(value).map_err(|e| ScenarioError::Parse {
                 field: e.path().to_string(),
                 message: e.into_inner().to_string(),
             })?;
