@@ -30,6 +30,7 @@ python:
 
 pytest: python
 	$(CARGO) build --release -p quadsmc-sim --bin quadsmc
+	$(PY) -m mypy.stubtest quadsmc._quadsmc
 	MPLBACKEND=Agg $(PY) -m pytest tests/python -q
 
 lint:

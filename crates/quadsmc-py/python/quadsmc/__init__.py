@@ -20,7 +20,7 @@ from . import _quadsmc
 from .errors import InputError, InputTypeError, Interrupted, QuadsmcError, ScenarioError
 
 __all__ = [
-    "Result", "simulate", "compare", "montecarlo", "paper_params", "plant_derivative",
+    "Result", "Batch", "simulate", "compare", "montecarlo", "paper_params", "plant_derivative",
     "rigid_body_derivative", "euler_state", "reference", "Setpoint",
     "scenarios", "ProposedController", "Sbc", "Bsmc", "Asmc",
     "QuadsmcError", "ScenarioError", "InputError", "InputTypeError", "Interrupted",
@@ -54,19 +54,66 @@ class Result:
     metrics: dict[str, Any] = field(default_factory=dict)
     status: str = "completed"
 
-    def to_pandas(self):
-        """The trace as a pandas DataFrame indexed by time (needs pandas)."""
-        import pandas as pd
-
-        names = ["x", "y", "z", "phi", "theta", "psi", "vx", "vy", "vz", "phi_dot", "theta_dot", "psi_dot"]
-        columns: dict[str, np.ndarray] = {n: self.state[:, i] for i, n in enumerate(names)}
-        columns.update({f"{n}_d": self.reference[:, i] for i, n in enumerate(names)})
+    def columns(self) -> dict[str, np.ndarray]:
+        """The trace by column, named as in the CSV trace (units dropped):
+        ``t``, the state, ``x_d``…, ``u1``…, ``omega1``…, ``omega_r``,
+        ``delta1``…, the sliding variables and the estimates. Views, not
+        copies."""
+        columns: dict[str, np.ndarray] = {"t": self.t}
+        columns.update({n: self.state[:, i] for i, n in enumerate(_STATE)})
+        columns.update({n: self.reference[:, i] for i, n in enumerate(_REFERENCE)})
         columns.update({f"u{i + 1}": self.inputs[:, i] for i in range(4)})
         columns.update({f"omega{i + 1}": self.rotor_speeds[:, i] for i in range(4)})
+        columns["omega_r"] = self.omega_r
         columns.update({f"delta{i + 1}": self.disturbance[:, i] for i in range(6)})
         columns.update(self.sliding)
         columns.update(self.estimates)
-        return pd.DataFrame(columns, index=pd.Index(self.t, name="t"))
+        return columns
+
+    def to_pandas(self):
+        """The trace as a pandas DataFrame indexed by ``t`` (``pip install
+        quadsmc[pandas]``)."""
+        pd = _optional("pandas")
+        columns = self.columns()
+        t = columns.pop("t")
+        return pd.DataFrame(columns, index=pd.Index(t, name="t"))
+
+    def to_polars(self):
+        """The trace as a polars DataFrame, ``t`` its first column (``pip
+        install quadsmc[polars]``)."""
+        return _optional("polars").DataFrame(self.columns())
+
+
+class Batch(dict):
+    """A Monte Carlo batch as ``montecarlo`` returns it: a dict of one
+    numpy array per column (``run``, the drawn values, ``status``…, the
+    metrics) and ``"summary"``, with the rows as a table on demand."""
+
+    def rows(self) -> dict[str, np.ndarray]:
+        """The columns alone, without the summary."""
+        return {k: v for k, v in self.items() if k != "summary"}
+
+    def to_pandas(self):
+        """The rows as a pandas DataFrame indexed by ``run`` (``pip install
+        quadsmc[pandas]``)."""
+        pd = _optional("pandas")
+        rows = self.rows()
+        run = rows.pop("run")
+        return pd.DataFrame(rows, index=pd.Index(run, name="run"))
+
+    def to_polars(self):
+        """The rows as a polars DataFrame (``pip install quadsmc[polars]``)."""
+        return _optional("polars").DataFrame(self.rows())
+
+
+def _optional(name: str):
+    """An optional dependency, imported when first asked for."""
+    import importlib
+
+    try:
+        return importlib.import_module(name)
+    except ImportError:
+        raise ImportError(f"this needs {name}: pip install \"quadsmc[{name}]\"") from None
 
 
 def _merge(base: dict, overrides: Mapping) -> dict:
@@ -265,20 +312,22 @@ def montecarlo(scenario: str | os.PathLike | Mapping = "paper", runs: int = 100,
             raise InputTypeError(f"vary: {vary!r} is not a str or a list of str")
         vary = ",".join(vary)
     _controller(controller)
-    runs = _integer("runs", runs, 1)
+    runs = _integer("runs", runs, 1, 2**63 - 1)
     seed = None if seed is None else _integer("seed", seed, 0, 2**64 - 1)
-    threads = None if threads is None else _integer("threads", threads, 1)
+    threads = None if threads is None else _integer("threads", threads, 1, 2**63 - 1)
     duration = _duration(duration)
     source, is_json = _source(scenario, overrides)
     if client is not None:
         from . import distributed
 
-        return distributed.campaign(client, source, is_json, runs=runs, controller=controller, vary=vary,
-                                    seed=seed, duration=duration, chunk=chunk, out=out, progress=progress)
+        result = distributed.campaign(client, source, is_json, runs=runs, controller=controller, vary=vary,
+                                      seed=seed, duration=duration, chunk=chunk, out=out, progress=progress)
+        # With out=, the rows are in the file and only the summary returns.
+        return Batch(result) if "run" in result else result
     if chunk is not None or out is not None or progress:
         raise InputError("chunk, out and progress are for a Dask campaign: give client= too")
     d = _quadsmc._montecarlo(source, is_json, runs, controller, vary, seed, threads, duration)
-    result = {k: (v if k == "summary" else np.asarray(v)) for k, v in d.items()}
+    result = Batch((k, v if k == "summary" else np.asarray(v)) for k, v in d.items())
     summary = result["summary"]
     if summary["interrupted"]:
         raise Interrupted(f"interrupted: {summary['runs']} of {summary['requested']} runs flown", result)

@@ -1,9 +1,19 @@
-"""Type stubs of the compiled module (crates/quadsmc-py/src/lib.rs)."""
+"""Type stubs of the compiled module (crates/quadsmc-py/src/lib.rs).
+`make test` checks them against the module with mypy's stubtest."""
 
 from typing import Any, Mapping
 
 import numpy as np
 import numpy.typing as npt
+from typing_extensions import disjoint_base, final
+
+from .types import Params, PcGains, Reference
+
+__all__ = [
+    "_simulate", "_rust_run_seconds", "_compare", "_montecarlo", "_builtin_scenario", "scenarios",
+    "paper_params", "plant_derivative", "rigid_body_derivative", "reference", "euler_state",
+    "StepController", "Setpoint", "BatchStatistics",
+]
 
 def _simulate(source: str, is_json: bool, controller: str | None = ..., duration: float | None = ...) -> dict[str, Any]: ...
 def _rust_run_seconds(source: str, is_json: bool, controller: str | None = ...) -> float: ...
@@ -17,29 +27,46 @@ def _montecarlo(
     seed: int | None = ...,
     threads: int | None = ...,
     duration: float | None = ...,
+    first: int = ...,
 ) -> dict[str, Any]: ...
 def _builtin_scenario(name: str) -> str | None: ...
 def scenarios() -> list[str]: ...
-def paper_params() -> dict[str, float]: ...
+def paper_params() -> Params: ...
 def plant_derivative(
-    state: npt.NDArray[np.float64],
-    inputs: npt.NDArray[np.float64],
-    omega_r: float = ...,
-    disturbance: npt.NDArray[np.float64] | None = ...,
-    params: Mapping[str, float] | None = ...,
+    state: npt.ArrayLike,
+    inputs: npt.ArrayLike,
+    omega_r: float | None = ...,
+    disturbance: npt.ArrayLike | None = ...,
+    params: Params | Mapping[str, float] | None = ...,
 ) -> npt.NDArray[np.float64]: ...
 def rigid_body_derivative(
-    state: npt.NDArray[np.float64],
-    commanded: npt.NDArray[np.float64],
-    disturbance: npt.NDArray[np.float64] | None = ...,
-    params: Mapping[str, float] | None = ...,
-    frame: str = ...,
+    state: npt.ArrayLike,
+    commanded: npt.ArrayLike,
+    disturbance: npt.ArrayLike | None = ...,
+    params: Params | Mapping[str, float] | None = ...,
+    frame: str | None = ...,
     tau_up: float | None = ...,
     tau_down: float | None = ...,
 ) -> npt.NDArray[np.float64]: ...
-def reference(t: float, scenario: str = ...) -> dict[str, Any]: ...
-def euler_state(state: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]: ...
+def reference(t: float, scenario: str | None = ...) -> Reference: ...
+def euler_state(state: npt.ArrayLike) -> npt.NDArray[np.float64]: ...
 
+@final
+class BatchStatistics:
+    def __new__(
+        cls,
+        source: str,
+        is_json: bool,
+        runs: int,
+        controller: str | None = ...,
+        vary: str = ...,
+        seed: int | None = ...,
+        duration: float | None = ...,
+    ) -> BatchStatistics: ...
+    def add(self, columns: Mapping[str, Any]) -> None: ...
+    def distribution(self) -> dict[str, Any]: ...
+
+@final
 class Setpoint:
     @property
     def thrust(self) -> float: ...
@@ -50,26 +77,29 @@ class Setpoint:
     @property
     def invalid_input(self) -> bool: ...
 
+@disjoint_base
 class StepController:
     def __new__(
         cls,
         kind: str,
-        params: Mapping[str, float] | None = ...,
-        gains: Mapping[str, Any] | None = ...,
-        mode: str = ...,
+        params: Params | Mapping[str, float] | None = ...,
+        gains: PcGains | Mapping[str, Any] | None = ...,
+        mode: str | None = ...,
         scenario: str | None = ...,
         is_json: bool = ...,
     ) -> StepController: ...
     def step(
-        self, state: npt.NDArray[np.float64], reference: Mapping[str, Any], dt: float, body_rates: bool = ...
+        self, state: npt.ArrayLike, reference: Reference | Mapping[str, Any], dt: float, body_rates: bool | None = ...
     ) -> dict[str, Any]: ...
     def position_step(
-        self, state: npt.NDArray[np.float64], reference: Mapping[str, Any], dt: float, body_rates: bool = ...
+        self, state: npt.ArrayLike, reference: Reference | Mapping[str, Any], dt: float, body_rates: bool | None = ...
     ) -> Setpoint: ...
     def attitude_step(
-        self, state: npt.NDArray[np.float64], setpoint: Setpoint, dt: float, body_rates: bool = ...
+        self, state: npt.ArrayLike, setpoint: Setpoint, dt: float, body_rates: bool | None = ...
     ) -> dict[str, Any]: ...
-    def set_actuator_saturation(self, torque: tuple[bool, bool, bool] = ..., thrust: bool = ...) -> None: ...
+    def set_actuator_saturation(
+        self, torque: tuple[bool, bool, bool] | None = ..., thrust: bool | None = ...
+    ) -> None: ...
     def reset(self) -> None: ...
     @property
     def estimate_names(self) -> list[str]: ...

@@ -25,9 +25,11 @@ Sign conventions follow the paper: errors are actual minus desired
 from __future__ import annotations
 
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, List, Optional, Sequence, Union
+from typing import TYPE_CHECKING, Any, Iterable, List, Mapping, Optional, Sequence, Union
 
 import numpy as np
+
+from .errors import InputError, InputTypeError
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.axes import Axes
@@ -64,13 +66,15 @@ def _as_list(results: Any) -> list:
     """One result or an iterable of results -> a non-empty list."""
     if hasattr(results, "t") and hasattr(results, "state"):
         return [results]
+    if isinstance(results, (str, bytes, Mapping)) or not isinstance(results, Iterable):
+        raise InputTypeError(f"results: expected a quadsmc Result or a list of them, got {type(results).__name__}")
     out = list(results)
     if not out:
-        raise ValueError("no results to plot")
+        raise InputError("results: no results to plot")
     for r in out:
         if not (hasattr(r, "t") and hasattr(r, "state")):
-            raise TypeError(
-                f"expected quadsmc results (with .t and .state), got {type(r).__name__}"
+            raise InputTypeError(
+                f"results: expected quadsmc results (with .t and .state), got {type(r).__name__}"
             )
     return out
 
@@ -101,7 +105,7 @@ def _panels(n: int, ax: Any, fig: Optional["Figure"], figsize: tuple,
         axes = list(ax) if isinstance(ax, (list, tuple, np.ndarray)) else [ax]
         axes = list(np.ravel(np.asarray(axes, dtype=object)))
         if len(axes) != n:
-            raise ValueError(f"this figure has {n} panels; got {len(axes)} Axes")
+            raise InputError(f"ax: this figure has {n} panels; got {len(axes)} Axes")
         return axes[0].figure, axes
     if fig is None:
         fig = _new_figure(figsize=figsize, layout="constrained")

@@ -1,0 +1,57 @@
+"""The shapes of quadsmc's dict arguments, for type checkers and readers.
+
+``Params`` uses the scenario's ``[vehicle]`` names, the one naming scheme
+of every function that takes vehicle parameters. Every key is optional: a
+missing one keeps the paper's value (Table 3, ``quadsmc.paper_params()``).
+"""
+
+from __future__ import annotations
+
+from typing import Sequence, TypedDict
+
+
+class Params(TypedDict, total=False):
+    """Vehicle parameters (SI units), as in a scenario's ``[vehicle]``."""
+
+    mass: float
+    arm_length: float
+    ix: float
+    iy: float
+    iz: float
+    jr: float
+    k_phi: float
+    k_theta: float
+    k_psi: float
+    k_x: float
+    k_y: float
+    k_z: float
+    g: float
+    thrust_factor: float
+    drag_factor: float
+    omega_min: float
+    omega_max: float
+
+
+class PcGains(TypedDict, total=False):
+    """The proposed controller's gains (Table 3 for missing keys)."""
+
+    c_att: Sequence[float]
+    c_pos: Sequence[float]
+    lambda_att: Sequence[float]
+    lambda_pos: Sequence[float]
+    gamma: Sequence[float]
+    beta: Sequence[float]
+    eta: Sequence[float]
+    filter_omega: float
+
+
+class Reference(TypedDict, total=False):
+    """A reference for ``step`` and ``position_step`` (``quadsmc.reference(t)``
+    gives one); ``pos``, ``vel`` and ``acc`` are required."""
+
+    pos: Sequence[float]
+    vel: Sequence[float]
+    acc: Sequence[float]
+    yaw: float
+    yaw_rate: float
+    yaw_acc: float
