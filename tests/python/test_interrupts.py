@@ -32,6 +32,18 @@ def test_ctrl_c_stops_a_long_simulate_at_once():
     assert elapsed < 0.3 + 1.0, f"the run went on for {elapsed:.2f} s"
 
 
+def test_ctrl_c_stops_a_long_compare_at_once():
+    timer = _interrupt_after(0.3)
+    start = time.perf_counter()
+    with pytest.raises(KeyboardInterrupt) as caught:
+        quadsmc.compare("paper", duration=6000.0, log_every=1000)
+    elapsed = time.perf_counter() - start
+    timer.join()
+    assert type(caught.value) is KeyboardInterrupt
+    print(f"compare: KeyboardInterrupt {elapsed - 0.3:.3f} s after SIGINT")
+    assert elapsed < 0.3 + 1.0, f"the runs went on for {elapsed:.2f} s"
+
+
 def test_ctrl_c_stops_a_montecarlo_batch_with_the_runs_that_finished():
     timer = _interrupt_after(0.5)
     start = time.perf_counter()

@@ -194,14 +194,51 @@ fn _rust_run_seconds(
     Ok(start.elapsed().as_secs_f64())
 }
 
-/// The four-controller comparison as the JSON text of `quadsmc compare --json`.
+/// The four-controller comparison as the JSON text of `quadsmc compare
+/// --json`. Ctrl-C stops the runs within [`SIGNAL_CHECK`] and raises
+/// `KeyboardInterrupt`.
 #[pyfunction]
 fn _compare(py: Python<'_>, source: &str, is_json: bool) -> PyResult<String> {
     let scenario = load(py, source, is_json, None)?;
-    let c = py
-        .detach(|| run_all(&scenario, None).map(|runs| comparison(&scenario, &runs)))
-        .map_err(|e| scenario_error(py, e))?;
+    let stop = AtomicBool::new(false);
+    let (flown, raised) = watching_signals(py, &stop, || run_all(&scenario, None, &stop));
+    if let Some(raised) = raised {
+        return Err(raised);
+    }
+    let c = comparison(&scenario, &flown.map_err(|e| scenario_error(py, e))?);
     serde_json::to_string(&c).map_err(|e| input_error(py, e))
+}
+
+/// Runs `work` on a thread of its own, without the GIL, while this thread
+/// checks Python's signals every [`SIGNAL_CHECK`] and sets `stop` once a
+/// handler raised (`work` is to watch it); returns what `work` returned
+/// and the handler's error.
+fn watching_signals<T: Send>(
+    py: Python<'_>,
+    stop: &AtomicBool,
+    work: impl FnOnce() -> T + Send,
+) -> (T, Option<PyErr>) {
+    py.detach(|| {
+        let mut signals = Signals::new();
+        let caller = std::thread::current();
+        std::thread::scope(|scope| {
+            let worker = scope.spawn(move || {
+                let done = work();
+                caller.unpark();
+                done
+            });
+            while !worker.is_finished() {
+                std::thread::park_timeout(SIGNAL_CHECK);
+                if !signals.go_on() {
+                    stop.store(true, Ordering::Relaxed);
+                }
+            }
+            match worker.join() {
+                Ok(done) => (done, signals.raised),
+                Err(panic) => std::panic::resume_unwind(panic),
+            }
+        })
+    })
 }
 
 /// A Monte Carlo batch (see `quadsmc_sim::montecarlo`): a dict with one

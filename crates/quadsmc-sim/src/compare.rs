@@ -9,8 +9,9 @@ use serde::Serialize;
 
 use crate::controllers::ControllerKind;
 use crate::output::Output;
-use crate::runner::{simulate, simulate_to_file, Run, SimError};
+use crate::runner::{simulate_into, simulate_to_file, Run, SimError};
 use crate::scenario::Scenario;
+use crate::sink::Until;
 use crate::summary::{shown, Summary};
 
 /// The paper's Table 4, per controller in [`ControllerKind::ALL`] order
@@ -50,22 +51,24 @@ pub struct Comparison {
 
 /// Flies all four controllers, each on a thread of its own; with `traces`
 /// (one file per controller, in [`ControllerKind::ALL`] order) each run's
-/// trace is streamed to its file, written whole or not at all, and
-/// `stop` ends the runs writing them (see [`simulate_to_file`]). A panic in
-/// a run is passed on.
+/// trace is streamed to its file, written whole or not at all (see
+/// [`simulate_to_file`]). Once `stop` is set the runs end within
+/// [`crate::sink::PROCEED_EVERY`] steps with an error. A panic in a run is
+/// passed on.
 pub fn run_all(
     scenario: &Scenario,
-    traces: Option<(&[Output; 4], &AtomicBool)>,
+    traces: Option<&[Output; 4]>,
+    stop: &AtomicBool,
 ) -> Result<Vec<Run>, SimError> {
     std::thread::scope(|scope| {
         let handles: Vec<_> = ControllerKind::ALL
             .into_iter()
             .enumerate()
             .map(|(i, kind)| {
-                let file = traces.and_then(|(files, stop)| Some((files.get(i)?, stop)));
+                let file = traces.and_then(|files| files.get(i));
                 scope.spawn(move || match file {
-                    Some((file, stop)) => simulate_to_file(scenario, kind, file, stop),
-                    None => simulate(scenario, kind),
+                    Some(file) => simulate_to_file(scenario, kind, file, stop),
+                    None => simulate_into(scenario, kind, &mut Until { stop }),
                 })
             })
             .collect();

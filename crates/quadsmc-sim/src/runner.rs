@@ -21,7 +21,7 @@ use crate::controllers::{AnyController, ControllerKind};
 use crate::output::{Output, OutputError};
 use crate::scenario::{Scenario, ScenarioError};
 use crate::sensors::Sensors;
-use crate::sink::{CsvSink, Discard, Sink, Stoppable, PROCEED_EVERY};
+use crate::sink::{CsvSink, Discard, Sink, Stoppable, Stopped, PROCEED_EVERY};
 use crate::status::{DivergenceReason, Status};
 use crate::summary::{Metrics, Sample, Summary};
 use crate::trace::Trace;
@@ -58,6 +58,9 @@ pub enum SimError {
     /// The trace's file could not be written whole.
     #[error(transparent)]
     Output(#[from] OutputError),
+    /// Its stop flag ended the run ([`crate::sink::Until`]).
+    #[error("the run was stopped")]
+    Stopped(#[from] Stopped),
 }
 
 impl From<Infallible> for SimError {

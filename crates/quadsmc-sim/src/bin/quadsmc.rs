@@ -361,7 +361,7 @@ fn scenario_table(names: &[&str], columns: &[Column], markdown: bool) -> Result<
     let mut rows: Vec<Vec<String>> = Vec::new();
     for name in names {
         let scenario = load(name, None)?;
-        let runs = run_all(&scenario, None).map_err(bad_input)?;
+        let runs = run_all(&scenario, None, &AtomicBool::new(false)).map_err(bad_input)?;
         let c = comparison(&scenario, &runs);
         for kind in ControllerKind::ALL {
             let Some(s) = c.controllers.get(kind.name()) else {
@@ -479,8 +479,8 @@ fn dispatch(command: Command) -> Result<(), Failure> {
                 Some(_) => interrupt_flag()?,
                 None => Arc::new(AtomicBool::new(false)),
             };
-            let traces = outputs.as_ref().map(|(files, _)| (files, stop.as_ref()));
-            let runs = run_all(&scenario, traces).map_err(|e| {
+            let traces = outputs.as_ref().map(|(files, _)| files);
+            let runs = run_all(&scenario, traces, &stop).map_err(|e| {
                 failed(
                     e,
                     &stop,
