@@ -8,7 +8,7 @@
 use numpy::{PyArray1, PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::exceptions::PyException;
 use pyo3::prelude::*;
-use pyo3::types::{PyBool, PyDict};
+use pyo3::types::{PyBool, PyDict, PyList, PyTuple};
 
 /// Raises `quadsmc.errors.<name>` with `message`.
 pub fn error(py: Python<'_>, name: &str, message: impl std::fmt::Display) -> PyErr {
@@ -62,19 +62,36 @@ fn shown(value: &Bound<'_, PyAny>) -> String {
     }
 }
 
-/// `value` as N numbers: a contiguous float64 array of shape (N,) is read
-/// in place, anything else through `numpy.asarray(value, dtype=float)`.
-/// Non-finite values pass; the callers that refuse them say so.
+/// The name of a dict argument's entry, `reference.pos`, written out only
+/// for an error message.
+#[derive(Clone, Copy)]
+pub struct Field<'a>(pub &'a str, pub &'a str);
+
+impl std::fmt::Display for Field<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}.{}", self.0, self.1)
+    }
+}
+
+/// `value` as N numbers: a contiguous float64 array of shape (N,) or a
+/// list or tuple of N numbers is read directly (the common cases, a step's
+/// state and reference, stay fast), anything else through
+/// `numpy.asarray(value, dtype=float)`. Non-finite values pass; the
+/// callers that refuse them say so.
 pub fn vector<const N: usize>(
     py: Python<'_>,
-    name: &str,
+    name: impl std::fmt::Display + Copy,
     value: &Bound<'_, PyAny>,
 ) -> PyResult<[f64; N]> {
     if let Ok(a) = value.cast::<PyArray1<f64>>() {
-        if let Ok(s) = a.readonly().as_slice() {
-            if let Ok(v) = <[f64; N]>::try_from(s) {
+        if let Ok(v) = a.to_vec() {
+            if let Ok(v) = <[f64; N]>::try_from(v) {
                 return Ok(v);
             }
+        }
+    } else if value.is_instance_of::<PyList>() || value.is_instance_of::<PyTuple>() {
+        if let Ok(v) = value.extract::<[f64; N]>() {
+            return Ok(v);
         }
     }
     let np = py.import("numpy")?;
@@ -109,7 +126,7 @@ pub fn vector<const N: usize>(
 /// [`vector`], every value finite.
 pub fn finite_vector<const N: usize>(
     py: Python<'_>,
-    name: &str,
+    name: impl std::fmt::Display + Copy,
     value: &Bound<'_, PyAny>,
 ) -> PyResult<[f64; N]> {
     let v = vector::<N>(py, name, value)?;
@@ -124,7 +141,11 @@ pub fn finite_vector<const N: usize>(
 
 /// `value` as a number: a Python or numpy int or float, or anything with
 /// `__float__` (a 0-d array).
-pub fn number(py: Python<'_>, name: &str, value: &Bound<'_, PyAny>) -> PyResult<f64> {
+pub fn number(
+    py: Python<'_>,
+    name: impl std::fmt::Display + Copy,
+    value: &Bound<'_, PyAny>,
+) -> PyResult<f64> {
     if value.is_instance_of::<PyBool>() {
         return Err(type_error(
             py,

@@ -9,7 +9,7 @@ mod convert;
 
 use convert::{
     dict, entries, finite_number, finite_vector, flag, input_error, number, scenario_error, text,
-    type_error, vector,
+    type_error, vector, Field,
 };
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
@@ -265,7 +265,7 @@ fn _montecarlo<'py>(
     duration: Option<f64>,
     first: i64,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let (batch, _) = batch(py, source, is_json, runs, controller, vary, seed, duration)?;
+    let batch = batch(py, source, is_json, runs, controller, vary, seed, duration)?;
     let first = usize::try_from(first)
         .map_err(|_| input_error(py, format!("first = {first}: must be at least 0")))?;
     let batch = batch.starting_at(first).map_err(|e| input_error(py, e))?;
@@ -309,8 +309,7 @@ fn _montecarlo<'py>(
     Ok(d)
 }
 
-/// A batch set up from `quadsmc.montecarlo`'s arguments, and its
-/// scenario's name.
+/// A batch set up from `quadsmc.montecarlo`'s arguments.
 #[allow(clippy::too_many_arguments)] // one per keyword of quadsmc.montecarlo
 fn batch(
     py: Python<'_>,
@@ -321,18 +320,17 @@ fn batch(
     vary: &str,
     seed: Option<u64>,
     duration: Option<f64>,
-) -> PyResult<(MonteCarlo, String)> {
+) -> PyResult<MonteCarlo> {
     let runs = usize::try_from(runs)
         .map_err(|_| input_error(py, format!("runs = {runs}: must be at least 1")))?;
     let scenario = load(py, source, is_json, duration)?;
     let kind = kind(py, controller, scenario.controller)?;
     let variations = parse_list(vary).map_err(|e| scenario_error(py, e))?;
     let seed = seed.unwrap_or(scenario.seed);
-    let batch = MonteCarlo::new(&scenario, kind, variations, runs, seed).map_err(|e| match e {
+    MonteCarlo::new(&scenario, kind, variations, runs, seed).map_err(|e| match e {
         MonteCarloError::Runs(_) => input_error(py, e),
         other => scenario_error(py, other),
-    })?;
-    Ok((batch, scenario.name))
+    })
 }
 
 fn distribution_to_py<'py>(
@@ -365,7 +363,7 @@ impl BatchStatistics {
         seed: Option<u64>,
         duration: Option<f64>,
     ) -> PyResult<Self> {
-        let (batch, _) = batch(py, source, is_json, runs, controller, vary, seed, duration)?;
+        let batch = batch(py, source, is_json, runs, controller, vary, seed, duration)?;
         Ok(Self(batch.statistics()))
     }
 
@@ -449,7 +447,7 @@ fn params_from_dict(py: Python<'_>, d: Option<&Bound<'_, PyAny>>) -> PyResult<Pa
         return Ok(p);
     };
     for (key, value) in entries(py, "params", &d)? {
-        let v = number(py, &format!("params.{key}"), &value)?;
+        let v = number(py, Field("params", &key), &value)?;
         let names: Vec<&str> = p.fields().iter().map(|(field, _)| *field).collect();
         let slot = p
             .fields_mut()
@@ -587,18 +585,14 @@ fn rigid_body_derivative<'py>(
 
 fn vec3(py: Python<'_>, d: &Bound<'_, PyDict>, key: &str) -> PyResult<Vector3<f64>> {
     match d.get_item(key)? {
-        Some(v) => Ok(Vector3::from(vector::<3>(
-            py,
-            &format!("reference.{key}"),
-            &v,
-        )?)),
+        Some(v) => Ok(Vector3::from(vector::<3>(py, Field("reference", key), &v)?)),
         None => Err(input_error(py, format!("reference: missing key {key:?}"))),
     }
 }
 
 fn scalar(py: Python<'_>, d: &Bound<'_, PyDict>, key: &str) -> PyResult<f64> {
     match d.get_item(key)? {
-        Some(v) => number(py, &format!("reference.{key}"), &v),
+        Some(v) => number(py, Field("reference", key), &v),
         None => Ok(0.0),
     }
 }
@@ -708,10 +702,10 @@ fn pc_gains_from_dict(py: Python<'_>, d: Option<&Bound<'_, PyAny>>) -> PyResult<
         return Ok(g);
     };
     for (key, value) in entries(py, "gains", &d)? {
-        let name = format!("gains.{key}");
+        let name = Field("gains", &key);
         match key.as_str() {
             "c_att" | "c_pos" | "lambda_att" | "lambda_pos" | "beta" | "eta" => {
-                let v = vector::<3>(py, &name, &value)?;
+                let v = vector::<3>(py, name, &value)?;
                 let slot = match key.as_str() {
                     "c_att" => &mut g.c_att,
                     "c_pos" => &mut g.c_pos,
@@ -723,9 +717,9 @@ fn pc_gains_from_dict(py: Python<'_>, d: Option<&Bound<'_, PyAny>>) -> PyResult<
                 *slot = Vector3::from(v);
             }
             "gamma" => {
-                g.gamma = Vector4::from(vector::<4>(py, &name, &value)?);
+                g.gamma = Vector4::from(vector::<4>(py, name, &value)?);
             }
-            "filter_omega" => g.filter_omega = number(py, &name, &value)?,
+            "filter_omega" => g.filter_omega = number(py, name, &value)?,
             _ => return Err(input_error(py, format!("gains: unknown key {key:?}"))),
         }
     }
