@@ -7,7 +7,7 @@ TARGET_MCU := thumbv7em-none-eabihf
 VENV := .venv
 PY := $(VENV)/bin/python
 
-.PHONY: robustness paper test setup-rust python lint unit nostd doc pytest bench bench-report firmware
+.PHONY: robustness paper test setup-rust python lint unit nostd doc pytest bench bench-report firmware ffi
 
 ## Build, fly the paper's scenario with all four controllers, print the
 ## measured Table 4, write CSV traces and PNG figures to out/paper/.
@@ -16,7 +16,7 @@ paper: python
 	MPLBACKEND=Agg $(PY) -m quadsmc.paper out/paper
 
 ## Everything CI checks, set-up included.
-test: setup-rust lint unit nostd firmware doc pytest fuzz-short
+test: setup-rust lint unit nostd firmware ffi doc pytest fuzz-short
 
 setup-rust:
 	rustup component add rustfmt clippy
@@ -49,8 +49,40 @@ bench:
 bench-report: python
 	$(PY) benches/scripts/report.py
 
+## The core and the C ABI for the Cortex-M4F; the ABI's own objects and
+## the core's must reference no double-precision soft-float routine.
+LLVM_NM = $(shell rustc --print sysroot)/lib/rustlib/x86_64-unknown-linux-gnu/bin/llvm-nm
 nostd:
 	$(CARGO) build -p quadsmc-core --no-default-features --features libm --target $(TARGET_MCU) --release
+	$(CARGO) build -p quadsmc-ffi --target $(TARGET_MCU) --release
+	rustup component add llvm-tools
+	$(LLVM_NM) -A target/$(TARGET_MCU)/release/libquadsmc_ffi.a > target/$(TARGET_MCU)/release/libquadsmc_ffi.nm 2>/dev/null
+	! grep -E ':quadsmc_(ffi|core)[^:]*\.o:.*(__aeabi_d|__(add|sub|mul|div)df3|__extendsfdf2|__truncdfsf2)' \
+	  target/$(TARGET_MCU)/release/libquadsmc_ffi.nm
+
+## The C ABI (crates/quadsmc-ffi, include/quadsmc.h): the host staticlib,
+## the Rust f32 reference runs, the C tests of tests/c (the paper scenario
+## through the ABI against those runs, every error path) built with
+## -std=c11 -Wall -Wextra -Werror -pedantic and run as they are and under
+## ASan and UBSan, and the header compiled, linked and run as C++17.
+FFI_OUT := target/ffi
+FFI_LIB := target/release/libquadsmc_ffi.a
+FFI_LIBS := -lm -lpthread -ldl
+FFI_CFLAGS := -std=c11 -Wall -Wextra -Werror -pedantic -O2 -Iinclude
+FFI_SAN := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g
+ffi:
+	$(CARGO) build --release -p quadsmc-ffi
+	mkdir -p $(FFI_OUT)
+	$(CARGO) run --release -q -p quadsmc-ffi --example paper_reference > $(FFI_OUT)/reference.txt
+	for san in "" "$(FFI_SAN)"; do \
+	  suffix=$${san:+_san}; \
+	  $(CC) $(FFI_CFLAGS) $$san tests/c/fly_paper.c tests/c/paper_plant.c $(FFI_LIB) $(FFI_LIBS) -o $(FFI_OUT)/fly_paper$$suffix; \
+	  $(CC) $(FFI_CFLAGS) $$san tests/c/error_paths.c $(FFI_LIB) $(FFI_LIBS) -o $(FFI_OUT)/error_paths$$suffix; \
+	  $(FFI_OUT)/fly_paper$$suffix $(FFI_OUT)/reference.txt; \
+	  $(FFI_OUT)/error_paths$$suffix; \
+	done
+	$(CXX) -std=c++17 -Wall -Wextra -Werror -pedantic -Iinclude tests/c/header.cpp $(FFI_LIB) $(FFI_LIBS) -o $(FFI_OUT)/header_cpp
+	$(FFI_OUT)/header_cpp
 
 doc:
 	RUSTDOCFLAGS="-D warnings" $(CARGO) doc --workspace --no-deps

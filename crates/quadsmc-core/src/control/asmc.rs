@@ -22,8 +22,8 @@ use crate::real::{lit, Real};
 use crate::select;
 
 /// Gains of ASMC. The defaults equal PC's (Table 3's c, our λ, the
-/// disturbance rates and boxes), as the simulator's gain-matching rule
-/// (`quadsmc_sim::gain_rule`) sets them.
+/// disturbance rates and boxes), as the gain-matching rule
+/// ([`crate::control::gain_matching`]) sets them.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct AsmcGains<T: Real> {

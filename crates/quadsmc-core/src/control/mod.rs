@@ -2,8 +2,9 @@
 //! contract and its [`measurement::Measurement`], the shared
 //! [`cascade::Cascade`], the attitude command and its limits, the command
 //! filter, the adaptation options, the mixer and the allocation to a
-//! rotor frame, the gain rule that scales them to a vehicle, and the four controllers
-//! (PC, SBC, BSMC, ASMC) as sets of per-axis laws. This is what firmware
+//! rotor frame, the gain rule that scales them to a vehicle, the rule that
+//! matches the baselines' gains to PC's, and the four controllers (PC,
+//! SBC, BSMC, ASMC) as sets of per-axis laws. This is what firmware
 //! links.
 
 pub mod adaptation;
@@ -15,6 +16,7 @@ pub mod bsmc;
 pub mod cascade;
 pub mod command_filter;
 pub mod controller;
+pub mod gain_matching;
 pub mod measurement;
 pub mod mixer;
 pub mod nominal;

@@ -16,7 +16,7 @@ use crate::params::Params;
 use crate::real::{lit, Real};
 
 /// Gains of SBC. The defaults equal PC's λ and Table 3's c, as the
-/// simulator's gain-matching rule (`quadsmc_sim::gain_rule`) sets them.
+/// gain-matching rule ([`crate::control::gain_matching`]) sets them.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct SbcGains<T: Real> {

@@ -1,0 +1,248 @@
+//! The caller's memory for one controller: [`qs_controller`], a block of
+//! fixed size and alignment, and what [`qs_controller_init`] writes into
+//! it: a [`Slot`] that starts with an init marker and the kind, then the
+//! one controller of that kind.
+//!
+//! [`qs_controller_init`]: crate::init::qs_controller_init
+
+use core::mem::{align_of, size_of};
+
+use quadsmc_core::{Asmc32, Bsmc32, Controller, ProposedController32, Sbc32};
+
+use crate::boundary::check;
+use crate::config::{qs_kind, QS_KIND_ASMC, QS_KIND_BSMC, QS_KIND_PC, QS_KIND_SBC};
+use crate::error::Failure;
+use crate::status::qs_status;
+
+/// Bytes of a `qs_controller`. What it holds takes 776 with PC, the
+/// largest controller (PC 760, SBC 308, BSMC 332, ASMC 404, and a 16-byte
+/// header), on x86-64 and on a Cortex-M4F alike; the rest is room for the
+/// core to grow without a change of this ABI.
+pub const QS_CONTROLLER_SIZE: usize = 1024;
+
+/// Alignment of a `qs_controller` (bytes).
+pub const QS_CONTROLLER_ALIGN: usize = 8;
+
+/// The storage of one controller, owned by the caller: declare it
+/// (static, on the stack or in a struct; it needs no heap) and pass it to
+/// `qs_controller_init`, which writes the controller into it. Its bytes
+/// are private. It holds plain numbers: a copy (memcpy, assignment) of an
+/// initialised one is an independent controller with the same state.
+///
+/// Storage that `qs_controller_init` never succeeded on reads as
+/// uninitialised (`QS_NOT_INITIALISED`) by an init marker; zeroed storage
+/// (static storage is) is always recognised as such. A pointer to it must
+/// be aligned to `QS_CONTROLLER_ALIGN` (`QS_MISALIGNED` otherwise), which
+/// the type's own alignment gives.
+#[allow(non_camel_case_types)]
+#[repr(C, align(8))]
+#[derive(Clone, Copy, Debug)]
+pub struct qs_controller {
+    /// Private.
+    pub opaque: [u8; QS_CONTROLLER_SIZE],
+}
+
+/// The init marker, "QSC1" in ASCII, at the start of an initialised
+/// storage.
+const MARKER: u32 = u32::from_be_bytes(*b"QSC1");
+
+/// The controller of a storage, by its kind.
+#[repr(C)]
+#[derive(Clone, Copy)]
+pub union Body {
+    /// `QS_KIND_PC`.
+    pub pc: ProposedController32,
+    /// `QS_KIND_SBC`.
+    pub sbc: Sbc32,
+    /// `QS_KIND_BSMC`.
+    pub bsmc: Bsmc32,
+    /// `QS_KIND_ASMC`.
+    pub asmc: Asmc32,
+}
+
+/// What an initialised `qs_controller` holds.
+#[repr(C)]
+#[derive(Clone, Copy)]
+pub struct Slot {
+    /// [`MARKER`] once initialised.
+    marker: u32,
+    /// Which field of `body` is live, a `QS_KIND_*`.
+    kind: qs_kind,
+    /// The arm length l (m), to turn the core's u2, u3 into torques.
+    pub arm_length: f32,
+    /// m·g (N), the thrust of the safe outputs the boundary writes itself.
+    pub weight: f32,
+    /// The controller.
+    body: Body,
+}
+
+const _: () = assert!(size_of::<Slot>() <= QS_CONTROLLER_SIZE);
+const _: () = assert!(align_of::<Slot>() <= QS_CONTROLLER_ALIGN);
+const _: () = assert!(size_of::<qs_controller>() == QS_CONTROLLER_SIZE);
+const _: () = assert!(align_of::<qs_controller>() == QS_CONTROLLER_ALIGN);
+
+impl Slot {
+    /// The slot of a built controller.
+    pub fn new(arm_length: f32, weight: f32, kind: qs_kind, body: Body) -> Self {
+        Self {
+            marker: MARKER,
+            kind,
+            arm_length,
+            weight,
+            body,
+        }
+    }
+
+    /// The live controller behind the contract every kind keeps, or
+    /// `None` when the kind is not one (storage that only looked
+    /// initialised).
+    pub fn controller(&mut self) -> Option<&mut dyn Controller<f32>> {
+        // SAFETY: `kind` names the field `qs_controller_init` wrote; it is
+        // only ever written together with that field (`Slot::new`).
+        unsafe {
+            match self.kind {
+                QS_KIND_PC => Some(&mut self.body.pc),
+                QS_KIND_SBC => Some(&mut self.body.sbc),
+                QS_KIND_BSMC => Some(&mut self.body.bsmc),
+                QS_KIND_ASMC => Some(&mut self.body.asmc),
+                _ => None,
+            }
+        }
+    }
+
+    /// The live controller, read only (`None` as for [`Slot::controller`]).
+    pub fn view(&self) -> Option<&dyn Controller<f32>> {
+        // SAFETY: as in `Slot::controller`.
+        unsafe {
+            match self.kind {
+                QS_KIND_PC => Some(&self.body.pc),
+                QS_KIND_SBC => Some(&self.body.sbc),
+                QS_KIND_BSMC => Some(&self.body.bsmc),
+                QS_KIND_ASMC => Some(&self.body.asmc),
+                _ => None,
+            }
+        }
+    }
+
+    /// The kind, a `QS_KIND_*` (valid once [`Slot::view`] is `Some`).
+    pub fn kind(&self) -> qs_kind {
+        self.kind
+    }
+}
+
+/// The slot of an initialised storage, after the pointer checks and the
+/// marker and kind checks.
+///
+/// # Safety
+/// A non-NULL, aligned `p` must point to a `qs_controller` that is valid
+/// for reads and writes for the returned lifetime and is not otherwise
+/// accessed meanwhile (zeroed or written by `qs_controller_init`; bytes
+/// never written at all are indeterminate, in Rust as in C).
+pub unsafe fn slot<'a>(p: *mut qs_controller) -> Result<&'a mut Slot, Failure> {
+    // SAFETY: forwarded contract.
+    unsafe { marked(p.cast_const())? };
+    // SAFETY: marked: a whole `Slot` was written there.
+    let slot = unsafe { &mut *p.cast::<Slot>() };
+    slot.view().map(|_| ()).ok_or_else(not_initialised)?;
+    Ok(slot)
+}
+
+/// The slot of an initialised storage, read only, after the same checks
+/// as [`slot`].
+///
+/// # Safety
+/// A non-NULL, aligned `p` must point to a `qs_controller` that is valid
+/// for reads for the returned lifetime and not written meanwhile.
+pub unsafe fn slot_ref<'a>(p: *const qs_controller) -> Result<&'a Slot, Failure> {
+    // SAFETY: forwarded contract.
+    unsafe { marked(p)? };
+    // SAFETY: marked: a whole `Slot` was written there.
+    let slot = unsafe { &*p.cast::<Slot>() };
+    slot.view().map(|_| ()).ok_or_else(not_initialised)?;
+    Ok(slot)
+}
+
+/// The pointer checks and the init marker of a storage.
+///
+/// # Safety
+/// A non-NULL, aligned `p` must point to a readable `qs_controller`.
+unsafe fn marked(p: *const qs_controller) -> Result<(), Failure> {
+    check(p, c"controller")?;
+    // SAFETY: checked non-NULL and aligned; `Slot` fits (the assertions
+    // above); the marker is a u32 for which any bits are a value.
+    let marker = unsafe { p.cast::<u32>().read_volatile() };
+    if marker == MARKER {
+        Ok(())
+    } else {
+        Err(not_initialised())
+    }
+}
+
+/// The failure of storage that holds no controller.
+pub fn not_initialised() -> Failure {
+    Failure::argument(
+        qs_status::QS_NOT_INITIALISED,
+        c"controller",
+        c"holds no controller: call qs_controller_init first",
+    )
+}
+
+/// Clears the marker of a storage after a caught internal error, so that
+/// a controller a panic interrupted is not used again.
+///
+/// # Safety
+/// A non-NULL, aligned `p` must point to a writable `qs_controller`.
+pub unsafe fn invalidate(p: *mut qs_controller) {
+    if check(p.cast_const(), c"controller").is_ok() {
+        // SAFETY: checked non-NULL and aligned; writable by the contract.
+        unsafe { p.cast::<u32>().write_volatile(0) };
+    }
+}
+
+/// `QS_CONTROLLER_SIZE`, the bytes of a `qs_controller`, for callers that
+/// place it by hand (e.g. in a memory pool) or check the header against
+/// the library.
+#[no_mangle]
+pub extern "C" fn qs_controller_size() -> usize {
+    QS_CONTROLLER_SIZE
+}
+
+/// `QS_CONTROLLER_ALIGN`, the alignment a `qs_controller` needs.
+#[no_mangle]
+pub extern "C" fn qs_controller_align() -> usize {
+    QS_CONTROLLER_ALIGN
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The sizes `QS_CONTROLLER_SIZE`'s documentation states: a change of
+    /// the core that moves them fails here, so that the header says the
+    /// truth.
+    #[test]
+    fn every_controller_fits_and_the_sizes_are_the_documented_ones() {
+        let sizes = [
+            size_of::<Slot>(),
+            size_of::<ProposedController32>(),
+            size_of::<Sbc32>(),
+            size_of::<Bsmc32>(),
+            size_of::<Asmc32>(),
+        ];
+        assert_eq!(sizes, [776, 760, 308, 332, 404]);
+        assert!(size_of::<Slot>() <= QS_CONTROLLER_SIZE);
+    }
+
+    #[test]
+    fn zeroed_storage_is_not_initialised() {
+        let mut storage = qs_controller {
+            opaque: [0; QS_CONTROLLER_SIZE],
+        };
+        // SAFETY: a live, zeroed qs_controller.
+        let result = unsafe { slot(&mut storage) };
+        assert_eq!(
+            result.err().map(|f| f.status),
+            Some(qs_status::QS_NOT_INITIALISED)
+        );
+    }
+}
