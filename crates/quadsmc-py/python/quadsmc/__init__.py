@@ -320,9 +320,15 @@ def montecarlo(scenario: str | os.PathLike | Mapping = "paper", runs: int = 100,
     if client is not None:
         from . import distributed
 
-        result = distributed.campaign(client, source, is_json, runs=runs, controller=controller, vary=vary,
-                                      seed=seed, duration=duration, chunk=chunk, out=out, progress=progress)
         # With out=, the rows are in the file and only the summary returns.
+        try:
+            result = distributed.campaign(client, source, is_json, runs=runs, controller=controller,
+                                          vary=vary, seed=seed, duration=duration, chunk=chunk, out=out,
+                                          progress=progress)
+        except Interrupted as e:
+            if "run" in e.result:
+                e.result = Batch(e.result)
+            raise
         return Batch(result) if "run" in result else result
     if chunk is not None or out is not None or progress:
         raise InputError("chunk, out and progress are for a Dask campaign: give client= too")

@@ -1,0 +1,586 @@
+"""Monte Carlo campaigns on a Dask cluster.
+
+``quadsmc.montecarlo(..., client=client)`` lands in :func:`campaign`: the
+runs ``0..N`` are cut into chunks of consecutive run indices, each chunk is
+one Dask task flying ``_quadsmc._montecarlo(..., first=start)`` on one
+thread, and the chunks are gathered back in run order. Run ``i`` draws from
+stream ``i`` of the batch seed whichever task flies it, so the rows and the
+summary are those of the local batch, bit for bit, for any chunk size and
+any number of workers. See docs/distributed.md.
+
+Dask is optional: this module imports ``distributed`` only when a campaign
+starts. ``python -m quadsmc.distributed --help`` runs a campaign from the
+command line.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import math
+import numbers
+import os
+import signal
+import sys
+import threading
+import time
+import uuid
+import warnings
+from contextlib import contextmanager
+from itertools import chain
+from typing import Any, Callable
+
+import numpy as np
+
+from . import _quadsmc
+from .errors import InputError, InputTypeError, Interrupted, QuadsmcError, ScenarioError
+
+__all__ = ["campaign", "default_chunk", "MissingDependency", "main"]
+
+# Dask's cost per task (scheduling, round trips, pickling a chunk): about
+# 1 ms with the scheduler on a core of its own; on the 2-core benchmark
+# machine, where it shares the cores with the workers, 2.5 to 3.6 ms at 5
+# runs per task and 10 to 12 ms at 1 (docs/distributed.md). Budgeting
+# 10 ms, a task of at least 20 times that keeps the cost under 5 %.
+TASK_OVERHEAD_S = 10e-3
+MIN_TASK_S = 20 * TASK_OVERHEAD_S
+# At most a minute of flying per chunk: a lost worker costs at most that,
+# and workers that join a running campaign still find chunks to take.
+MAX_TASK_S = 60.0
+# Chunks per worker thread: the last wave then idles a thread for a small
+# share of the campaign, however the chunks' times scatter.
+CHUNKS_PER_THREAD = 8
+# Chunks submitted but not yet taken, per worker thread: enough to keep
+# every thread busy while the oldest chunk is gathered, few enough to bound
+# the memory held by out-of-order chunks.
+WINDOW_PER_THREAD = 4
+# How often the gathering loop looks for completed chunks and Ctrl-C.
+POLL_S = 0.02
+# quadsmc_sim::montecarlo::MAX_ROWS_IN_MEMORY, the local batch's limit.
+MAX_ROWS_IN_MEMORY = 1_000_000
+SUFFIXES = (".parquet", ".csv")
+INSTALL = 'pip install "quadsmc[dask]"'
+
+
+class MissingDependency(QuadsmcError, ImportError):
+    """A Dask campaign needs a package that is not installed; the message
+    says what to install."""
+
+
+def _require(module: str, feature: str):
+    """Imports ``module`` or raises MissingDependency naming the extra."""
+    try:
+        return __import__(module)
+    except ImportError:
+        raise MissingDependency(f"{feature} needs {module}, which is not installed: {INSTALL}") from None
+
+
+def _fly_chunk(spec: tuple, start: int, size: int) -> dict[str, Any]:
+    """The task: runs ``start..start + size`` of the batch ``spec`` =
+    (source, is_json, controller, vary, seed, duration), flown on one
+    thread; the columns without the chunk's own summary. Pure: the same
+    arguments give the same rows, so Dask may rerun it anywhere."""
+    source, is_json, controller, vary, seed, duration = spec
+    columns = _quadsmc._montecarlo(source, is_json, size, controller, vary, seed, 1, duration, start)
+    del columns["summary"]
+    if len(columns["run"]) != size:
+        raise QuadsmcError(f"chunk {start}..{start + size}: flew {len(columns['run'])} of {size} runs "
+                           "(the worker was interrupted)")
+    return columns
+
+
+def default_chunk(runs: int, threads: int, seconds_per_run: float) -> int:
+    """Runs per chunk: enough chunks to give every worker thread
+    CHUNKS_PER_THREAD of them, but each at least MIN_TASK_S of flying (so
+    Dask's overhead stays under 5 %) and at most MAX_TASK_S."""
+    per_run = max(seconds_per_run, 1e-9)
+    lower = math.ceil(MIN_TASK_S / per_run)
+    upper = math.ceil(MAX_TASK_S / per_run)
+    spread = math.ceil(runs / (CHUNKS_PER_THREAD * max(threads, 1)))
+    return max(1, min(runs, max(lower, min(spread, upper))))
+
+
+def _count(name: str, value: Any) -> int:
+    """A count argument (numpy's integers too) of at least 1, as an int;
+    refused naming it otherwise."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        raise InputTypeError(f"{name}: {value!r} is not an integer")
+    if value < 1:
+        raise InputError(f"{name} = {value}: must be at least 1")
+    return int(value)
+
+
+def _check_arguments(client, distributed, runs: int, out, progress) -> None:
+    """Refuses a bad client, output or progress flag, or too many rows
+    for memory, naming the argument and its value."""
+    if not isinstance(client, distributed.Client):
+        raise InputTypeError(f"client: {client!r} is not a dask.distributed.Client")
+    if out is None and runs > MAX_ROWS_IN_MEMORY:
+        raise InputError(f"runs = {runs}: more than the {MAX_ROWS_IN_MEMORY} rows a campaign may return "
+                         "in memory; give out= (.parquet or .csv) to stream them to a file")
+    if out is not None:
+        _check_out(out)
+    if not isinstance(progress, bool):
+        raise InputTypeError(f"progress: {progress!r} is not a bool")
+
+
+def _check_out(out) -> None:
+    """An output path must end in a known suffix and sit in an existing directory."""
+    if not isinstance(out, (str, os.PathLike)):
+        raise InputTypeError(f"out: {out!r} is not a path (a str or os.PathLike ending in .parquet or .csv)")
+    path = os.fspath(out)
+    suffix = os.path.splitext(path)[1].lower()
+    if suffix not in SUFFIXES:
+        raise InputError(f"out = {path!r}: must end in .parquet or .csv")
+    directory = os.path.dirname(path) or "."
+    if not os.path.isdir(directory):
+        raise InputError(f"out = {path!r}: the directory {directory!r} does not exist")
+    if suffix == ".parquet":
+        _require("pyarrow", "out= ending in .parquet")
+
+
+def _portable(source: str, is_json: bool) -> tuple[str, bool]:
+    """The scenario as the workers can load it: a built-in name or JSON as
+    is, a scenario file read here and sent as JSON (a worker on another
+    machine has no such file)."""
+    if is_json or _quadsmc._builtin_scenario(source) is not None:
+        return source, is_json
+    from . import _scenario_table, _to_json
+
+    return _to_json(_scenario_table(source)), True
+
+
+def _probe(spec: tuple) -> tuple[dict[str, Any], float]:
+    """Flies run 0 here, before any task is sent: it checks that the
+    campaign flies at all, gives the columns' names and types, and times a
+    run for the chunk rule. Ctrl-C during it gives no row."""
+    start = time.perf_counter()
+    source, is_json, controller, vary, seed, duration = spec
+    columns = _quadsmc._montecarlo(source, is_json, 1, controller, vary, seed, 1, duration, 0)
+    seconds = time.perf_counter() - start
+    columns.pop("summary")
+    return columns, seconds
+
+
+def _empty_like(columns: dict[str, Any]) -> dict[str, Any]:
+    """The same columns with no row: what a local batch stopped before its first run returns."""
+    return {name: list(v[:0]) if isinstance(v, list) else v[:0] for name, v in columns.items()}
+
+
+class _Rows:
+    """Keeps the gathered chunks in memory; returns the local batch's form."""
+
+    def __init__(self, template: dict[str, Any]):
+        self.chunks = [template]
+
+    def take(self, columns: dict[str, Any]) -> None:
+        """Keeps the next chunk (in run order)."""
+        self.chunks.append(columns)
+
+    def result(self, summary: dict) -> dict[str, Any]:
+        """One numpy array per column, then ``summary``."""
+        out: dict[str, Any] = {}
+        for name, first in self.chunks[0].items():
+            parts = [c[name] for c in self.chunks]
+            out[name] = np.asarray(list(chain.from_iterable(parts))) if isinstance(first, list) \
+                else np.concatenate(parts)
+        out["summary"] = summary
+        return out
+
+    def discard(self) -> None:
+        """Nothing to remove: the rows gathered so far are the interrupted result."""
+
+
+class _File:
+    """Writes the chunks in run order to a temporary file next to ``path``
+    (created by ``open(..., mode, **options)``), renamed into place by
+    ``result``; ``discard`` removes it."""
+
+    def __init__(self, path: str, mode: str, **options):
+        self.path = path
+        directory, name = os.path.split(path)
+        self.temporary = os.path.join(directory, f".{name}.{uuid.uuid4().hex[:12]}.tmp")
+        self.file = open(self.temporary, mode, **options)
+
+    def result(self, summary: dict) -> dict[str, Any]:
+        """Closes the file and renames it into place."""
+        self.close()
+        os.replace(self.temporary, self.path)
+        return {"summary": summary, "out": self.path}
+
+    def discard(self) -> None:
+        """Closes and removes the temporary file."""
+        self.close()
+        if os.path.exists(self.temporary):
+            os.remove(self.temporary)
+
+    def close(self) -> None:
+        """Ends the format's writer and closes the file."""
+        self.file.close()
+
+
+class _Csv(_File):
+    """CSV as the CLI's montecarlo.csv writes it: the header line, then one
+    line per run; numbers in the shortest form that reads back to the same
+    float, written out without an exponent; an empty field where a run has
+    no value."""
+
+    def __init__(self, path: str):
+        super().__init__(path, "x", encoding="utf-8", newline="")
+        self.writer = csv.writer(self.file, lineterminator="\n")
+        self.header = False
+
+    def take(self, columns: dict[str, Any]) -> None:
+        """Writes the next chunk's rows (after the header, the first time)."""
+        if not self.header:
+            self.writer.writerow(list(columns))
+            self.header = True
+        cells = [_csv_cells(v) for v in columns.values()]
+        self.writer.writerows(zip(*cells))
+
+
+def _csv_cells(column) -> list[str]:
+    """A column's CSV fields, as Rust's `f64` Display writes them."""
+    if isinstance(column, list):
+        return column
+    if column.dtype.kind in "iu":
+        return [str(i) for i in column.tolist()]
+    return ["" if math.isnan(x) else np.format_float_positional(x, unique=True, trim="-")
+            for x in column.tolist()]
+
+
+class _Parquet(_File):
+    """Parquet written with pyarrow, one row group per chunk, in run order."""
+
+    def __init__(self, path: str):
+        self.pa = _require("pyarrow", "out= ending in .parquet")
+        import pyarrow.parquet
+
+        self.parquet = pyarrow.parquet
+        self.writer: Any = None  # a ParquetWriter once the first chunk gives the schema
+        super().__init__(path, "xb")
+
+    def take(self, columns: dict[str, Any]) -> None:
+        """Writes the next chunk as one row group."""
+        if self.writer is None:
+            table = self.pa.table(columns)
+            self.writer = self.parquet.ParquetWriter(self.file, table.schema)
+        else:
+            table = self.pa.table(columns, schema=self.writer.schema)
+        self.writer.write_table(table, row_group_size=table.num_rows)
+
+    def close(self) -> None:
+        if self.writer is not None:
+            self.writer.close()
+            self.writer = None
+        super().close()
+
+
+def _sink(out, template: dict[str, Any]):
+    """Where the rows go: memory, or the file ``out`` by its suffix."""
+    if out is None:
+        return _Rows(template)
+    path = os.fspath(out)
+    return _Parquet(path) if path.lower().endswith(".parquet") else _Csv(path)
+
+
+class _NoBar:
+    """The progress bar when none is asked for."""
+
+    def update(self, n: int) -> None:
+        """Nothing to show."""
+
+    def close(self) -> None:
+        """Nothing to close."""
+
+
+def _bar(progress: bool, runs: int):
+    """A tqdm bar over the runs of the completed chunks; without tqdm, a
+    warning and no bar (the campaign goes on)."""
+    if not progress:
+        return _NoBar()
+    try:
+        from tqdm.auto import tqdm
+    except ImportError:
+        warnings.warn("progress=True needs tqdm, which is not installed (pip install tqdm); "
+                      "the campaign runs without a bar", stacklevel=3)
+        return _NoBar()
+    return tqdm(total=runs, unit="run", desc="quadsmc campaign")
+
+
+class _Window:
+    """How many chunks may be submitted and not yet taken:
+    WINDOW_PER_THREAD per worker thread in the cluster, counted again at
+    most once a second (workers may join or leave)."""
+
+    def __init__(self, client):
+        self.client = client
+        self.read_at = -math.inf
+        self.value = WINDOW_PER_THREAD
+
+    def size(self) -> int:
+        """The current window, at least WINDOW_PER_THREAD."""
+        now = time.monotonic()
+        if now - self.read_at >= 1.0:
+            self.read_at = now
+            self.value = WINDOW_PER_THREAD * max(1, _threads(self.client))
+        return self.value
+
+
+def _threads(client) -> int:
+    """Worker threads in the cluster now."""
+    return sum(client.nthreads().values())
+
+
+def _chunk_key(spec: tuple, start: int, size: int) -> str:
+    """A task key that names its chunk and the batch it belongs to: the
+    same chunk of the same batch has the same key, which Dask may reuse."""
+    from dask.base import tokenize
+
+    return f"quadsmc-chunk-{tokenize(spec, size)}-{start}"
+
+
+@contextmanager
+def _ctrl_c():
+    """An event that Ctrl-C (SIGINT) sets while the block runs, instead of
+    KeyboardInterrupt being raised wherever the main thread happens to be
+    (inside a finalizer, Python drops it). The first Ctrl-C puts Python's
+    default handler back, so a second one interrupts at once. Off the
+    main thread, or under a handler of the caller's own, Ctrl-C is left
+    alone (the event then never sets)."""
+    stop = threading.Event()
+    ours = threading.current_thread() is threading.main_thread() and \
+        signal.getsignal(signal.SIGINT) is signal.default_int_handler
+
+    def handle(signum, frame) -> None:
+        stop.set()
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+
+    if ours:
+        signal.signal(signal.SIGINT, handle)
+    try:
+        yield stop
+    finally:
+        if ours:
+            signal.signal(signal.SIGINT, signal.default_int_handler)
+
+
+def _gather(client, distributed, spec: tuple, runs: int, size: int,
+            take: Callable[[dict], None], bar) -> None:
+    """Submits the chunks of runs ``0..runs`` a window at a time and
+    passes each to ``take`` in run order as it and every chunk before it
+    have arrived. Any exception (Ctrl-C included) cancels the chunks still
+    out before it propagates."""
+    starts = iter(range(0, runs, size))
+    window = _Window(client)
+    pending: dict[Any, int] = {}
+    arrived: dict[int, dict] = {}
+    # Results are fetched here, not by as_completed in the background:
+    # a fetch that fails then raises instead of leaving its chunk waited for.
+    completed = distributed.as_completed()
+    next_start = 0
+
+    def submit() -> None:
+        while len(pending) + len(arrived) < window.size():
+            start = next(starts, None)
+            if start is None:
+                return
+            n = min(size, runs - start)
+            future = client.submit(_fly_chunk, spec, start, n, key=_chunk_key(spec, start, n))
+            pending[future] = start
+            completed.add(future)
+
+    try:
+        with _ctrl_c() as stop:
+            submit()
+            while not completed.is_empty():
+                if stop.is_set():
+                    raise KeyboardInterrupt
+                batch = completed.next_batch(block=False)
+                if not batch:
+                    stop.wait(POLL_S)
+                    continue
+                for future, columns in zip(batch, client.gather(batch)):
+                    arrived[pending.pop(future)] = columns
+                    bar.update(len(columns["run"]))
+                while next_start in arrived:
+                    chunk = arrived.pop(next_start)
+                    take(chunk)
+                    next_start += len(chunk["run"])
+                submit()
+    except BaseException:
+        if pending:
+            client.cancel(list(pending))
+        raise
+
+
+def campaign(client, source: str, is_json: bool, *, runs: int, controller: str | None = None,
+             vary: str = "", seed: int | None = None, duration: float | None = None,
+             chunk: int | None = None, out: str | os.PathLike | None = None,
+             progress: bool = False) -> dict[str, Any]:
+    """A Monte Carlo batch flown on the Dask cluster of ``client`` (a
+    ``dask.distributed.Client``), with the rows and summary of the local
+    ``quadsmc.montecarlo`` for the same arguments, bit for bit.
+    ``quadsmc.montecarlo(..., client=...)`` calls it with the scenario as
+    ``(source, is_json)``.
+
+    ``chunk`` runs per task (default: :func:`default_chunk` from the time
+    of run 0, flown here first as a check). Without ``out`` returns the
+    local form: one numpy array per column and ``"summary"``. With ``out``
+    (``.parquet``: one row group per chunk; ``.csv``: as the CLI's
+    montecarlo.csv) the rows go to that file, written whole or not at
+    all, and the return is ``{"summary": ..., "out": path}``.
+
+    Every argument and the scenario are checked before a task is sent
+    (``InputError``, ``ScenarioError``). Ctrl-C cancels the tasks still
+    out and raises ``quadsmc.Interrupted`` whose ``.result`` holds runs
+    0..n-1 as gathered (with ``out``, ``{"summary": ..., "out": None}``:
+    the file is not written)."""
+    distributed = _require("distributed", "a Dask campaign (client=)")
+    runs = _count("runs", runs)
+    chunk = None if chunk is None else _count("chunk", chunk)
+    _check_arguments(client, distributed, runs, out, progress)
+    statistics = _quadsmc.BatchStatistics(source, is_json, runs, controller, vary, seed, duration)
+    source, is_json = _portable(source, is_json)
+    spec = (source, is_json, controller, vary, seed, duration)
+    probe, seconds = _probe(spec)
+    sink = _sink(out, _empty_like(probe))
+
+    def interrupted() -> Interrupted:
+        """Interrupted with the runs taken, worded as the local batch's;
+        with ``out``, no rows and no file."""
+        sink.discard()
+        summary = statistics.distribution()
+        result = sink.result(summary) if out is None else {"summary": summary, "out": None}
+        return Interrupted(f"interrupted: {summary['runs']} of {summary['requested']} runs flown", result)
+
+    if len(probe["run"]) == 0:
+        raise interrupted()
+    size = chunk if chunk is not None else default_chunk(runs, _threads(client), seconds)
+    bar = _bar(progress, runs)
+
+    def take(columns: dict) -> None:
+        statistics.add(columns)
+        sink.take(columns)
+
+    stopped = False
+    try:
+        _gather(client, distributed, spec, runs, size, take, bar)
+    except KeyboardInterrupt:
+        stopped = True
+    except BaseException:
+        sink.discard()
+        raise
+    finally:
+        bar.close()
+    if stopped:
+        # Raised here, out of the except clause, so that the exception does
+        # not keep the gathering loop's frame (and its futures) alive.
+        raise interrupted()
+    return sink.result(statistics.distribution())
+
+
+# The command line.
+
+
+def _positive(text: str) -> int:
+    """argparse type: an integer of at least 1."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"{value} must be at least 1")
+    return value
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="python -m quadsmc.distributed",
+        description="A quadsmc Monte Carlo campaign on a Dask cluster: the rows of "
+                    "`quadsmc montecarlo`, bit for bit, flown in chunks by Dask workers.")
+    where = parser.add_mutually_exclusive_group(required=True)
+    where.add_argument("--scheduler", metavar="ADDRESS", help="a running scheduler, e.g. tcp://10.0.0.5:8786")
+    where.add_argument("--local", metavar="N", type=_positive,
+                       help="start a LocalCluster of N single-thread worker processes here")
+    parser.add_argument("scenario", help="a built-in scenario name or a scenario TOML file")
+    parser.add_argument("--runs", type=_positive, default=100)
+    parser.add_argument("--controller", default="pc")
+    parser.add_argument("--vary", default="", help="comma-separated variations, e.g. 'mass=±20%%,disturbance_scale=0..2'")
+    parser.add_argument("--seed", type=int, default=None)
+    parser.add_argument("--duration", type=float, default=None, help="seconds per run (default: the scenario's)")
+    parser.add_argument("--chunk", type=_positive, default=None, help="runs per task (default: the chunk rule)")
+    parser.add_argument("--out", default=None, help="write the rows to FILE (.parquet or .csv)")
+    parser.add_argument("--json", action="store_true", help="print the summary as JSON")
+    parser.add_argument("--progress", action="store_true", help="show a progress bar (needs tqdm)")
+    return parser
+
+
+def _table(summary: dict) -> str:
+    """The summary as a short text table."""
+    lines = [f"{summary['scenario']} / {summary['controller']}, seed {summary['seed']}, "
+             f"variations: {', '.join(summary['variations']) or 'none'}",
+             f"runs {summary['runs']} of {summary['requested']}: {summary['completed']} completed, "
+             f"{summary['diverged']} diverged; percentiles {summary['percentiles']}",
+             f"{'metric':<30} {'median':>12} {'p5':>12} {'p95':>12} {'count':>7}"]
+
+    def cell(x) -> str:
+        return f"{'—':>12}" if x is None else f"{x:>12.5g}"
+
+    for name, m in summary["metrics"].items():
+        lines.append(f"{name:<30} {cell(m['median'])} {cell(m['p5'])} {cell(m['p95'])} {m['count']:>7}")
+    return "\n".join(lines)
+
+
+def _connect(args, distributed):
+    """The client (and the LocalCluster it owns, or None) the arguments ask for."""
+    if args.local is not None:
+        import logging
+
+        cluster = distributed.LocalCluster(n_workers=args.local, threads_per_worker=1, processes=True,
+                                           dashboard_address=":0", silence_logs=logging.ERROR)
+        return distributed.Client(cluster), cluster
+    return distributed.Client(args.scheduler), None
+
+
+def main(argv: list[str] | None = None) -> int:
+    """The command line; returns the exit status: 0, 1 when a run
+    diverged (as `quadsmc montecarlo`), 2 on bad input, 130 on Ctrl-C."""
+    import quadsmc
+
+    args = _parser().parse_args(argv)
+    options = dict(runs=args.runs, controller=args.controller, vary=args.vary, seed=args.seed,
+                   duration=args.duration, chunk=args.chunk, out=args.out, progress=args.progress)
+    try:
+        # The scenario, variations and output checked before any cluster starts.
+        source, is_json = quadsmc._source(args.scenario, {})
+        _quadsmc.BatchStatistics(source, is_json, args.runs, args.controller, args.vary, args.seed, args.duration)
+        if args.out is not None:
+            _check_out(args.out)
+        distributed = _require("distributed", "python -m quadsmc.distributed")
+        client, cluster = _connect(args, distributed)
+    except (InputError, ScenarioError, MissingDependency) as e:
+        print(f"quadsmc.distributed: {e}", file=sys.stderr)
+        return 2
+    try:
+        result = quadsmc.montecarlo(args.scenario, client=client, **options)
+    except Interrupted as e:
+        print(f"quadsmc.distributed: {e}", file=sys.stderr)
+        return 130
+    except (InputError, ScenarioError) as e:
+        print(f"quadsmc.distributed: {e}", file=sys.stderr)
+        return 2
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+    summary = result["summary"]
+    print(json.dumps(summary, indent=2, ensure_ascii=False) if args.json else _table(summary))
+    if args.out is not None:
+        print(f"wrote {result['out']}", file=sys.stderr)
+    return 1 if summary["diverged"] else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,405 @@
+"""Monte Carlo campaigns on Dask (quadsmc.distributed, issue 18 part 2):
+the local batch's rows bit for bit for any chunk size and worker count,
+bounded submission, Parquet and CSV written whole or not at all, a killed
+worker costing only its chunk, Ctrl-C, bad arguments refused before any
+task, Dask optional, and the command line."""
+
+import csv
+import json
+import logging
+import math
+import os
+import signal
+import subprocess
+import sys
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import quadsmc
+from quadsmc import distributed as qd
+
+distributed = pytest.importorskip("distributed")
+pq = pytest.importorskip("pyarrow.parquet")
+
+# Some runs diverge (error-bound) and some complete: both kinds of row.
+VARY = ["mass=±20%", "disturbance_scale=0..500", "initial_position=±0.3"]
+ARGS = dict(runs=20, vary=VARY, seed=5, duration=1.0)
+REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+
+@pytest.fixture(scope="module")
+def local():
+    """The local batch every campaign here must reproduce."""
+    return quadsmc.montecarlo("paper", threads=1, **ARGS)
+
+
+@pytest.fixture(scope="module")
+def cluster():
+    """Two single-thread worker processes, each with a nanny that restarts it."""
+    logging.getLogger("distributed").setLevel(logging.CRITICAL)
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=":0", silence_logs=logging.CRITICAL) as c:
+        with distributed.Client(c) as client:
+            yield client
+
+
+@pytest.fixture(scope="module")
+def inproc():
+    """One worker thread in this process: the fastest cluster to start."""
+    logging.getLogger("distributed").setLevel(logging.CRITICAL)
+    with distributed.Client(processes=False, n_workers=1, threads_per_worker=1,
+                            dashboard_address=":0") as client:
+        yield client
+
+
+def assert_same_rows(got: dict, want: dict) -> None:
+    """Same columns in the same order, same dtypes, same values bit for bit."""
+    assert list(got) == list(want)
+    for key in want:
+        if key == "summary":
+            continue
+        assert got[key].dtype == want[key].dtype, key
+        if want[key].dtype == np.float64:
+            np.testing.assert_array_equal(got[key].view(np.int64), want[key].view(np.int64), err_msg=key)
+        else:
+            np.testing.assert_array_equal(got[key], want[key], err_msg=key)
+
+
+def no_submit(client, monkeypatch):
+    """Makes any task submission fail the test."""
+    def refuse(*args, **kwargs):
+        raise AssertionError("a task was submitted")
+    monkeypatch.setattr(client, "submit", refuse)
+
+
+def test_the_local_batch_has_both_kinds_of_row(local):
+    assert 0 < local["summary"]["diverged"] < 20
+
+
+@pytest.mark.parametrize("which", ["inproc", "cluster"])
+@pytest.mark.parametrize("chunk", [1, 7, None])
+def test_rows_are_the_local_batch_bit_for_bit(request, local, which, chunk):
+    client = request.getfixturevalue(which)
+    got = quadsmc.montecarlo("paper", client=client, chunk=chunk, **ARGS)
+    assert_same_rows(got, local)
+    assert got["summary"] == local["summary"]
+
+
+def test_a_scenario_file_flies_on_workers_without_the_file(inproc):
+    path = os.path.join(REPO, "scenarios", "paper-wind.toml")
+    want = quadsmc.montecarlo(path, runs=6, vary="mass=±10%", seed=2, threads=1, duration=0.5)
+    got = quadsmc.montecarlo(path, runs=6, vary="mass=±10%", seed=2, duration=0.5, client=inproc, chunk=4)
+    assert_same_rows(got, want)
+    assert got["summary"] == want["summary"]
+
+
+def test_default_chunk_rule():
+    # 2 000 runs of 10 ms on 2 threads: 8 chunks per thread.
+    assert qd.default_chunk(2000, 2, 0.01) == 125
+    # Many threads, quick runs: each task still flies at least 0.2 s.
+    assert qd.default_chunk(1000, 64, 1e-3) == 200
+    # A huge campaign: a chunk flies at most a minute.
+    assert qd.default_chunk(10**9, 1, 0.01) == 6000
+    # Never more than the campaign, never less than 1; no thread counts as one.
+    assert qd.default_chunk(3, 2, 1e-4) == 3
+    assert qd.default_chunk(10, 0, 10.0) == 2
+
+
+def test_at_most_a_window_of_chunks_is_out(inproc, local, monkeypatch):
+    monkeypatch.setattr(qd, "WINDOW_PER_THREAD", 2)  # one thread: a window of 2
+    submitted, taken, outstanding = [0], [0], []
+    real_submit, real_take = inproc.submit, qd._Rows.take
+
+    def submit(*args, **kwargs):
+        submitted[0] += 1
+        outstanding.append(submitted[0] - taken[0])
+        return real_submit(*args, **kwargs)
+
+    def take(self, columns):
+        taken[0] += 1
+        real_take(self, columns)
+
+    monkeypatch.setattr(inproc, "submit", submit)
+    monkeypatch.setattr(qd._Rows, "take", take)
+    got = quadsmc.montecarlo("paper", client=inproc, chunk=1, **ARGS)
+    assert submitted[0] == 20
+    assert max(outstanding) == 2
+    assert_same_rows(got, local)
+
+
+def test_a_killed_worker_costs_only_its_chunk(cluster, monkeypatch):
+    args = dict(runs=600, vary="mass=±20%", seed=9, duration=5.0)
+    want = quadsmc.montecarlo("paper", threads=2, **args)
+    before = cluster.run(os.getpid)
+    first_taken, finished, killed = threading.Event(), threading.Event(), {}
+    real_take = qd._Rows.take
+
+    def take(self, columns):
+        real_take(self, columns)
+        first_taken.set()
+
+    def kill_a_busy_worker():
+        """Once a chunk is gathered, SIGKILL a worker flying another one."""
+        first_taken.wait()
+        while not finished.is_set():
+            busy = [w for w, keys in cluster.processing().items()
+                    if any("quadsmc-chunk" in str(k) for k in keys)]
+            if busy:
+                os.kill(before[busy[0]], signal.SIGKILL)
+                killed["worker"] = busy[0]
+                return
+            time.sleep(0.01)
+
+    monkeypatch.setattr(qd._Rows, "take", take)
+    killer = threading.Thread(target=kill_a_busy_worker)
+    killer.start()
+    try:
+        got = quadsmc.montecarlo("paper", client=cluster, chunk=2, **args)
+    finally:
+        finished.set()
+        first_taken.set()
+        killer.join()
+    assert "worker" in killed, "no worker was killed during the campaign"
+    np.testing.assert_array_equal(got["run"], np.arange(600))
+    assert_same_rows(got, want)
+    assert got["summary"] == want["summary"]
+    cluster.wait_for_workers(2, timeout=60)
+    assert set(cluster.run(os.getpid).values()) != set(before.values())
+
+
+def _interrupt_after(seconds: float) -> threading.Timer:
+    """Sends this process SIGINT (what Ctrl-C does) after `seconds`."""
+    timer = threading.Timer(seconds, lambda: os.kill(os.getpid(), signal.SIGINT))
+    timer.start()
+    return timer
+
+
+def _quadsmc_tasks(client) -> list:
+    """The campaign's tasks the scheduler still knows."""
+    return client.run_on_scheduler(lambda dask_scheduler: [k for k in dask_scheduler.tasks
+                                                           if "quadsmc-chunk" in str(k)])
+
+
+def _wait_until_no_task(client) -> list:
+    deadline = time.monotonic() + 5
+    while _quadsmc_tasks(client) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    return _quadsmc_tasks(client)
+
+
+LONG = dict(runs=2000, vary="mass=±10%", seed=3, duration=2.0)
+
+
+def test_ctrl_c_cancels_and_hands_back_the_runs_gathered(inproc):
+    timer = _interrupt_after(0.5)
+    start = time.perf_counter()
+    with pytest.raises(quadsmc.Interrupted) as caught:
+        quadsmc.montecarlo("paper", client=inproc, chunk=10, **LONG)
+    elapsed = time.perf_counter() - start
+    timer.join()
+    print(f"campaign: Interrupted {elapsed - 0.5:.3f} s after SIGINT")
+    assert elapsed < 0.5 + 0.5, f"the campaign went on for {elapsed:.2f} s"
+    result = caught.value.result
+    assert isinstance(result, quadsmc.Batch)
+    n = len(result["run"])
+    assert 0 < n < 2000 and n % 10 == 0
+    summary = result["summary"]
+    assert summary["interrupted"] is True
+    assert (summary["runs"], summary["requested"]) == (n, 2000)
+    assert str(caught.value) == f"interrupted: {n} of 2000 runs flown"
+    assert _wait_until_no_task(inproc) == []
+    want = quadsmc.montecarlo("paper", threads=2, **{**LONG, "runs": n})
+    assert_same_rows(result, want)
+    assert {k: v for k, v in summary.items() if k not in ("requested", "runs", "interrupted")} == \
+        {k: v for k, v in want["summary"].items() if k not in ("requested", "runs", "interrupted")}
+
+
+def test_ctrl_c_before_the_first_run_gives_no_row(inproc, local, monkeypatch):
+    real = qd._probe
+
+    def interrupted_probe(spec):
+        columns, seconds = real(spec)
+        return {name: v[:0] for name, v in columns.items()}, seconds
+
+    monkeypatch.setattr(qd, "_probe", interrupted_probe)
+    no_submit(inproc, monkeypatch)
+    with pytest.raises(quadsmc.Interrupted, match="interrupted: 0 of 20 runs flown") as caught:
+        quadsmc.montecarlo("paper", client=inproc, **ARGS)
+    result = caught.value.result
+    assert list(result) == list(local)
+    assert all(len(result[k]) == 0 for k in result if k != "summary")
+    assert result["run"].dtype == np.int64 and result["mass"].dtype == np.float64
+    assert (result["summary"]["runs"], result["summary"]["interrupted"]) == (0, True)
+
+
+def test_ctrl_c_leaves_no_output_file(inproc, tmp_path):
+    timer = _interrupt_after(0.5)
+    with pytest.raises(quadsmc.Interrupted) as caught:
+        quadsmc.montecarlo("paper", client=inproc, chunk=10, out=tmp_path / "rows.parquet", **LONG)
+    timer.join()
+    result = caught.value.result
+    assert result["out"] is None and result["summary"]["interrupted"] is True
+    assert 0 < result["summary"]["runs"] < 2000
+    assert os.listdir(tmp_path) == []
+    assert _wait_until_no_task(inproc) == []
+
+
+def test_parquet_one_row_group_per_chunk(cluster, local, tmp_path):
+    path = tmp_path / "rows.parquet"
+    got = quadsmc.montecarlo("paper", client=cluster, chunk=7, out=path, **ARGS)
+    assert got == {"summary": local["summary"], "out": os.fspath(path)}
+    assert os.listdir(tmp_path) == ["rows.parquet"]
+    f = pq.ParquetFile(path)
+    assert [f.metadata.row_group(i).num_rows for i in range(f.num_row_groups)] == [7, 7, 6]
+    table = f.read()
+    back = {name: np.asarray(table.column(name).to_pylist() if name in ("status", "divergence_reason")
+                             else table.column(name).to_numpy()) for name in table.column_names}
+    assert_same_rows({**back, "summary": None}, local)
+
+
+def _csv_number(field: str) -> float:
+    return math.nan if field == "" else float(field)
+
+
+def test_csv_in_run_order_numbers_exact(inproc, local, tmp_path):
+    path = tmp_path / "rows.csv"
+    got = quadsmc.montecarlo("paper", client=inproc, chunk=3, out=os.fspath(path), **ARGS)
+    assert got == {"summary": local["summary"], "out": os.fspath(path)}
+    assert os.listdir(tmp_path) == ["rows.csv"]
+    with open(path, newline="", encoding="utf-8") as f:
+        assert "\r" not in f.read()
+    with open(path, newline="", encoding="utf-8") as f:
+        rows = list(csv.reader(f))
+    names = [k for k in local if k != "summary"]
+    assert rows[0] == names and len(rows) == 21
+    columns = dict(zip(names, zip(*rows[1:])))
+    for name in names:
+        want = local[name]
+        if want.dtype.kind == "U":
+            assert list(columns[name]) == list(want), name
+            continue
+        assert not any("e" in x or x in ("nan", "NaN") for x in columns[name]), name
+        back = np.array([_csv_number(x) for x in columns[name]], dtype=want.dtype)
+        np.testing.assert_array_equal(back.view(np.int64), want.view(np.int64), err_msg=name)
+
+
+@pytest.mark.skipif(not os.path.exists(os.path.join(REPO, "target", "release", "quadsmc")),
+                    reason="no release build of the quadsmc CLI")
+def test_csv_has_the_bytes_of_the_cli_montecarlo_csv(inproc, tmp_path):
+    cli = os.path.join(REPO, "target", "release", "quadsmc")
+    subprocess.run([cli, "montecarlo", "paper", "--runs", "20", "--vary", ",".join(VARY), "--seed", "5",
+                    "--duration", "1.0", "--threads", "1", "--out", os.fspath(tmp_path / "cli")],
+                   capture_output=True, check=False, timeout=60)
+    ours = tmp_path / "rows.csv"
+    quadsmc.montecarlo("paper", client=inproc, chunk=6, out=ours, **ARGS)
+    assert ours.read_bytes() == (tmp_path / "cli" / "montecarlo.csv").read_bytes()
+
+
+def test_a_failing_chunk_removes_the_temporary_file(inproc, tmp_path, monkeypatch):
+    real = qd._fly_chunk
+
+    def fail_late(spec, start, size):
+        if start == 7:
+            raise quadsmc.QuadsmcError(f"chunk {start} failed")
+        return real(spec, start, size)
+
+    monkeypatch.setattr(qd, "_fly_chunk", fail_late)
+    with pytest.raises(quadsmc.QuadsmcError, match="chunk 7 failed"):
+        quadsmc.montecarlo("paper", client=inproc, chunk=7, out=tmp_path / "rows.csv", **ARGS)
+    assert os.listdir(tmp_path) == []
+
+
+@pytest.mark.parametrize("runs, message", [
+    (0, r"runs = 0: must be at least 1"),
+    (-3, r"runs = -3: must be at least 1"),
+    (2.5, r"runs: 2.5 is not an integer"),
+    (2_000_000, r"runs = 2000000: more than the 1000000 rows .* give out="),
+])
+def test_bad_runs_are_refused_before_any_task(inproc, monkeypatch, runs, message):
+    no_submit(inproc, monkeypatch)
+    with pytest.raises(quadsmc.InputError, match=message):
+        qd.campaign(inproc, "paper", False, runs=runs, duration=1.0)
+
+
+@pytest.mark.parametrize("change, message", [
+    (dict(chunk=0), r"chunk = 0: must be at least 1"),
+    (dict(chunk="x"), r"chunk: 'x' is not an integer"),
+    (dict(chunk=True), r"chunk: True is not an integer"),
+    (dict(out="rows.txt"), r"out = 'rows.txt': must end in .parquet or .csv"),
+    (dict(out="no/such/dir/rows.csv"), r"out = 'no/such/dir/rows.csv': the directory 'no/such/dir' does not exist"),
+    (dict(progress="yes"), r"progress: 'yes' is not a bool"),
+    (dict(out=3), r"out: 3 is not a path"),
+])
+def test_bad_arguments_are_refused_before_any_task(inproc, monkeypatch, change, message):
+    no_submit(inproc, monkeypatch)
+    with pytest.raises(quadsmc.InputError, match=message):
+        quadsmc.montecarlo("paper", client=inproc, **{**ARGS, **change})
+
+
+def test_a_bad_client_is_named():
+    with pytest.raises(quadsmc.InputError, match=r"client: 'not a client' is not a dask.distributed.Client"):
+        quadsmc.montecarlo("paper", client="not a client", **ARGS)
+
+
+def test_a_bad_scenario_is_refused_before_any_task(inproc, monkeypatch):
+    no_submit(inproc, monkeypatch)
+    with pytest.raises(quadsmc.ScenarioError, match=r"variation `mass=±x%`"):
+        quadsmc.montecarlo("paper", client=inproc, runs=4, vary="mass=±x%")
+    with pytest.raises(quadsmc.InputError, match="controller|pid"):
+        quadsmc.montecarlo("paper", client=inproc, runs=4, controller="pid")
+
+
+def test_without_dask_the_message_says_what_to_install(monkeypatch):
+    monkeypatch.setitem(sys.modules, "distributed", None)
+    with pytest.raises(ImportError, match=r'pip install "quadsmc\[dask\]"') as caught:
+        quadsmc.montecarlo("paper", client=object(), **ARGS)
+    assert isinstance(caught.value, quadsmc.QuadsmcError)
+
+
+def test_importing_quadsmc_does_not_import_dask():
+    code = "import sys, quadsmc, quadsmc.distributed; print('distributed' in sys.modules, 'dask' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.split() == ["False", "False"]
+
+
+def test_progress_bar_and_its_absence(inproc, local, capsys, monkeypatch):
+    got = quadsmc.montecarlo("paper", client=inproc, chunk=5, progress=True, **ARGS)
+    assert "quadsmc campaign" in capsys.readouterr().err
+    assert_same_rows(got, local)
+    monkeypatch.setitem(sys.modules, "tqdm", None)
+    monkeypatch.setitem(sys.modules, "tqdm.auto", None)
+    with pytest.warns(UserWarning, match="needs tqdm"):
+        got = quadsmc.montecarlo("paper", client=inproc, chunk=5, progress=True, **ARGS)
+    assert_same_rows(got, local)
+
+
+def _cli(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "quadsmc.distributed", *args],
+                          capture_output=True, text=True, timeout=120)
+
+
+def test_cli_on_a_local_cluster(tmp_path):
+    want = quadsmc.montecarlo("paper", runs=4, vary="mass=±20%", seed=1, duration=0.5, threads=1)
+    out = tmp_path / "rows.csv"
+    done = _cli("--local", "1", "paper", "--runs", "4", "--vary", "mass=±20%", "--seed", "1",
+                "--duration", "0.5", "--chunk", "3", "--out", os.fspath(out), "--json")
+    assert done.returncode == 0, done.stderr
+    assert json.loads(done.stdout) == want["summary"]
+    with open(out, newline="", encoding="utf-8") as f:
+        assert [int(r["run"]) for r in csv.DictReader(f)] == [0, 1, 2, 3]
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--local", "1", "paper", "--runs", "0"], "argument --runs: 0 must be at least 1"),
+    (["--local", "0", "paper"], "argument --local: 0 must be at least 1"),
+    (["paper", "--runs", "2"], "one of the arguments --scheduler --local is required"),
+    (["--local", "1", "paper", "--vary", "mass=±x%"], "variation `mass=±x%`"),
+    (["--local", "1", "paper", "--out", "rows.txt"], "out = 'rows.txt': must end in .parquet or .csv"),
+])
+def test_cli_bad_arguments_exit_2_naming_them(args, message):
+    done = _cli(*args)
+    assert done.returncode == 2
+    assert message in done.stderr
