@@ -19,6 +19,8 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from dask_scaling import markdown as dask_markdown  # noqa: E402  (the table, written once)
 CRITERION = ROOT / "target" / "criterion"
 QUADSMC = ROOT / "target" / "release" / "quadsmc"
 STEPS = 20_001  # control steps of the 20 s paper scenario at 1 kHz
@@ -453,6 +455,11 @@ def long_runs() -> list[tuple[str, float, float, float]]:
     return rows
 
 
+def dask_default(m: dict, threads: int) -> dict:
+    """The Dask row with the default chunk on `threads` workers."""
+    return next(r for r in m["rows"] if r["default"] and r["threads"] == threads)
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="shorter criterion runs")
@@ -466,8 +473,9 @@ def main() -> int:
     mc_runs = 64
     mc = montecarlo_scaling(mc_runs)
     long = long_runs()
+    dask = json.loads(run([sys.executable, "benches/scripts/dask_scaling.py", "--json"], capture_output=True).stdout)
 
-    lines = ["# Benchmarks", "", "Regenerate with `make bench-report` (about 5 minutes). Machine:", "", f"    {machine()}", "",
+    lines = ["# Benchmarks", "", "Regenerate with `make bench-report` (about 20 minutes). Machine:", "", f"    {machine()}", "",
              "Medians of criterion runs (`cargo bench -p quadsmc-benches`); these", "machines are shared, so compare numbers from one run only.", "",
              "| benchmark | median | target |", "|---|---|---|"]
     for full_id in sorted(medians):
@@ -510,6 +518,17 @@ def main() -> int:
         lines.append(f"| {threads} | {secs:.2f} s | {mc_runs / secs:.1f} |")
     if len(mc) == 2:
         lines += ["", f"Speed-up 1 → 2 threads: {mc[0][1] / mc[1][1]:.2f}× (target ≥ 1.8×)."]
+    lines += ["", "## Monte Carlo on Dask", "",
+              "`benches/scripts/dask_scaling.py` (docs/distributed.md): the same batch (paper, 20 s runs, "
+              "`mass=±20%,disturbance_scale=0..2`) flown locally and as a Dask campaign on a LocalCluster of "
+              "single-thread worker processes, configurations in turns, medians:", "",
+              dask_markdown(dask), "",
+              f"Targets: 2 workers ≥ 1.7× the runs/s of 1 worker: {dask['speedup_2_vs_1_worker']:.2f}× "
+              f"({'met' if dask['speedup_2_vs_1_worker'] >= 1.7 else 'missed'}); 2 workers within 15 % of the "
+              f"local batch on 2 threads: {dask_default(dask, 2)['vs_local_2_threads']:.2f}× "
+              f"({'met' if dask_default(dask, 2)['vs_local_2_threads'] >= 0.85 else 'missed'}); Dask's cost "
+              f"at the default chunk under 5 %: {dask_default(dask, 1)['overhead_pct']:+.1f} % on 1 worker, "
+              f"{dask_default(dask, 2)['overhead_pct']:+.1f} % on 2."]
     lines += ["", "## Long runs in bounded memory", "",
               "Each command one process; peak resident memory measured by "
               + ("GNU time" if GNU_TIME.exists() else "the kernel's accounting of the child (wait4), which includes the "
