@@ -92,11 +92,16 @@ doc:
 ## <= 2500 instructions mean, controller flash < 32 KiB), print flash, RAM
 ## per controller, instructions per step, stack high-water mark, and compare
 ## the printed errors with the host's f32 run.
+## Then the C firmware (examples/firmware-c-cortex-m4): the same paper
+## flight through the C ABI, built with arm-none-eabi-gcc, its errors and
+## instructions per PC step compared with the Rust firmware's of this run.
 firmware:
 	command -v qemu-system-arm >/dev/null || (apt-get update && apt-get install -y qemu-system-arm)
 	rustup target add $(TARGET_MCU)
 	rustup component add llvm-tools
 	examples/firmware-cortex-m4/check.sh
+	command -v arm-none-eabi-gcc >/dev/null || (apt-get update && apt-get install -y gcc-arm-none-eabi libnewlib-arm-none-eabi)
+	examples/firmware-c-cortex-m4/check.sh
 
 ## The four controllers on the robustness scenarios (wind, motor fault,
 ## model mismatch, sensor noise and delay, gust): the markdown table of

@@ -88,7 +88,10 @@ pub struct qs_output {
 
 impl qs_output {
     /// The C struct of a core output, the roll and pitch inputs turned into
-    /// torques by the arm length `arm_length` (m).
+    /// torques by the arm length `arm_length` (m). Inlined: the steps then
+    /// write the caller's struct in place (a Cortex-M4F spent 109
+    /// instructions a step on a temporary and its copy).
+    #[inline(always)]
     pub fn from_core(out: &ControlOutput<f32>, arm_length: f32) -> Self {
         let u = out.inputs;
         Self {

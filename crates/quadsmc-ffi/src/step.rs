@@ -70,6 +70,8 @@ impl Loop for OneRate {
     fn safe(weight: f32, _m: &qs_measurement) -> ControlOutput<f32> {
         ControlOutput::safe(weight)
     }
+    // Inlined, so that the step builds the caller's `qs_output` in place.
+    #[inline(always)]
     fn out(out: &ControlOutput<f32>, arm: f32) -> qs_output {
         qs_output::from_core(out, arm)
     }
@@ -120,6 +122,8 @@ impl Loop for Attitude {
     fn safe(weight: f32, _m: &qs_measurement) -> ControlOutput<f32> {
         ControlOutput::safe(weight)
     }
+    // Inlined, so that the step builds the caller's `qs_output` in place.
+    #[inline(always)]
     fn out(out: &ControlOutput<f32>, arm: f32) -> qs_output {
         qs_output::from_core(out, arm)
     }
@@ -160,9 +164,12 @@ unsafe fn fly<L: Loop>(
     unsafe {
         let status = run(error, || {
             boundary::check(controller.cast_const(), c"controller")?;
-            let measurement = boundary::read(measurement, c"measurement")?;
-            let target = boundary::read(target, L::TARGET)?;
+            boundary::check(measurement, c"measurement")?;
+            boundary::check(target, L::TARGET)?;
             let out = boundary::out(out, c"out")?;
+            // Read once every pointer check passed: `boundary::read`, which
+            // moves the value through a `Result`, cost byte-wise copies.
+            let (measurement, target) = (measurement.read(), target.read());
             let slot = storage::slot(controller)?;
             let (arm, weight) = (slot.arm_length, slot.weight);
             let (m, t, d) = (
@@ -170,24 +177,24 @@ unsafe fn fly<L: Loop>(
                 L::target(&target),
                 usable::period(dt),
             );
-            let failure = first_failure([m.err(), t.as_ref().err().copied(), d.err()]);
-            let result = match (m, t, failure) {
-                (Ok(m), Ok(t), None) => {
+            // The core's output goes straight into the caller's struct:
+            // moved through a `Result` with the failure (the step's former
+            // shape) it cost a Cortex-M4F about 500 instructions a step in
+            // byte-wise copies (examples/firmware-c-cortex-m4).
+            match (m, t, d) {
+                (Ok(m), Ok(t), Ok(())) => {
                     let c = slot.controller().ok_or_else(storage::not_initialised)?;
-                    Ok(L::step(c, &m, &t, dt))
-                }
-                (_, _, failure) => Err(failure.unwrap_or_else(storage::not_initialised)),
-            };
-            match result {
-                Ok(o) => {
-                    out.write(L::out(&o, arm));
+                    out.write(L::out(&L::step(c, &m, &t, dt), arm));
                     Ok(())
                 }
-                Err(f) if f.status == qs_status::QS_INVALID_INPUT => {
-                    out.write(L::out(&L::safe(weight, &measurement), arm));
-                    Err(f)
+                (m, t, d) => {
+                    let failure = first_failure([m.err(), t.err(), d.err()])
+                        .unwrap_or_else(storage::not_initialised);
+                    if failure.status == qs_status::QS_INVALID_INPUT {
+                        out.write(L::out(&L::safe(weight, &measurement), arm));
+                    }
+                    Err(failure)
                 }
-                Err(f) => Err(f),
             }
         });
         if status == qs_status::QS_INTERNAL_ERROR {
