@@ -564,6 +564,37 @@ typedef struct qs_attitude_setpoint {
 } qs_attitude_setpoint;
 
 /**
+ * Where the rotors sit: one of `QS_FRAME_*`.
+ */
+typedef uint32_t qs_frame;
+
+/**
+ * A vehicle for the gain rule. `qs_vehicle_crazyflie`, `qs_vehicle_x500`
+ * and `qs_vehicle_paper` fill one from published values.
+ */
+typedef struct qs_vehicle {
+  /**
+   * Mass, inertia, arm, rotor thrust and drag factors, rotor speed
+   * limits, drags (see `qs_params`).
+   */
+  struct qs_params params;
+  /**
+   * `QS_FRAME_PLUS` or `QS_FRAME_X`.
+   */
+  qs_frame frame;
+  /**
+   * The motors' time constant when speeding up (s), ≥ 0; 0 with
+   * `tau_down` 0: motors that follow their command at once; 0 alone:
+   * `tau_down`'s value.
+   */
+  float tau_up;
+  /**
+   * The time constant when slowing down (s), ≥ 0; 0 alone: `tau_up`'s.
+   */
+  float tau_down;
+} qs_vehicle;
+
+/**
  * The proposed controller: adaptive sliding mode with prediction of
  * parameters and lumped disturbances (24 estimates).
  */
@@ -607,6 +638,16 @@ typedef struct qs_attitude_setpoint {
  * `euler` holds it (`quaternion` is ignored).
  */
 #define QS_ATTITUDE_EULER 1
+
+/**
+ * Rotors on the body axes, front rotor 1 on +x (the paper's).
+ */
+#define QS_FRAME_PLUS 0
+
+/**
+ * Rotors on the diagonals (the Crazyflie's and PX4's x500 layout).
+ */
+#define QS_FRAME_X 1
 
 #ifdef __cplusplus
 extern "C" {
@@ -848,6 +889,76 @@ enum qs_status qs_estimate(const struct qs_controller *controller,
                            float *value,
                            const char **name,
                            struct qs_error *error);
+
+/**
+ * Fills `*out` with a Crazyflie 2.x (27 g airframe with battery, 30 g
+ * flying; x frame, 72 ms motors), the core's `Vehicle::crazyflie`, whose
+ * doc comment cites its system identification.
+ *
+ * Returns `QS_OK`, or `QS_NULL_POINTER` / `QS_MISALIGNED` for `out`.
+ *
+ * # Safety
+ * `out` must be NULL or point to memory writable as a `qs_vehicle`.
+ */
+enum qs_status qs_vehicle_crazyflie(struct qs_vehicle *out);
+
+/**
+ * Fills `*out` with PX4's x500 reference airframe (2 kg class, x frame),
+ * the core's `Vehicle::x500`, whose doc comment cites PX4's model.
+ *
+ * Returns as `qs_vehicle_crazyflie`.
+ *
+ * # Safety
+ * As `qs_vehicle_crazyflie`.
+ */
+enum qs_status qs_vehicle_x500(struct qs_vehicle *out);
+
+/**
+ * Fills `*out` with the paper's vehicle (`qs_params_paper`, plus frame,
+ * ideal motors): the one vehicle on which the rule gives Table 3's gains
+ * (at 1 kHz).
+ *
+ * Returns as `qs_vehicle_crazyflie`.
+ *
+ * # Safety
+ * As `qs_vehicle_crazyflie`.
+ */
+enum qs_status qs_vehicle_paper(struct qs_vehicle *out);
+
+/**
+ * Builds the controller `kind` for `*vehicle` flown with its position
+ * loop at `position_rate_hz` and its attitude loop at `attitude_rate_hz`
+ * (the rates of `qs_position_step` and `qs_attitude_step`; both the
+ * control rate for `qs_step`), with the gain rule's gains: Table 3's
+ * slowed by σ ≤ 1 where the motors or the rates cannot carry the
+ * paper's speed, estimate boxes and switching gains scaled to the
+ * rotors' authority, thrust and torque limits from the rotors' speed
+ * range (docs/vehicles.md). The baselines' gains are matched to PC's as
+ * by `qs_controller_init`. Replaces whatever the storage held.
+ *
+ * Returns `QS_OK`, or the first failure of:
+ * - `QS_NULL_POINTER` / `QS_MISALIGNED`: `controller`, `vehicle` (or
+ *   `error`, which may be NULL);
+ * - `QS_INVALID_ARGUMENT`: `kind`, `mode` as for `qs_controller_init`;
+ *   `vehicle->frame` not a `QS_FRAME_*`; a time constant negative or not
+ *   finite; a rate not finite and > 0; a field of `vehicle->params` out
+ *   of its range, or rotors that cannot lift the vehicle
+ *   (`omega_max`). `*error` names the argument, field and value.
+ *
+ * On any failure the storage is not written.
+ *
+ * # Safety
+ * `controller` must be NULL or point to memory writable as a
+ * `qs_controller`; `vehicle` NULL or readable as a `qs_vehicle`; `error`
+ * NULL or writable as a `qs_error`.
+ */
+enum qs_status qs_controller_init_for_vehicle(struct qs_controller *controller,
+                                              qs_kind kind,
+                                              qs_mode mode,
+                                              const struct qs_vehicle *vehicle,
+                                              float position_rate_hz,
+                                              float attitude_rate_hz,
+                                              struct qs_error *error);
 
 #ifdef __cplusplus
 }  // extern "C"

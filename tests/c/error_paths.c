@@ -459,6 +459,57 @@ static void copies_and_reset(void) {
     }
 }
 
+/* A controller by the gain rule for a vehicle: the presets, its errors,
+ * and steps of each kind on a Crazyflie that stay within its rotors'
+ * thrust and give finite torques. */
+static void vehicles(void) {
+    static qs_controller c;
+    qs_error e;
+    qs_vehicle cf, bad;
+    raw buffer;
+    CHECK(qs_vehicle_crazyflie(&cf) == QS_OK);
+    CHECK(cf.frame == QS_FRAME_X && cf.tau_up > 0.0f && cf.params.mass < 0.1f);
+    CHECK(qs_vehicle_crazyflie(NULL) == QS_NULL_POINTER);
+    CHECK(qs_vehicle_x500((qs_vehicle *)(void *)(buffer.bytes + 1)) == QS_MISALIGNED);
+    CHECK_ERROR(qs_controller_init_for_vehicle(NULL, QS_KIND_PC, QS_MODE_ROBUST, &cf, 100.0f, 500.0f, &e),
+                QS_NULL_POINTER, e, "controller", "");
+    CHECK_ERROR(qs_controller_init_for_vehicle(&c, QS_KIND_PC, QS_MODE_ROBUST, NULL, 100.0f, 500.0f, &e),
+                QS_NULL_POINTER, e, "vehicle", "");
+    CHECK_ERROR(qs_controller_init_for_vehicle(&c, 9, QS_MODE_ROBUST, &cf, 100.0f, 500.0f, &e),
+                QS_INVALID_ARGUMENT, e, "kind", "");
+    bad = cf;
+    bad.frame = 5;
+    CHECK_ERROR(qs_controller_init_for_vehicle(&c, QS_KIND_PC, QS_MODE_ROBUST, &bad, 100.0f, 500.0f, &e),
+                QS_INVALID_ARGUMENT, e, "vehicle", "frame");
+    bad = cf;
+    bad.tau_down = -0.01f;
+    CHECK_ERROR(qs_controller_init_for_vehicle(&c, QS_KIND_PC, QS_MODE_ROBUST, &bad, 100.0f, 500.0f, &e),
+                QS_INVALID_ARGUMENT, e, "vehicle", "tau_down");
+    CHECK_ERROR(qs_controller_init_for_vehicle(&c, QS_KIND_PC, QS_MODE_ROBUST, &cf, NAN, 500.0f, &e),
+                QS_INVALID_ARGUMENT, e, "position_rate_hz", "");
+    CHECK_ERROR(qs_controller_init_for_vehicle(&c, QS_KIND_PC, QS_MODE_ROBUST, &cf, 100.0f, 0.0f, &e),
+                QS_INVALID_ARGUMENT, e, "attitude_rate_hz", "");
+    bad = cf;
+    bad.params.omega_max = cf.params.omega_max / 4.0f;
+    CHECK(qs_controller_init_for_vehicle(&c, QS_KIND_ASMC, QS_MODE_ROBUST, &bad, 100.0f, 500.0f, &e) ==
+          QS_INVALID_ARGUMENT);
+    CHECK(strcmp(e.field, "omega_max") == 0);
+
+    for (qs_kind kind = QS_KIND_PC; kind <= QS_KIND_ASMC; ++kind) {
+        CHECK(qs_controller_init_for_vehicle(&c, kind, QS_MODE_ROBUST, &cf, 100.0f, 500.0f, &e) == QS_OK);
+        qs_measurement m = measurement();
+        qs_reference r = reference();
+        qs_attitude_setpoint sp;
+        qs_output out;
+        CHECK(qs_position_step(&c, &m, &r, 0.01f, &sp, &e) == QS_OK);
+        CHECK(qs_attitude_step(&c, &m, &sp, 0.002f, &out, &e) == QS_OK);
+        /* The rotors' most thrust, 4 b Ω_max². */
+        const float most = 4.0f * cf.params.thrust_factor * cf.params.omega_max * cf.params.omega_max;
+        CHECK(out.thrust > 0.0f && out.thrust <= most * 1.0001f);
+        CHECK(isfinite(out.torque[0]) && isfinite(out.torque[1]) && isfinite(out.torque[2]));
+    }
+}
+
 int main(void) {
     CHECK(alignof(qs_controller) == QS_CONTROLLER_ALIGN);
     paper_values();
@@ -468,6 +519,7 @@ int main(void) {
     unusable_numbers();
     saturation_and_estimates();
     copies_and_reset();
+    vehicles();
     printf("error_paths: %d passed, %d failed\n", passed, failed);
     return failed == 0 ? 0 : 1;
 }

@@ -3,10 +3,11 @@
 //! core's constructor of the kind, with the baselines' gains matched to
 //! PC's as the simulator matches them.
 
+use nalgebra::Vector3;
 use quadsmc_core::control::gain_matching;
 use quadsmc_core::{
-    AdaptationOptions, Asmc, Bsmc, BsmcGains, Limits, Params, PcBounds, PcMode, ProposedController,
-    Sbc,
+    AdaptationOptions, Asmc, Bsmc, BsmcGains, Limits, Params, PcBounds, PcGains, PcMode,
+    ProposedController, Sbc,
 };
 
 use crate::boundary::{self, run};
@@ -75,6 +76,33 @@ fn build(
     gains: &qs_gains,
     limits: &qs_limits,
 ) -> Result<Slot, Failure> {
+    let mode = kind_and_mode(kind, mode)?;
+    let config_error = |e| Failure::config(&e);
+    let params: Params<f32> = params.to_core();
+    params.validate().map_err(config_error)?;
+    let pc = gains.pc();
+    pc.validate().map_err(config_error)?;
+    let k_s = BsmcGains {
+        k_s_att: gains.k_s_att.into(),
+        k_s_pos: gains.k_s_pos.into(),
+        ..BsmcGains::paper()
+    };
+    if kind == QS_KIND_BSMC {
+        k_s.validate().map_err(config_error)?;
+    }
+    let tuning = Tuning {
+        pc,
+        bounds: PcBounds::default(),
+        k_s_att: k_s.k_s_att,
+        k_s_pos: k_s.k_s_pos,
+        limits: limits.to_core(params.arm_length)?,
+    };
+    slot(kind, mode, &params, &tuning)
+}
+
+/// PC's mode for the controller `kind` (`QS_INVALID_ARGUMENT` for an
+/// unknown kind or mode, or the as-printed mode for a baseline).
+pub(crate) fn kind_and_mode(kind: qs_kind, mode: qs_mode) -> Result<PcMode, Failure> {
     let known = matches!(kind, QS_KIND_PC | QS_KIND_SBC | QS_KIND_BSMC | QS_KIND_ASMC);
     if !known {
         return Err(Failure::field(
@@ -97,41 +125,55 @@ fn build(
             c"QS_MODE_AS_PRINTED is PC's only: the baselines run the robust command",
         ));
     }
+    Ok(pc_mode)
+}
+
+/// What a controller is built from besides the vehicle: PC's gains and
+/// estimate boxes (the baselines' are matched to them), BSMC's switching
+/// gains, the output limits.
+pub(crate) struct Tuning {
+    /// PC's gains.
+    pub pc: PcGains<f32>,
+    /// PC's estimate boxes (ASMC's k̂ ceilings).
+    pub bounds: PcBounds<f32>,
+    /// BSMC's attitude switching gains (N, N, N·m).
+    pub k_s_att: Vector3<f32>,
+    /// BSMC's position switching gains (m/s²).
+    pub k_s_pos: Vector3<f32>,
+    /// The output limits.
+    pub limits: Limits<f32>,
+}
+
+/// The slot of the controller `kind` (known, `mode` checked) for `params`
+/// with `tuning`, the baselines' gains matched to PC's.
+pub(crate) fn slot(
+    kind: qs_kind,
+    mode: PcMode,
+    params: &Params<f32>,
+    tuning: &Tuning,
+) -> Result<Slot, Failure> {
     let config_error = |e| Failure::config(&e);
-    let params: Params<f32> = params.to_core();
-    params.validate().map_err(config_error)?;
-    let pc = gains.pc();
-    pc.validate().map_err(config_error)?;
-    let k_s = BsmcGains {
-        k_s_att: gains.k_s_att.into(),
-        k_s_pos: gains.k_s_pos.into(),
-        ..BsmcGains::paper()
-    };
-    if kind == QS_KIND_BSMC {
-        k_s.validate().map_err(config_error)?;
-    }
-    let limits: Limits<f32> = limits.to_core(params.arm_length)?;
-    let bounds = PcBounds::default();
+    let (pc, bounds, limits) = (tuning.pc, tuning.bounds, tuning.limits);
     let adaptation = AdaptationOptions::default();
     let body = if kind == QS_KIND_PC {
-        let pc = ProposedController::new(&params, pc, bounds, adaptation, limits, pc_mode);
+        let pc = ProposedController::new(params, pc, bounds, adaptation, limits, mode);
         Body {
             pc: pc.map_err(config_error)?,
         }
     } else if kind == QS_KIND_SBC {
-        let sbc = Sbc::new(&params, gain_matching::sbc(&pc), limits);
+        let sbc = Sbc::new(params, gain_matching::sbc(&pc), limits);
         Body {
             sbc: sbc.map_err(config_error)?,
         }
     } else if kind == QS_KIND_BSMC {
-        let matched = gain_matching::bsmc(&pc, k_s.k_s_att, k_s.k_s_pos);
+        let matched = gain_matching::bsmc(&pc, tuning.k_s_att, tuning.k_s_pos);
         Body {
-            bsmc: Bsmc::new(&params, matched, limits).map_err(config_error)?,
+            bsmc: Bsmc::new(params, matched, limits).map_err(config_error)?,
         }
     } else {
         let matched = gain_matching::asmc(&pc, &bounds);
         Body {
-            asmc: Asmc::new(&params, matched, adaptation, limits).map_err(config_error)?,
+            asmc: Asmc::new(params, matched, adaptation, limits).map_err(config_error)?,
         }
     };
     Ok(Slot::new(params.arm_length, params.weight(), kind, body))

@@ -33,7 +33,8 @@
 //! [`storage`] (the caller's block and what lives in it), [`init`],
 //! [`measurement`], [`setpoint`] (the reference and the two-rate
 //! setpoint), [`output`], [`step`], [`feedback`] (actuator saturation and
-//! reset), [`telemetry`] (the estimates), over [`boundary`] (pointer checks
+//! reset), [`telemetry`] (the estimates), [`vehicle`] (a vehicle, its
+//! presets, and a controller for it by the gain rule), over [`boundary`] (pointer checks
 //! and the panic guard), [`usable`] (the range every number of a step must
 //! keep) and [`names`] (static C strings).
 #![cfg_attr(target_os = "none", no_std)]
@@ -57,6 +58,7 @@ pub mod step;
 pub mod storage;
 pub mod telemetry;
 pub mod usable;
+pub mod vehicle;
 
 pub use config::{
     qs_gains, qs_gains_paper, qs_kind, qs_limits, qs_limits_for_params, qs_mode, qs_params,
@@ -84,6 +86,10 @@ pub use storage::{
 };
 pub use telemetry::{qs_estimate, qs_estimate_count};
 pub use usable::{QS_MAX_DT, QS_MAX_INPUT_MAGNITUDE};
+pub use vehicle::{
+    qs_controller_init_for_vehicle, qs_frame, qs_vehicle, qs_vehicle_crazyflie, qs_vehicle_paper,
+    qs_vehicle_x500, QS_FRAME_PLUS, QS_FRAME_X,
+};
 
 /// On a bare-metal target a panic (which the core does not raise) traps
 /// with `udf`, so that the firmware's HardFault handler decides what
