@@ -119,9 +119,10 @@ unsafe fn preset(out: *mut qs_vehicle, vehicle: Vehicle<f32>) -> qs_status {
     }
 }
 
-/// Fills `*out` with a Crazyflie 2.x (27 g airframe with battery, 30 g
-/// flying; x frame, 72 ms motors), the core's `Vehicle::crazyflie`, whose
-/// doc comment cites its system identification.
+/// Fills `*out` with a Crazyflie 2.x (0.03 kg, x frame, rotors 4.3 cm
+/// from the centre, 0–2 500 rad/s, 72 ms motors): the core's
+/// `Vehicle::crazyflie`, RotorPy's parameter set after Förster's system
+/// identification (ETH Zürich, 2015), cited in its doc comment.
 ///
 /// Returns `QS_OK`, or `QS_NULL_POINTER` / `QS_MISALIGNED` for `out`.
 ///
@@ -133,8 +134,10 @@ pub unsafe extern "C" fn qs_vehicle_crazyflie(out: *mut qs_vehicle) -> qs_status
     unsafe { preset(out, Vehicle::crazyflie()) }
 }
 
-/// Fills `*out` with PX4's x500 reference airframe (2 kg class, x frame),
-/// the core's `Vehicle::x500`, whose doc comment cites PX4's model.
+/// Fills `*out` with PX4's x500 reference airframe (2 kg, x frame, rotors
+/// 0.246 m from the centre, 0–1 000 rad/s, motors 12.5 ms up and 25 ms
+/// down): the core's `Vehicle::x500`, from the Gazebo model PX4 simulates
+/// it with, cited in its doc comment.
 ///
 /// Returns as `qs_vehicle_crazyflie`.
 ///
