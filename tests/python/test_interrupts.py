@@ -19,29 +19,18 @@ def _interrupt_after(seconds: float) -> threading.Timer:
     return timer
 
 
-def test_ctrl_c_stops_a_long_simulate_at_once():
+@pytest.mark.parametrize("call", [quadsmc.simulate, quadsmc.compare], ids=["simulate", "compare"])
+def test_ctrl_c_stops_a_long_run_at_once(call):
     # 6000 s of flight take seconds to compute; the interrupt comes at 0.3 s.
     timer = _interrupt_after(0.3)
     start = time.perf_counter()
     with pytest.raises(KeyboardInterrupt) as caught:
-        quadsmc.simulate("paper", duration=6000.0, log_every=1000)
+        call("paper", duration=6000.0, log_every=1000)
     elapsed = time.perf_counter() - start
     timer.join()
     assert type(caught.value) is KeyboardInterrupt
-    print(f"simulate: KeyboardInterrupt {elapsed - 0.3:.3f} s after SIGINT")
+    print(f"{call.__name__}: KeyboardInterrupt {elapsed - 0.3:.3f} s after SIGINT")
     assert elapsed < 0.3 + 1.0, f"the run went on for {elapsed:.2f} s"
-
-
-def test_ctrl_c_stops_a_long_compare_at_once():
-    timer = _interrupt_after(0.3)
-    start = time.perf_counter()
-    with pytest.raises(KeyboardInterrupt) as caught:
-        quadsmc.compare("paper", duration=6000.0, log_every=1000)
-    elapsed = time.perf_counter() - start
-    timer.join()
-    assert type(caught.value) is KeyboardInterrupt
-    print(f"compare: KeyboardInterrupt {elapsed - 0.3:.3f} s after SIGINT")
-    assert elapsed < 0.3 + 1.0, f"the runs went on for {elapsed:.2f} s"
 
 
 def test_ctrl_c_stops_a_montecarlo_batch_with_the_runs_that_finished():
