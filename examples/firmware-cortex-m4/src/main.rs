@@ -15,7 +15,8 @@
 //! * `e_pos t=<s> <m>` and `x500 e_pos t=<s> <m>` at 1, 2, 5, 10 and 20 s
 //!   (compared with the host's f32 runs by `check.sh` /
 //!   `crates/quadsmc-core/tests/firmware.rs`);
-//! * the cost of PC's `step` per control step, and of the x500's
+//! * the cost of PC's `step` per control step and of the measurement's
+//!   conversion from the gyro's body rates before it, and of the x500's
 //!   `position_step`, `attitude_step` and allocation, mean and max, in
 //!   instructions (SysTick under `-icount shift=0`, see [`Ticks`]);
 //! * the stack high-water mark (the stack is painted before the run);
@@ -34,6 +35,7 @@ use cortex_m_semihosting::{debug, hprintln};
 use nalgebra::{Vector3, Vector4};
 use panic_semihosting as _;
 use quadsmc_core::control::allocation::{Allocated, Allocation};
+use quadsmc_core::control::measurement::body_rates;
 use quadsmc_core::control::scaling::Scaling;
 use quadsmc_core::model::integrator::step_plant;
 use quadsmc_core::model::rigid_body::RigidBodyState;
@@ -84,6 +86,15 @@ impl Ticks {
 fn calibrate() -> u32 {
     let n: u32 = 200_000;
     let before = Ticks::now();
+    countdown(n);
+    let after = Ticks::now();
+    let ticks = Ticks::elapsed(before, after).max(1);
+    ((2 * u64::from(n) * 1000) / u64::from(ticks)) as u32
+}
+
+/// `2 * n` instructions: a register-only `subs`/`bne` countdown (`n` ≥ 1).
+#[inline(always)]
+fn countdown(n: u32) {
     // SAFETY: a register-only countdown loop, no memory access.
     unsafe {
         core::arch::asm!(
@@ -94,9 +105,51 @@ fn calibrate() -> u32 {
             options(nomem, nostack),
         );
     }
-    let after = Ticks::now();
-    let ticks = Ticks::elapsed(before, after).max(1);
-    ((2 * u64::from(n) * 1000) / u64::from(ticks)) as u32
+}
+
+/// A delay of `2 * (k % 20 + 1)` instructions before the `k`-th timed
+/// call. One tick is 40 instructions and a control loop repeats almost
+/// the same instructions every step, so undithered the SysTick phase at
+/// the start of a timed call stays nearly fixed and the mean of the
+/// quantised samples is off by up to a tick; shifted through every even
+/// phase, the mean is within an instruction of the true count (checked
+/// against QEMU's execution log, `tools/profile.py` of the C firmware).
+#[inline(always)]
+fn dither(k: u32) {
+    countdown(k % 20 + 1);
+}
+
+/// What turns SysTick samples into instructions: the calibrated
+/// instructions per tick and the mean cost of the two reads themselves,
+/// both ×1000.
+struct Clock {
+    milli_insn_per_tick: u64,
+    milli_overhead: u64,
+}
+
+impl Clock {
+    /// Calibrates, then measures the two reads around nothing 2000 times
+    /// (dithered like every timed call).
+    fn new() -> Self {
+        let milli_insn_per_tick = u64::from(calibrate());
+        let mut empty = Cost::default();
+        for _ in 0..2000 {
+            empty.time(|| ());
+        }
+        let milli_overhead = empty.sum * milli_insn_per_tick / u64::from(empty.calls);
+        Self {
+            milli_insn_per_tick,
+            milli_overhead,
+        }
+    }
+
+    /// Instructions of `ticks` over `calls` calls, per call, less the
+    /// reads' overhead.
+    fn per_call(&self, ticks: u64, calls: u32) -> u64 {
+        (ticks * self.milli_insn_per_tick / u64::from(calls.max(1)))
+            .saturating_sub(self.milli_overhead)
+            / 1000
+    }
 }
 
 extern "C" {
@@ -144,14 +197,16 @@ fn main() -> ! {
         }
     };
     Ticks::start(&mut cp.SYST);
-    let milli_insn_per_tick = calibrate();
+    let clock = Clock::new();
     hprintln!(
-        "calibration: {}.{:03} instructions per SysTick tick",
-        milli_insn_per_tick / 1000,
-        milli_insn_per_tick % 1000
+        "calibration: {}.{:03} instructions per SysTick tick, reads' overhead {}.{:03}",
+        clock.milli_insn_per_tick / 1000,
+        clock.milli_insn_per_tick % 1000,
+        clock.milli_overhead / 1000,
+        clock.milli_overhead % 1000
     );
 
-    let ok = fly(milli_insn_per_tick) & fly_x500(milli_insn_per_tick);
+    let ok = fly(&clock) & fly_x500(&clock);
 
     let used = stack_high_water(lo, hi);
     hprintln!(
@@ -178,7 +233,7 @@ fn main() -> ! {
 }
 
 /// The paper scenario in f32. Returns whether it converged.
-fn fly(milli_insn_per_tick: u32) -> bool {
+fn fly(clock: &Clock) -> bool {
     let params = Params::<f32>::paper();
     let plant = Plant::new(&params);
     let actuator = Actuator::Ideal(Mixer::new(&params));
@@ -198,12 +253,7 @@ fn fly(milli_insn_per_tick: u32) -> bool {
     let steps: u32 = 20_000;
     let report_at = [1_000, 2_000, 5_000, 10_000, 20_000];
 
-    // Overhead of the two SysTick reads themselves, subtracted below.
-    let b = Ticks::now();
-    let a = Ticks::now();
-    let overhead = Ticks::elapsed(b, a);
-
-    let (mut sum, mut max) = (0_u64, 0_u32);
+    let (mut step, mut conversion) = (Cost::default(), Cost::default());
     let mut e = f32::NAN;
     for k in 0..=steps {
         let t = k as f32 * dt;
@@ -220,27 +270,17 @@ fn fly(milli_insn_per_tick: u32) -> bool {
         if k == steps {
             break;
         }
-        let measurement = Measurement::from_state(&state);
-        let before = Ticks::now();
-        let out = pc_step(&mut pc, &measurement, &reference, dt);
-        let after = Ticks::now();
-        let ticks = Ticks::elapsed(before, after).saturating_sub(overhead);
-        sum += u64::from(ticks);
-        max = max.max(ticks);
+        // What a gyro measures, the body rates; turned back into the
+        // Euler-angle rates the laws use as a flight stack does, timed
+        // apart from the step (the C ABI's `qs_step` does both).
+        let gyro = body_rates(&state.att, &state.rate);
+        let measurement = conversion.time(|| from_gyro(&state, &gyro));
+        let out = step.time(|| pc_step(&mut pc, &measurement, &reference, dt));
         let act = actuator.apply(&out.inputs);
         state = step_plant(&plant, &disturbance, &act, t, &state, dt, 1);
     }
-    let scale = u64::from(milli_insn_per_tick);
-    let mean_insn = sum * scale / u64::from(steps) / 1000;
-    let max_insn = u64::from(max) * scale / 1000;
-    hprintln!(
-        "pc.step: mean {} instructions/step, max {} (SysTick ticks: sum {}, max {}, over {} steps)",
-        mean_insn,
-        max_insn,
-        sum,
-        max,
-        steps
-    );
+    step.print("pc.step", clock);
+    conversion.print("from_body_rates", clock);
     e.is_finite() && e < CONVERGED_BOUND
 }
 
@@ -253,28 +293,30 @@ struct Cost {
 }
 
 impl Cost {
-    /// Times `f`, less the `overhead` of the two SysTick reads.
+    /// Times `f` (dithered by the number of calls so far).
     #[inline(always)]
-    fn time<R>(&mut self, overhead: u32, f: impl FnOnce() -> R) -> R {
+    fn time<R>(&mut self, f: impl FnOnce() -> R) -> R {
+        dither(self.calls);
         let before = Ticks::now();
         let r = f();
         let after = Ticks::now();
-        let ticks = Ticks::elapsed(before, after).saturating_sub(overhead);
+        let ticks = Ticks::elapsed(before, after);
         self.sum += u64::from(ticks);
         self.max = self.max.max(ticks);
         self.calls += 1;
         r
     }
 
-    /// `<name>: mean <n> instructions/call, max <n> (over <n> calls)`.
-    fn print(&self, name: &str, milli_insn_per_tick: u32) {
-        let scale = u64::from(milli_insn_per_tick);
-        let calls = u64::from(self.calls.max(1));
+    /// `<name>: mean <n> instructions/call, max <n> (SysTick ticks: sum
+    /// <n>, max <n>, over <n> calls)`.
+    fn print(&self, name: &str, clock: &Clock) {
         hprintln!(
-            "{}: mean {} instructions/call, max {} (over {} calls)",
+            "{}: mean {} instructions/call, max {} (SysTick ticks: sum {}, max {}, over {} calls)",
             name,
-            self.sum * scale / calls / 1000,
-            u64::from(self.max) * scale / 1000,
+            clock.per_call(self.sum, self.calls),
+            clock.per_call(u64::from(self.max), 1),
+            self.sum,
+            self.max,
             self.calls
         );
     }
@@ -283,7 +325,7 @@ impl Cost {
 /// The x500 on the paper's helix, two loop rates, rigid body, in f32 (the
 /// host's twin: `host_f32_x500_errors` in `tests/firmware.rs`). Returns
 /// whether it converged.
-fn fly_x500(milli_insn_per_tick: u32) -> bool {
+fn fly_x500(clock: &Clock) -> bool {
     let vehicle = Vehicle::<f32>::x500();
     let (Ok(body), Some(allocation), Some(mut pc)) = (
         vehicle.rigid_body(),
@@ -299,9 +341,6 @@ fn fly_x500(milli_insn_per_tick: u32) -> bool {
     let dt = 1e-3_f32;
     let steps: u32 = 20_000;
     let report_at = [1_000, 2_000, 5_000, 10_000, 20_000];
-    let b = Ticks::now();
-    let a = Ticks::now();
-    let overhead = Ticks::elapsed(b, a);
     let (mut position, mut attitude, mut allocate) =
         (Cost::default(), Cost::default(), Cost::default());
     let mut setpoint = AttitudeSetpoint::safe(vehicle.params.weight(), 0.0);
@@ -324,23 +363,19 @@ fn fly_x500(milli_insn_per_tick: u32) -> bool {
         }
         let m = Measurement::from_quaternion(state.pos, state.vel, &state.att, state.rate);
         if k % 10 == 0 {
-            setpoint = position.time(overhead, || {
-                pc_position_step(&mut pc, &m, &reference, 10.0 * dt)
-            });
+            setpoint = position.time(|| pc_position_step(&mut pc, &m, &reference, 10.0 * dt));
         }
         if k % 2 == 0 {
-            let out = attitude.time(overhead, || {
-                pc_attitude_step(&mut pc, &m, &setpoint, 2.0 * dt)
-            });
-            let allocated = allocate.time(overhead, || allocate_x500(&allocation, &out.inputs));
+            let out = attitude.time(|| pc_attitude_step(&mut pc, &m, &setpoint, 2.0 * dt));
+            let allocated = allocate.time(|| allocate_x500(&allocation, &out.inputs));
             pc.set_actuator_saturation(allocated.saturation());
             speeds = allocated.speeds;
         }
         state = body.step(&NoDisturbance, &speeds, t, &state, dt, 1);
     }
-    position.print("x500 pc.position_step (100 Hz)", milli_insn_per_tick);
-    attitude.print("x500 pc.attitude_step (500 Hz)", milli_insn_per_tick);
-    allocate.print("x500 allocation (500 Hz)", milli_insn_per_tick);
+    position.print("x500 pc.position_step (100 Hz)", clock);
+    attitude.print("x500 pc.attitude_step (500 Hz)", clock);
+    allocate.print("x500 allocation (500 Hz)", clock);
     e.is_finite() && e < CONVERGED_BOUND
 }
 
@@ -387,6 +422,14 @@ fn allocate_x500(allocation: &Allocation<f32>, inputs: &Vector4<f32>) -> Allocat
 #[inline(never)]
 fn pc_new(params: &Params<f32>) -> Option<ProposedController32> {
     ProposedController::paper(params, PcMode::Robust).ok()
+}
+
+/// The measurement of `state` as a flight stack has it, from the gyro's
+/// body rates (`Measurement::from_body_rates`: W(φ, θ)·ω), kept out of
+/// line so that its cost is that of one call.
+#[inline(never)]
+fn from_gyro(state: &State<f32>, gyro: &Vector3<f32>) -> Measurement<f32> {
+    Measurement::from_body_rates(state.pos, state.vel, state.att, *gyro)
 }
 
 /// One PC control step, kept out of line so that `check.sh` can attribute
