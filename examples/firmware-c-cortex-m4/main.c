@@ -57,12 +57,17 @@ static inline uint32_t ticks_elapsed(uint32_t before, uint32_t after) {
     return (before - after) & SYST_RELOAD;
 }
 
+/* 2 n instructions: a register-only subs/bne countdown (n >= 1). */
+static inline void countdown(uint32_t n) {
+    __asm__ volatile("1:\n\tsubs %0, %0, #1\n\tbne 1b" : "+r"(n) : : "cc");
+}
+
 /* Instructions per SysTick tick, times 1000, measured on 2 n instructions
  * (a subs/bne loop). */
 static uint32_t calibrate(void) {
     uint32_t n = 200000u;
     const uint32_t before = ticks_now();
-    __asm__ volatile("1:\n\tsubs %0, %0, #1\n\tbne 1b" : "+r"(n) : : "cc");
+    countdown(n);
     const uint32_t after = ticks_now();
     uint32_t ticks = ticks_elapsed(before, after);
     if (ticks == 0u) ticks = 1u;
@@ -107,20 +112,51 @@ static int report_failure(const char *what, qs_status status, const qs_error *e)
     return 0;
 }
 
-/* One timed qs_step, out of line like the Rust firmware's pc_step: the
- * measurement and reference are complete in memory before the first
- * SysTick read. Returns the status; `*ticks` the ticks it took, less the
- * `overhead` of the two reads. */
+/* A delay of 2 (k % 20 + 1) instructions before the k-th timed call, as the
+ * Rust firmware's dither: a tick is 40 instructions and the flight repeats
+ * nearly the same instructions every step, so undithered the SysTick phase
+ * at the start of a timed call stays nearly fixed and the mean of the
+ * quantised samples is off by up to a tick; run through every even phase,
+ * the mean is within an instruction of the true count (tools/profile.py
+ * counts it from QEMU's execution log). */
+static inline void dither(uint32_t k) { countdown(k % 20u + 1u); }
+
+/* The two SysTick reads around nothing, the k-th time: their ticks. */
+__attribute__((noinline)) static uint32_t timed_nothing(uint32_t k) {
+    dither(k);
+    const uint32_t before = ticks_now();
+    const uint32_t after = ticks_now();
+    return ticks_elapsed(before, after);
+}
+
+/* The mean cost of the two reads, in instructions times 1000, over 2000
+ * dithered samples: subtracted from the means below. */
+static uint64_t milli_read_overhead(uint32_t milli_insn_per_tick) {
+    uint64_t sum = 0u;
+    for (uint32_t k = 0u; k < 2000u; ++k) sum += timed_nothing(k);
+    return sum * milli_insn_per_tick / 2000u;
+}
+
+/* The k-th timed qs_step, out of line like the Rust firmware's pc_step:
+ * the measurement and reference are complete in memory before the first
+ * SysTick read. Returns the status; `*ticks` the ticks it took. */
 __attribute__((noinline)) static qs_status timed_step(qs_controller *c, const qs_measurement *m,
                                                       const qs_reference *r, float dt, qs_output *o,
-                                                      qs_error *e, uint32_t overhead,
-                                                      uint32_t *ticks) {
+                                                      qs_error *e, uint32_t k, uint32_t *ticks) {
+    dither(k);
     const uint32_t before = ticks_now();
     const qs_status st = qs_step(c, m, r, dt, o, e);
     const uint32_t after = ticks_now();
-    const uint32_t t = ticks_elapsed(before, after);
-    *ticks = t > overhead ? t - overhead : 0u;
+    *ticks = ticks_elapsed(before, after);
     return st;
+}
+
+/* Instructions per call of `ticks` over `calls` calls, less the reads'
+ * `milli_overhead`. */
+static uint64_t per_call(uint64_t ticks, uint32_t calls, uint32_t milli_insn_per_tick,
+                         uint64_t milli_overhead) {
+    const uint64_t milli = ticks * milli_insn_per_tick / calls;
+    return (milli > milli_overhead ? milli - milli_overhead : 0u) / 1000u;
 }
 
 static int state_is_finite(const paper_state *s) {
@@ -158,10 +194,7 @@ static int fly(uint32_t milli_insn_per_tick) {
     const uint32_t steps = FLIGHT_STEPS;
     static const uint32_t report_at[] = {1000u, 2000u, 5000u, 10000u, 20000u};
 
-    /* Overhead of the two SysTick reads themselves, subtracted below. */
-    const uint32_t b = ticks_now();
-    const uint32_t a = ticks_now();
-    const uint32_t overhead = ticks_elapsed(b, a);
+    const uint64_t milli_overhead = milli_read_overhead(milli_insn_per_tick);
 
     uint64_t sum = 0u;
     uint32_t max = 0u;
@@ -191,24 +224,27 @@ static int fly(uint32_t milli_insn_per_tick) {
         const qs_measurement m = paper_measurement(&state, QS_ATTITUDE_EULER);
         qs_output o;
         uint32_t ticks;
-        st = timed_step(&pc, &m, &ref, dt, &o, &e, overhead, &ticks);
+        st = timed_step(&pc, &m, &ref, dt, &o, &e, k, &ticks);
         if (st != QS_OK) return report_failure("qs_step", st, &e);
         sum += ticks;
         if (ticks > max) max = ticks;
         paper_plant_step(&params, o.thrust, o.torque, t, dt, &state);
     }
-    const uint64_t scale = milli_insn_per_tick;
     sh_str("qs_step: mean ");
-    sh_u64(sum * scale / steps / 1000u);
-    sh_str(" instructions/step, max ");
-    sh_u64((uint64_t)max * scale / 1000u);
-    sh_str(" (SysTick ticks: sum ");
+    sh_u64(per_call(sum, steps, milli_insn_per_tick, milli_overhead));
+    sh_str(" instructions/call, max ");
+    sh_u64(per_call(max, 1u, milli_insn_per_tick, milli_overhead));
+    sh_str(" (reads' overhead ");
+    sh_u64(milli_overhead / 1000u);
+    sh_str(".");
+    sh_u64(milli_overhead % 1000u / 100u);
+    sh_str(" subtracted; SysTick ticks: sum ");
     sh_u64(sum);
     sh_str(", max ");
     sh_u64(max);
     sh_str(", over ");
     sh_u64(steps);
-    sh_str(" steps)");
+    sh_str(" calls)");
     sh_line_end();
     stack_flight = stack_high_water();
     return isfinite(err) && err < CONVERGED_BOUND;

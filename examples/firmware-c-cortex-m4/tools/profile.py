@@ -14,6 +14,8 @@ names (demangled, prefix match). Each `-a PATTERN` adds the instructions
 per call whose inlining chain (addr2line -i, from the debug line tables)
 has a function matching PATTERN, e.g. `-a euler_rates` for the
 conversion of the gyro's body rates inlined into the C ABI's measurement.
+Each `-l SYMBOL` prints the disassembly of that function (prefix match)
+with the instructions executed per call at each address, e.g. `-l qs_step`.
 
 For the C firmware: `tools/profile.py target/firmware-c/quadsmc-firmware-c.elf
 qs_step timed_step`; for the Rust firmware's paper flight:
@@ -64,12 +66,14 @@ def inlining(elf, addresses):
 
 
 def main():
-    args, attribute = [], []
+    args, attribute, listings = [], [], []
     argv = sys.argv[1:]
     while argv:
         a = argv.pop(0)
         if a == '-a':
             attribute.append(argv.pop(0))
+        elif a == '-l':
+            listings.append(argv.pop(0))
         else:
             args.append(a)
     elf, entry, caller = args[:3]
@@ -147,6 +151,17 @@ def main():
             r = re.compile(pat)
             c = sum(n for a, n in counts.items() if any(r.search(f) for f in chains.get(a, ())))
             print(f'{c / calls:9.1f}  inlined or called as {pat}')
+    for sym in listings:
+        a, b = span(sym)
+        dump = subprocess.run(['arm-none-eabi-objdump', '-d', '--no-show-raw-insn',
+                               f'--start-address={a:#x}', f'--stop-address={b:#x}', elf],
+                              capture_output=True, text=True, check=True).stdout
+        print(f'== {sym}: instructions per call at each address')
+        for line in dump.splitlines():
+            m = re.match(r'^\s*([0-9a-f]+):\s', line)
+            if m:
+                c = counts.get(int(m.group(1), 16), 0)
+                print(f'{c / calls:7.2f} {line}')
 
 
 if __name__ == '__main__':
