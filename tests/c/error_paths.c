@@ -348,6 +348,9 @@ static void unusable_numbers(void) {
         CHECK(out.limits == QS_LIMIT_INVALID_INPUT);
         CHECK(memcmp(&before, &c, sizeof c) == 0);
     }
+    /* Without an error report: the status and the safe output alone. */
+    CHECK(qs_step(&c, &cases[0].m, &cases[0].r, 1e-3f, &out, NULL) == QS_INVALID_INPUT);
+    CHECK(out.limits == QS_LIMIT_INVALID_INPUT && memcmp(&before, &c, sizeof c) == 0);
     CHECK(qs_step(&c, &cases[5].m, &cases[5].r, 1e-3f, &out, &e) == QS_INVALID_INPUT);
     CHECK(fabsf(e.value - 1.1f) < 1e-6f); /* a bad quaternion's value is its norm */
 
@@ -364,6 +367,48 @@ static void unusable_numbers(void) {
     CHECK(qs_attitude_step(&c, &m, &sp, 2e-3f, &out, &e) == QS_OK);
     CHECK(out.thrust == weight && (out.limits & QS_LIMIT_INVALID_INPUT));
     CHECK(memcmp(&before, &c, sizeof c) != 0); /* the attitude loop advanced */
+
+    /* Each loop checks every number given, also those its control law
+     * does not read (the attitude loop: position, velocity, s_pos; the
+     * robust position loop: the attitude and the rates), and refuses those
+     * it does read (the setpoint's thrust) alike: the field named, the
+     * safe output, the controller's bytes untouched. */
+    {
+        static qs_controller probe;
+        probe = c;
+        const qs_controller kept = probe;
+        qs_attitude_setpoint good;
+        qs_controller scratch = c;
+        CHECK(qs_position_step(&scratch, &m, &r, 1e-2f, &good, &e) == QS_OK);
+        struct {
+            qs_measurement m;
+            qs_attitude_setpoint sp;
+            const char *argument, *field;
+        } loop_cases[4];
+        for (int i = 0; i < 4; ++i) loop_cases[i].m = measurement(), loop_cases[i].sp = good;
+        loop_cases[0].m.pos[1] = NAN, loop_cases[0].argument = "measurement", loop_cases[0].field = "pos";
+        loop_cases[1].m.vel[0] = INFINITY, loop_cases[1].argument = "measurement", loop_cases[1].field = "vel";
+        loop_cases[2].sp.s_pos[2] = NAN, loop_cases[2].argument = "setpoint", loop_cases[2].field = "s_pos";
+        loop_cases[3].sp.thrust = NAN, loop_cases[3].argument = "setpoint", loop_cases[3].field = "thrust";
+        for (int i = 0; i < 4; ++i) {
+            memset(&out, 0x5A, sizeof out);
+            CHECK_ERROR(qs_attitude_step(&probe, &loop_cases[i].m, &loop_cases[i].sp, 2e-3f, &out, &e),
+                        QS_INVALID_INPUT, e, loop_cases[i].argument, loop_cases[i].field);
+            CHECK(out.thrust == weight && out.torque[0] == 0.0f && out.limits == QS_LIMIT_INVALID_INPUT);
+            CHECK(memcmp(&kept, &probe, sizeof probe) == 0);
+        }
+        qs_measurement unread = measurement();
+        unread.euler[0] = NAN;
+        CHECK_ERROR(qs_position_step(&probe, &unread, &r, 1e-2f, &sp, &e), QS_INVALID_INPUT, e,
+                    "measurement", "euler");
+        CHECK(sp.attitude[2] == 0.0f && sp.limits == QS_LIMIT_INVALID_INPUT);
+        unread = measurement();
+        unread.body_rates[1] = -INFINITY;
+        CHECK_ERROR(qs_position_step(&probe, &unread, &r, 1e-2f, &sp, &e), QS_INVALID_INPUT, e,
+                    "measurement", "body_rates");
+        CHECK(e.index == 1 && sp.attitude[2] == 0.05f);
+        CHECK(memcmp(&kept, &probe, sizeof probe) == 0);
+    }
 
     /* Refused arguments of a step write nothing. */
     memset(&out, 0x5A, sizeof out);

@@ -37,6 +37,14 @@ pub fn check<T>(p: *const T, argument: &'static CStr) -> Result<(), Failure> {
     }
 }
 
+/// Non-zero when `p` is NULL or misaligned: OR the faults of several
+/// pointers and test once (the steps' fast path; [`check`] names the
+/// failure).
+#[inline(always)]
+pub fn fault<T>(p: *const T) -> usize {
+    (p.addr() & (core::mem::align_of::<T>() - 1)) | usize::from(p.is_null())
+}
+
 /// An out-pointer that was checked not NULL and aligned.
 #[derive(Debug)]
 pub struct Out<T>(*mut T);
@@ -63,38 +71,51 @@ pub unsafe fn run(error: *mut qs_error, body: impl FnOnce() -> Result<(), Failur
     if !error.is_null() && !error.is_aligned() {
         return qs_status::QS_MISALIGNED;
     }
-    match guarded(body) {
+    match guarded(body).unwrap_or_else(|| Err(internal())) {
         Ok(()) => qs_status::QS_OK,
-        Err(failure) => {
-            if !error.is_null() {
-                // SAFETY: non-NULL and aligned (checked above), writable
-                // by the contract.
-                unsafe { error.write(failure.detail) };
-            }
-            failure.status
-        }
+        // SAFETY: forwarded contract; `error` is NULL or aligned.
+        Err(failure) => unsafe { report(error, failure) },
     }
 }
 
-/// `body`, with a panic caught and reported as `QS_INTERNAL_ERROR`.
-#[cfg(not(target_os = "none"))]
-fn guarded(body: impl FnOnce() -> Result<(), Failure>) -> Result<(), Failure> {
-    // The body's captures are the call's own arguments and locals; after a
-    // panic nothing of them is used again, and the storage a step was
-    // changing is cleared by the caller of `run`.
-    std::panic::catch_unwind(std::panic::AssertUnwindSafe(body)).unwrap_or_else(|_| {
-        Err(Failure::argument(
-            qs_status::QS_INTERNAL_ERROR,
-            c"",
-            c"a panic was caught at the C boundary",
-        ))
-    })
+/// Writes `failure`'s details to `*error` unless `error` is NULL, and
+/// returns its status.
+///
+/// # Safety
+/// `error` NULL, or aligned and writable as a [`qs_error`].
+pub unsafe fn report(error: *mut qs_error, failure: Failure) -> qs_status {
+    if !error.is_null() {
+        // SAFETY: non-NULL, aligned and writable by the contract.
+        unsafe { error.write(failure.detail) };
+    }
+    failure.status
 }
 
-/// `body`: on a bare-metal target a panic goes to the panic handler.
+/// The failure of a panic caught at the boundary.
+pub fn internal() -> Failure {
+    Failure::argument(
+        qs_status::QS_INTERNAL_ERROR,
+        c"",
+        c"a panic was caught at the C boundary",
+    )
+}
+
+/// `body`'s result, or `None` when it panicked (caught).
+#[cfg(not(target_os = "none"))]
+#[inline(always)]
+pub fn guarded<R>(body: impl FnOnce() -> R) -> Option<R> {
+    // The body's captures are the call's own arguments and locals; after a
+    // panic nothing of them is used again, and the storage a step was
+    // changing is cleared by the step.
+    std::panic::catch_unwind(std::panic::AssertUnwindSafe(body)).ok()
+}
+
+/// `body`'s result: on a bare-metal target a panic goes to the panic
+/// handler.
 #[cfg(target_os = "none")]
-fn guarded(body: impl FnOnce() -> Result<(), Failure>) -> Result<(), Failure> {
-    body()
+#[inline(always)]
+pub fn guarded<R>(body: impl FnOnce() -> R) -> Option<R> {
+    Some(body())
 }
 
 #[cfg(test)]
@@ -127,6 +148,9 @@ mod tests {
             Err(qs_status::QS_MISALIGNED)
         );
         assert_eq!(check(base, c"p"), Ok(()));
+        assert_eq!(fault(base), 0);
+        assert_ne!(fault(odd), 0);
+        assert_ne!(fault(core::ptr::null::<u32>()), 0);
         // A misaligned report is refused before the body runs.
         let mut ran = false;
         let bad_report = base

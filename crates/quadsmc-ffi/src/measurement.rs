@@ -67,12 +67,7 @@ impl qs_measurement {
         usable::array(arg, c"vel", &self.vel)?;
         let att = self.angles()?;
         usable::array(arg, c"body_rates", &self.body_rates)?;
-        let m = Measurement::from_body_rates(
-            Vector3::from(self.pos),
-            Vector3::from(self.vel),
-            att,
-            Vector3::from(self.body_rates),
-        );
+        let m = self.core(att);
         if !m.euler_rates.iter().all(|r| in_range(*r)) {
             return Err(Failure::field(
                 qs_status::QS_INVALID_INPUT,
@@ -96,20 +91,16 @@ impl qs_measurement {
             }
             QS_ATTITUDE_QUATERNION => {
                 usable::array(arg, c"quaternion", &self.quaternion)?;
-                let [w, x, y, z] = self.quaternion;
-                let norm = math::sqrt(w * w + x * x + y * y + z * z);
-                if (norm - 1.0).abs() > QS_QUATERNION_TOLERANCE {
-                    return Err(Failure::field(
+                quaternion_angles(self.quaternion).map_err(|norm| {
+                    Failure::field(
                         qs_status::QS_INVALID_INPUT,
                         arg,
                         c"quaternion",
                         -1,
                         norm,
                         c"must have unit norm within QS_QUATERNION_TOLERANCE (the value is its norm)",
-                    ));
-                }
-                let q = Quaternion::new(w, x, y, z) / norm;
-                Ok(euler_angles(&UnitQuaternion::new_unchecked(q)))
+                    )
+                })
             }
             other => Err(Failure::field(
                 qs_status::QS_INVALID_ARGUMENT,
@@ -122,10 +113,50 @@ impl qs_measurement {
         }
     }
 
+    /// The Euler angles on the steps' fast path, without the named
+    /// checks: `None` when the attitude form is unknown or the quaternion
+    /// off unit norm (what the core cannot see once converted). The angles
+    /// are for the core's step to check.
+    #[inline(always)]
+    pub fn try_angles(&self) -> Option<Vector3<f32>> {
+        match self.attitude {
+            QS_ATTITUDE_EULER => Some(Vector3::from(self.euler)),
+            QS_ATTITUDE_QUATERNION => quaternion_angles(self.quaternion).ok(),
+            _ => None,
+        }
+    }
+
+    /// The core's measurement with the attitude `att` (from
+    /// [`qs_measurement::try_angles`]), unchecked: the steps' fast path,
+    /// which checks the body rates; the core's step checks the rest.
+    #[inline(always)]
+    pub fn core(&self, att: Vector3<f32>) -> Measurement<f32> {
+        Measurement::from_body_rates(
+            Vector3::from(self.pos),
+            Vector3::from(self.vel),
+            att,
+            Vector3::from(self.body_rates),
+        )
+    }
+
     /// The measured yaw ψ (rad), or 0 when the attitude is not usable: the
     /// heading the safe setpoint holds.
     pub fn yaw(&self) -> f32 {
         self.angles().map_or(0.0, |att| att.z)
+    }
+}
+
+/// The Euler angles of a quaternion [w, x, y, z] whose norm is within
+/// `QS_QUATERNION_TOLERANCE` of 1 (normalised first), or its norm (NaN
+/// for a non-finite component, which fails the test as well).
+#[inline(always)]
+fn quaternion_angles([w, x, y, z]: [f32; 4]) -> Result<Vector3<f32>, f32> {
+    let norm = math::sqrt(w * w + x * x + y * y + z * z);
+    if (norm - 1.0).abs() <= QS_QUATERNION_TOLERANCE {
+        let q = Quaternion::new(w, x, y, z) / norm;
+        Ok(euler_angles(&UnitQuaternion::new_unchecked(q)))
+    } else {
+        Err(norm)
     }
 }
 

@@ -43,14 +43,21 @@ impl qs_reference {
         usable::scalar(arg, c"yaw", self.yaw)?;
         usable::scalar(arg, c"yaw_rate", self.yaw_rate)?;
         usable::scalar(arg, c"yaw_acc", self.yaw_acc)?;
-        Ok(Reference {
+        Ok(self.core())
+    }
+
+    /// The core's reference, unchecked: the steps' fast path, where the
+    /// core's step checks every number of it.
+    #[inline(always)]
+    pub fn core(&self) -> Reference<f32> {
+        Reference {
             pos: Vector3::from(self.pos),
             vel: Vector3::from(self.vel),
             acc: Vector3::from(self.acc),
             yaw: self.yaw,
             yaw_rate: self.yaw_rate,
             yaw_acc: self.yaw_acc,
-        })
+        }
     }
 }
 
@@ -97,7 +104,7 @@ impl qs_attitude_setpoint {
     /// `QS_LIMIT_*`, `QS_INVALID_INPUT` for an unusable number.
     pub fn to_core(&self) -> Result<AttitudeSetpoint<f32>, Failure> {
         let arg = c"setpoint";
-        if self.limits & !QS_LIMIT_ALL != 0 {
+        if !self.known_limits() {
             return Err(Failure::field(
                 qs_status::QS_INVALID_ARGUMENT,
                 arg,
@@ -112,14 +119,27 @@ impl qs_attitude_setpoint {
         usable::scalar(arg, c"yaw_rate", self.yaw_rate)?;
         usable::scalar(arg, c"yaw_acc", self.yaw_acc)?;
         usable::array(arg, c"s_pos", &self.s_pos)?;
-        Ok(AttitudeSetpoint {
+        Ok(self.core())
+    }
+
+    /// Whether every bit of `limits` is a `QS_LIMIT_*` (the steps' fast
+    /// path; the core's attitude step checks the numbers it reads).
+    #[inline(always)]
+    pub fn known_limits(&self) -> bool {
+        self.limits & !QS_LIMIT_ALL == 0
+    }
+
+    /// The core's setpoint, unchecked: the steps' fast path.
+    #[inline(always)]
+    pub fn core(&self) -> AttitudeSetpoint<f32> {
+        AttitudeSetpoint {
             thrust: self.thrust,
             attitude: Vector3::from(self.attitude),
             yaw_rate: self.yaw_rate,
             yaw_acc: self.yaw_acc,
             s_pos: Vector3::from(self.s_pos),
             limits: flags(self.limits),
-        })
+        }
     }
 }
 

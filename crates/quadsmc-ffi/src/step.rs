@@ -30,6 +30,14 @@ trait Loop {
     const TARGET: &'static CStr;
     /// The checked core target.
     fn target(target: &Self::Target) -> Result<Self::CoreTarget, Failure>;
+    /// The core target, unchecked (the fast path).
+    fn core_target(target: &Self::Target) -> Self::CoreTarget;
+    /// Whether what this ABI checks and the core's step does not read
+    /// passes: the numbers in range (a branch-free pass), the flags known.
+    fn unread_usable(m: &Measurement<f32>, target: &Self::Target) -> bool;
+    /// Whether the core's output carries `invalid_input`: the core refused
+    /// the input, or (the attitude step) its setpoint carried the flag.
+    fn flagged(out: &Self::CoreOut) -> bool;
     /// The core's step.
     fn step(
         c: &mut dyn Controller<f32>,
@@ -59,6 +67,16 @@ impl Loop for OneRate {
     fn target(target: &qs_reference) -> Result<Reference<f32>, Failure> {
         target.to_core()
     }
+    fn core_target(target: &qs_reference) -> Reference<f32> {
+        target.core()
+    }
+    // The core's step reads every number of both.
+    fn unread_usable(_m: &Measurement<f32>, _r: &qs_reference) -> bool {
+        true
+    }
+    fn flagged(out: &ControlOutput<f32>) -> bool {
+        out.limits.invalid_input
+    }
     fn step(
         c: &mut dyn Controller<f32>,
         m: &Measurement<f32>,
@@ -86,6 +104,17 @@ impl Loop for Position {
     fn target(target: &qs_reference) -> Result<Reference<f32>, Failure> {
         target.to_core()
     }
+    fn core_target(target: &qs_reference) -> Reference<f32> {
+        target.core()
+    }
+    // The core's position loop reads no rates, nor (in the robust mode)
+    // the attitude.
+    fn unread_usable(m: &Measurement<f32>, _r: &qs_reference) -> bool {
+        usable::all(m.att.as_slice()) & usable::all(m.euler_rates.as_slice())
+    }
+    fn flagged(sp: &AttitudeSetpoint<f32>) -> bool {
+        sp.limits.invalid_input
+    }
     fn step(
         c: &mut dyn Controller<f32>,
         m: &Measurement<f32>,
@@ -110,6 +139,20 @@ impl Loop for Attitude {
     const TARGET: &'static CStr = c"setpoint";
     fn target(target: &qs_attitude_setpoint) -> Result<AttitudeSetpoint<f32>, Failure> {
         target.to_core()
+    }
+    fn core_target(target: &qs_attitude_setpoint) -> AttitudeSetpoint<f32> {
+        target.core()
+    }
+    // The core's attitude loop reads neither the position nor the
+    // velocity, only passes `s_pos` through, and takes any flags.
+    fn unread_usable(m: &Measurement<f32>, sp: &qs_attitude_setpoint) -> bool {
+        usable::all(m.pos.as_slice())
+            & usable::all(m.vel.as_slice())
+            & usable::all(&sp.s_pos)
+            & sp.known_limits()
+    }
+    fn flagged(out: &ControlOutput<f32>) -> bool {
+        out.limits.invalid_input
     }
     fn step(
         c: &mut dyn Controller<f32>,
@@ -141,15 +184,15 @@ fn first_failure(checks: [Option<Failure>; 3]) -> Option<Failure> {
     refused.or_else(|| checks.iter().flatten().next()).copied()
 }
 
-/// One step of the loop `L`: the pointers checked in argument order, the
-/// storage's marker, then the numbers; the core's step, or the safe
-/// output for unusable numbers. A panic caught on the host clears the
-/// storage.
+/// One step of the loop `L`: the fast path, or, when one of its
+/// preconditions fails, the checked path. A panic caught on the host
+/// clears the storage.
 ///
 /// # Safety
 /// Each pointer must be NULL or point to memory valid for its type:
 /// `controller` readable and writable, `measurement` and `target`
 /// readable, `out` and `error` writable.
+#[inline(always)]
 unsafe fn fly<L: Loop>(
     controller: *mut qs_controller,
     measurement: *const qs_measurement,
@@ -158,49 +201,164 @@ unsafe fn fly<L: Loop>(
     out: *mut L::Out,
     error: *mut qs_error,
 ) -> qs_status {
-    // SAFETY: every pointer is checked before it is read or written; the
-    // inputs are copied before the storage is borrowed, and the output is
-    // written after, so that no borrow overlaps an aliasing pointer.
+    // SAFETY: forwarded contract.
     unsafe {
-        let status = run(error, || {
-            boundary::check(controller.cast_const(), c"controller")?;
-            boundary::check(measurement, c"measurement")?;
-            boundary::check(target, L::TARGET)?;
-            let out = boundary::out(out, c"out")?;
-            // Read once every pointer check passed: `boundary::read`, which
-            // moves the value through a `Result`, cost byte-wise copies.
-            let (measurement, target) = (measurement.read(), target.read());
-            let slot = storage::slot(controller)?;
-            let (arm, weight) = (slot.arm_length, slot.weight);
-            let (m, t, d) = (
-                measurement.to_core(),
-                L::target(&target),
-                usable::period(dt),
-            );
-            // The core's output goes straight into the caller's struct:
-            // moved through a `Result` with the failure (the step's former
-            // shape) it cost a Cortex-M4F about 500 instructions a step in
-            // byte-wise copies (examples/firmware-c-cortex-m4).
-            match (m, t, d) {
-                (Ok(m), Ok(t), Ok(())) => {
-                    let c = slot.controller().ok_or_else(storage::not_initialised)?;
-                    out.write(L::out(&L::step(c, &m, &t, dt), arm));
-                    Ok(())
-                }
-                (m, t, d) => {
-                    let failure = first_failure([m.err(), t.err(), d.err()])
-                        .unwrap_or_else(storage::not_initialised);
-                    if failure.status == qs_status::QS_INVALID_INPUT {
-                        out.write(L::out(&L::safe(weight, &measurement), arm));
-                    }
-                    Err(failure)
-                }
-            }
-        });
+        let status = match boundary::guarded(|| {
+            fast::<L>(controller, measurement, target, dt, out, error)
+        }) {
+            Some(Some(status)) => status,
+            Some(None) => run(error, || {
+                checked::<L>(controller, measurement, target, dt, out)
+            }),
+            None => boundary::report(error, boundary::internal()),
+        };
         if status == qs_status::QS_INTERNAL_ERROR {
             storage::invalidate(controller);
         }
         status
+    }
+}
+
+/// The step as flight code calls it, every check once: the pointers, the
+/// storage and what the core cannot check (the attitude form, the
+/// quaternion's norm, the body rates, the numbers the core's step does
+/// not read) as branch-free tests, then the core's step, which checks
+/// every number it reads and refuses unusable ones with its safe output.
+/// Only when the core's output carries `invalid_input` are the inputs
+/// checked field by field, to name the refused one (or to find none:
+/// the attitude step's setpoint carried the flag, and the output is
+/// `QS_OK`). `None`, with nothing run or written, when a precondition
+/// fails: [`checked`] then names it.
+///
+/// # Safety
+/// As [`fly`].
+#[inline(always)]
+unsafe fn fast<L: Loop>(
+    controller: *mut qs_controller,
+    measurement: *const qs_measurement,
+    target: *const L::Target,
+    dt: f32,
+    out: *mut L::Out,
+    error: *mut qs_error,
+) -> Option<qs_status> {
+    // `error` may be NULL, not misaligned.
+    let faults = boundary::fault(controller.cast_const())
+        | boundary::fault(measurement)
+        | boundary::fault(target)
+        | boundary::fault(out.cast_const())
+        | (error.addr() & (core::mem::align_of::<qs_error>() - 1));
+    if faults != 0 {
+        return None;
+    }
+    // SAFETY: checked non-NULL and aligned (`error` NULL or aligned),
+    // valid by the contract. The inputs are converted before the storage
+    // is borrowed and read again only after its borrow ended, and the
+    // output is written last, so no borrow overlaps an aliasing pointer.
+    unsafe {
+        let (given, target_given) = (&*measurement, &*target);
+        let att = given.try_angles()?;
+        let m = given.core(att);
+        if !(usable::all(&given.body_rates) & L::unread_usable(&m, target_given)) {
+            return None;
+        }
+        let t = L::core_target(target_given);
+        let slot = storage::slot(controller).ok()?;
+        let (arm, weight) = (slot.arm_length, slot.weight);
+        let core_out = L::step(slot.controller()?, &m, &t, dt);
+        if L::flagged(&core_out) {
+            if let Some(status) = refused::<L>(measurement, target, dt, out, error, weight, arm) {
+                return Some(status);
+            }
+        }
+        out.write(L::out(&core_out, arm));
+        Some(qs_status::QS_OK)
+    }
+}
+
+/// After the core's output carried `invalid_input` on the fast path: the
+/// status of the first unusable field, with its report written to
+/// `*error` (unless NULL) and the safe output to `*out`, or `None` when
+/// every field is usable (the attitude step's setpoint carried the flag).
+/// When a field is unusable, it is one the core reads (every other one
+/// passed the fast path's tests), so the core refused it and its state
+/// did not change.
+///
+/// # Safety
+/// The pointers checked (non-NULL and aligned; `error` NULL or aligned)
+/// and valid as for [`fly`], and no borrow of the storage live.
+#[cold]
+#[inline(never)]
+unsafe fn refused<L: Loop>(
+    measurement: *const qs_measurement,
+    target: *const L::Target,
+    dt: f32,
+    out: *mut L::Out,
+    error: *mut qs_error,
+    weight: f32,
+    arm: f32,
+) -> Option<qs_status> {
+    // SAFETY: forwarded contract.
+    unsafe {
+        let (measurement, target) = (measurement.read(), target.read());
+        let checks = [
+            measurement.to_core().err(),
+            L::target(&target).err(),
+            usable::period(dt).err(),
+        ];
+        let failure = first_failure(checks)?;
+        out.write(L::out(&L::safe(weight, &measurement), arm));
+        Some(boundary::report(error, failure))
+    }
+}
+
+/// The step with every check named, in the documented order: the
+/// pointers in argument order, the storage's marker, then the numbers;
+/// the core's step, or the safe output for unusable numbers.
+///
+/// # Safety
+/// As [`fly`].
+#[cold]
+#[inline(never)]
+unsafe fn checked<L: Loop>(
+    controller: *mut qs_controller,
+    measurement: *const qs_measurement,
+    target: *const L::Target,
+    dt: f32,
+    out: *mut L::Out,
+) -> Result<(), Failure> {
+    // SAFETY: every pointer is checked before it is read or written; the
+    // inputs are copied before the storage is borrowed, and the output is
+    // written after, so that no borrow overlaps an aliasing pointer.
+    unsafe {
+        boundary::check(controller.cast_const(), c"controller")?;
+        boundary::check(measurement, c"measurement")?;
+        boundary::check(target, L::TARGET)?;
+        let out = boundary::out(out, c"out")?;
+        // Read once every pointer check passed: `boundary::read`, which
+        // moves the value through a `Result`, cost byte-wise copies.
+        let (measurement, target) = (measurement.read(), target.read());
+        let slot = storage::slot(controller)?;
+        let (arm, weight) = (slot.arm_length, slot.weight);
+        let (m, t, d) = (
+            measurement.to_core(),
+            L::target(&target),
+            usable::period(dt),
+        );
+        match (m, t, d) {
+            (Ok(m), Ok(t), Ok(())) => {
+                let c = slot.controller().ok_or_else(storage::not_initialised)?;
+                out.write(L::out(&L::step(c, &m, &t, dt), arm));
+                Ok(())
+            }
+            (m, t, d) => {
+                let failure = first_failure([m.err(), t.err(), d.err()])
+                    .unwrap_or_else(storage::not_initialised);
+                if failure.status == qs_status::QS_INVALID_INPUT {
+                    out.write(L::out(&L::safe(weight, &measurement), arm));
+                }
+                Err(failure)
+            }
+        }
     }
 }
 
@@ -293,6 +451,203 @@ pub unsafe extern "C" fn qs_attitude_step(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::config::{
+        qs_gains, qs_gains_paper, qs_limits, qs_limits_for_params, qs_params, qs_params_paper,
+        QS_KIND_ASMC, QS_KIND_PC, QS_MODE_AS_PRINTED, QS_MODE_ROBUST,
+    };
+    use crate::init::qs_controller_init;
+    use crate::measurement::{QS_ATTITUDE_EULER, QS_ATTITUDE_QUATERNION};
+    use proptest::prelude::*;
+
+    /// Mostly flight-like numbers, now and then unusable or at the bound:
+    /// a step's 30-odd numbers are then all usable in a third of the
+    /// cases and one is not in another third.
+    fn number() -> impl Strategy<Value = f32> {
+        prop_oneof![
+            120 => -2.0_f32..2.0,
+            1 => Just(f32::NAN),
+            1 => Just(f32::INFINITY),
+            1 => Just(-2.0e6_f32),
+            1 => Just(1.0e6_f32),
+        ]
+    }
+
+    fn three() -> impl Strategy<Value = [f32; 3]> {
+        [number(), number(), number()]
+    }
+
+    /// A measurement with either attitude form (or an unknown one), the
+    /// quaternion often of unit norm.
+    fn measurement() -> impl Strategy<Value = qs_measurement> {
+        let form = prop_oneof![
+            4 => Just(QS_ATTITUDE_EULER),
+            4 => Just(QS_ATTITUDE_QUATERNION),
+            1 => Just(7_u32),
+        ];
+        let unit = (-1.0_f32..1.0, -0.5_f32..0.5, -0.5_f32..0.5, -0.5_f32..0.5).prop_map(
+            |(w, x, y, z)| {
+                let n = (w * w + x * x + y * y + z * z).sqrt().max(1e-3);
+                [w / n, x / n, y / n, z / n]
+            },
+        );
+        let quaternion = prop_oneof![4 => unit, 1 => [number(), number(), number(), number()]];
+        (three(), three(), form, quaternion, three(), three()).prop_map(
+            |(pos, vel, attitude, quaternion, euler, body_rates)| qs_measurement {
+                pos,
+                vel,
+                attitude,
+                quaternion,
+                euler,
+                body_rates,
+            },
+        )
+    }
+
+    fn reference() -> impl Strategy<Value = qs_reference> {
+        (three(), three(), three(), number(), number(), number()).prop_map(
+            |(pos, vel, acc, yaw, yaw_rate, yaw_acc)| qs_reference {
+                pos,
+                vel,
+                acc,
+                yaw,
+                yaw_rate,
+                yaw_acc,
+            },
+        )
+    }
+
+    fn setpoint() -> impl Strategy<Value = qs_attitude_setpoint> {
+        let limits = prop_oneof![4 => 0_u32..(1 << 7), 1 => Just(1_u32 << 20)];
+        let thrust = prop_oneof![4 => 5.0_f32..40.0, 1 => number()];
+        (thrust, three(), number(), number(), three(), limits).prop_map(
+            |(thrust, attitude, yaw_rate, yaw_acc, s_pos, limits)| qs_attitude_setpoint {
+                thrust,
+                attitude,
+                yaw_rate,
+                yaw_acc,
+                s_pos,
+                limits,
+            },
+        )
+    }
+
+    fn period() -> impl Strategy<Value = f32> {
+        prop_oneof![
+            6 => Just(1e-3_f32),
+            1 => Just(0.0_f32),
+            1 => Just(-1e-3_f32),
+            1 => Just(f32::NAN),
+            1 => Just(2.0_f32),
+        ]
+    }
+
+    /// A controller of `kind` and `mode` (PC, robust or as printed, or
+    /// ASMC) on the paper's vehicle.
+    fn controller(kind: u32, mode: u32) -> qs_controller {
+        // SAFETY: plain numbers, for which zero is a value; each struct is
+        // written by the call that follows before it is read.
+        unsafe {
+            let (mut p, mut g, mut l) = (
+                core::mem::zeroed::<qs_params>(),
+                core::mem::zeroed::<qs_gains>(),
+                core::mem::zeroed::<qs_limits>(),
+            );
+            let mut c = qs_controller {
+                opaque: [0; crate::storage::QS_CONTROLLER_SIZE],
+            };
+            let ok = qs_params_paper(&mut p) == qs_status::QS_OK
+                && qs_gains_paper(&mut g) == qs_status::QS_OK
+                && qs_limits_for_params(&p, &mut l, core::ptr::null_mut()) == qs_status::QS_OK
+                && qs_controller_init(&mut c, kind, mode, &p, &g, &l, core::ptr::null_mut())
+                    == qs_status::QS_OK;
+            assert!(ok, "the paper's controller");
+            c
+        }
+    }
+
+    /// What one step left behind: its status, its report, its output's
+    /// bytes and the controller's.
+    type Trace = (qs_status, [u8; size_of::<qs_error>()], Vec<u8>, Vec<u8>);
+
+    fn bytes<T>(value: &T) -> Vec<u8> {
+        // SAFETY: `value` is a live `T` of plain numbers and pointers; the
+        // padding bytes of the structs compared here are none.
+        unsafe { core::slice::from_raw_parts((value as *const T).cast::<u8>(), size_of::<T>()) }
+            .to_vec()
+    }
+
+    /// The step `L` through the C entry `entry` (the fast path) and through
+    /// `checked` alone, on copies of one controller: the same trace.
+    fn agree<L: Loop>(
+        c: &qs_controller,
+        m: &qs_measurement,
+        t: &L::Target,
+        dt: f32,
+        entry: unsafe extern "C" fn(
+            *mut qs_controller,
+            *const qs_measurement,
+            *const L::Target,
+            f32,
+            *mut L::Out,
+            *mut qs_error,
+        ) -> qs_status,
+    ) -> Result<(), TestCaseError>
+    where
+        L::Out: Copy,
+    {
+        let run_one = |fast_path: bool| -> Trace {
+            let mut c = *c;
+            // SAFETY: plain numbers and null pointers, zero is a value.
+            let (mut out, mut error) = unsafe {
+                (
+                    core::mem::zeroed::<L::Out>(),
+                    core::mem::zeroed::<qs_error>(),
+                )
+            };
+            // SAFETY: every pointer is to a live local of its type.
+            let status = unsafe {
+                if fast_path {
+                    entry(&mut c, m, t, dt, &mut out, &mut error)
+                } else {
+                    run(&mut error, || checked::<L>(&mut c, m, t, dt, &mut out))
+                }
+            };
+            let report = bytes(&error)
+                .try_into()
+                .unwrap_or([0; size_of::<qs_error>()]);
+            (status, report, bytes(&out), bytes(&c))
+        };
+        let (fast_trace, checked_trace) = (run_one(true), run_one(false));
+        prop_assert_eq!(fast_trace.0, checked_trace.0);
+        if fast_trace.0 != qs_status::QS_OK {
+            prop_assert_eq!(fast_trace.1, checked_trace.1, "the report");
+        }
+        prop_assert!(fast_trace.2 == checked_trace.2, "the output");
+        prop_assert!(fast_trace.3 == checked_trace.3, "the controller");
+        Ok(())
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(2048))]
+
+        /// The fast path is the checked path made cheaper: for any input,
+        /// usable or not, the same status, report, output and state.
+        #[test]
+        fn the_fast_path_and_the_checked_path_agree(
+            kind in prop_oneof![Just((QS_KIND_PC, QS_MODE_ROBUST)),
+                                Just((QS_KIND_PC, QS_MODE_AS_PRINTED)),
+                                Just((QS_KIND_ASMC, QS_MODE_ROBUST))],
+            m in measurement(),
+            r in reference(),
+            sp in setpoint(),
+            dt in period(),
+        ) {
+            let c = controller(kind.0, kind.1);
+            agree::<OneRate>(&c, &m, &r, dt, qs_step)?;
+            agree::<Position>(&c, &m, &r, dt, qs_position_step)?;
+            agree::<Attitude>(&c, &m, &sp, dt, qs_attitude_step)?;
+        }
+    }
 
     #[test]
     fn a_refused_argument_comes_before_unusable_numbers() {

@@ -23,8 +23,16 @@ const _: () = assert!(QS_MAX_INPUT_MAGNITUDE as f64 == MAX_INPUT_MAGNITUDE);
 const _: () = assert!(QS_MAX_DT as f64 == MAX_DT);
 
 /// Whether `x` is finite with |x| ≤ `QS_MAX_INPUT_MAGNITUDE` (false for NaN).
+#[inline(always)]
 pub fn in_range(x: f32) -> bool {
     x.abs() <= QS_MAX_INPUT_MAGNITUDE
+}
+
+/// Whether every value is [`in_range`]: each one tested (no early exit),
+/// a branch-free pass for the steps' fast path.
+#[inline(always)]
+pub fn all(values: &[f32]) -> bool {
+    values.iter().fold(true, |all, v| all & in_range(*v))
 }
 
 /// The message of a number out of range.
@@ -94,5 +102,7 @@ mod tests {
         assert!(period(1e-3).is_ok() && period(1.0).is_ok());
         assert!(period(0.0).is_err() && period(-1e-3).is_err() && period(f32::NAN).is_err());
         assert!(period(1.5).is_err());
+        assert!(all(&[0.0, -1e6, 1e6]) && all(&[]));
+        assert!(!all(&[0.0, f32::NAN]) && !all(&[2e6, 0.0]));
     }
 }
