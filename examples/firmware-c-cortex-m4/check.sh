@@ -22,12 +22,12 @@ qemu=(qemu-system-arm -machine mps2-an386 -cpu cortex-m4 -nographic
   -semihosting-config enable=on,target=native -icount shift=0 -kernel)
 # Budgets of the step through the C ABI: the Rust firmware's (PC step
 # <= 2500 instructions mean), and what the ABI may add to the Rust
-# firmware's `pc.step` of the same run, in instructions: measured +481
-# (the gyro rates' conversion, the ABI's checks, the copies in and out;
-# README.md), guarded with a margin. Issue 19 asks for 5 %, which is not
-# met: printed, not enforced.
+# firmware's `from_body_rates` and `pc.step` of the same run, in
+# instructions: measured +122 (the pointer tests, the copies in and out,
+# the dispatch, the torques and flag bits; README.md), guarded with a
+# margin. Issue 19 asks for 5 %, which is not met: printed, not enforced.
 max_mean=2500
-max_overhead="${QUADSMC_C_ABI_MAX_OVERHEAD:-520}"
+max_overhead="${QUADSMC_C_ABI_MAX_OVERHEAD:-200}"
 
 # The staticlib in the `firmware` profile: release with fat LTO (the
 # Rust side of the archive optimised as one unit, as the Rust firmware is;
@@ -158,22 +158,28 @@ awk '
 ' "$rust_log" "$log"
 
 echo "== C firmware vs Rust firmware: instructions per PC step"
-c_mean=$(sed -n 's/^qs_step: mean \([0-9]*\) instructions\/step, max \([0-9]*\) .*/\1 \2/p' "$log")
-rust_mean=$(sed -n 's/^pc\.step: mean \([0-9]*\) instructions\/step, max \([0-9]*\) .*/\1 \2/p' "$rust_log")
+# Like with like: qs_step takes the gyro's body rates and turns them into
+# the Euler-angle rates the laws use; the Rust firmware does the same
+# conversion (Measurement::from_body_rates) before pc.step, timed apart.
+c_mean=$(sed -n 's/^qs_step: mean \([0-9]*\) instructions\/call, max \([0-9]*\) .*/\1 \2/p' "$log")
+rust_mean=$(sed -n 's/^pc\.step: mean \([0-9]*\) instructions\/call, max \([0-9]*\) .*/\1 \2/p' "$rust_log")
+conversion=$(sed -n 's/^from_body_rates: mean \([0-9]*\) instructions\/call.*/\1/p' "$rust_log")
 read -r c_mean c_max <<< "$c_mean"
 read -r rust_mean rust_max <<< "$rust_mean"
-if [[ -z "$c_mean" || -z "$rust_mean" ]]; then
-  echo "FAIL: no 'qs_step: mean' or 'pc.step: mean' line" >&2
+if [[ -z "$c_mean" || -z "$rust_mean" || -z "$conversion" ]]; then
+  echo "FAIL: no 'qs_step: mean', 'pc.step: mean' or 'from_body_rates: mean' line" >&2
   exit 1
 fi
-ratio=$(awk -v c="$c_mean" -v r="$rust_mean" 'BEGIN{printf "%.3f", c / r}')
-overhead=$((c_mean - rust_mean))
-echo "qs_step through the C ABI: mean $c_mean, max $c_max instructions; Rust firmware pc.step:" \
-  "mean $rust_mean, max $rust_max; ratio of the means $ratio (+$overhead instructions a step)"
-if (( c_mean * 100 <= rust_mean * 105 )); then
+rust_total=$((rust_mean + conversion))
+ratio=$(awk -v c="$c_mean" -v r="$rust_total" 'BEGIN{printf "%.3f", c / r}')
+overhead=$((c_mean - rust_total))
+echo "qs_step through the C ABI: mean $c_mean, max $c_max instructions; Rust firmware:" \
+  "from_body_rates mean $conversion + pc.step mean $rust_mean (max $rust_max) = $rust_total;" \
+  "ratio $ratio ($overhead instructions a step)"
+if (( c_mean * 100 <= rust_total * 105 )); then
   echo "issue 19's target (within 5 % of the Rust firmware's): met"
 else
-  echo "issue 19's target (within 5 % of the Rust firmware's, <= $((rust_mean * 105 / 100))): NOT MET (see README.md)"
+  echo "issue 19's target (within 5 % of the Rust firmware's, <= $((rust_total * 105 / 100))): NOT MET (see README.md)"
 fi
 if (( c_mean > max_mean )); then
   echo "FAIL: qs_step mean $c_mean instructions > $max_mean" >&2
