@@ -148,7 +148,7 @@ impl qs_measurement {
 
 /// The Euler angles of a quaternion [w, x, y, z] whose norm is within
 /// `QS_QUATERNION_TOLERANCE` of 1 (normalised first), or its norm (NaN
-/// for a non-finite component, which fails the test as well).
+/// or ∞ for a non-finite component, which fail the test as well).
 #[inline(always)]
 fn quaternion_angles([w, x, y, z]: [f32; 4]) -> Result<Vector3<f32>, f32> {
     let norm = math::sqrt(w * w + x * x + y * y + z * z);
