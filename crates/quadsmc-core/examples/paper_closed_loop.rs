@@ -5,7 +5,6 @@
 //!
 //! `cargo run --release --example paper_closed_loop`
 
-use nalgebra::Vector3;
 use quadsmc_core::model::integrator::step_plant;
 use quadsmc_core::{
     Actuator, Controller, Helix, Measurement, Mixer, PaperSinusoids, Params, PcMode, Plant,
@@ -31,12 +30,7 @@ fn fly(mode: PcMode) {
             return;
         }
     };
-    let mut state = State {
-        pos: Vector3::new(0.5, 0.5, 0.0),
-        att: Vector3::new(0.05, 0.05, 0.05),
-        vel: Vector3::new(0.0, 0.0, 0.01),
-        rate: Vector3::zeros(),
-    };
+    let mut state = State::paper();
     let dt = 1e-3;
     let steps = 20_000;
     let report_at = [1_000, 2_000, 5_000, 10_000, 20_000];

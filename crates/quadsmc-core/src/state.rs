@@ -3,7 +3,7 @@
 
 use nalgebra::{SVector, Vector3};
 
-use crate::real::Real;
+use crate::real::{lit, Real};
 
 /// The 12-dimensional state `[x, y, z, φ, θ, ψ, ẋ, ẏ, ż, φ̇, θ̇, ψ̇]`
 /// (SI units, inertial frame with z up, Euler angles roll-pitch-yaw).
@@ -27,6 +27,17 @@ impl<T: Real> State<T> {
             pos: Vector3::zeros(),
             att: Vector3::zeros(),
             vel: Vector3::zeros(),
+            rate: Vector3::zeros(),
+        }
+    }
+
+    /// Table 3's initial state: position [0.5, 0.5, 0] m, angles [0.05,
+    /// 0.05, 0.05] rad, velocity [0, 0, 0.01] m/s, at rest in rotation.
+    pub fn paper() -> Self {
+        Self {
+            pos: Vector3::new(lit(0.5), lit(0.5), T::zero()),
+            att: Vector3::repeat(lit(0.05)),
+            vel: Vector3::new(T::zero(), T::zero(), lit(0.01)),
             rate: Vector3::zeros(),
         }
     }

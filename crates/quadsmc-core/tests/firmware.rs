@@ -14,7 +14,7 @@
 
 #![allow(clippy::expect_used)]
 
-use nalgebra::{Vector3, Vector4};
+use nalgebra::Vector4;
 use quadsmc_core::control::allocation::Allocation;
 use quadsmc_core::control::scaling::Scaling;
 use quadsmc_core::model::integrator::step_plant;
@@ -40,12 +40,7 @@ fn host_f32_errors() -> Result<Vec<(u32, f32)>, ConfigError<f32>> {
     let trajectory = Helix::paper();
     let disturbance = PaperSinusoids::paper();
     let mut pc = ProposedController::paper(&params, PcMode::Robust)?;
-    let mut state = State {
-        pos: Vector3::new(0.5, 0.5, 0.0),
-        att: Vector3::new(0.05, 0.05, 0.05),
-        vel: Vector3::new(0.0, 0.0, 0.01),
-        rate: Vector3::zeros(),
-    };
+    let mut state = State::paper();
     let dt = 1e-3_f32;
     let steps: u32 = 20_000;
     let mut out = Vec::new();

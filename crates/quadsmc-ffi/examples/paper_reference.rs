@@ -13,7 +13,6 @@
 //!
 //! `cargo run --release -p quadsmc-ffi --example paper_reference`
 
-use nalgebra::Vector3;
 use quadsmc_core::control::gain_matching;
 use quadsmc_core::model::integrator::step_plant;
 use quadsmc_core::{
@@ -68,12 +67,7 @@ fn fly(name: &str, controller: &mut dyn Controller<f32>, rates: Rates) {
     let actuator = Actuator::Ideal(Mixer::new(&params));
     let trajectory = Helix::paper();
     let disturbance = PaperSinusoids::paper();
-    let mut state = State {
-        pos: Vector3::new(0.5, 0.5, 0.0),
-        att: Vector3::new(0.05, 0.05, 0.05),
-        vel: Vector3::new(0.0, 0.0, 0.01),
-        rate: Vector3::zeros(),
-    };
+    let mut state = State::paper();
     let dt = 1e-3_f32;
     let steps: u32 = 20_000;
     let mut setpoint = AttitudeSetpoint::safe(params.weight(), 0.0);

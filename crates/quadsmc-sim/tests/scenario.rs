@@ -19,6 +19,11 @@ fn built_in_paper_scenario_is_table_3() {
     assert_eq!(s.initial.pos, nalgebra::Vector3::new(0.5, 0.5, 0.0));
     assert_eq!(s.initial.att, nalgebra::Vector3::repeat(0.05));
     assert_eq!(s.initial.vel, nalgebra::Vector3::new(0.0, 0.0, 0.01));
+    let table_3 = quadsmc_core::State::<f64>::paper();
+    assert_eq!(
+        (s.initial.pos, s.initial.att, s.initial.vel),
+        (table_3.pos, table_3.att, table_3.vel)
+    );
     assert_eq!(
         s.trajectory,
         TrajectorySpec::Helix(quadsmc_core::Helix::paper())

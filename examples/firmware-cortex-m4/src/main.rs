@@ -243,12 +243,7 @@ fn fly(clock: &Clock) -> bool {
         hprintln!("PC refused the paper's parameters");
         return false;
     };
-    let mut state = State {
-        pos: Vector3::new(0.5, 0.5, 0.0),
-        att: Vector3::new(0.05, 0.05, 0.05),
-        vel: Vector3::new(0.0, 0.0, 0.01),
-        rate: Vector3::zeros(),
-    };
+    let mut state = State::paper();
     let dt = 1e-3_f32;
     let steps: u32 = 20_000;
     let report_at = [1_000, 2_000, 5_000, 10_000, 20_000];
