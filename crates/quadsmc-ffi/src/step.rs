@@ -16,39 +16,101 @@ use crate::status::qs_status;
 use crate::storage::{self, qs_controller};
 use crate::usable;
 
+/// What a step tracks, as C gives it: `qs_reference` or
+/// `qs_attitude_setpoint`.
+trait Tracked: Copy {
+    /// Its core form.
+    type Core;
+    /// The name of the step's parameter.
+    const NAME: &'static CStr;
+    /// The checked core form, or the failure of the first refused field.
+    fn checked(&self) -> Result<Self::Core, Failure>;
+    /// The core form, unchecked (the fast path).
+    fn unchecked(&self) -> Self::Core;
+}
+
+impl Tracked for qs_reference {
+    type Core = Reference<f32>;
+    const NAME: &'static CStr = c"reference";
+    fn checked(&self) -> Result<Reference<f32>, Failure> {
+        self.to_core()
+    }
+    fn unchecked(&self) -> Reference<f32> {
+        self.core()
+    }
+}
+
+impl Tracked for qs_attitude_setpoint {
+    type Core = AttitudeSetpoint<f32>;
+    const NAME: &'static CStr = c"setpoint";
+    fn checked(&self) -> Result<AttitudeSetpoint<f32>, Failure> {
+        self.to_core()
+    }
+    fn unchecked(&self) -> AttitudeSetpoint<f32> {
+        self.core()
+    }
+}
+
+/// What a step gives, in the core's form: `ControlOutput` or
+/// `AttitudeSetpoint`.
+trait Output {
+    /// Its C struct.
+    type C;
+    /// Whether it carries `invalid_input`: the core refused the input, or
+    /// (the attitude step) its setpoint carried the flag.
+    fn flagged(&self) -> bool;
+    /// The safe output for unusable input, of thrust `weight` (N).
+    fn safe(weight: f32, m: &qs_measurement) -> Self;
+    /// The C struct, torques by the arm length `arm` (m).
+    fn to_c(&self, arm: f32) -> Self::C;
+}
+
+impl Output for ControlOutput<f32> {
+    type C = qs_output;
+    fn flagged(&self) -> bool {
+        self.limits.invalid_input
+    }
+    fn safe(weight: f32, _m: &qs_measurement) -> Self {
+        ControlOutput::safe(weight)
+    }
+    // Inlined, so that the step builds the caller's `qs_output` in place.
+    #[inline(always)]
+    fn to_c(&self, arm: f32) -> qs_output {
+        qs_output::from_core(self, arm)
+    }
+}
+
+impl Output for AttitudeSetpoint<f32> {
+    type C = qs_attitude_setpoint;
+    fn flagged(&self) -> bool {
+        self.limits.invalid_input
+    }
+    fn safe(weight: f32, m: &qs_measurement) -> Self {
+        AttitudeSetpoint::safe(weight, m.yaw())
+    }
+    fn to_c(&self, _arm: f32) -> qs_attitude_setpoint {
+        qs_attitude_setpoint::from_core(self)
+    }
+}
+
 /// What distinguishes the three steps.
 trait Loop {
-    /// The C struct the step tracks.
-    type Target: Copy;
-    /// Its core form.
-    type CoreTarget;
+    /// What the step tracks.
+    type Target: Tracked;
     /// The core's output of the step.
-    type CoreOut;
+    type CoreOut: Output<C = Self::Out>;
     /// The C struct the step writes.
     type Out;
-    /// The name of the target's parameter.
-    const TARGET: &'static CStr;
-    /// The checked core target.
-    fn target(target: &Self::Target) -> Result<Self::CoreTarget, Failure>;
-    /// The core target, unchecked (the fast path).
-    fn core_target(target: &Self::Target) -> Self::CoreTarget;
     /// Whether what this ABI checks and the core's step does not read
     /// passes: the numbers in range (a branch-free pass), the flags known.
     fn unread_usable(m: &Measurement<f32>, target: &Self::Target) -> bool;
-    /// Whether the core's output carries `invalid_input`: the core refused
-    /// the input, or (the attitude step) its setpoint carried the flag.
-    fn flagged(out: &Self::CoreOut) -> bool;
     /// The core's step.
     fn step(
         c: &mut dyn Controller<f32>,
         m: &Measurement<f32>,
-        target: &Self::CoreTarget,
+        target: &<Self::Target as Tracked>::Core,
         dt: f32,
     ) -> Self::CoreOut;
-    /// The safe output for unusable input.
-    fn safe(weight: f32, m: &qs_measurement) -> Self::CoreOut;
-    /// The C output of a core output, torques by the arm length `arm` (m).
-    fn out(out: &Self::CoreOut, arm: f32) -> Self::Out;
 }
 
 /// `qs_step`.
@@ -60,22 +122,11 @@ struct Attitude;
 
 impl Loop for OneRate {
     type Target = qs_reference;
-    type CoreTarget = Reference<f32>;
     type CoreOut = ControlOutput<f32>;
     type Out = qs_output;
-    const TARGET: &'static CStr = c"reference";
-    fn target(target: &qs_reference) -> Result<Reference<f32>, Failure> {
-        target.to_core()
-    }
-    fn core_target(target: &qs_reference) -> Reference<f32> {
-        target.core()
-    }
     // The core's step reads every number of both.
     fn unread_usable(_m: &Measurement<f32>, _r: &qs_reference) -> bool {
         true
-    }
-    fn flagged(out: &ControlOutput<f32>) -> bool {
-        out.limits.invalid_input
     }
     fn step(
         c: &mut dyn Controller<f32>,
@@ -85,35 +136,16 @@ impl Loop for OneRate {
     ) -> ControlOutput<f32> {
         c.step(m, r, dt)
     }
-    fn safe(weight: f32, _m: &qs_measurement) -> ControlOutput<f32> {
-        ControlOutput::safe(weight)
-    }
-    // Inlined, so that the step builds the caller's `qs_output` in place.
-    #[inline(always)]
-    fn out(out: &ControlOutput<f32>, arm: f32) -> qs_output {
-        qs_output::from_core(out, arm)
-    }
 }
 
 impl Loop for Position {
     type Target = qs_reference;
-    type CoreTarget = Reference<f32>;
     type CoreOut = AttitudeSetpoint<f32>;
     type Out = qs_attitude_setpoint;
-    const TARGET: &'static CStr = c"reference";
-    fn target(target: &qs_reference) -> Result<Reference<f32>, Failure> {
-        target.to_core()
-    }
-    fn core_target(target: &qs_reference) -> Reference<f32> {
-        target.core()
-    }
     // The core's position loop reads no rates, nor (in the robust mode)
     // the attitude.
     fn unread_usable(m: &Measurement<f32>, _r: &qs_reference) -> bool {
         usable::all(m.att.as_slice()) & usable::all(m.euler_rates.as_slice())
-    }
-    fn flagged(sp: &AttitudeSetpoint<f32>) -> bool {
-        sp.limits.invalid_input
     }
     fn step(
         c: &mut dyn Controller<f32>,
@@ -123,26 +155,12 @@ impl Loop for Position {
     ) -> AttitudeSetpoint<f32> {
         c.position_step(m, r, dt)
     }
-    fn safe(weight: f32, m: &qs_measurement) -> AttitudeSetpoint<f32> {
-        AttitudeSetpoint::safe(weight, m.yaw())
-    }
-    fn out(out: &AttitudeSetpoint<f32>, _arm: f32) -> qs_attitude_setpoint {
-        qs_attitude_setpoint::from_core(out)
-    }
 }
 
 impl Loop for Attitude {
     type Target = qs_attitude_setpoint;
-    type CoreTarget = AttitudeSetpoint<f32>;
     type CoreOut = ControlOutput<f32>;
     type Out = qs_output;
-    const TARGET: &'static CStr = c"setpoint";
-    fn target(target: &qs_attitude_setpoint) -> Result<AttitudeSetpoint<f32>, Failure> {
-        target.to_core()
-    }
-    fn core_target(target: &qs_attitude_setpoint) -> AttitudeSetpoint<f32> {
-        target.core()
-    }
     // The core's attitude loop reads neither the position nor the
     // velocity, only passes `s_pos` through, and takes any flags.
     fn unread_usable(m: &Measurement<f32>, sp: &qs_attitude_setpoint) -> bool {
@@ -151,9 +169,6 @@ impl Loop for Attitude {
             & usable::all(&sp.s_pos)
             & sp.known_limits()
     }
-    fn flagged(out: &ControlOutput<f32>) -> bool {
-        out.limits.invalid_input
-    }
     fn step(
         c: &mut dyn Controller<f32>,
         m: &Measurement<f32>,
@@ -161,14 +176,6 @@ impl Loop for Attitude {
         dt: f32,
     ) -> ControlOutput<f32> {
         c.attitude_step(m, sp, dt)
-    }
-    fn safe(weight: f32, _m: &qs_measurement) -> ControlOutput<f32> {
-        ControlOutput::safe(weight)
-    }
-    // Inlined, so that the step builds the caller's `qs_output` in place.
-    #[inline(always)]
-    fn out(out: &ControlOutput<f32>, arm: f32) -> qs_output {
-        qs_output::from_core(out, arm)
     }
 }
 
@@ -261,16 +268,16 @@ unsafe fn fast<L: Loop>(
         if !(usable::all(&given.body_rates) & L::unread_usable(&m, target_given)) {
             return None;
         }
-        let t = L::core_target(target_given);
+        let t = target_given.unchecked();
         let slot = storage::slot(controller).ok()?;
         let (arm, weight) = (slot.arm_length, slot.weight);
         let core_out = L::step(slot.controller()?, &m, &t, dt);
-        if L::flagged(&core_out) {
+        if core_out.flagged() {
             if let Some(status) = refused::<L>(measurement, target, dt, out, error, weight, arm) {
                 return Some(status);
             }
         }
-        out.write(L::out(&core_out, arm));
+        out.write(core_out.to_c(arm));
         Some(qs_status::QS_OK)
     }
 }
@@ -302,11 +309,11 @@ unsafe fn refused<L: Loop>(
         let (measurement, target) = (measurement.read(), target.read());
         let checks = [
             measurement.to_core().err(),
-            L::target(&target).err(),
+            target.checked().err(),
             usable::period(dt).err(),
         ];
         let failure = first_failure(checks)?;
-        out.write(L::out(&L::safe(weight, &measurement), arm));
+        out.write(L::CoreOut::safe(weight, &measurement).to_c(arm));
         Some(boundary::report(error, failure))
     }
 }
@@ -332,29 +339,25 @@ unsafe fn checked<L: Loop>(
     unsafe {
         boundary::check(controller.cast_const(), c"controller")?;
         boundary::check(measurement, c"measurement")?;
-        boundary::check(target, L::TARGET)?;
+        boundary::check(target, L::Target::NAME)?;
         let out = boundary::out(out, c"out")?;
         // Read once every pointer check passed: `boundary::read`, which
         // moves the value through a `Result`, cost byte-wise copies.
         let (measurement, target) = (measurement.read(), target.read());
         let slot = storage::slot(controller)?;
         let (arm, weight) = (slot.arm_length, slot.weight);
-        let (m, t, d) = (
-            measurement.to_core(),
-            L::target(&target),
-            usable::period(dt),
-        );
+        let (m, t, d) = (measurement.to_core(), target.checked(), usable::period(dt));
         match (m, t, d) {
             (Ok(m), Ok(t), Ok(())) => {
                 let c = slot.controller().ok_or_else(storage::not_initialised)?;
-                out.write(L::out(&L::step(c, &m, &t, dt), arm));
+                out.write(L::step(c, &m, &t, dt).to_c(arm));
                 Ok(())
             }
             (m, t, d) => {
                 let failure = first_failure([m.err(), t.err(), d.err()])
                     .unwrap_or_else(storage::not_initialised);
                 if failure.status == qs_status::QS_INVALID_INPUT {
-                    out.write(L::out(&L::safe(weight, &measurement), arm));
+                    out.write(L::CoreOut::safe(weight, &measurement).to_c(arm));
                 }
                 Err(failure)
             }
