@@ -17,7 +17,7 @@ use crate::config::{
 };
 use crate::error::{qs_error, Failure};
 use crate::status::qs_status;
-use crate::storage::{qs_controller, Body, Slot};
+use crate::storage::{self, qs_controller, Body, Slot};
 
 /// Builds the controller `kind` into `*controller`: PC with `*gains` and
 /// `mode`, or a baseline with the gains the matching rule derives from
@@ -55,9 +55,7 @@ pub unsafe extern "C" fn qs_controller_init(
     // SAFETY: every pointer is checked before it is read or written.
     unsafe {
         run(error, || {
-            // The storage's own alignment (8), not the slot's (4).
-            boundary::check(controller.cast_const(), c"controller")?;
-            let storage = boundary::out(controller.cast::<Slot>(), c"controller")?;
+            let storage = storage::slot_out(controller)?;
             let params = boundary::read(params, c"params")?;
             let gains = boundary::read(gains, c"gains")?;
             let limits = boundary::read(limits, c"limits")?;

@@ -9,7 +9,7 @@ use core::mem::{align_of, size_of};
 
 use quadsmc_core::{Asmc32, Bsmc32, Controller, ProposedController32, Sbc32};
 
-use crate::boundary::check;
+use crate::boundary::{self, check, Out};
 use crate::config::{qs_kind, QS_KIND_ASMC, QS_KIND_BSMC, QS_KIND_PC, QS_KIND_SBC};
 use crate::error::Failure;
 use crate::status::qs_status;
@@ -145,6 +145,14 @@ pub unsafe fn slot<'a>(p: *mut qs_controller) -> Result<&'a mut Slot, Failure> {
     let slot = unsafe { &mut *p.cast::<Slot>() };
     slot.view().map(|_| ()).ok_or_else(not_initialised)?;
     Ok(slot)
+}
+
+/// The storage `p` as the out-pointer an init writes its slot through,
+/// after the pointer checks against the storage's own alignment (8), not
+/// the slot's (4).
+pub fn slot_out(p: *mut qs_controller) -> Result<Out<Slot>, Failure> {
+    check(p.cast_const(), c"controller")?;
+    boundary::out(p.cast::<Slot>(), c"controller")
 }
 
 /// The slot of an initialised storage, read only, after the same checks

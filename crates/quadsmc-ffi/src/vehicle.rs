@@ -17,7 +17,7 @@ use crate::config::{qs_kind, qs_mode, qs_params};
 use crate::error::{qs_error, Failure};
 use crate::init::{self, Tuning};
 use crate::status::qs_status;
-use crate::storage::{qs_controller, Slot};
+use crate::storage::{self, qs_controller, Slot};
 
 /// Where the rotors sit: one of `QS_FRAME_*`.
 #[allow(non_camel_case_types)]
@@ -201,8 +201,7 @@ pub unsafe extern "C" fn qs_controller_init_for_vehicle(
     // SAFETY: every pointer is checked before it is read or written.
     unsafe {
         run(error, || {
-            boundary::check(controller.cast_const(), c"controller")?;
-            let storage = boundary::out(controller.cast::<Slot>(), c"controller")?;
+            let storage = storage::slot_out(controller)?;
             let vehicle = boundary::read(vehicle, c"vehicle")?;
             let slot = build(kind, mode, &vehicle, position_rate_hz, attitude_rate_hz)?;
             storage.write(slot);
