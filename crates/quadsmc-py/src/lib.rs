@@ -988,5 +988,11 @@ fn _quadsmc(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<StepController>()?;
     m.add_class::<Setpoint>()?;
     m.add_class::<BatchStatistics>()?;
+    // The most rows a batch returns in memory, for the Dask campaign's
+    // check of the same limit.
+    m.add(
+        "MAX_ROWS_IN_MEMORY",
+        quadsmc_sim::montecarlo::MAX_ROWS_IN_MEMORY,
+    )?;
     Ok(())
 }

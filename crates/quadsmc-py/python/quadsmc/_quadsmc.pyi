@@ -12,8 +12,10 @@ from .types import Params, PcGains, Reference
 __all__ = [
     "_simulate", "_rust_run_seconds", "_compare", "_montecarlo", "_builtin_scenario", "scenarios",
     "paper_params", "plant_derivative", "rigid_body_derivative", "reference", "euler_state",
-    "StepController", "Setpoint", "BatchStatistics",
+    "StepController", "Setpoint", "BatchStatistics", "MAX_ROWS_IN_MEMORY",
 ]
+
+MAX_ROWS_IN_MEMORY: int
 
 def _simulate(source: str, is_json: bool, controller: str | None = ..., duration: float | None = ...) -> dict[str, Any]: ...
 def _rust_run_seconds(source: str, is_json: bool, controller: str | None = ...) -> float: ...

@@ -57,8 +57,8 @@ CHUNKS_PER_THREAD = 8
 WINDOW_PER_THREAD = 4
 # How often the gathering loop looks for completed chunks and Ctrl-C.
 POLL_S = 0.02
-# quadsmc_sim::montecarlo::MAX_ROWS_IN_MEMORY, the local batch's limit.
-MAX_ROWS_IN_MEMORY = 1_000_000
+# The local batch's limit (quadsmc_sim::montecarlo::MAX_ROWS_IN_MEMORY).
+MAX_ROWS_IN_MEMORY = _quadsmc.MAX_ROWS_IN_MEMORY
 SUFFIXES = (".parquet", ".csv")
 INSTALL = 'pip install "quadsmc[dask]"'
 
