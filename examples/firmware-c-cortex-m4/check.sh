@@ -23,7 +23,7 @@ qemu=(qemu-system-arm -machine mps2-an386 -cpu cortex-m4 -nographic
 # Budgets of the step through the C ABI: the Rust firmware's (PC step
 # <= 2500 instructions mean), and what the ABI may add to the Rust
 # firmware's `from_body_rates` and `pc.step` of the same run, in
-# instructions: measured +122 (the pointer tests, the copies in and out,
+# instructions: measured +110 (the pointer tests, the copies in and out,
 # the dispatch, the torques and flag bits; README.md), guarded with a
 # margin. Issue 19 asks for 5 %, which is not met: printed, not enforced.
 max_mean=2500

@@ -269,7 +269,7 @@ unsafe fn fast<L: Loop>(
             return None;
         }
         let t = target_given.unchecked();
-        let slot = storage::slot(controller).ok()?;
+        let slot = storage::marked_slot(controller)?;
         let (arm, weight) = (slot.arm_length, slot.weight);
         let core_out = L::step(slot.controller()?, &m, &t, dt);
         if core_out.flagged() {

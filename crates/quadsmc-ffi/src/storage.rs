@@ -176,14 +176,33 @@ pub unsafe fn slot_ref<'a>(p: *const qs_controller) -> Result<&'a Slot, Failure>
 /// A non-NULL, aligned `p` must point to a readable `qs_controller`.
 unsafe fn marked(p: *const qs_controller) -> Result<(), Failure> {
     check(p, c"controller")?;
-    // SAFETY: checked non-NULL and aligned; `Slot` fits (the assertions
-    // above); the marker is a u32 for which any bits are a value.
-    let marker = unsafe { p.cast::<u32>().read_volatile() };
-    if marker == MARKER {
+    // SAFETY: checked non-NULL and aligned; readable by the contract.
+    if unsafe { has_marker(p) } {
         Ok(())
     } else {
         Err(not_initialised())
     }
+}
+
+/// The slot of a marked storage whose pointer the caller checked: the
+/// steps' fast path, which takes the controller by its kind
+/// ([`Slot::controller`]) once.
+///
+/// # Safety
+/// `p` non-NULL, aligned, and valid as for [`slot`].
+pub unsafe fn marked_slot<'a>(p: *mut qs_controller) -> Option<&'a mut Slot> {
+    // SAFETY: forwarded contract; marked: a whole `Slot` was written there.
+    unsafe { has_marker(p.cast_const()).then(|| &mut *p.cast::<Slot>()) }
+}
+
+/// Whether the storage starts with the init marker.
+///
+/// # Safety
+/// `p` non-NULL, aligned and readable.
+unsafe fn has_marker(p: *const qs_controller) -> bool {
+    // SAFETY: `Slot` fits (the assertions above); the marker is a u32 for
+    // which any bits are a value.
+    unsafe { p.cast::<u32>().read_volatile() == MARKER }
 }
 
 /// The failure of storage that holds no controller.
