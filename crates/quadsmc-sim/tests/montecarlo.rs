@@ -580,7 +580,20 @@ fn statistics_are_exact_up_to_the_cap_and_sampled_beyond() {
 #[cfg(unix)]
 #[test]
 fn sigint_leaves_a_complete_csv_of_the_finished_runs() {
-    let dir = std::env::temp_dir().join(format!("quadsmc-sigint-{}", std::process::id()));
+    a_signal_leaves_a_complete_csv_of_the_finished_runs("INT", 130);
+}
+
+/// SIGTERM (`kill`, or a batch scheduler at a job's time limit) stops the
+/// batch as Ctrl-C does: exit 143 (128 + 15), the finished runs kept.
+#[cfg(unix)]
+#[test]
+fn sigterm_leaves_a_complete_csv_of_the_finished_runs() {
+    a_signal_leaves_a_complete_csv_of_the_finished_runs("TERM", 143);
+}
+
+#[cfg(unix)]
+fn a_signal_leaves_a_complete_csv_of_the_finished_runs(signal: &str, code: i32) {
+    let dir = std::env::temp_dir().join(format!("quadsmc-sig{signal}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     let child = std::process::Command::new(env!("CARGO_BIN_EXE_quadsmc"))
         .args([
@@ -597,10 +610,10 @@ fn sigint_leaves_a_complete_csv_of_the_finished_runs() {
         .stderr(std::process::Stdio::piped())
         .spawn()
         .unwrap();
-    common::interrupt_once_writing(&child, &dir, 4096);
+    common::signal_once_writing(&child, signal, &dir, 4096);
     let out = child.wait_with_output().unwrap();
     let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(130), "{stderr}");
+    assert_eq!(out.status.code(), Some(code), "{stderr}");
     let text = std::fs::read_to_string(dir.join("montecarlo.csv")).unwrap();
     let runs: Vec<usize> = text
         .lines()

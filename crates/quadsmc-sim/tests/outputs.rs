@@ -142,7 +142,20 @@ fn outputs_are_created_like_any_new_file() {
 #[cfg(unix)]
 #[test]
 fn sigint_during_a_streamed_trace_leaves_no_file() {
-    let d = dir("sigint");
+    a_signal_during_a_streamed_trace_leaves_no_file("INT", 130);
+}
+
+/// SIGTERM and SIGHUP stop it as Ctrl-C does, with 128 + their numbers.
+#[cfg(unix)]
+#[test]
+fn sigterm_and_sighup_during_a_streamed_trace_leave_no_file() {
+    a_signal_during_a_streamed_trace_leaves_no_file("TERM", 143);
+    a_signal_during_a_streamed_trace_leaves_no_file("HUP", 129);
+}
+
+#[cfg(unix)]
+fn a_signal_during_a_streamed_trace_leaves_no_file(signal: &str, code: i32) {
+    let d = dir(&format!("sig{signal}"));
     let out = d.join("hour.csv");
     let child = std::process::Command::new(env!("CARGO_BIN_EXE_quadsmc"))
         .args(["run", "paper", "--duration", "3600", "--out"])
@@ -151,10 +164,10 @@ fn sigint_during_a_streamed_trace_leaves_no_file() {
         .stderr(std::process::Stdio::piped())
         .spawn()
         .unwrap();
-    common::interrupt_once_writing(&child, &d, 65_536);
+    common::signal_once_writing(&child, signal, &d, 65_536);
     let result = child.wait_with_output().unwrap();
     let err = String::from_utf8_lossy(&result.stderr);
-    assert_eq!(result.status.code(), Some(130), "{err}");
+    assert_eq!(result.status.code(), Some(code), "{err}");
     assert_eq!(
         err.trim(),
         format!("quadsmc: interrupted: nothing written to {}", out.display())

@@ -2,14 +2,15 @@
 //! controllers, fly Monte Carlo batches, list and check scenario files.
 //!
 //! Exit status: 0 on success, 1 when a run diverged, 2 on bad input or an
-//! output that cannot be written, 130 when Ctrl-C stopped the command (a
-//! Monte Carlo batch keeps its finished runs; a trace being written is not
-//! written), 141 when stdout closed early.
+//! output that cannot be written, 128 + the signal's number when Ctrl-C
+//! (SIGINT: 130), SIGTERM (143) or SIGHUP (129) stopped a command that
+//! writes files (a Monte Carlo batch keeps its finished runs; a trace being
+//! written is not written), 141 when stdout closed early.
 
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -21,6 +22,8 @@ use quadsmc_sim::output::Output;
 use quadsmc_sim::scenario::{BUILT_IN, ROBUSTNESS, VEHICLES};
 use quadsmc_sim::summary::{shown, Summary};
 use quadsmc_sim::{simulate, simulate_to_file, ControllerKind, Scenario};
+use signal_hook::consts::{SIGINT, SIGTERM};
+use signal_hook::flag;
 
 #[derive(Parser)]
 #[command(
@@ -188,31 +191,73 @@ fn to_json<T: serde::Serialize>(value: &T) -> Result<String, Failure> {
     serde_json::to_string_pretty(value).map_err(|e| Failure(2, format!("cannot encode JSON: {e}")))
 }
 
-/// The exit status of a batch stopped by Ctrl-C: 128 + SIGINT, as a shell
-/// reports a process the signal ended.
-const INTERRUPTED: u8 = 130;
+/// The signals that stop a command which writes files as it runs, cleanly
+/// (as Ctrl-C does): Ctrl-C's SIGINT, the SIGTERM of `kill` or of a batch
+/// scheduler at a job's time limit, and (Unix) the SIGHUP of a closed
+/// terminal.
+#[cfg(unix)]
+const STOPPING: [i32; 3] = [SIGINT, SIGTERM, signal_hook::consts::SIGHUP];
+#[cfg(not(unix))]
+const STOPPING: [i32; 2] = [SIGINT, SIGTERM];
 
-/// A flag that Ctrl-C sets, for commands that write files as they run. A
-/// second Ctrl-C ends the process at once.
-fn interrupt_flag() -> Result<Arc<AtomicBool>, Failure> {
-    let stop = Arc::new(AtomicBool::new(false));
-    let flag = Arc::clone(&stop);
-    ctrlc::set_handler(move || {
-        if flag.swap(true, Ordering::SeqCst) {
-            std::process::exit(i32::from(INTERRUPTED));
-        }
-    })
-    .map_err(|e| Failure(2, format!("cannot catch Ctrl-C: {e}")))?;
-    Ok(stop)
+/// What stops a command that writes files as it runs: the flag its run
+/// polls, set by the first of [`STOPPING`] to arrive, and that signal.
+struct Stop {
+    flag: Arc<AtomicBool>,
+    signal: Arc<AtomicUsize>,
 }
 
-/// The failure of a command whose run ended with `e`: interrupted (130)
-/// when `stop` was set, bad input or output (2) otherwise.
-fn failed(e: impl std::fmt::Display, stop: &AtomicBool, what: &str) -> Failure {
-    if stop.load(Ordering::SeqCst) {
-        Failure(INTERRUPTED, format!("interrupted: {what}"))
-    } else {
-        bad_input(e)
+impl Stop {
+    /// The flag set by any of [`STOPPING`]. A second one ends the process
+    /// at once, with 128 + its number.
+    fn on_signals() -> Result<Self, Failure> {
+        let stop = Self::never();
+        for signal in STOPPING {
+            // The shutdown first, so that only a second signal finds the
+            // flag set; the signal's number before the flag, so that it is
+            // known once the flag is seen.
+            let registered =
+                flag::register_conditional_shutdown(signal, 128 + signal, Arc::clone(&stop.flag))
+                    .and_then(|_| {
+                        let number = usize::try_from(signal).unwrap_or_default();
+                        flag::register_usize(signal, Arc::clone(&stop.signal), number)
+                    })
+                    .and_then(|_| flag::register(signal, Arc::clone(&stop.flag)));
+            registered.map_err(|e| Failure(2, format!("cannot catch signal {signal}: {e}")))?;
+        }
+        Ok(stop)
+    }
+
+    /// A flag that nothing sets.
+    fn never() -> Self {
+        Self {
+            flag: Arc::new(AtomicBool::new(false)),
+            signal: Arc::new(AtomicUsize::new(0)),
+        }
+    }
+
+    /// Whether a signal asked the command to stop.
+    fn stopped(&self) -> bool {
+        self.flag.load(Ordering::SeqCst)
+    }
+
+    /// The exit status of a command the signal stopped: 128 + its number,
+    /// as a shell reports a process the signal ended (130 for SIGINT, 143
+    /// for SIGTERM, 129 for SIGHUP).
+    fn status(&self) -> u8 {
+        let signal = self.signal.load(Ordering::SeqCst);
+        u8::try_from(128 + signal).unwrap_or(u8::MAX)
+    }
+
+    /// The failure of a command whose run ended with `e`: stopped by a
+    /// signal ([`Stop::status`]) when the flag was set, bad input or output
+    /// (2) otherwise.
+    fn failed(&self, e: impl std::fmt::Display, what: &str) -> Failure {
+        if self.stopped() {
+            Failure(self.status(), format!("interrupted: {what}"))
+        } else {
+            bad_input(e)
+        }
     }
 }
 
@@ -247,7 +292,7 @@ fn montecarlo(
     let seed = seed.unwrap_or(scenario.seed);
     let batch = MonteCarlo::new(&scenario, kind, variations, runs, seed).map_err(bad_input)?;
     MonteCarlo::threads(threads).map_err(bad_input)?;
-    let stop = interrupt_flag()?;
+    let stop = Stop::on_signals()?;
     let bar = if std::io::stderr().is_terminal() {
         ProgressBar::new(runs as u64)
     } else {
@@ -265,7 +310,7 @@ fn montecarlo(
                     rows.write(row).map_err(|e| e.to_string())
                 };
                 let streamed = batch
-                    .stream(threads, &stop, &mut take, &mut || ())
+                    .stream(threads, &stop.flag, &mut take, &mut || ())
                     .map_err(std::io::Error::other)?;
                 rows.flush()?;
                 Ok(streamed)
@@ -278,7 +323,7 @@ fn montecarlo(
                 Ok(())
             };
             batch
-                .stream(threads, &stop, &mut take, &mut || ())
+                .stream(threads, &stop.flag, &mut take, &mut || ())
                 .map_err(bad_input)?
         }
     };
@@ -300,7 +345,7 @@ fn montecarlo(
     }
     if streamed.interrupted {
         Err(Failure(
-            INTERRUPTED,
+            stop.status(),
             format!("interrupted: {flown} of {runs} runs flown, their rows kept"),
         ))
     } else if d.diverged == 0 {
@@ -431,10 +476,10 @@ fn dispatch(command: Command) -> Result<(), Failure> {
             };
             let run = match &trace {
                 Some(file) => {
-                    let stop = interrupt_flag()?;
+                    let stop = Stop::on_signals()?;
                     let nothing = format!("nothing written to {}", file.path().display());
-                    simulate_to_file(&scenario, kind, file, &stop)
-                        .map_err(|e| failed(e, &stop, &nothing))?
+                    simulate_to_file(&scenario, kind, file, &stop.flag)
+                        .map_err(|e| stop.failed(e, &nothing))?
                 }
                 None => simulate(&scenario, kind).map_err(bad_input)?,
             };
@@ -476,17 +521,12 @@ fn dispatch(command: Command) -> Result<(), Failure> {
                 None => None,
             };
             let stop = match &outputs {
-                Some(_) => interrupt_flag()?,
-                None => Arc::new(AtomicBool::new(false)),
+                Some(_) => Stop::on_signals()?,
+                None => Stop::never(),
             };
             let traces = outputs.as_ref().map(|(files, _)| files);
-            let runs = run_all(&scenario, traces, &stop).map_err(|e| {
-                failed(
-                    e,
-                    &stop,
-                    "the traces that had not finished were not written",
-                )
-            })?;
+            let runs = run_all(&scenario, traces, &stop.flag)
+                .map_err(|e| stop.failed(e, "the traces that had not finished were not written"))?;
             let c = comparison(&scenario, &runs);
             let text = to_json(&c)?;
             if let Some((_, summary)) = &outputs {

@@ -14,11 +14,17 @@ pub fn quadsmc(args: &[&str]) -> (i32, String, String) {
     )
 }
 
-/// Sends `child` SIGINT (what Ctrl-C does) once a file in `dir` holds more
-/// than `bytes` (the output is streaming), or after 20 s.
+/// Sends `child` the signal `signal` (`kill -s` names it: "INT" is what
+/// Ctrl-C sends) once a file in `dir` holds more than `bytes` (the output
+/// is streaming), or after 20 s.
 #[cfg(unix)]
 #[allow(dead_code)] // each test binary uses a part of this module
-pub fn interrupt_once_writing(child: &std::process::Child, dir: &std::path::Path, bytes: u64) {
+pub fn signal_once_writing(
+    child: &std::process::Child,
+    signal: &str,
+    dir: &std::path::Path,
+    bytes: u64,
+) {
     use std::time::{Duration, Instant};
     let start = Instant::now();
     while start.elapsed() < Duration::from_secs(20) {
@@ -35,8 +41,8 @@ pub fn interrupt_once_writing(child: &std::process::Child, dir: &std::path::Path
         std::thread::sleep(Duration::from_millis(20));
     }
     let status = std::process::Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
+        .args(["-s", signal, &child.id().to_string()])
         .status()
         .expect("kill runs");
-    assert!(status.success(), "kill -INT failed");
+    assert!(status.success(), "kill -s {signal} failed");
 }
