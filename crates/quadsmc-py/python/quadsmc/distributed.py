@@ -544,12 +544,54 @@ def _connect(args, distributed):
     return distributed.Client(args.scheduler), None
 
 
+@contextmanager
+def _stop_as_ctrl_c():
+    """For the command line, which owns its process: while the block runs,
+    SIGTERM (``kill``, a batch scheduler at a job's time limit) and SIGHUP
+    (a closed terminal) stop the campaign as Ctrl-C does: their handler
+    calls SIGINT's (during a campaign, the one of :func:`_ctrl_c`), or
+    raises ``KeyboardInterrupt`` when SIGINT has none (ignored, as in a
+    shell's background job). Yields the list of their numbers as received,
+    for the exit status. Off the main thread, signals are left alone."""
+    received: list[int] = []
+
+    def handle(signum, frame) -> None:
+        received.append(signum)
+        on_sigint = signal.getsignal(signal.SIGINT)
+        if not callable(on_sigint):
+            raise KeyboardInterrupt
+        on_sigint(signal.SIGINT, frame)
+
+    names = ("SIGTERM", "SIGHUP") if threading.current_thread() is threading.main_thread() else ()
+    numbers = [getattr(signal, name) for name in names if hasattr(signal, name)]
+    before = [signal.signal(number, handle) for number in numbers]
+    try:
+        yield received
+    finally:
+        for number, handler in zip(numbers, before):
+            signal.signal(number, handler)
+
+
+def _stopped(said, received: list[int]) -> int:
+    """Says why the campaign stopped; the exit status of the first signal
+    received (SIGINT when none was recorded: Ctrl-C itself)."""
+    print(f"quadsmc.distributed: {said}", file=sys.stderr)
+    return 128 + (received[0] if received else signal.SIGINT)
+
+
 def main(argv: list[str] | None = None) -> int:
     """The command line; returns the exit status: 0, 1 when a run
-    diverged (as `quadsmc montecarlo`), 2 on bad input, 130 on Ctrl-C."""
+    diverged (as `quadsmc montecarlo`), 2 on bad input, 128 + the signal's
+    number when Ctrl-C (130), SIGTERM (143) or SIGHUP (129) stopped it."""
+    args = _parser().parse_args(argv)
+    with _stop_as_ctrl_c() as received:
+        return _campaign(args, received)
+
+
+def _campaign(args, received: list[int]) -> int:
+    """The command line's campaign, once its arguments are parsed."""
     import quadsmc
 
-    args = _parser().parse_args(argv)
     options = dict(runs=args.runs, controller=args.controller, vary=args.vary, seed=args.seed,
                    duration=args.duration, chunk=args.chunk, out=args.out, progress=args.progress)
     try:
@@ -563,11 +605,13 @@ def main(argv: list[str] | None = None) -> int:
     except (InputError, ScenarioError, MissingDependency) as e:
         print(f"quadsmc.distributed: {e}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:
+        return _stopped("interrupted before the campaign started", received)
     try:
         result = quadsmc.montecarlo(args.scenario, client=client, **options)
-    except Interrupted as e:
-        print(f"quadsmc.distributed: {e}", file=sys.stderr)
-        return 130
+    except KeyboardInterrupt as e:
+        said = e if isinstance(e, Interrupted) else "interrupted before the first run"
+        return _stopped(said, received)
     except (InputError, ScenarioError) as e:
         print(f"quadsmc.distributed: {e}", file=sys.stderr)
         return 2
