@@ -392,15 +392,19 @@ def test_cli_on_a_local_cluster(tmp_path):
         assert [int(r["run"]) for r in csv.DictReader(f)] == [0, 1, 2, 3]
 
 
-@pytest.mark.skipif(not hasattr(signal, "SIGTERM") or os.name != "posix", reason="POSIX signals")
-def test_cli_sigterm_stops_the_campaign_as_ctrl_c_does(tmp_path):
+@pytest.mark.skipif(os.name != "posix", reason="POSIX signals")
+@pytest.mark.parametrize("sigint", ["default", "ignored"])
+def test_cli_sigterm_stops_the_campaign_as_ctrl_c_does(tmp_path, sigint):
     # A batch scheduler's SIGTERM at a job's time limit: the cluster shut
-    # down, exit 143 (128 + SIGTERM), no traceback, no file at `out`. Sent
-    # 3 s in: during the cluster's start or the campaign, either is a stop.
+    # down, exit 143 (128 + SIGTERM), no traceback, no file at `out`; also
+    # with SIGINT ignored, as in a shell's background job. Sent 3 s in:
+    # during the cluster's start or the campaign, either is a stop.
     out = tmp_path / "rows.csv"
+    ignore = (lambda: signal.signal(signal.SIGINT, signal.SIG_IGN)) if sigint == "ignored" else None
     child = subprocess.Popen([sys.executable, "-m", "quadsmc.distributed", "--local", "1", "paper",
                               "--runs", "100000", "--duration", "1", "--out", os.fspath(out)],
-                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                             preexec_fn=ignore)
     time.sleep(3.0)
     child.send_signal(signal.SIGTERM)
     _, stderr = child.communicate(timeout=120)
