@@ -145,12 +145,11 @@ fn sigint_during_a_streamed_trace_leaves_no_file() {
     a_signal_during_a_streamed_trace_leaves_no_file("INT", 130);
 }
 
-/// SIGTERM and SIGHUP stop it as Ctrl-C does, with 128 + their numbers.
+/// SIGTERM (`kill`, a batch scheduler) stops it as Ctrl-C does: 143.
 #[cfg(unix)]
 #[test]
-fn sigterm_and_sighup_during_a_streamed_trace_leave_no_file() {
+fn sigterm_during_a_streamed_trace_leaves_no_file() {
     a_signal_during_a_streamed_trace_leaves_no_file("TERM", 143);
-    a_signal_during_a_streamed_trace_leaves_no_file("HUP", 129);
 }
 
 #[cfg(unix)]

@@ -3,8 +3,8 @@
 //!
 //! Exit status: 0 on success, 1 when a run diverged, 2 on bad input or an
 //! output that cannot be written, 128 + the signal's number when Ctrl-C
-//! (SIGINT: 130), SIGTERM (143) or SIGHUP (129) stopped a command that
-//! writes files (a Monte Carlo batch keeps its finished runs; a trace being
+//! (SIGINT: 130) or SIGTERM (143) stopped `run --out`, `compare --out` or
+//! `montecarlo` (a Monte Carlo batch keeps its finished runs; a trace being
 //! written is not written), 141 when stdout closed early.
 
 use std::io::{IsTerminal, Write};
@@ -191,13 +191,10 @@ fn to_json<T: serde::Serialize>(value: &T) -> Result<String, Failure> {
     serde_json::to_string_pretty(value).map_err(|e| Failure(2, format!("cannot encode JSON: {e}")))
 }
 
-/// The signals that stop a command which writes files as it runs, cleanly
-/// (as Ctrl-C does): Ctrl-C's SIGINT, the SIGTERM of `kill` or of a batch
-/// scheduler at a job's time limit, and (Unix) the SIGHUP of a closed
-/// terminal.
-#[cfg(unix)]
-const STOPPING: [i32; 3] = [SIGINT, SIGTERM, signal_hook::consts::SIGHUP];
-#[cfg(not(unix))]
+/// The signals that stop a command which writes files as it runs, cleanly:
+/// Ctrl-C's SIGINT, and the SIGTERM of `kill` or of a batch scheduler at a
+/// job's time limit. (SIGHUP is left alone: `nohup` ignores it, and a
+/// closed terminal takes the output with it.)
 const STOPPING: [i32; 2] = [SIGINT, SIGTERM];
 
 /// What stops a command that writes files as it runs: the flag its run
@@ -219,8 +216,8 @@ impl Stop {
             let registered =
                 flag::register_conditional_shutdown(signal, 128 + signal, Arc::clone(&stop.flag))
                     .and_then(|_| {
-                        let number = usize::try_from(signal).unwrap_or_default();
-                        flag::register_usize(signal, Arc::clone(&stop.signal), number)
+                        // A signal's number is positive.
+                        flag::register_usize(signal, Arc::clone(&stop.signal), signal as usize)
                     })
                     .and_then(|_| flag::register(signal, Arc::clone(&stop.flag)));
             registered.map_err(|e| Failure(2, format!("cannot catch signal {signal}: {e}")))?;
@@ -243,7 +240,7 @@ impl Stop {
 
     /// The exit status of a command the signal stopped: 128 + its number,
     /// as a shell reports a process the signal ended (130 for SIGINT, 143
-    /// for SIGTERM, 129 for SIGHUP).
+    /// for SIGTERM).
     fn status(&self) -> u8 {
         let signal = self.signal.load(Ordering::SeqCst);
         u8::try_from(128 + signal).unwrap_or(u8::MAX)
