@@ -393,23 +393,35 @@ def test_cli_on_a_local_cluster(tmp_path):
 
 
 @pytest.mark.skipif(os.name != "posix", reason="POSIX signals")
-@pytest.mark.parametrize("sigint", ["default", "ignored"])
+@pytest.mark.parametrize("sigint", [signal.SIG_DFL, signal.SIG_IGN], ids=["default", "ignored"])
 def test_cli_sigterm_stops_the_campaign_as_ctrl_c_does(tmp_path, sigint):
-    # A batch scheduler's SIGTERM at a job's time limit: the cluster shut
+    # A batch scheduler's SIGTERM at a job's time limit, once the campaign
+    # runs (its progress bar shown): the runs flown said, the cluster shut
     # down, exit 143 (128 + SIGTERM), no traceback, no file at `out`; also
-    # with SIGINT ignored, as in a shell's background job. Sent 3 s in:
-    # during the cluster's start or the campaign, either is a stop.
+    # with SIGINT ignored, as in a shell's background job.
     out = tmp_path / "rows.csv"
-    ignore = (lambda: signal.signal(signal.SIGINT, signal.SIG_IGN)) if sigint == "ignored" else None
     child = subprocess.Popen([sys.executable, "-m", "quadsmc.distributed", "--local", "1", "paper",
-                              "--runs", "100000", "--duration", "1", "--out", os.fspath(out)],
-                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                             preexec_fn=ignore)
-    time.sleep(3.0)
+                              "--runs", "100000", "--duration", "1", "--progress", "--out", os.fspath(out)],
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                             preexec_fn=lambda: signal.signal(signal.SIGINT, sigint))
+    seen = bytearray()
+
+    def read_stderr() -> None:
+        while chunk := child.stderr.read1(4096):
+            seen.extend(chunk)
+
+    reader = threading.Thread(target=read_stderr, daemon=True)
+    reader.start()
+    deadline = time.monotonic() + 60.0
+    while b"%|" not in seen and child.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert b"%|" in seen, seen.decode()
     child.send_signal(signal.SIGTERM)
-    _, stderr = child.communicate(timeout=120)
+    child.wait(timeout=120)
+    reader.join(timeout=10)
+    stderr = seen.decode()
     assert child.returncode == 143, stderr
-    assert "quadsmc.distributed: interrupted" in stderr
+    assert "quadsmc.distributed: interrupted: " in stderr and " of 100000 runs flown" in stderr
     assert "Traceback" not in stderr
     assert list(tmp_path.iterdir()) == []
 

@@ -540,49 +540,59 @@ def _connect(args, distributed):
 
         cluster = distributed.LocalCluster(n_workers=args.local, threads_per_worker=1, processes=True,
                                            dashboard_address=":0", silence_logs=logging.ERROR)
-        return distributed.Client(cluster), cluster
+        try:
+            return distributed.Client(cluster), cluster
+        except BaseException:  # Ctrl-C or SIGTERM included: the cluster shut down
+            cluster.close()
+            raise
     return distributed.Client(args.scheduler), None
 
 
 @contextmanager
 def _stop_as_ctrl_c():
     """For the command line, which owns its process: while the block runs,
-    SIGTERM (``kill``, a batch scheduler at a job's time limit) and SIGHUP
-    (a closed terminal) stop the campaign as Ctrl-C does: their handler
-    calls SIGINT's (during a campaign, the one of :func:`_ctrl_c`), or
-    raises ``KeyboardInterrupt`` when SIGINT has none (ignored, as in a
-    shell's background job). Yields the list of their numbers as received,
-    for the exit status. Off the main thread, signals are left alone."""
+    SIGTERM (``kill``, a batch scheduler at a job's time limit) stops the
+    campaign as Ctrl-C does. Its handler calls SIGINT's (during a
+    campaign, the one of :func:`_ctrl_c`, which sets the stop), or raises
+    ``KeyboardInterrupt`` itself when SIGINT has none (ignored, as in a
+    shell's background job; raised so, it is lost if it lands in a
+    finalizer). A second SIGTERM ends the process at once, with 143,
+    without waiting for the cluster to shut down. Yields the list of the
+    SIGTERMs received, for the exit status. Off the main thread, or with
+    SIGTERM not at its default, SIGTERM is left alone."""
     received: list[int] = []
 
     def handle(signum, frame) -> None:
+        if received:
+            os._exit(128 + signum)
         received.append(signum)
         on_sigint = signal.getsignal(signal.SIGINT)
         if not callable(on_sigint):
             raise KeyboardInterrupt
         on_sigint(signal.SIGINT, frame)
 
-    names = ("SIGTERM", "SIGHUP") if threading.current_thread() is threading.main_thread() else ()
-    numbers = [getattr(signal, name) for name in names if hasattr(signal, name)]
-    before = [signal.signal(number, handle) for number in numbers]
+    ours = threading.current_thread() is threading.main_thread() and \
+        signal.getsignal(signal.SIGTERM) is signal.SIG_DFL
+    if ours:
+        signal.signal(signal.SIGTERM, handle)
     try:
         yield received
     finally:
-        for number, handler in zip(numbers, before):
-            signal.signal(number, handler)
+        if ours:
+            signal.signal(signal.SIGTERM, signal.SIG_DFL)
 
 
-def _stopped(said, received: list[int]) -> int:
-    """Says why the campaign stopped; the exit status of the first signal
-    received (SIGINT when none was recorded: Ctrl-C itself)."""
-    print(f"quadsmc.distributed: {said}", file=sys.stderr)
+def _stopped(message, received: list[int]) -> int:
+    """Prints why the campaign stopped and returns the exit status: 143
+    (128 + SIGTERM) when a SIGTERM arrived, else 130 (128 + SIGINT)."""
+    print(f"quadsmc.distributed: {message}", file=sys.stderr)
     return 128 + (received[0] if received else signal.SIGINT)
 
 
 def main(argv: list[str] | None = None) -> int:
     """The command line; returns the exit status: 0, 1 when a run
-    diverged (as `quadsmc montecarlo`), 2 on bad input, 128 + the signal's
-    number when Ctrl-C (130), SIGTERM (143) or SIGHUP (129) stopped it."""
+    diverged (as `quadsmc montecarlo`), 2 on bad input, 130 when Ctrl-C
+    stopped it, 143 when SIGTERM did."""
     args = _parser().parse_args(argv)
     with _stop_as_ctrl_c() as received:
         return _campaign(args, received)
@@ -610,8 +620,8 @@ def _campaign(args, received: list[int]) -> int:
     try:
         result = quadsmc.montecarlo(args.scenario, client=client, **options)
     except KeyboardInterrupt as e:
-        said = e if isinstance(e, Interrupted) else "interrupted before the first run"
-        return _stopped(said, received)
+        message = e if isinstance(e, Interrupted) else "interrupted before the first run"
+        return _stopped(message, received)
     except (InputError, ScenarioError) as e:
         print(f"quadsmc.distributed: {e}", file=sys.stderr)
         return 2
