@@ -9,6 +9,7 @@ import json
 import logging
 import math
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -235,16 +236,41 @@ def test_ctrl_c_before_the_first_run_gives_no_row(inproc, local, monkeypatch):
     assert (result["summary"]["runs"], result["summary"]["interrupted"]) == (0, True)
 
 
-def test_ctrl_c_leaves_no_output_file(inproc, tmp_path):
+def test_ctrl_c_keeps_the_rows_gathered_in_the_output_file(inproc, tmp_path):
+    # As `quadsmc montecarlo --out` keeps its finished runs: the file holds
+    # runs 0..n-1, whole (a readable Parquet file, its footer written), the
+    # local batch's rows bit for bit; no temporary file is left.
+    path = tmp_path / "rows.parquet"
     timer = _interrupt_after(0.5)
     with pytest.raises(quadsmc.Interrupted) as caught:
-        quadsmc.montecarlo("paper", client=inproc, chunk=10, out=tmp_path / "rows.parquet", **LONG)
+        quadsmc.montecarlo("paper", client=inproc, chunk=10, out=path, **LONG)
     timer.join()
     result = caught.value.result
-    assert result["out"] is None and result["summary"]["interrupted"] is True
-    assert 0 < result["summary"]["runs"] < 2000
-    assert os.listdir(tmp_path) == []
+    n = result["summary"]["runs"]
+    assert result == {"summary": result["summary"], "out": os.fspath(path)}
+    assert result["summary"]["interrupted"] is True and 0 < n < 2000
+    assert os.listdir(tmp_path) == ["rows.parquet"]
+    table = pq.read_table(path)
+    want = quadsmc.montecarlo("paper", threads=2, **{**LONG, "runs": n})
+    got = {name: table.column(name).to_numpy(zero_copy_only=False) for name in table.column_names}
+    got = {name: v.astype(str) if v.dtype == object else v for name, v in got.items()}
+    assert_same_rows({**got, "summary": None}, want)
     assert _wait_until_no_task(inproc) == []
+
+
+def test_ctrl_c_before_the_first_row_writes_no_file(inproc, tmp_path, monkeypatch):
+    real = qd._probe
+
+    def interrupted_probe(spec):
+        columns, seconds = real(spec)
+        return {name: v[:0] for name, v in columns.items()}, seconds
+
+    monkeypatch.setattr(qd, "_probe", interrupted_probe)
+    no_submit(inproc, monkeypatch)
+    with pytest.raises(quadsmc.Interrupted, match="interrupted: 0 of 20 runs flown") as caught:
+        quadsmc.montecarlo("paper", client=inproc, out=tmp_path / "rows.csv", **ARGS)
+    assert caught.value.result["out"] is None
+    assert os.listdir(tmp_path) == []
 
 
 def test_parquet_one_row_group_per_chunk(cluster, local, tmp_path):
@@ -395,10 +421,11 @@ def test_cli_on_a_local_cluster(tmp_path):
 @pytest.mark.skipif(os.name != "posix", reason="POSIX signals")
 @pytest.mark.parametrize("sigint", [signal.SIG_DFL, signal.SIG_IGN], ids=["default", "ignored"])
 def test_cli_sigterm_stops_the_campaign_as_ctrl_c_does(tmp_path, sigint):
-    # A batch scheduler's SIGTERM at a job's time limit, once the campaign
-    # runs (its progress bar shown): the runs flown said, the cluster shut
-    # down, exit 143 (128 + SIGTERM), no traceback, no file at `out`; also
-    # with SIGINT ignored, as in a shell's background job.
+    # A batch scheduler's SIGTERM at a job's time limit, once the first
+    # chunk is in (the progress bar past 0; one single-thread worker flies
+    # the chunks in order): the runs flown said, the cluster shut down,
+    # exit 143 (128 + SIGTERM), no traceback, the rows gathered in `out`;
+    # also with SIGINT ignored, as in a shell's background job.
     out = tmp_path / "rows.csv"
     child = subprocess.Popen([sys.executable, "-m", "quadsmc.distributed", "--local", "1", "paper",
                               "--runs", "100000", "--duration", "1", "--progress", "--out", os.fspath(out)],
@@ -412,18 +439,25 @@ def test_cli_sigterm_stops_the_campaign_as_ctrl_c_does(tmp_path, sigint):
 
     reader = threading.Thread(target=read_stderr, daemon=True)
     reader.start()
+    progressed = re.compile(rb"\| *[1-9][0-9]*/100000 ")
     deadline = time.monotonic() + 60.0
-    while b"%|" not in seen and child.poll() is None and time.monotonic() < deadline:
+    while not progressed.search(seen) and child.poll() is None and time.monotonic() < deadline:
         time.sleep(0.05)
-    assert b"%|" in seen, seen.decode()
+    assert progressed.search(seen), seen.decode()
     child.send_signal(signal.SIGTERM)
     child.wait(timeout=120)
     reader.join(timeout=10)
     stderr = seen.decode()
     assert child.returncode == 143, stderr
-    assert "quadsmc.distributed: interrupted: " in stderr and " of 100000 runs flown" in stderr
     assert "Traceback" not in stderr
-    assert list(tmp_path.iterdir()) == []
+    flown = re.search(r"quadsmc.distributed: interrupted: (\d+) of 100000 runs flown", stderr)
+    assert flown, stderr
+    n = int(flown.group(1))
+    assert 0 < n < 100000
+    assert f"; their rows written to {out}" in stderr
+    assert list(tmp_path.iterdir()) == [out]
+    with open(out, newline="", encoding="utf-8") as f:
+        assert [int(r["run"]) for r in csv.DictReader(f)] == list(range(n))
 
 
 @pytest.mark.parametrize("args, message", [

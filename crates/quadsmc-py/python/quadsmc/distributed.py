@@ -341,17 +341,26 @@ def _chunk_key(spec: tuple, start: int, size: int) -> str:
     return f"quadsmc-chunk-{tokenize(spec, size)}-{start}"
 
 
+#: The stop of the campaign the main thread gathers now (from
+#: :func:`_ctrl_c`), which the command line's SIGTERM handler sets; None
+#: between campaigns.
+_gathering: threading.Event | None = None
+
+
 @contextmanager
 def _ctrl_c():
     """An event that Ctrl-C (SIGINT) sets while the block runs, instead of
     KeyboardInterrupt being raised wherever the main thread happens to be
-    (inside a finalizer, Python drops it). The first Ctrl-C puts Python's
-    default handler back, so a second one interrupts at once. Off the
-    main thread, or under a handler of the caller's own, Ctrl-C is left
-    alone (the event then never sets)."""
+    (inside a finalizer, Python drops it; inside a write, the file would
+    end in a partial chunk). The first Ctrl-C puts Python's default
+    handler back, so a second one interrupts at once. Off the main
+    thread, or under a handler of the caller's own, Ctrl-C is left alone
+    (the event then never sets). On the main thread the event is
+    :data:`_gathering` while the block runs."""
+    global _gathering
     stop = threading.Event()
-    ours = threading.current_thread() is threading.main_thread() and \
-        signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    on_main = threading.current_thread() is threading.main_thread()
+    ours = on_main and signal.getsignal(signal.SIGINT) is signal.default_int_handler
 
     def handle(signum, frame) -> None:
         stop.set()
@@ -359,9 +368,13 @@ def _ctrl_c():
 
     if ours:
         signal.signal(signal.SIGINT, handle)
+    if on_main:
+        _gathering = stop
     try:
         yield stop
     finally:
+        if on_main:
+            _gathering = None
         if ours:
             signal.signal(signal.SIGINT, signal.default_int_handler)
 
@@ -435,8 +448,9 @@ def campaign(client, source: str, is_json: bool, *, runs: int, controller: str |
     Every argument and the scenario are checked before a task is sent
     (``InputError``, ``ScenarioError``). Ctrl-C cancels the tasks still
     out and raises ``quadsmc.Interrupted`` whose ``.result`` holds runs
-    0..n-1 as gathered (with ``out``, ``{"summary": ..., "out": None}``:
-    the file is not written)."""
+    0..n-1 as gathered; with ``out``, the file holds their rows, whole,
+    and ``.result`` is ``{"summary": ..., "out": path}`` (``"out": None``
+    and no file when n is 0)."""
     distributed = _require("distributed", "a Dask campaign (client=)")
     runs = _count("runs", runs)
     chunk = None if chunk is None else _count("chunk", chunk)
@@ -449,10 +463,13 @@ def campaign(client, source: str, is_json: bool, *, runs: int, controller: str |
 
     def interrupted() -> Interrupted:
         """Interrupted with the runs taken, worded as the local batch's;
-        with ``out``, no rows and no file."""
-        sink.discard()
+        with ``out``, their rows in the file, whole (no file for no run)."""
         summary = statistics.distribution()
-        result = sink.result(summary) if out is None else {"summary": summary, "out": None}
+        if out is not None and summary["runs"] == 0:
+            sink.discard()
+            result = {"summary": summary, "out": None}
+        else:
+            result = sink.result(summary)
         return Interrupted(f"interrupted: {summary['runs']} of {summary['requested']} runs flown", result)
 
     if len(probe["run"]) == 0:
@@ -552,24 +569,22 @@ def _connect(args, distributed):
 def _stop_as_ctrl_c():
     """For the command line, which owns its process: while the block runs,
     SIGTERM (``kill``, a batch scheduler at a job's time limit) stops the
-    campaign as Ctrl-C does. Its handler calls SIGINT's (during a
-    campaign, the one of :func:`_ctrl_c`, which sets the stop), or raises
-    ``KeyboardInterrupt`` itself when SIGINT has none (ignored, as in a
-    shell's background job; raised so, it is lost if it lands in a
-    finalizer). A second SIGTERM ends the process at once, with 143,
-    without waiting for the cluster to shut down. Yields the list of the
-    SIGTERMs received, for the exit status. Off the main thread, or with
-    SIGTERM not at its default, SIGTERM is left alone."""
+    campaign as Ctrl-C does, whatever SIGINT's handler (also ignored, as
+    in a shell's background job): while the campaign gathers it sets its
+    stop (:data:`_gathering`), before that it raises
+    ``KeyboardInterrupt``. A second SIGTERM ends the process at once, with
+    143, without waiting for the cluster to shut down. Yields the list of
+    the SIGTERMs received, for the exit status. Off the main thread, or
+    with SIGTERM not at its default, SIGTERM is left alone."""
     received: list[int] = []
 
     def handle(signum, frame) -> None:
         if received:
             os._exit(128 + signum)
         received.append(signum)
-        on_sigint = signal.getsignal(signal.SIGINT)
-        if not callable(on_sigint):
+        if _gathering is None:
             raise KeyboardInterrupt
-        on_sigint(signal.SIGINT, frame)
+        _gathering.set()
 
     ours = threading.current_thread() is threading.main_thread() and \
         signal.getsignal(signal.SIGTERM) is signal.SIG_DFL
@@ -619,9 +634,12 @@ def _campaign(args, received: list[int]) -> int:
         return _stopped("interrupted before the campaign started", received)
     try:
         result = quadsmc.montecarlo(args.scenario, client=client, **options)
-    except KeyboardInterrupt as e:
-        message = e if isinstance(e, Interrupted) else "interrupted before the first run"
-        return _stopped(message, received)
+    except Interrupted as e:
+        written = e.result.get("out") if args.out is not None else None
+        kept = f"; their rows written to {written}" if written is not None else ""
+        return _stopped(f"{e}{kept}", received)
+    except KeyboardInterrupt:
+        return _stopped("interrupted before the first run", received)
     except (InputError, ScenarioError) as e:
         print(f"quadsmc.distributed: {e}", file=sys.stderr)
         return 2
@@ -637,4 +655,8 @@ def _campaign(args, received: list[int]) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    # The imported module's main, not this `__main__` copy's: the state of
+    # the campaign gathering (`_gathering`) lives in quadsmc.distributed.
+    from quadsmc.distributed import main as _main
+
+    sys.exit(_main())
