@@ -218,7 +218,9 @@ def test_ctrl_c_cancels_and_hands_back_the_runs_gathered(inproc):
         {k: v for k, v in want["summary"].items() if k not in ("requested", "runs", "interrupted")}
 
 
-def test_ctrl_c_before_the_first_run_gives_no_row(inproc, local, monkeypatch):
+def _interrupt_the_probe(client, monkeypatch) -> None:
+    """Run 0, flown here first, comes back empty as after Ctrl-C; no task
+    may be sent."""
     real = qd._probe
 
     def interrupted_probe(spec):
@@ -226,7 +228,17 @@ def test_ctrl_c_before_the_first_run_gives_no_row(inproc, local, monkeypatch):
         return {name: v[:0] for name, v in columns.items()}, seconds
 
     monkeypatch.setattr(qd, "_probe", interrupted_probe)
-    no_submit(inproc, monkeypatch)
+    no_submit(client, monkeypatch)
+
+
+def _parquet_columns(table) -> dict:
+    """A Parquet table's columns as the local batch's numpy arrays."""
+    return {name: np.asarray(table.column(name).to_pylist() if name in ("status", "divergence_reason")
+                             else table.column(name).to_numpy()) for name in table.column_names}
+
+
+def test_ctrl_c_before_the_first_run_gives_no_row(inproc, local, monkeypatch):
+    _interrupt_the_probe(inproc, monkeypatch)
     with pytest.raises(quadsmc.Interrupted, match="interrupted: 0 of 20 runs flown") as caught:
         quadsmc.montecarlo("paper", client=inproc, **ARGS)
     result = caught.value.result
@@ -250,23 +262,13 @@ def test_ctrl_c_keeps_the_rows_gathered_in_the_output_file(inproc, tmp_path):
     assert result == {"summary": result["summary"], "out": os.fspath(path)}
     assert result["summary"]["interrupted"] is True and 0 < n < 2000
     assert os.listdir(tmp_path) == ["rows.parquet"]
-    table = pq.read_table(path)
     want = quadsmc.montecarlo("paper", threads=2, **{**LONG, "runs": n})
-    got = {name: table.column(name).to_numpy(zero_copy_only=False) for name in table.column_names}
-    got = {name: v.astype(str) if v.dtype == object else v for name, v in got.items()}
-    assert_same_rows({**got, "summary": None}, want)
+    assert_same_rows({**_parquet_columns(pq.read_table(path)), "summary": None}, want)
     assert _wait_until_no_task(inproc) == []
 
 
 def test_ctrl_c_before_the_first_row_writes_no_file(inproc, tmp_path, monkeypatch):
-    real = qd._probe
-
-    def interrupted_probe(spec):
-        columns, seconds = real(spec)
-        return {name: v[:0] for name, v in columns.items()}, seconds
-
-    monkeypatch.setattr(qd, "_probe", interrupted_probe)
-    no_submit(inproc, monkeypatch)
+    _interrupt_the_probe(inproc, monkeypatch)
     with pytest.raises(quadsmc.Interrupted, match="interrupted: 0 of 20 runs flown") as caught:
         quadsmc.montecarlo("paper", client=inproc, out=tmp_path / "rows.csv", **ARGS)
     assert caught.value.result["out"] is None
@@ -280,10 +282,7 @@ def test_parquet_one_row_group_per_chunk(cluster, local, tmp_path):
     assert os.listdir(tmp_path) == ["rows.parquet"]
     f = pq.ParquetFile(path)
     assert [f.metadata.row_group(i).num_rows for i in range(f.num_row_groups)] == [7, 7, 6]
-    table = f.read()
-    back = {name: np.asarray(table.column(name).to_pylist() if name in ("status", "divergence_reason")
-                             else table.column(name).to_numpy()) for name in table.column_names}
-    assert_same_rows({**back, "summary": None}, local)
+    assert_same_rows({**_parquet_columns(f.read()), "summary": None}, local)
 
 
 def _csv_number(field: str) -> float:
