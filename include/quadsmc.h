@@ -92,8 +92,8 @@
 #define QS_LIMIT_INVALID_INPUT (1u << 6)
 
 /**
- * Bytes of a `qs_controller`. What it holds takes 776 with PC, the
- * largest controller (PC 760, SBC 308, BSMC 332, ASMC 404, and a 16-byte
+ * Bytes of a `qs_controller`. What it holds takes 792 with PC, the
+ * largest controller (PC 776, SBC 324, BSMC 348, ASMC 420, and a 16-byte
  * header), on x86-64 and on a Cortex-M4F alike; the rest is room for the
  * core to grow without a change of this ABI.
  */
@@ -107,7 +107,10 @@
 /**
  * The largest magnitude of a usable measurement, reference or setpoint
  * number, 1e6 in SI units (m, m/s, m/s², rad, rad/s, N): far beyond any
- * flight, small enough that no product of the control laws overflows.
+ * flight, small enough that, with the ranges `qs_controller_init` holds
+ * every configuration number to, the robust laws stay finite in f32 (a
+ * property test flies the whole range through this ABI). An output that
+ * is not finite all the same is never returned: see `QS_INVALID_INPUT`.
  */
 #define QS_MAX_INPUT_MAGNITUDE (float)1.0e6
 
@@ -115,6 +118,12 @@
  * The longest usable control period dt (s).
  */
 #define QS_MAX_DT (float)1.0
+
+/**
+ * The shortest usable control period dt (s), a 1 MHz loop: the laws
+ * divide by dt.
+ */
+#define QS_MIN_DT (float)1.0e-6
 
 /**
  * The result of a call. Only `QS_OK` and `QS_INVALID_INPUT` write the
@@ -152,10 +161,16 @@ typedef enum qs_status {
    * A step's numbers were unusable: NaN, infinite or beyond
    * `QS_MAX_INPUT_MAGNITUDE`, a quaternion off unit norm by more than
    * `QS_QUATERNION_TOLERANCE`, Euler-angle rates out of range (pitch
-   * near ±90°), or dt outside (0, `QS_MAX_DT`]. The safe output was
+   * near ±90°, or body rates near the bound), a setpoint thrust of 0
+   * or less, or dt outside [`QS_MIN_DT`, `QS_MAX_DT`]. The safe output was
    * written (hover thrust, zero torques, level, `QS_LIMIT_INVALID_INPUT`
    * set) and the controller's state did not change; `qs_error` names
-   * the first unusable field.
+   * the first unusable field. Or every number was usable but the laws'
+   * output was not (the as-printed mode's NaN; never seen in the robust
+   * mode over the whole input range): the safe output was written and
+   * the controller reset to its constructed state; `qs_error` names
+   * the argument "controller". No step returns `QS_OK` with a number
+   * that is not finite.
    */
   QS_INVALID_INPUT = 5,
   /**
@@ -365,14 +380,16 @@ typedef struct qs_error {
    */
   const char *message;
   /**
-   * For "must exceed": the field of the same argument the value must
-   * exceed (e.g. "omega_min"); "" otherwise.
+   * For "must exceed": the field of the same argument (or the quantity,
+   * "hover_speed") the value must exceed (e.g. "omega_min"); ""
+   * otherwise.
    */
   const char *other;
   /**
-   * For "must be below": the bound (e.g. π/2 for `limits.tilt_max`);
-   * NaN otherwise. A double because the core states its bounds in
-   * double precision; it is only copied, never computed with.
+   * For "must be below", "must be <=" and "must be >=": the bound
+   * (e.g. π/2 for `limits.tilt_max`, 1000 for `params.mass`); NaN
+   * otherwise. A double because the core states its bounds in double
+   * precision; it is only copied, never computed with.
    */
   double bound;
 } qs_error;
@@ -443,7 +460,9 @@ typedef struct qs_measurement {
   float quaternion[4];
   /**
    * The attitude as Euler angles [φ, θ, ψ] (rad), roll-pitch-yaw with
-   * R = R_z(ψ)·R_y(θ)·R_x(φ), body to inertial.
+   * R = R_z(ψ)·R_y(θ)·R_x(φ), body to inertial; any turn: each is
+   * wrapped to (−π, π] (2π − 0.05 is −0.05), so that every form of one
+   * attitude gives the same torques.
    */
   float euler[3];
   /**
@@ -534,7 +553,12 @@ typedef struct qs_output {
  */
 typedef struct qs_attitude_setpoint {
   /**
-   * Collective thrust u1 (N), along the body z axis.
+   * Collective thrust u1 (N), along the body z axis; > 0 (a setpoint
+   * `qs_position_step` never wrote, all zeros, is refused with
+   * `QS_INVALID_INPUT`). In the robust mode the attitude step holds it
+   * in [`thrust_min`, `thrust_max`] and the tilt of `attitude` to
+   * `tilt_max`, as the position step holds its own, and sets
+   * `QS_LIMIT_THRUST` / `QS_LIMIT_TILT` when it did.
    */
   float thrust;
   /**
@@ -583,13 +607,14 @@ typedef struct qs_vehicle {
    */
   qs_frame frame;
   /**
-   * The motors' time constant when speeding up (s), ≥ 0; 0 with
+   * The motors' time constant when speeding up (s), in [0, 1]; 0 with
    * `tau_down` 0: motors that follow their command at once; 0 alone:
    * `tau_down`'s value.
    */
   float tau_up;
   /**
-   * The time constant when slowing down (s), ≥ 0; 0 alone: `tau_up`'s.
+   * The time constant when slowing down (s), in [0, 1]; 0 alone:
+   * `tau_up`'s.
    */
   float tau_down;
 } qs_vehicle;
@@ -936,17 +961,21 @@ enum qs_status qs_vehicle_paper(struct qs_vehicle *out);
  * slowed by σ ≤ 1 where the motors or the rates cannot carry the
  * paper's speed, estimate boxes and switching gains scaled to the
  * rotors' authority, thrust and torque limits from the rotors' speed
- * range (docs/vehicles.md). The baselines' gains are matched to PC's as
- * by `qs_controller_init`. Replaces whatever the storage held.
+ * range (docs/vehicles.md), and the residual rotor speed of its
+ * gyroscopic terms from the speeds of the vehicle's own frame. The
+ * baselines' gains are matched to PC's as by `qs_controller_init`.
+ * Replaces whatever the storage held.
  *
  * Returns `QS_OK`, or the first failure of:
  * - `QS_NULL_POINTER` / `QS_MISALIGNED`: `controller`, `vehicle` (or
  *   `error`, which may be NULL);
  * - `QS_INVALID_ARGUMENT`: `kind`, `mode` as for `qs_controller_init`;
- *   `vehicle->frame` not a `QS_FRAME_*`; a time constant negative or not
- *   finite; a rate not finite and > 0; a field of `vehicle->params` out
- *   of its range, or rotors that cannot lift the vehicle
- *   (`omega_max`). `*error` names the argument, field and value.
+ *   `vehicle->frame` not a `QS_FRAME_*`; a time constant not in
+ *   [0, 1] s; a rate not finite or outside [1, 1e6] Hz; a field of
+ *   `vehicle->params` out of its range (argument "vehicle.params"), or
+ *   rotors that cannot lift the vehicle (`omega_max`); a gain or box
+ *   the rule derives out of its range (argument "vehicle (by the gain
+ *   rule)"). `*error` names the argument, field and value.
  *
  * On any failure the storage is not written.
  *

@@ -2,7 +2,7 @@
 //! or without leakage and a dead zone) and a sequence of steps
 //! (measurement, reference, dt), one-rate or as a position step and an
 //! attitude step. Asserts: no panic; usable input (every value within
-//! ±MAX_INPUT_MAGNITUDE, 0 < dt ≤ MAX_DT) gives finite output, unusable
+//! ±MAX_INPUT_MAGNITUDE, MIN_DT ≤ dt ≤ MAX_DT) gives finite output, unusable
 //! input gives `ControlOutput::safe` and leaves the controller unchanged;
 //! PC's estimates stay in their boxes.
 //!
@@ -15,7 +15,7 @@
 
 use libfuzzer_sys::fuzz_target;
 use nalgebra::{SVector, Vector3};
-use quadsmc_core::control::controller::{MAX_DT, MAX_INPUT_MAGNITUDE};
+use quadsmc_core::control::controller::{MAX_DT, MAX_INPUT_MAGNITUDE, MIN_DT};
 use quadsmc_core::{
     AdaptationOptions, Asmc, Bsmc, ControlOutput, Controller, Leakage, Limits, Measurement,
     Params, PcBounds, PcGains, PcMode, ProposedController, Real, Reference, Sbc, State,
@@ -27,7 +27,7 @@ const VALUES: usize = 25;
 fn usable(v: &[f64; VALUES]) -> bool {
     let (values, dt) = v.split_at(VALUES - 1);
     values.iter().all(|x| x.abs() <= MAX_INPUT_MAGNITUDE)
-        && dt.iter().all(|dt| *dt > 0.0 && *dt <= MAX_DT)
+        && dt.iter().all(|dt| *dt >= MIN_DT && *dt <= MAX_DT)
 }
 
 fn decode(chunk: &[u8], raw: bool) -> f64 {

@@ -326,9 +326,10 @@ static void unusable_numbers(void) {
     cases[n].m.vel[2] = INFINITY, cases[n].argument = "measurement", cases[n].field = "vel", cases[n++].index = 2;
     cases[n].m.euler[1] = NAN, cases[n].argument = "measurement", cases[n].field = "euler", cases[n++].index = 1;
     cases[n].m.body_rates[0] = 2e6f, cases[n].argument = "measurement", cases[n].field = "body_rates", cases[n++].index = 0;
-    /* Pitch at 90 degrees: the Euler-angle rates of a yaw rate blow up. */
+    /* Pitch at 90 degrees: the Euler-angle rates of a yaw rate blow up,
+     * roll's first (the index names the Euler rate). */
     cases[n].m.euler[1] = 1.57079633f, cases[n].m.body_rates[2] = 1.0f;
-    cases[n].argument = "measurement", cases[n++].field = "body_rates";
+    cases[n].argument = "measurement", cases[n].field = "body_rates", cases[n++].index = 0;
     cases[n].m.attitude = QS_ATTITUDE_QUATERNION, cases[n].m.quaternion[0] = 1.1f;
     cases[n].argument = "measurement", cases[n++].field = "quaternion";
     cases[n].r.yaw = NAN, cases[n].argument = "reference", cases[n++].field = "yaw";
@@ -555,6 +556,108 @@ static void vehicles(void) {
     }
 }
 
+/* Issue 28 through the ABI: angles a turn off measure as the same
+ * attitude; a caller's setpoint is held or refused; no QS_OK with a
+ * number that is not finite; construction refuses what would overflow,
+ * and every refusal names the argument and field that were given. */
+static void issue_28(void) {
+    static qs_controller a, b, printed, c;
+    qs_error e;
+    const qs_reference r = reference();
+    qs_output out_a, out_b;
+
+    /* 1. Roll -0.05 rad and 2 pi - 0.05: the same torques (were 43.1 and
+     *    -1 135 N m). */
+    CHECK(init(&a, QS_KIND_PC) == QS_OK && init(&b, QS_KIND_PC) == QS_OK);
+    qs_measurement m = measurement();
+    m.euler[0] = -0.05f;
+    qs_measurement turned = m;
+    turned.euler[0] = 6.28318531f - 0.05f;
+    CHECK(qs_step(&a, &m, &r, 1e-3f, &out_a, &e) == QS_OK);
+    CHECK(qs_step(&b, &turned, &r, 1e-3f, &out_b, &e) == QS_OK);
+    CHECK(out_a.torque[0] > 0.0f && fabsf(out_a.torque[0] - out_b.torque[0]) < 1e-3f * fabsf(out_a.torque[0]));
+
+    /* 2. The attitude loop holds a setpoint: 1e6 N to thrust_max with the
+     *    bit; -1000 N and a setpoint never written are refused. */
+    qs_attitude_setpoint sp;
+    m = measurement();
+    CHECK(qs_position_step(&a, &m, &r, 1e-2f, &sp, &e) == QS_OK);
+    qs_attitude_setpoint high = sp;
+    high.thrust = 1e6f;
+    CHECK(qs_attitude_step(&a, &m, &high, 2e-3f, &out_a, &e) == QS_OK);
+    CHECK(out_a.thrust == limits.thrust_max && (out_a.limits & QS_LIMIT_THRUST));
+    qs_attitude_setpoint low = sp;
+    low.thrust = -1000.0f;
+    CHECK_ERROR(qs_attitude_step(&a, &m, &low, 2e-3f, &out_a, &e), QS_INVALID_INPUT, e, "setpoint", "thrust");
+    const qs_attitude_setpoint never = {0};
+    CHECK_ERROR(qs_attitude_step(&a, &m, &never, 2e-3f, &out_a, &e), QS_INVALID_INPUT, e, "setpoint", "thrust");
+    CHECK(out_a.thrust == params.mass * params.g && (out_a.limits & QS_LIMIT_INVALID_INPUT));
+
+    /* 3. As printed, position and reference 2e6 m apart across y: the laws
+     *    give NaN (an arcsin past 1), which is refused, not returned with
+     *    QS_OK. (Apart along z they give a finite thrust of -4.86e19 N:
+     *    as printed, with no limit.) */
+    CHECK(qs_controller_init(&printed, QS_KIND_PC, QS_MODE_AS_PRINTED, &params, &gains, &limits, &e) == QS_OK);
+    qs_measurement far = measurement();
+    far.pos[1] = 1e6f;
+    qs_reference other = reference();
+    other.pos[1] = -1e6f;
+    CHECK_ERROR(qs_step(&printed, &far, &other, 1e-3f, &out_a, &e), QS_INVALID_INPUT, e, "controller", "");
+    CHECK(isfinite(out_a.thrust) && isfinite(out_a.torque[0]) && isfinite(out_a.torque[1]));
+    CHECK(out_a.thrust == params.mass * params.g);
+    /* ... and what would overflow is refused at init, with its bound. */
+    qs_params heavy = params;
+    heavy.mass = 1e19f;
+    CHECK_ERROR(qs_controller_init(&c, QS_KIND_PC, QS_MODE_AS_PRINTED, &heavy, &gains, &limits, &e),
+                QS_INVALID_ARGUMENT, e, "params", "mass");
+    CHECK(strcmp(e.message, "must be <=") == 0 && e.bound == 1000.0);
+    qs_params strong = params;
+    strong.g = 1e30f;
+    CHECK_ERROR(qs_controller_init(&c, QS_KIND_PC, QS_MODE_ROBUST, &strong, &gains, &limits, &e),
+                QS_INVALID_ARGUMENT, e, "params", "g");
+    qs_gains fast = gains;
+    fast.filter_omega = 1e30f;
+    CHECK_ERROR(qs_controller_init(&c, QS_KIND_ASMC, QS_MODE_ROBUST, &params, &fast, &limits, &e),
+                QS_INVALID_ARGUMENT, e, "gains", "filter_omega");
+    CHECK(e.bound == 1e6);
+
+    /* 11. Refusals name what was given. */
+    qs_vehicle cf, bad;
+    CHECK(qs_vehicle_crazyflie(&cf) == QS_OK);
+    CHECK_ERROR(qs_controller_init_for_vehicle(&c, QS_KIND_PC, QS_MODE_ROBUST, &cf, 1e-30f, 500.0f, &e),
+                QS_INVALID_ARGUMENT, e, "position_rate_hz", "");
+    CHECK(strcmp(e.message, "must be >=") == 0 && e.bound == 1.0);
+    bad = cf;
+    bad.tau_up = 1e30f;
+    CHECK_ERROR(qs_controller_init_for_vehicle(&c, QS_KIND_PC, QS_MODE_ROBUST, &bad, 100.0f, 500.0f, &e),
+                QS_INVALID_ARGUMENT, e, "vehicle", "tau_up");
+    bad = cf;
+    bad.params.omega_max = 3e38f;
+    CHECK_ERROR(qs_controller_init_for_vehicle(&c, QS_KIND_PC, QS_MODE_ROBUST, &bad, 100.0f, 500.0f, &e),
+                QS_INVALID_ARGUMENT, e, "vehicle.params", "omega_max");
+    bad = cf;
+    bad.params.mass = 1e30f;
+    CHECK_ERROR(qs_controller_init_for_vehicle(&c, QS_KIND_PC, QS_MODE_ROBUST, &bad, 100.0f, 500.0f, &e),
+                QS_INVALID_ARGUMENT, e, "vehicle.params", "mass");
+    CHECK(strcmp(e.message, "must be <=") == 0);
+    bad = cf;
+    bad.params.omega_max = cf.params.omega_max / 4.0f; /* cannot lift it */
+    CHECK_ERROR(qs_controller_init_for_vehicle(&c, QS_KIND_PC, QS_MODE_ROBUST, &bad, 100.0f, 500.0f, &e),
+                QS_INVALID_ARGUMENT, e, "vehicle.params", "omega_max");
+    CHECK(strcmp(e.message, "must exceed") == 0 && strcmp(e.other, "hover_speed") == 0);
+    qs_limits huge = limits;
+    huge.torque_max[0] = 3e38f;
+    CHECK_ERROR(qs_controller_init(&c, QS_KIND_PC, QS_MODE_ROBUST, &params, &gains, &huge, &e),
+                QS_INVALID_ARGUMENT, e, "limits", "torque_max");
+    CHECK(e.index == 0 && e.value == 3e38f && strcmp(e.message, "must be <=") == 0);
+    CHECK(fabs(e.bound - 1e6 * params.arm_length) < 1.0);
+    m = measurement();
+    m.euler[0] = 0.78539816f, m.euler[1] = 0.0f;
+    m.body_rates[1] = 1e6f, m.body_rates[2] = 1e6f;
+    CHECK_ERROR(qs_step(&a, &m, &r, 1e-3f, &out_a, &e), QS_INVALID_INPUT, e, "measurement", "body_rates");
+    CHECK(e.index == 2 && e.value > 1.4e6f);
+}
+
 int main(void) {
     CHECK(alignof(qs_controller) == QS_CONTROLLER_ALIGN);
     paper_values();
@@ -565,6 +668,7 @@ int main(void) {
     saturation_and_estimates();
     copies_and_reset();
     vehicles();
+    issue_28();
     printf("error_paths: %d passed, %d failed\n", passed, failed);
     return failed == 0 ? 0 : 1;
 }

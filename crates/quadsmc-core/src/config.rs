@@ -1,6 +1,8 @@
 //! What goes wrong when a controller or a model is built from bad numbers:
 //! [`ConfigError`] names the section, the field (with its component) and
-//! the value, and `Check` holds the few rules every constructor applies.
+//! the value, and `Check` holds the few rules every constructor applies:
+//! every number finite and at most [`MAX_MAGNITUDE`], with the sign (and,
+//! for a vehicle, the range) its field needs.
 
 use core::fmt;
 
@@ -52,6 +54,10 @@ pub enum Problem {
     NotAbove(&'static str),
     /// Below this bound.
     NotBelow(f64),
+    /// At least this bound.
+    TooSmall(f64),
+    /// At most this bound.
+    TooLarge(f64),
 }
 
 /// A field that a constructor refused: `section.field[index] = value`, and
@@ -105,7 +111,9 @@ impl fmt::Display for Problem {
             Self::NotPositive => f.write_str("must be > 0"),
             Self::Negative => f.write_str("must be >= 0"),
             Self::NotAbove(other) => write!(f, "must exceed `{other}`"),
-            Self::NotBelow(bound) => write!(f, "must be < {bound}"),
+            Self::NotBelow(bound) => write!(f, "must be < {}", Short(*bound)),
+            Self::TooSmall(bound) => write!(f, "must be >= {}", Short(*bound)),
+            Self::TooLarge(bound) => write!(f, "must be <= {}", Short(*bound)),
         }
     }
 }
@@ -117,11 +125,38 @@ impl<T: Real> fmt::Display for ConfigError<T> {
             "{}.{} = {}: {}",
             self.section.name(),
             self.path(),
-            self.value,
+            Short(self.value),
             self.problem
         )
     }
 }
+
+/// A number for a message in its short form: as Rust writes it (the
+/// shortest digits that read back to it) between 10⁻⁴ and 10⁶ in
+/// magnitude, in scientific form beyond (`1e300`, not 301 digits).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Short<T>(pub T);
+
+impl<T: Real> fmt::Display for Short<T> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let x = self.0;
+        let magnitude = x.abs();
+        let plain = magnitude == T::zero()
+            || (magnitude >= crate::real::lit(1e-4) && magnitude < crate::real::lit(1e6));
+        if plain || !x.is_finite() {
+            write!(f, "{x}")
+        } else {
+            write!(f, "{x:e}")
+        }
+    }
+}
+
+/// The largest magnitude of any number a controller is built from (a gain,
+/// an estimate box, an adaptation option, a limit, a loop rate, a
+/// parameter): 10⁶, the same bound as its inputs'
+/// ([`crate::control::controller::MAX_INPUT_MAGNITUDE`]). Vehicle
+/// parameters have tighter ranges of their own ([`crate::Params::validate`]).
+pub const MAX_MAGNITUDE: f64 = 1e6;
 
 impl<T: Real> core::error::Error for ConfigError<T> {}
 
@@ -159,8 +194,53 @@ impl Check {
         }
         match rule(value) {
             Some(problem) => Err(self.error(field, index, value, problem)),
+            None if value > crate::real::lit(MAX_MAGNITUDE) => {
+                Err(self.error(field, index, value, Problem::TooLarge(MAX_MAGNITUDE)))
+            }
             None => Ok(()),
         }
+    }
+
+    /// At most `max` (`value` already checked finite).
+    #[inline(always)]
+    pub(crate) fn at_most<T: Real>(
+        self,
+        field: &'static str,
+        value: T,
+        max: f64,
+    ) -> Result<(), ConfigError<T>> {
+        if value > crate::real::lit(max) {
+            Err(self.error(field, None, value, Problem::TooLarge(max)))
+        } else {
+            Ok(())
+        }
+    }
+
+    /// Finite and within [`min`, `max`] (`min` 0: ≥ 0, reported as
+    /// [`Problem::Negative`]; `min` > 0: > 0 first, [`Problem::NotPositive`]),
+    /// `max` in place of [`MAX_MAGNITUDE`].
+    #[inline(always)]
+    pub(crate) fn within<T: Real>(
+        self,
+        field: &'static str,
+        value: T,
+        min: f64,
+        max: f64,
+    ) -> Result<(), ConfigError<T>> {
+        let problem = if !value.is_finite() {
+            Problem::NotFinite
+        } else if min == 0.0 && value < T::zero() {
+            Problem::Negative
+        } else if min > 0.0 && value <= T::zero() {
+            Problem::NotPositive
+        } else if value < crate::real::lit(min) {
+            Problem::TooSmall(min)
+        } else if value > crate::real::lit(max) {
+            Problem::TooLarge(max)
+        } else {
+            return Ok(());
+        };
+        Err(self.error(field, None, value, problem))
     }
 
     /// Finite and > 0.

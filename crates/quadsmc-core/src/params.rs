@@ -77,18 +77,6 @@ pub struct Coeffs<T: Real> {
     pub b3: T,
 }
 
-/// The parameters that may be 0 (the others must be > 0).
-const NON_NEGATIVE: [&str; 8] = [
-    "jr",
-    "k_phi",
-    "k_theta",
-    "k_psi",
-    "k_x",
-    "k_y",
-    "k_z",
-    "omega_min",
-];
-
 impl<T: Real> Params<T> {
     /// Table 3 of the paper: m = 2 kg, l = 0.2 m, Ix = Iy = 1.25 kg·m²,
     /// Iz = 2.5 kg·m², every drag coefficient k = 0.012.
@@ -153,20 +141,50 @@ impl<T: Real> Params<T> {
         }
     }
 
-    /// Checks that every parameter is finite, that masses, lengths,
-    /// inertias, g, the rotor factors and `omega_max` are positive, that
-    /// drags, the rotor inertia and `omega_min` are non-negative and that
-    /// `omega_max` exceeds `omega_min`; the error names the first field that
-    /// is not.
+    /// Checks that every parameter is finite and inside its range (SI
+    /// units), and that `omega_max` exceeds `omega_min`; the error names
+    /// the first field that is not:
+    ///
+    /// | field | range |
+    /// |---|---|
+    /// | `mass` | [10⁻⁴, 10³] kg |
+    /// | `arm_length` | [10⁻³, 10] m |
+    /// | `ix`, `iy`, `iz` | [10⁻⁹, 10⁴] kg·m² |
+    /// | `jr` | [0, 1] kg·m² |
+    /// | `k_phi`, `k_theta`, `k_psi`, `k_x`, `k_y`, `k_z` | [0, 10³] |
+    /// | `g` | [0.1, 100] m/s² |
+    /// | `thrust_factor` | [10⁻¹², 1] N·s² |
+    /// | `drag_factor` | [10⁻¹⁴, 1] N·m·s² |
+    /// | `omega_min` | [0, 10⁵] rad/s |
+    /// | `omega_max` | [1, 10⁵] rad/s |
+    ///
+    /// Wide enough for every quadrotor from a 0.1 g insect-scale robot to
+    /// a one-tonne lifter (the Crazyflie and the x500 sit well inside);
+    /// narrow enough that the model's coefficients (ratios such as l/Ix,
+    /// Jr/Ix, k/m) and the laws' products stay finite in f32 for every
+    /// input within [`crate::control::controller::MAX_INPUT_MAGNITUDE`].
+    /// (Written out field by field so that each bound is a constant of
+    /// the working precision: a loop over a table of f64 bounds converted
+    /// them at run time, f64 code the f32 firmware may not hold.)
     pub fn validate(&self) -> Result<(), ConfigError<T>> {
         let check = Check(Section::Params);
-        for (field, value) in self.fields() {
-            if NON_NEGATIVE.contains(&field) {
-                check.non_negative(field, value)?;
-            } else {
-                check.positive(field, value)?;
-            }
-        }
+        check.within("mass", self.mass, 1e-4, 1e3)?;
+        check.within("arm_length", self.arm_length, 1e-3, 10.0)?;
+        check.within("ix", self.ix, 1e-9, 1e4)?;
+        check.within("iy", self.iy, 1e-9, 1e4)?;
+        check.within("iz", self.iz, 1e-9, 1e4)?;
+        check.within("jr", self.jr, 0.0, 1.0)?;
+        check.within("k_phi", self.k_phi, 0.0, 1e3)?;
+        check.within("k_theta", self.k_theta, 0.0, 1e3)?;
+        check.within("k_psi", self.k_psi, 0.0, 1e3)?;
+        check.within("k_x", self.k_x, 0.0, 1e3)?;
+        check.within("k_y", self.k_y, 0.0, 1e3)?;
+        check.within("k_z", self.k_z, 0.0, 1e3)?;
+        check.within("g", self.g, 0.1, 100.0)?;
+        check.within("thrust_factor", self.thrust_factor, 1e-12, 1.0)?;
+        check.within("drag_factor", self.drag_factor, 1e-14, 1.0)?;
+        check.within("omega_min", self.omega_min, 0.0, 1e5)?;
+        check.within("omega_max", self.omega_max, 1.0, 1e5)?;
         check.above(
             "omega_max",
             None,
@@ -222,5 +240,61 @@ impl<T: Real> Params<T> {
     /// √(m·g/(4b)) (rad/s).
     pub fn hover_speed(&self) -> T {
         (self.weight() / (lit::<T>(4.0) * self.thrust_factor)).sqrt()
+    }
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod tests {
+    use super::*;
+    use crate::config::Problem;
+
+    #[test]
+    fn each_field_is_held_to_its_range() {
+        let ranges: [(&str, f64, f64); 17] = [
+            ("mass", 1e-4, 1e3),
+            ("arm_length", 1e-3, 10.0),
+            ("ix", 1e-9, 1e4),
+            ("iy", 1e-9, 1e4),
+            ("iz", 1e-9, 1e4),
+            ("jr", 0.0, 1.0),
+            ("k_phi", 0.0, 1e3),
+            ("k_theta", 0.0, 1e3),
+            ("k_psi", 0.0, 1e3),
+            ("k_x", 0.0, 1e3),
+            ("k_y", 0.0, 1e3),
+            ("k_z", 0.0, 1e3),
+            ("g", 0.1, 100.0),
+            ("thrust_factor", 1e-12, 1.0),
+            ("drag_factor", 1e-14, 1.0),
+            ("omega_min", 0.0, 1e5),
+            ("omega_max", 1.0, 1e5),
+        ];
+        let paper = Params::<f64>::paper();
+        assert!(paper.validate().is_ok());
+        for (field, min, max) in ranges {
+            let with = |v: f64| {
+                let mut p = paper;
+                for (name, value) in p.fields_mut() {
+                    if name == field {
+                        *value = v;
+                    }
+                }
+                // omega_min stays below omega_max at its own bounds.
+                if field == "omega_min" {
+                    p.omega_max = 1e5;
+                }
+                p.validate()
+            };
+            // omega_min at its own top would not be below omega_max.
+            let top = if field == "omega_min" { max / 2.0 } else { max };
+            assert!(with(min).is_ok() && with(top).is_ok(), "{field}");
+            let high = with(max * 1.001).unwrap_err();
+            assert_eq!((high.field, high.problem), (field, Problem::TooLarge(max)));
+            if min > 0.0 {
+                let low = with(min * 0.999).unwrap_err();
+                assert_eq!((low.field, low.problem), (field, Problem::TooSmall(min)));
+            }
+        }
     }
 }

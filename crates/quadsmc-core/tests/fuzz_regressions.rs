@@ -4,7 +4,7 @@
 
 mod common;
 use common::{reference_of, state_of};
-use quadsmc_core::control::controller::{MAX_DT, MAX_INPUT_MAGNITUDE};
+use quadsmc_core::control::controller::{MAX_DT, MAX_INPUT_MAGNITUDE, MIN_DT};
 use quadsmc_core::{
     Asmc, Bsmc, ControlOutput, Controller, Measurement, Params, PcMode, ProposedController, Real,
     Reference, Sbc, State,
@@ -80,10 +80,12 @@ fn huge_finite_state_gives_the_safe_output_in_f32() {
 
 /// fuzz/artifacts/controller_update/crash-218b00c4…: PC in f32 with a
 /// subnormal dt = 9.2·10⁻⁴¹ s gave NaN u1..u3. μ̂'s rate was computed as
-/// (μ̂⁺ − μ̂)·(1/dt), and 1/dt overflows f32 to ∞, so 0·∞ = NaN; it is
-/// (μ̂⁺ − μ̂)/dt again, as before the speed work that introduced 1/dt.
+/// (μ̂⁺ − μ̂)·(1/dt), and 1/dt overflows f32 to ∞, so 0·∞ = NaN; it was
+/// made (μ̂⁺ − μ̂)/dt again, and since issue 28 a dt below `MIN_DT` is
+/// refused outright (a quotient by so small a period overflows f32 all
+/// the same): the safe output, the state kept.
 #[test]
-fn subnormal_dt_gives_finite_output_in_f32() {
+fn subnormal_dt_is_refused_in_f32() {
     let v = [
         2.9226248683516835e-38,
         0.0,
@@ -116,9 +118,17 @@ fn subnormal_dt_gives_finite_output_in_f32() {
     ];
     let p = Params::<f32>::paper();
     let (s, r, dt) = split_artifact::<f32>(&v);
+    assert!(dt < MIN_DT as f32);
     let mut pc = ProposedController::paper(&p, PcMode::Robust).unwrap();
+    let before = pc;
     for _ in 0..3 {
         let out = pc.step(&Measurement::from_state(&s), &r, dt);
+        assert_eq!(out, ControlOutput::safe(p.weight()));
+    }
+    assert_eq!(pc, before);
+    // At MIN_DT the same input is usable, and the output finite.
+    for _ in 0..3 {
+        let out = pc.step(&Measurement::from_state(&s), &r, MIN_DT as f32);
         assert!(!out.limits.invalid_input, "the input is usable");
         assert!(out.is_finite(), "{out:?}");
     }
@@ -126,8 +136,9 @@ fn subnormal_dt_gives_finite_output_in_f32() {
 
 /// Every controller, in f32 and f64, at the edge of the usable range
 /// (every component ±`MAX_INPUT_MAGNITUDE`, in every sign pattern drawn
-/// below, and dt from `MAX_DT` down to the smallest positive value of the
-/// precision): usable, and finite output.
+/// below, and dt from `MAX_DT` down to `MIN_DT`): usable, and finite
+/// output; below `MIN_DT`, down to the smallest positive value of the
+/// precision, refused with the safe output.
 fn edge<T: Real>() {
     let p = Params::<T>::paper();
     let m = MAX_INPUT_MAGNITUDE;
@@ -143,7 +154,8 @@ fn edge<T: Real>() {
         } else {
             f64::from_bits(1)
         };
-        for dt in [MAX_DT, 1e-3, 1e-9, 1e-40, smallest] {
+        for dt in [MAX_DT, 1e-3, MIN_DT, 1e-9, 1e-40, smallest] {
+            let usable = dt >= MIN_DT;
             let s = Measurement::from_state(&state_of::<T>(&state));
             let r = reference_of::<T>(&reference);
             let dt = c::<T>(dt);
@@ -159,9 +171,9 @@ fn edge<T: Real>() {
                     asmc.step(&s, &r, dt),
                 ];
                 for (k, out) in outs.iter().enumerate() {
-                    assert!(
-                        !out.limits.invalid_input,
-                        "controller {k}, pattern {pattern}: refused a usable input"
+                    assert_eq!(
+                        out.limits.invalid_input, !usable,
+                        "controller {k}, pattern {pattern}, dt {dt:?}"
                     );
                     assert!(
                         out.is_finite(),

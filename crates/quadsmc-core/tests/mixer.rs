@@ -69,9 +69,10 @@ fn unreachable_inputs_are_clipped_and_flagged() {
         limited.inputs.w < 1.0,
         "the delivered yaw torque is reduced"
     );
-    // The ideal actuator passes the same inputs through unchanged.
+    // The ideal actuator passes the same inputs through unchanged, and
+    // says that the rotors would have been at a limit.
     let ideal = Actuator::Ideal(mixer).apply(&yaw);
-    assert!(!ideal.clipped);
+    assert!(ideal.clipped);
     assert_eq!(ideal.inputs, yaw);
     assert_relative_eq!(ideal.omega_r, residual(&ideal.rotor_speeds));
 }

@@ -8,8 +8,8 @@ use common::{fly, paper_initial_state};
 use nalgebra::Vector3;
 use quadsmc_core::control::pc::ESTIMATE_NAMES;
 use quadsmc_core::{
-    Constant, Controller, Helix, Hover, Lumped, Measurement, NoDisturbance, PaperSinusoids, Params,
-    PcMode, ProposedController, Real, State, Trajectory,
+    Constant, ControlOutput, Controller, Helix, Hover, Lumped, Measurement, NoDisturbance,
+    PaperSinusoids, Params, PcMode, ProposedController, Real, State, Trajectory,
 };
 
 const DT: f64 = 1e-3;
@@ -103,13 +103,16 @@ fn f32_agrees_with_f64_on_the_paper_scenario() {
 /// As printed, the first lateral demand (a 5.8 m error through c = 20..40,
 /// λ + μ̂ and the μ̂̇·e term) is tens of g while u1 ≈ m·g, so the argument of
 /// φd = arcsin((sinψd·uₓ − cosψd·u_y)/u1) is far outside [−1, 1]: the very
-/// first command is NaN and the state is NaN after one step.
+/// first command is NaN. The controller does not return it: the step gives
+/// the safe output with `invalid_input` set and starts again from its
+/// constructed state, and so on while the laws give NaN. The printed laws
+/// fail all the same: once their output is finite again it is so large
+/// that the state is no longer finite within the first second.
 #[test]
-fn as_printed_pc_fails_at_the_first_step_of_the_paper_scenario() {
+fn as_printed_pc_refuses_its_nan_and_fails_in_the_first_second() {
     let params = Params::<f64>::paper();
     let mut pc = ProposedController::paper(&params, PcMode::AsPrinted).unwrap();
-    let mut first = None;
-    let mut steps = 0;
+    let mut outputs = Vec::new();
     let end = fly(
         &params,
         &mut pc,
@@ -118,19 +121,12 @@ fn as_printed_pc_fails_at_the_first_step_of_the_paper_scenario() {
         paper_initial_state(),
         DT,
         STEPS,
-        |s| {
-            steps += 1;
-            first.get_or_insert(s.output);
-        },
+        |s| outputs.push(s.output),
     );
-    let first = first.unwrap();
-    assert!(
-        first.attitude_ref.x.is_nan(),
-        "φd = {}",
-        first.attitude_ref.x
-    );
+    assert_eq!(outputs[0], ControlOutput::safe(params.weight()));
+    assert!(outputs.iter().all(ControlOutput::is_finite));
     assert!(!end.is_finite());
-    assert_eq!(steps, 1);
+    assert!(outputs.len() < 1000, "failed at step {}", outputs.len());
 }
 
 /// Hover under a constant Δ: in steady state the regressors vanish

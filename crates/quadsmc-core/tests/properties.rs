@@ -9,7 +9,7 @@
 
 use nalgebra::Vector4;
 use proptest::prelude::*;
-use quadsmc_core::control::controller::MAX_INPUT_MAGNITUDE;
+use quadsmc_core::control::controller::{MAX_INPUT_MAGNITUDE, MIN_DT};
 
 mod common;
 use common::{reference_of, state_of};
@@ -50,11 +50,11 @@ fn reference12() -> impl Strategy<Value = [f64; 12]> {
     })
 }
 
-/// dt in (0, 0.1] s.
+/// dt in [`MIN_DT`, 0.1] s.
 fn dt() -> impl Strategy<Value = f64> {
     prop_oneof![
         8 => 1e-5..=0.1f64,
-        1 => 1e-9..1e-5f64,
+        1 => MIN_DT..1e-5f64,
         1 => Just(0.1),
     ]
 }
@@ -268,8 +268,9 @@ fn two_loop_bad_input_is_safe<T: Real>(
                 kind,
             ));
         }
-        // s_pos (which 18..=20) passes through unread.
-        let reads = matches!(which, 3..=5 | 9..=17 | 21..=25);
+        // s_pos (which 18..=20) is passed on: refused when not finite.
+        let s_pos_poisoned = matches!(which, 18..=20) && kind % 4 != 3;
+        let reads = matches!(which, 3..=5 | 9..=17 | 21..=25) || s_pos_poisoned;
         let out = ctrl.attitude_step(&m_bad, &sp, c(poisoned_dt));
         if reads {
             prop_assert_eq!(out, ControlOutput::safe(weight));

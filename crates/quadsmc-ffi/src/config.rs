@@ -5,6 +5,7 @@
 //! the functions that fill them with the paper's values.
 
 use nalgebra::{Vector3, Vector4};
+use quadsmc_core::config::MAX_MAGNITUDE;
 use quadsmc_core::{BsmcGains, Limits, Params, PcGains, PcMode};
 
 use crate::boundary::{self, run};
@@ -237,6 +238,29 @@ impl qs_limits {
     /// an error names the C field and its value (a torque, not the core's
     /// force).
     pub fn to_core(&self, arm_length: f32) -> Result<Limits<f32>, Failure> {
+        // The core bounds its u2, u3 (forces) by MAX_MAGNITUDE: as torques
+        // that is MAX_MAGNITUDE·l, checked here on the given value, so that
+        // a torque whose force would overflow is named as too large.
+        let most = MAX_MAGNITUDE as f32;
+        for (i, (torque, bound)) in self
+            .torque_max
+            .iter()
+            .zip([most * arm_length, most * arm_length, most])
+            .enumerate()
+        {
+            if torque.is_finite() && *torque > bound {
+                let mut failure = Failure::field(
+                    qs_status::QS_INVALID_ARGUMENT,
+                    c"limits",
+                    c"torque_max",
+                    i32::try_from(i).unwrap_or(-1),
+                    *torque,
+                    c"must be <=",
+                );
+                failure.detail.bound = f64::from(bound);
+                return Err(failure);
+            }
+        }
         let [tx, ty, tz] = self.torque_max;
         let limits = Limits {
             tilt_max: self.tilt_max,

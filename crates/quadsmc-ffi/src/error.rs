@@ -35,12 +35,14 @@ pub struct qs_error {
     pub value: f32,
     /// What the value must be, e.g. "must be > 0", "is NULL".
     pub message: *const c_char,
-    /// For "must exceed": the field of the same argument the value must
-    /// exceed (e.g. "omega_min"); "" otherwise.
+    /// For "must exceed": the field of the same argument (or the quantity,
+    /// "hover_speed") the value must exceed (e.g. "omega_min"); ""
+    /// otherwise.
     pub other: *const c_char,
-    /// For "must be below": the bound (e.g. π/2 for `limits.tilt_max`);
-    /// NaN otherwise. A double because the core states its bounds in
-    /// double precision; it is only copied, never computed with.
+    /// For "must be below", "must be <=" and "must be >=": the bound
+    /// (e.g. π/2 for `limits.tilt_max`, 1000 for `params.mass`); NaN
+    /// otherwise. A double because the core states its bounds in double
+    /// precision; it is only copied, never computed with.
     pub bound: f64,
 }
 
@@ -88,6 +90,9 @@ c_names!(
         "thrust_min",
         "thrust_max",
         "torque_max",
+        "tau_up",
+        "tau_down",
+        "hover_speed",
     ]
 );
 
@@ -149,7 +154,7 @@ impl Failure {
     }
 
     /// A configuration the core refused, as `QS_INVALID_ARGUMENT` of the
-    /// argument that holds the section.
+    /// argument that holds the section (`qs_controller_init`'s).
     pub fn config(error: &ConfigError<f32>) -> Self {
         let argument = match error.section {
             Section::Params => c"params",
@@ -165,6 +170,8 @@ impl Failure {
             Problem::Negative => c"must be >= 0",
             Problem::NotAbove(_) => c"must exceed",
             Problem::NotBelow(_) => c"must be below",
+            Problem::TooSmall(_) => c"must be >=",
+            Problem::TooLarge(_) => c"must be <=",
         };
         let field = FIELD_NAMES.find(error.field).unwrap_or(c"");
         let index = error.index.map_or(-1, i32::from);
@@ -180,10 +187,47 @@ impl Failure {
             Problem::NotAbove(other) => {
                 failure.detail.other = FIELD_NAMES.find(other).unwrap_or(c"").as_ptr();
             }
-            Problem::NotBelow(bound) => failure.detail.bound = bound,
+            Problem::NotBelow(bound) | Problem::TooSmall(bound) | Problem::TooLarge(bound) => {
+                failure.detail.bound = bound;
+            }
             Problem::NotFinite | Problem::NotPositive | Problem::Negative => {}
         }
         failure
+    }
+
+    /// A refusal of the core's for `qs_controller_init_for_vehicle`, named
+    /// by what that call was given: a parameter as `vehicle.params`'s
+    /// field, a time constant as `vehicle`'s, a rate by its argument
+    /// (`position_rate_hz`, `attitude_rate_hz`), and a gain, estimate
+    /// box or limit the gain rule derived out of range for this vehicle
+    /// and these rates as "vehicle (by the gain rule)", with the derived
+    /// field, the rule's value and what it must be (e.g. a γ that the σ⁻²
+    /// of a loop too slow for the vehicle's input gain took past 1e6).
+    pub fn for_vehicle(error: &ConfigError<f32>) -> Self {
+        let mut failure = Self::config(error);
+        let argument = match (error.section, error.field) {
+            (Section::Params, "tau_up" | "tau_down") => c"vehicle",
+            (Section::Params, _) => c"vehicle.params",
+            (Section::Rates, "position_rate") => c"position_rate_hz",
+            (Section::Rates, _) => c"attitude_rate_hz",
+            _ => c"vehicle (by the gain rule)",
+        };
+        failure.detail.argument = argument.as_ptr();
+        if error.section == Section::Rates {
+            failure.detail.field = c"".as_ptr();
+        }
+        failure
+    }
+
+    /// The step's own refusal: the laws gave a number that is not finite
+    /// for inputs the checks found usable (the as-printed formulas' NaN),
+    /// so the controller was reset and the safe output written.
+    pub fn not_finite_output() -> Self {
+        Self::argument(
+            qs_status::QS_INVALID_INPUT,
+            c"controller",
+            c"gave an output that is not finite for these usable inputs: reset to its constructed state, the safe output written",
+        )
     }
 }
 

@@ -5,6 +5,7 @@
 
 use nalgebra::Vector3;
 use quadsmc_core::control::gain_matching;
+use quadsmc_core::frame::Frame;
 use quadsmc_core::{
     AdaptationOptions, Asmc, Bsmc, BsmcGains, Limits, Params, PcBounds, PcGains, PcMode,
     ProposedController, Sbc,
@@ -94,6 +95,7 @@ fn build(
         k_s_att: k_s.k_s_att,
         k_s_pos: k_s.k_s_pos,
         limits: limits.to_core(params.arm_length)?,
+        frame: Frame::Plus,
     };
     slot(kind, mode, &params, &tuning)
 }
@@ -126,9 +128,9 @@ pub(crate) fn kind_and_mode(kind: qs_kind, mode: qs_mode) -> Result<PcMode, Fail
     Ok(pc_mode)
 }
 
-/// What a controller is built from besides the vehicle: PC's gains and
-/// estimate boxes (the baselines' are matched to them), BSMC's switching
-/// gains, the output limits.
+/// What a controller is built from besides the vehicle's parameters: PC's
+/// gains and estimate boxes (the baselines' are matched to them), BSMC's
+/// switching gains, the output limits, where the rotors sit.
 pub(crate) struct Tuning {
     /// PC's gains.
     pub pc: PcGains<f32>,
@@ -140,6 +142,8 @@ pub(crate) struct Tuning {
     pub k_s_pos: Vector3<f32>,
     /// The output limits.
     pub limits: Limits<f32>,
+    /// The rotor frame, for the controllers' Ω.
+    pub frame: Frame,
 }
 
 /// The slot of the controller `kind` (known, `mode` checked) for `params`
@@ -151,27 +155,29 @@ pub(crate) fn slot(
     tuning: &Tuning,
 ) -> Result<Slot, Failure> {
     let config_error = |e| Failure::config(&e);
-    let (pc, bounds, limits) = (tuning.pc, tuning.bounds, tuning.limits);
+    let (pc, bounds, limits, frame) = (tuning.pc, tuning.bounds, tuning.limits, tuning.frame);
     let adaptation = AdaptationOptions::default();
     let body = if kind == QS_KIND_PC {
         let pc = ProposedController::new(params, pc, bounds, adaptation, limits, mode);
         Body {
-            pc: pc.map_err(config_error)?,
+            pc: pc.map_err(config_error)?.on_frame(frame),
         }
     } else if kind == QS_KIND_SBC {
         let sbc = Sbc::new(params, gain_matching::sbc(&pc), limits);
         Body {
-            sbc: sbc.map_err(config_error)?,
+            sbc: sbc.map_err(config_error)?.on_frame(frame),
         }
     } else if kind == QS_KIND_BSMC {
         let matched = gain_matching::bsmc(&pc, tuning.k_s_att, tuning.k_s_pos);
+        let bsmc = Bsmc::new(params, matched, limits).map_err(config_error)?;
         Body {
-            bsmc: Bsmc::new(params, matched, limits).map_err(config_error)?,
+            bsmc: bsmc.on_frame(frame),
         }
     } else {
         let matched = gain_matching::asmc(&pc, &bounds);
+        let asmc = Asmc::new(params, matched, adaptation, limits).map_err(config_error)?;
         Body {
-            asmc: Asmc::new(params, matched, adaptation, limits).map_err(config_error)?,
+            asmc: asmc.on_frame(frame),
         }
     };
     Ok(Slot::new(params.arm_length, params.weight(), kind, body))

@@ -4,7 +4,7 @@
 //! use Euler-angle rates).
 
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
-use quadsmc_core::control::measurement::euler_angles;
+use quadsmc_core::control::measurement::{euler_angles, wrapped};
 use quadsmc_core::{math, Measurement};
 
 use crate::error::Failure;
@@ -48,7 +48,9 @@ pub struct qs_measurement {
     /// `QS_QUATERNION_TOLERANCE` of 1.
     pub quaternion: [f32; 4],
     /// The attitude as Euler angles [φ, θ, ψ] (rad), roll-pitch-yaw with
-    /// R = R_z(ψ)·R_y(θ)·R_x(φ), body to inertial.
+    /// R = R_z(ψ)·R_y(θ)·R_x(φ), body to inertial; any turn: each is
+    /// wrapped to (−π, π] (2π − 0.05 is −0.05), so that every form of one
+    /// attitude gives the same torques.
     pub euler: [f32; 3],
     /// The gyro's body rates ω = [p, q, r] (rad/s), body frame. The core
     /// converts them to Euler-angle rates, Θ̇ = W(φ, θ)·ω, which grow as
@@ -68,14 +70,14 @@ impl qs_measurement {
         let att = self.angles()?;
         usable::array(arg, c"body_rates", &self.body_rates)?;
         let m = self.core(att);
-        if !m.euler_rates.iter().all(|r| in_range(*r)) {
+        if let Some(i) = m.euler_rates.iter().position(|r| !in_range(*r)) {
             return Err(Failure::field(
                 qs_status::QS_INVALID_INPUT,
                 arg,
                 c"body_rates",
-                -1,
-                att.y,
-                c"give Euler-angle rates beyond QS_MAX_INPUT_MAGNITUDE: pitch (the value) near +-90 deg",
+                i32::try_from(i).unwrap_or(-1),
+                m.euler_rates.get(i).copied().unwrap_or(f32::NAN),
+                c"give this Euler-angle rate (the value; index 0 roll, 1 pitch, 2 yaw) beyond QS_MAX_INPUT_MAGNITUDE: the rates grow as 1/cos(pitch)",
             ));
         }
         Ok(m)
@@ -139,10 +141,10 @@ impl qs_measurement {
         )
     }
 
-    /// The measured yaw ψ (rad), or 0 when the attitude is not usable: the
-    /// heading the safe setpoint holds.
+    /// The measured yaw ψ (rad) in (−π, π], or 0 when the attitude is not
+    /// usable: the heading the safe setpoint holds.
     pub fn yaw(&self) -> f32 {
-        self.angles().map_or(0.0, |att| att.z)
+        self.angles().map_or(0.0, |att| wrapped(&att).z)
     }
 }
 
@@ -217,5 +219,31 @@ mod tests {
         m.euler = [0.0, core::f32::consts::FRAC_PI_2, 0.0];
         m.body_rates = [0.0, 0.0, 1.0];
         assert!(m.to_core().is_err());
+        // Large body rates at a moderate attitude: the Euler rate named.
+        let mut m = level();
+        m.attitude = QS_ATTITUDE_EULER;
+        m.euler = [core::f32::consts::FRAC_PI_4, 0.0, 0.0];
+        m.body_rates = [0.0, 1e6, 1e6];
+        let failure = m.to_core().err();
+        assert_eq!(failure.map(|f| f.detail.index), Some(2));
+        assert!(failure.is_some_and(|f| f.detail.value > 1.4e6));
+    }
+
+    #[test]
+    fn angles_a_turn_off_measure_as_the_wrapped_ones() {
+        let mut inside = level();
+        inside.attitude = QS_ATTITUDE_EULER;
+        inside.euler = [-0.05, 0.1, 3.0];
+        inside.body_rates = [0.2, -0.1, 0.3];
+        let mut turned = inside;
+        let tau = core::f32::consts::TAU;
+        turned.euler = [tau - 0.05, 0.1 - tau, 3.0 + tau];
+        let (a, b) = (inside.to_core(), turned.to_core());
+        assert!(a.is_ok() && b.is_ok());
+        if let (Ok(a), Ok(b)) = (a, b) {
+            assert!((a.att - b.att).norm() < 1e-5, "{} vs {}", a.att, b.att);
+            assert!((a.euler_rates - b.euler_rates).norm() < 1e-5);
+        }
+        assert!((turned.yaw() - inside.yaw()).abs() < 1e-5);
     }
 }

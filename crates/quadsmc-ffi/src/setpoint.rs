@@ -69,7 +69,12 @@ impl qs_reference {
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct qs_attitude_setpoint {
-    /// Collective thrust u1 (N), along the body z axis.
+    /// Collective thrust u1 (N), along the body z axis; > 0 (a setpoint
+    /// `qs_position_step` never wrote, all zeros, is refused with
+    /// `QS_INVALID_INPUT`). In the robust mode the attitude step holds it
+    /// in [`thrust_min`, `thrust_max`] and the tilt of `attitude` to
+    /// `tilt_max`, as the position step holds its own, and sets
+    /// `QS_LIMIT_THRUST` / `QS_LIMIT_TILT` when it did.
     pub thrust: f32,
     /// Desired attitude [φd, θd, ψd] (rad), before the roll/pitch command
     /// filter.
@@ -115,6 +120,17 @@ impl qs_attitude_setpoint {
             ));
         }
         usable::scalar(arg, c"thrust", self.thrust)?;
+        // NaN was refused above.
+        if self.thrust <= 0.0 {
+            return Err(Failure::field(
+                qs_status::QS_INVALID_INPUT,
+                arg,
+                c"thrust",
+                -1,
+                self.thrust,
+                c"must be > 0 (a setpoint qs_position_step never wrote is all zeros)",
+            ));
+        }
         usable::array(arg, c"attitude", &self.attitude)?;
         usable::scalar(arg, c"yaw_rate", self.yaw_rate)?;
         usable::scalar(arg, c"yaw_acc", self.yaw_acc)?;
@@ -158,5 +174,20 @@ mod tests {
             bad.to_core().err().map(|f| f.status),
             Some(qs_status::QS_INVALID_ARGUMENT)
         );
+    }
+
+    #[test]
+    fn a_setpoint_never_written_is_refused() {
+        let zeroed = qs_attitude_setpoint {
+            thrust: 0.0,
+            attitude: [0.0; 3],
+            yaw_rate: 0.0,
+            yaw_acc: 0.0,
+            s_pos: [0.0; 3],
+            limits: 0,
+        };
+        let failure = zeroed.to_core().err();
+        assert_eq!(failure.map(|f| f.status), Some(qs_status::QS_INVALID_INPUT));
+        assert_eq!(failure.map(|f| f.detail.value), Some(0.0));
     }
 }

@@ -28,10 +28,16 @@ pub enum qs_status {
     /// A step's numbers were unusable: NaN, infinite or beyond
     /// `QS_MAX_INPUT_MAGNITUDE`, a quaternion off unit norm by more than
     /// `QS_QUATERNION_TOLERANCE`, Euler-angle rates out of range (pitch
-    /// near ±90°), or dt outside (0, `QS_MAX_DT`]. The safe output was
+    /// near ±90°, or body rates near the bound), a setpoint thrust of 0
+    /// or less, or dt outside [`QS_MIN_DT`, `QS_MAX_DT`]. The safe output was
     /// written (hover thrust, zero torques, level, `QS_LIMIT_INVALID_INPUT`
     /// set) and the controller's state did not change; `qs_error` names
-    /// the first unusable field.
+    /// the first unusable field. Or every number was usable but the laws'
+    /// output was not (the as-printed mode's NaN; never seen in the robust
+    /// mode over the whole input range): the safe output was written and
+    /// the controller reset to its constructed state; `qs_error` names
+    /// the argument "controller". No step returns `QS_OK` with a number
+    /// that is not finite.
     QS_INVALID_INPUT = 5,
     /// A panic was caught at the boundary (host builds only; the core does
     /// not panic). Nothing was written, and the controller storage

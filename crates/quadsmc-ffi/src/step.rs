@@ -10,7 +10,7 @@ use quadsmc_core::{AttitudeSetpoint, ControlOutput, Controller, Measurement, Ref
 use crate::boundary::{self, run};
 use crate::error::{qs_error, Failure};
 use crate::measurement::qs_measurement;
-use crate::output::qs_output;
+use crate::output::{qs_output, QS_LIMIT_INVALID_INPUT};
 use crate::setpoint::{qs_attitude_setpoint, qs_reference};
 use crate::status::qs_status;
 use crate::storage::{self, qs_controller};
@@ -27,6 +27,9 @@ trait Tracked: Copy {
     fn checked(&self) -> Result<Self::Core, Failure>;
     /// The core form, unchecked (the fast path).
     fn unchecked(&self) -> Self::Core;
+    /// Whether it carries `QS_LIMIT_INVALID_INPUT` (a setpoint of a
+    /// refused position step), which the attitude step passes on.
+    fn carries_invalid(&self) -> bool;
 }
 
 impl Tracked for qs_reference {
@@ -38,6 +41,9 @@ impl Tracked for qs_reference {
     fn unchecked(&self) -> Reference<f32> {
         self.core()
     }
+    fn carries_invalid(&self) -> bool {
+        false
+    }
 }
 
 impl Tracked for qs_attitude_setpoint {
@@ -48,6 +54,9 @@ impl Tracked for qs_attitude_setpoint {
     }
     fn unchecked(&self) -> AttitudeSetpoint<f32> {
         self.core()
+    }
+    fn carries_invalid(&self) -> bool {
+        self.limits & QS_LIMIT_INVALID_INPUT != 0
     }
 }
 
@@ -284,11 +293,12 @@ unsafe fn fast<L: Loop>(
 
 /// After the core's output carried `invalid_input` on the fast path: the
 /// status of the first unusable field, with its report written to
-/// `*error` (unless NULL) and the safe output to `*out`, or `None` when
-/// every field is usable (the attitude step's setpoint carried the flag).
-/// When a field is unusable, it is one the core reads (every other one
-/// passed the fast path's tests), so the core refused it and its state
-/// did not change.
+/// `*error` (unless NULL) and the safe output to `*out`; when every field
+/// is usable, `None` if the attitude step's setpoint carried the flag, or
+/// else the core's own refusal of an output that was not finite
+/// ([`Failure::not_finite_output`]). When a field is unusable, it is one
+/// the core reads (every other one passed the fast path's tests), so the
+/// core refused it and its state did not change.
 ///
 /// # Safety
 /// The pointers checked (non-NULL and aligned; `error` NULL or aligned)
@@ -312,7 +322,11 @@ unsafe fn refused<L: Loop>(
             target.checked().err(),
             usable::period(dt).err(),
         ];
-        let failure = first_failure(checks)?;
+        let failure = match first_failure(checks) {
+            Some(failure) => failure,
+            None if target.carries_invalid() => return None,
+            None => Failure::not_finite_output(),
+        };
         out.write(L::CoreOut::safe(weight, &measurement).to_c(arm));
         Some(boundary::report(error, failure))
     }
@@ -350,7 +364,12 @@ unsafe fn checked<L: Loop>(
         match (m, t, d) {
             (Ok(m), Ok(t), Ok(())) => {
                 let c = slot.controller().ok_or_else(storage::not_initialised)?;
-                out.write(L::step(c, &m, &t, dt).to_c(arm));
+                let core_out = L::step(c, &m, &t, dt);
+                out.write(core_out.to_c(arm));
+                if core_out.flagged() && !target.carries_invalid() {
+                    // Every input usable: the laws' output was not finite.
+                    return Err(Failure::not_finite_output());
+                }
                 Ok(())
             }
             (m, t, d) => {
@@ -461,6 +480,8 @@ mod tests {
     use crate::init::qs_controller_init;
     use crate::measurement::{QS_ATTITUDE_EULER, QS_ATTITUDE_QUATERNION};
     use proptest::prelude::*;
+
+    const QS_MIN_DT_F: f32 = crate::usable::QS_MIN_DT;
 
     /// Mostly flight-like numbers, now and then unusable or at the bound:
     /// a step's 30-odd numbers are then all usable in a third of the
@@ -649,6 +670,112 @@ mod tests {
             agree::<OneRate>(&c, &m, &r, dt, qs_step)?;
             agree::<Position>(&c, &m, &r, dt, qs_position_step)?;
             agree::<Attitude>(&c, &m, &sp, dt, qs_attitude_step)?;
+        }
+    }
+
+    /// Any number of the documented range: flight-sized, at every scale up
+    /// to the bound, or at the bound itself.
+    fn anywhere() -> impl Strategy<Value = f32> {
+        prop_oneof![
+            3 => -10.0_f32..10.0,
+            2 => (-6.0_f32..6.0, any::<bool>())
+                .prop_map(|(e, neg)| if neg { -(10_f32.powf(e)) } else { 10_f32.powf(e) }),
+            1 => prop_oneof![Just(1.0e6_f32), Just(-1.0e6_f32), Just(0.0_f32)],
+        ]
+    }
+
+    fn anywhere3() -> impl Strategy<Value = [f32; 3]> {
+        [anywhere(), anywhere(), anywhere()]
+    }
+
+    /// A controller of `kind` for a preset vehicle by the gain rule
+    /// (`qs_controller_init_for_vehicle`) at 100/500 Hz.
+    fn for_vehicle(
+        kind: u32,
+        preset: unsafe extern "C" fn(*mut crate::vehicle::qs_vehicle) -> qs_status,
+    ) -> qs_controller {
+        // SAFETY: plain numbers; each struct is written before it is read.
+        unsafe {
+            let mut v = core::mem::zeroed::<crate::vehicle::qs_vehicle>();
+            let mut c = qs_controller {
+                opaque: [0; crate::storage::QS_CONTROLLER_SIZE],
+            };
+            let ok = preset(&mut v) == qs_status::QS_OK
+                && crate::vehicle::qs_controller_init_for_vehicle(
+                    &mut c,
+                    kind,
+                    QS_MODE_ROBUST,
+                    &v,
+                    100.0,
+                    500.0,
+                    core::ptr::null_mut(),
+                ) == qs_status::QS_OK;
+            assert!(ok, "the preset's controller");
+            c
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(256))]
+
+        /// Issue 28, item 3, through the ABI: over the whole documented
+        /// range (every number within ±QS_MAX_INPUT_MAGNITUDE, dt within
+        /// [QS_MIN_DT, QS_MAX_DT]), on the paper's vehicle, the Crazyflie
+        /// and the x500, for every kind (and PC as printed), no step returns
+        /// QS_OK with a number that is not finite, and none returns
+        /// anything but QS_OK or QS_INVALID_INPUT; in the robust mode a
+        /// refusal names a field that was given, never the controller.
+        #[test]
+        fn no_step_returns_qs_ok_with_a_number_that_is_not_finite(
+            pos in anywhere3(), vel in anywhere3(), euler in anywhere3(), rates in anywhere3(),
+            r_pos in anywhere3(), r_vel in anywhere3(), r_acc in anywhere3(),
+            yaw in anywhere3(),
+            dt in prop_oneof![Just(QS_MIN_DT_F), Just(1.0_f32), 1e-4_f32..0.05],
+        ) {
+            let m = qs_measurement {
+                pos, vel, attitude: QS_ATTITUDE_EULER, quaternion: [1.0, 0.0, 0.0, 0.0],
+                euler, body_rates: rates,
+            };
+            let r = qs_reference { pos: r_pos, vel: r_vel, acc: r_acc, yaw: yaw[0], yaw_rate: yaw[1], yaw_acc: yaw[2] };
+            let mut all: Vec<(qs_controller, bool)> = [QS_KIND_PC, QS_KIND_ASMC, crate::config::QS_KIND_SBC, crate::config::QS_KIND_BSMC]
+                .iter()
+                .flat_map(|&kind| [
+                    (controller(kind, QS_MODE_ROBUST), true),
+                    (for_vehicle(kind, crate::vehicle::qs_vehicle_crazyflie), true),
+                    (for_vehicle(kind, crate::vehicle::qs_vehicle_x500), true),
+                ])
+                .collect();
+            all.push((controller(QS_KIND_PC, QS_MODE_AS_PRINTED), false));
+            for (mut c, robust) in all {
+                // SAFETY: plain numbers and pointers, zero is a value; every
+                // pointer passed is to a live local of its type.
+                unsafe {
+                    let mut sp = core::mem::zeroed::<qs_attitude_setpoint>();
+                    let mut out = core::mem::zeroed::<qs_output>();
+                    let mut error = core::mem::zeroed::<qs_error>();
+                    let position = qs_position_step(&mut c, &m, &r, dt, &mut sp, &mut error);
+                    let attitude = qs_attitude_step(&mut c, &m, &sp, dt, &mut out, &mut error);
+                    let finite_sp = [sp.thrust, sp.yaw_rate, sp.yaw_acc].iter().chain(&sp.attitude).chain(&sp.s_pos).all(|x| x.is_finite());
+                    prop_assert!(finite_sp, "{sp:?}");
+                    let one = qs_step(&mut c, &m, &r, dt, &mut out, &mut error);
+                    let finite = [out.thrust]
+                        .iter()
+                        .chain(&out.torque)
+                        .chain(&out.attitude_ref)
+                        .chain(&out.attitude_rate_ref)
+                        .chain(&out.s_pos)
+                        .chain(&out.s_att)
+                        .all(|x| x.is_finite());
+                    prop_assert!(finite, "{out:?}");
+                    for status in [position, attitude, one] {
+                        prop_assert!(matches!(status, qs_status::QS_OK | qs_status::QS_INVALID_INPUT), "{status:?}");
+                        if robust && status == qs_status::QS_INVALID_INPUT {
+                            let argument = core::ffi::CStr::from_ptr(error.argument);
+                            prop_assert!(argument != c"controller", "the robust laws gave a number that is not finite");
+                        }
+                    }
+                }
+            }
         }
     }
 

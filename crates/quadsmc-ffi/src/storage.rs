@@ -14,8 +14,8 @@ use crate::config::{qs_kind, QS_KIND_ASMC, QS_KIND_BSMC, QS_KIND_PC, QS_KIND_SBC
 use crate::error::Failure;
 use crate::status::qs_status;
 
-/// Bytes of a `qs_controller`. What it holds takes 776 with PC, the
-/// largest controller (PC 760, SBC 308, BSMC 332, ASMC 404, and a 16-byte
+/// Bytes of a `qs_controller`. What it holds takes 792 with PC, the
+/// largest controller (PC 776, SBC 324, BSMC 348, ASMC 420, and a 16-byte
 /// header), on x86-64 and on a Cortex-M4F alike; the rest is room for the
 /// core to grow without a change of this ABI.
 pub const QS_CONTROLLER_SIZE: usize = 1024;
@@ -256,7 +256,7 @@ mod tests {
             size_of::<Bsmc32>(),
             size_of::<Asmc32>(),
         ];
-        assert_eq!(sizes, [776, 760, 308, 332, 404]);
+        assert_eq!(sizes, [792, 776, 324, 348, 420]);
         assert!(size_of::<Slot>() <= QS_CONTROLLER_SIZE);
     }
 

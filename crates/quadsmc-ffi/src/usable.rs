@@ -1,17 +1,21 @@
 //! The rule every number a step reads must keep (the core's): finite and
-//! within ±`QS_MAX_INPUT_MAGNITUDE`, and a period dt in (0, `QS_MAX_DT`];
+//! within ±`QS_MAX_INPUT_MAGNITUDE`, and a period dt in [`QS_MIN_DT`,
+//! `QS_MAX_DT`];
 //! checked here field by field so that a refusal names the field.
 
 use core::ffi::CStr;
 
-use quadsmc_core::control::controller::{MAX_DT, MAX_INPUT_MAGNITUDE};
+use quadsmc_core::control::controller::{MAX_DT, MAX_INPUT_MAGNITUDE, MIN_DT};
 
 use crate::error::Failure;
 use crate::status::qs_status;
 
 /// The largest magnitude of a usable measurement, reference or setpoint
 /// number, 1e6 in SI units (m, m/s, m/s², rad, rad/s, N): far beyond any
-/// flight, small enough that no product of the control laws overflows.
+/// flight, small enough that, with the ranges `qs_controller_init` holds
+/// every configuration number to, the robust laws stay finite in f32 (a
+/// property test flies the whole range through this ABI). An output that
+/// is not finite all the same is never returned: see `QS_INVALID_INPUT`.
 #[allow(clippy::unnecessary_cast)] // written so for cbindgen: `(float)1.0e6` in C
 pub const QS_MAX_INPUT_MAGNITUDE: f32 = 1.0e6 as f32;
 
@@ -19,8 +23,14 @@ pub const QS_MAX_INPUT_MAGNITUDE: f32 = 1.0e6 as f32;
 #[allow(clippy::unnecessary_cast)] // written so for cbindgen: `(float)1.0` in C
 pub const QS_MAX_DT: f32 = 1.0 as f32;
 
+/// The shortest usable control period dt (s), a 1 MHz loop: the laws
+/// divide by dt.
+#[allow(clippy::unnecessary_cast)] // written so for cbindgen: `(float)1.0e-6` in C
+pub const QS_MIN_DT: f32 = 1.0e-6 as f32;
+
 const _: () = assert!(QS_MAX_INPUT_MAGNITUDE as f64 == MAX_INPUT_MAGNITUDE);
 const _: () = assert!(QS_MAX_DT as f64 == MAX_DT);
+const _: () = assert!(QS_MIN_DT == MIN_DT as f32);
 
 /// Whether `x` is finite with |x| ≤ `QS_MAX_INPUT_MAGNITUDE` (false for NaN).
 #[inline(always)]
@@ -70,9 +80,9 @@ pub fn scalar(argument: &'static CStr, field: &'static CStr, value: f32) -> Resu
     }
 }
 
-/// The period dt (s) in (0, `QS_MAX_DT`].
+/// The period dt (s) in [`QS_MIN_DT`, `QS_MAX_DT`].
 pub fn period(dt: f32) -> Result<(), Failure> {
-    if dt > 0.0 && dt <= QS_MAX_DT {
+    if (QS_MIN_DT..=QS_MAX_DT).contains(&dt) {
         Ok(())
     } else {
         Err(Failure::field(
@@ -81,7 +91,7 @@ pub fn period(dt: f32) -> Result<(), Failure> {
             c"",
             -1,
             dt,
-            c"must be in (0, QS_MAX_DT] s",
+            c"must be in [QS_MIN_DT, QS_MAX_DT] s",
         ))
     }
 }
@@ -101,7 +111,8 @@ mod tests {
         assert!(scalar(c"r", c"yaw", f32::INFINITY).is_err());
         assert!(period(1e-3).is_ok() && period(1.0).is_ok());
         assert!(period(0.0).is_err() && period(-1e-3).is_err() && period(f32::NAN).is_err());
-        assert!(period(1.5).is_err());
+        assert!(period(1.5).is_err() && period(1e-7).is_err());
+        assert!(period(QS_MIN_DT).is_ok());
         assert!(all(&[0.0, -1e6, 1e6]) && all(&[]));
         assert!(!all(&[0.0, f32::NAN]) && !all(&[2e6, 0.0]));
     }

@@ -38,11 +38,12 @@ pub struct qs_vehicle {
     pub params: qs_params,
     /// `QS_FRAME_PLUS` or `QS_FRAME_X`.
     pub frame: qs_frame,
-    /// The motors' time constant when speeding up (s), ≥ 0; 0 with
+    /// The motors' time constant when speeding up (s), in [0, 1]; 0 with
     /// `tau_down` 0: motors that follow their command at once; 0 alone:
     /// `tau_down`'s value.
     pub tau_up: f32,
-    /// The time constant when slowing down (s), ≥ 0; 0 alone: `tau_up`'s.
+    /// The time constant when slowing down (s), in [0, 1]; 0 alone:
+    /// `tau_up`'s.
     pub tau_down: f32,
 }
 
@@ -80,15 +81,17 @@ impl qs_vehicle {
         };
         let tau = |field, value: f32| {
             // `!(value >= 0)` so that NaN is refused too.
-            if !(value >= 0.0 && value.is_finite()) {
-                return Err(Failure::field(
+            if !(value >= 0.0 && value <= MotorLag::<f32>::TAU_MAX as f32) {
+                let mut failure = Failure::field(
                     qs_status::QS_INVALID_ARGUMENT,
                     c"vehicle",
                     field,
                     -1,
                     value,
-                    c"must be finite and >= 0 s (0: ideal motors)",
-                ));
+                    c"must be finite, >= 0 s (0: ideal motors) and <= the bound",
+                );
+                failure.detail.bound = MotorLag::<f32>::TAU_MAX;
+                return Err(failure);
             }
             Ok((value > 0.0).then_some(value))
         };
@@ -170,17 +173,21 @@ pub unsafe extern "C" fn qs_vehicle_paper(out: *mut qs_vehicle) -> qs_status {
 /// slowed by σ ≤ 1 where the motors or the rates cannot carry the
 /// paper's speed, estimate boxes and switching gains scaled to the
 /// rotors' authority, thrust and torque limits from the rotors' speed
-/// range (docs/vehicles.md). The baselines' gains are matched to PC's as
-/// by `qs_controller_init`. Replaces whatever the storage held.
+/// range (docs/vehicles.md), and the residual rotor speed of its
+/// gyroscopic terms from the speeds of the vehicle's own frame. The
+/// baselines' gains are matched to PC's as by `qs_controller_init`.
+/// Replaces whatever the storage held.
 ///
 /// Returns `QS_OK`, or the first failure of:
 /// - `QS_NULL_POINTER` / `QS_MISALIGNED`: `controller`, `vehicle` (or
 ///   `error`, which may be NULL);
 /// - `QS_INVALID_ARGUMENT`: `kind`, `mode` as for `qs_controller_init`;
-///   `vehicle->frame` not a `QS_FRAME_*`; a time constant negative or not
-///   finite; a rate not finite and > 0; a field of `vehicle->params` out
-///   of its range, or rotors that cannot lift the vehicle
-///   (`omega_max`). `*error` names the argument, field and value.
+///   `vehicle->frame` not a `QS_FRAME_*`; a time constant not in
+///   [0, 1] s; a rate not finite or outside [1, 1e6] Hz; a field of
+///   `vehicle->params` out of its range (argument "vehicle.params"), or
+///   rotors that cannot lift the vehicle (`omega_max`); a gain or box
+///   the rule derives out of its range (argument "vehicle (by the gain
+///   rule)"). `*error` names the argument, field and value.
 ///
 /// On any failure the storage is not written.
 ///
@@ -220,24 +227,8 @@ fn build(
 ) -> Result<Slot, Failure> {
     let mode = init::kind_and_mode(kind, mode)?;
     let vehicle = vehicle.to_core()?;
-    for (argument, rate) in [
-        (c"position_rate_hz", position_rate),
-        (c"attitude_rate_hz", attitude_rate),
-    ] {
-        // `!(rate > 0)` so that NaN is refused too.
-        if !(rate > 0.0 && rate.is_finite()) {
-            return Err(Failure::field(
-                qs_status::QS_INVALID_ARGUMENT,
-                argument,
-                c"",
-                -1,
-                rate,
-                c"must be finite and > 0 Hz",
-            ));
-        }
-    }
-    let scaling =
-        Scaling::new(&vehicle, position_rate, attitude_rate).map_err(|e| Failure::config(&e))?;
+    let derived = |e| Failure::for_vehicle(&e);
+    let scaling = Scaling::new(&vehicle, position_rate, attitude_rate).map_err(derived)?;
     let bsmc = scaling.bsmc_gains(&BsmcGains::paper());
     let tuning = Tuning {
         pc: scaling.pc_gains(&PcGains::paper()),
@@ -245,7 +236,13 @@ fn build(
         k_s_att: bsmc.k_s_att,
         k_s_pos: bsmc.k_s_pos,
         limits: scaling.limits,
+        frame: vehicle.frame,
     };
+    // What the rule derived is checked as the core checks any gain; a
+    // refusal names the vehicle the rule was given.
+    tuning.pc.validate().map_err(derived)?;
+    tuning.bounds.validate().map_err(derived)?;
+    bsmc.validate().map_err(derived)?;
     init::slot(kind, mode, &vehicle.params, &tuning)
 }
 
@@ -390,6 +387,9 @@ mod tests {
             },
             ..cf
         };
-        assert_eq!(field(&weak, (100.0, 500.0)), refused("params.omega_max"));
+        assert_eq!(
+            field(&weak, (100.0, 500.0)),
+            refused("vehicle.params.omega_max")
+        );
     }
 }

@@ -28,6 +28,7 @@ use quadsmc_sim::montecarlo::{
 use quadsmc_sim::runner::fly_any;
 use quadsmc_sim::scenario::BUILT_IN;
 use quadsmc_sim::sink::{Sink, Stopped};
+use quadsmc_sim::status::Outcome;
 use quadsmc_sim::trace::Trace;
 use quadsmc_sim::{simulate_traced, ControllerKind, Run, Scenario};
 
@@ -201,7 +202,9 @@ fn _rust_run_seconds(
 fn _compare(py: Python<'_>, source: &str, is_json: bool) -> PyResult<String> {
     let scenario = load(py, source, is_json, None)?;
     let stop = AtomicBool::new(false);
-    let (flown, raised) = watching_signals(py, &stop, || run_all(&scenario, None, &stop));
+    let (flown, raised) = watching_signals(py, &stop, || {
+        run_all(&scenario, None, &stop).map(|(runs, _)| runs)
+    });
     if let Some(raised) = raised {
         return Err(raised);
     }
@@ -400,9 +403,20 @@ impl BatchStatistics {
                 ),
             ));
         }
-        for (i, s) in status.iter().enumerate() {
+        let outcomes = status
+            .iter()
+            .map(|s| {
+                Outcome::from_name(s).ok_or_else(|| {
+                    input_error(
+                        py,
+                        format!("rows[\"status\"]: {s:?} is not completed, lost or diverged"),
+                    )
+                })
+            })
+            .collect::<PyResult<Vec<_>>>()?;
+        for (i, outcome) in outcomes.into_iter().enumerate() {
             let values = std::array::from_fn(|j| metrics.get(j).and_then(|c| c.get(i)).copied());
-            self.0.add_values(s == "diverged", values);
+            self.0.add_values(outcome, values);
         }
         Ok(())
     }
@@ -411,6 +425,14 @@ impl BatchStatistics {
     fn distribution<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         distribution_to_py(py, &self.0.distribution())
     }
+}
+
+/// The most threads a batch flies on here, the bound of `threads` (the
+/// same as `quadsmc montecarlo --threads`'s: the threads this machine
+/// runs at once).
+#[pyfunction]
+fn _max_threads() -> usize {
+    MonteCarlo::threads(None).unwrap_or(1)
 }
 
 /// The TOML text of a built-in scenario, or None.
@@ -862,8 +884,15 @@ impl StepController {
             pc: pc_gains_from_dict(py, gains)?,
             ..Tuning::paper()
         };
-        let inner = AnyController::new(kind, &params, &tuning, mode, Limits::for_params(&params))
-            .map_err(|e| input_error(py, e))?;
+        let inner = AnyController::new(
+            kind,
+            &params,
+            Frame::Plus,
+            &tuning,
+            mode,
+            Limits::for_params(&params),
+        )
+        .map_err(|e| input_error(py, e))?;
         Ok(Self { inner })
     }
 
@@ -979,6 +1008,7 @@ fn _quadsmc(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(_compare, m)?)?;
     m.add_function(wrap_pyfunction!(_montecarlo, m)?)?;
     m.add_function(wrap_pyfunction!(_builtin_scenario, m)?)?;
+    m.add_function(wrap_pyfunction!(_max_threads, m)?)?;
     m.add_function(wrap_pyfunction!(scenarios, m)?)?;
     m.add_function(wrap_pyfunction!(paper_params, m)?)?;
     m.add_function(wrap_pyfunction!(plant_derivative, m)?)?;

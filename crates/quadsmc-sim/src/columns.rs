@@ -36,7 +36,7 @@ pub type Column = (&'static str, fn(&Logged) -> f64);
 
 /// The fixed columns, in file order; the controller's estimates follow
 /// them (see [`headers`]).
-pub const COLUMNS: [Column; 52] = [
+pub const COLUMNS: [Column; 53] = [
     ("t [s]", |l| l.t),
     ("x [m]", |l| l.state.pos.x),
     ("y [m]", |l| l.state.pos.y),
@@ -88,6 +88,7 @@ pub const COLUMNS: [Column; 52] = [
     ("adaptation_frozen [-]", |l| {
         flag(l.out.limits.adaptation_frozen)
     }),
+    ("invalid_input [-]", |l| flag(l.out.limits.invalid_input)),
     ("rotor_limited [-]", |l| flag(l.rotors.limited)),
     ("roll_pitch_delivered [-]", |l| l.rotors.delivered.0),
     ("yaw_delivered [-]", |l| l.rotors.delivered.1),

@@ -8,8 +8,8 @@ use std::sync::atomic::AtomicBool;
 use serde::Serialize;
 
 use crate::controllers::ControllerKind;
-use crate::output::Output;
-use crate::runner::{simulate_into, simulate_to_file, Run, SimError};
+use crate::output::{Output, Staged};
+use crate::runner::{simulate_into, simulate_staged, Run, SimError};
 use crate::scenario::Scenario;
 use crate::sink::Until;
 use crate::summary::{shown, Summary};
@@ -51,15 +51,16 @@ pub struct Comparison {
 
 /// Flies all four controllers, each on a thread of its own; with `traces`
 /// (one file per controller, in [`ControllerKind::ALL`] order) each run's
-/// trace is streamed to its file, written whole or not at all (see
-/// [`simulate_to_file`]). Once `stop` is set the runs end within
-/// [`crate::sink::PROCEED_EVERY`] steps with an error. A panic in a run is
-/// passed on.
+/// trace is streamed to its file and staged ([`simulate_staged`]): the
+/// caller commits the files once every run (and whatever else it writes)
+/// is complete, so that a failure writes none. Once `stop` is set the
+/// runs end within [`crate::sink::PROCEED_EVERY`] steps with an error. A
+/// panic in a run is passed on.
 pub fn run_all(
     scenario: &Scenario,
     traces: Option<&[Output; 4]>,
     stop: &AtomicBool,
-) -> Result<Vec<Run>, SimError> {
+) -> Result<(Vec<Run>, Vec<Staged>), SimError> {
     std::thread::scope(|scope| {
         let handles: Vec<_> = ControllerKind::ALL
             .into_iter()
@@ -67,15 +68,23 @@ pub fn run_all(
             .map(|(i, kind)| {
                 let file = traces.and_then(|files| files.get(i));
                 scope.spawn(move || match file {
-                    Some(file) => simulate_to_file(scenario, kind, file, stop),
-                    None => simulate_into(scenario, kind, &mut Until { stop }),
+                    Some(file) => simulate_staged(scenario, kind, file, stop)
+                        .map(|(run, staged)| (run, Some(staged))),
+                    None => {
+                        simulate_into(scenario, kind, &mut Until { stop }).map(|run| (run, None))
+                    }
                 })
             })
             .collect();
-        handles
-            .into_iter()
-            .map(|h| h.join().unwrap_or_else(|e| std::panic::resume_unwind(e)))
-            .collect::<Result<Vec<_>, _>>()
+        let (mut runs, mut staged) = (Vec::new(), Vec::new());
+        for handle in handles {
+            let (run, file) = handle
+                .join()
+                .unwrap_or_else(|e| std::panic::resume_unwind(e))?;
+            runs.push(run);
+            staged.extend(file);
+        }
+        Ok((runs, staged))
     })
 }
 
@@ -115,9 +124,10 @@ pub fn table(c: &Comparison) -> String {
     let rows: Vec<(String, Vec<String>, Option<usize>)> = vec![
         (
             "status".into(),
-            cell(&|s| match s.diverged_at_s {
-                Some(t) => format!("diverged {t:.2} s"),
-                None => "completed".into(),
+            cell(&|s| match (s.diverged_at_s, s.lost_at_s) {
+                (Some(t), _) => format!("diverged {t:.2} s"),
+                (None, Some(t)) => format!("lost {t:.2} s"),
+                (None, None) => "completed".into(),
             }),
             None,
         ),
@@ -149,6 +159,11 @@ pub fn table(c: &Comparison) -> String {
         (
             "rotors at a limit [% steps]".into(),
             cell(&|s| format!("{:.1}", 100.0 * s.rotor_limit_share)),
+            None,
+        ),
+        (
+            "safe output flown [steps]".into(),
+            cell(&|s| s.safe_output_steps.to_string()),
             None,
         ),
         (

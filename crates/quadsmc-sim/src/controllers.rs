@@ -5,6 +5,7 @@ use std::str::FromStr;
 
 use nalgebra::Vector3;
 use quadsmc_core::control::scaling::Scaling;
+use quadsmc_core::frame::Frame;
 use quadsmc_core::{
     AdaptationOptions, Asmc, Bsmc, BsmcGains, ConfigError, Controller, Limits, Params, PcBounds,
     PcGains, PcMode, ProposedController, Sbc,
@@ -137,13 +138,15 @@ pub enum AnyController {
 }
 
 impl AnyController {
-    /// The controller `kind` for the model `params`, the tuning, PC's mode
-    /// and the limits; the baselines' gains come from PC's by the
-    /// comparison's rule ([`crate::gain_rule`]), so a change of PC's gains
-    /// moves all four together. The core's constructors check every number.
+    /// The controller `kind` for the model `params` with its rotors on
+    /// `frame`, the tuning, PC's mode and the limits; the baselines' gains
+    /// come from PC's by the comparison's rule ([`crate::gain_rule`]), so a
+    /// change of PC's gains moves all four together. The core's
+    /// constructors check every number.
     pub fn new(
         kind: ControllerKind,
         params: &Params<f64>,
+        frame: Frame,
         tuning: &Tuning,
         mode: PcMode,
         limits: Limits<f64>,
@@ -160,21 +163,20 @@ impl AnyController {
         pc.validate()?;
         bounds.validate()?;
         Ok(match kind {
-            ControllerKind::Pc => Self::Pc(ProposedController::new(
-                params, pc, bounds, adaptation, limits, mode,
-            )?),
-            ControllerKind::Sbc => Self::Sbc(Sbc::new(params, gain_rule::sbc(&pc), limits)?),
-            ControllerKind::Bsmc => Self::Bsmc(Bsmc::new(
-                params,
-                gain_rule::bsmc(&pc, k_s_att, k_s_pos),
-                limits,
-            )?),
-            ControllerKind::Asmc => Self::Asmc(Asmc::new(
-                params,
-                gain_rule::asmc(&pc, &bounds),
-                adaptation,
-                limits,
-            )?),
+            ControllerKind::Pc => Self::Pc(
+                ProposedController::new(params, pc, bounds, adaptation, limits, mode)?
+                    .on_frame(frame),
+            ),
+            ControllerKind::Sbc => {
+                Self::Sbc(Sbc::new(params, gain_rule::sbc(&pc), limits)?.on_frame(frame))
+            }
+            ControllerKind::Bsmc => Self::Bsmc(
+                Bsmc::new(params, gain_rule::bsmc(&pc, k_s_att, k_s_pos), limits)?.on_frame(frame),
+            ),
+            ControllerKind::Asmc => Self::Asmc(
+                Asmc::new(params, gain_rule::asmc(&pc, &bounds), adaptation, limits)?
+                    .on_frame(frame),
+            ),
         })
     }
 

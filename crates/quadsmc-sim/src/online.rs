@@ -1,8 +1,9 @@
 //! The metrics of [`crate::metrics`] computed online: each accumulator
 //! takes the samples one at a time, in time order, with state that does
 //! not grow with the run, and gives the same number, bit for bit, as its
-//! slice function on the whole record (same operations in the same order).
-//! The chattering index has its own module, [`crate::chattering`].
+//! slice function on the whole record (same operations in the same order);
+//! and [`Lost`], the test that calls a flight lost. The chattering index
+//! has its own module, [`crate::chattering`].
 
 /// [`crate::metrics::rms_between`] over the samples with t0 ≤ t ≤ t1.
 #[derive(Clone, Copy, Debug)]
@@ -217,11 +218,81 @@ impl IntegralOfSquare {
     }
 }
 
+/// When a flight is lost: the first t ≥ t0 at which x has stayed above
+/// `bound` for `hold` seconds without a break (x the position error, a
+/// break a sample at or below the bound, or NaN).
+#[derive(Clone, Copy, Debug)]
+pub struct Lost {
+    t0: f64,
+    bound: f64,
+    hold: f64,
+    /// When the current stretch above the bound began.
+    above_since: Option<f64>,
+    at: Option<f64>,
+}
+
+impl Lost {
+    /// Lost once x stays above `bound` for `hold` s after `t0`.
+    pub fn after(t0: f64, bound: f64, hold: f64) -> Self {
+        Self {
+            t0,
+            bound,
+            hold,
+            above_since: None,
+            at: None,
+        }
+    }
+
+    /// Takes the sample x at t.
+    pub fn push(&mut self, t: f64, x: f64) {
+        if self.at.is_some() || t < self.t0 {
+            return;
+        }
+        if x > self.bound {
+            let since = *self.above_since.get_or_insert(t);
+            if t - since >= self.hold {
+                self.at = Some(t);
+            }
+        } else {
+            self.above_since = None;
+        }
+    }
+
+    /// When the flight was lost, if it was.
+    pub fn value(&self) -> Option<f64> {
+        self.at
+    }
+}
+
 #[cfg(test)]
 #[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
     use crate::metrics;
+
+    #[test]
+    fn lost_needs_the_whole_hold_above_the_bound_after_t0() {
+        let run = |samples: &[(f64, f64)]| {
+            let mut lost = Lost::after(5.0, 2.0, 1.0);
+            for (t, x) in samples {
+                lost.push(*t, *x);
+            }
+            lost.value()
+        };
+        // Far off before t0 only: not lost.
+        let early: Vec<(f64, f64)> = (0..50).map(|k| (k as f64 * 0.1, 9.0)).collect();
+        assert_eq!(run(&early), None);
+        // Above from 6 s on: lost at 7 s.
+        let away: Vec<(f64, f64)> = (0..100)
+            .map(|k| (k as f64 * 0.1, if k >= 60 { 3.0 } else { 1.0 }))
+            .collect();
+        assert!(run(&away).is_some_and(|t| (t - 7.0).abs() < 1e-9));
+        // Back below for one sample each 0.5 s: never lost.
+        let back: Vec<(f64, f64)> = (0..200)
+            .map(|k| (k as f64 * 0.1, if k % 5 == 0 { 1.0 } else { 3.0 }))
+            .collect();
+        assert_eq!(run(&back), None);
+    }
 
     /// A signal with a transient, zero crossings, a late excursion past
     /// the band and a NaN-free tail, on non-uniform times.

@@ -18,7 +18,7 @@ use quadsmc_core::{
 use crate::body::Body;
 use crate::columns::{fill_row, headers, Logged};
 use crate::controllers::{AnyController, ControllerKind};
-use crate::output::{Output, OutputError};
+use crate::output::{Output, OutputError, Staged};
 use crate::scenario::{Scenario, ScenarioError};
 use crate::sensors::Sensors;
 use crate::sink::{CsvSink, Discard, Sink, Stoppable, Stopped, PROCEED_EVERY};
@@ -115,8 +115,21 @@ pub fn simulate_to_file(
     out: &Output,
     stop: &AtomicBool,
 ) -> Result<Run, SimError> {
+    let (run, staged) = simulate_staged(scenario, kind, out, stop)?;
+    staged.commit()?;
+    Ok(run)
+}
+
+/// [`simulate_to_file`] with the file staged, not yet in place
+/// ([`Output::stage`]), for a command that writes several.
+pub fn simulate_staged(
+    scenario: &Scenario,
+    kind: ControllerKind,
+    out: &Output,
+    stop: &AtomicBool,
+) -> Result<(Run, Staged), SimError> {
     let controller = scenario.controller_for(kind)?;
-    Ok(out.write(|w| {
+    Ok(out.stage(|w| {
         let mut sink = Stoppable {
             inner: CsvSink::new(w),
             stop,
@@ -335,6 +348,7 @@ pub fn fly<C: Controller<f64>, S: Sink>(
             inputs: out.inputs.into(),
             tilt: cos_tilt.clamp(-1.0, 1.0).acos(),
             rotor_limited: rotors.limited,
+            safe_output: out.limits.invalid_input,
         });
         end = Some(t);
         if logging && k == next_log {

@@ -35,3 +35,35 @@ pub enum Status {
         reason: DivergenceReason,
     },
 }
+
+/// How a run ended, as its summary's `status` word says.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Outcome {
+    /// Flew the whole duration and kept the reference.
+    Completed,
+    /// Flew the whole duration, but its position error stayed beyond the
+    /// scenario's `metrics.lost_error_m` for `metrics.lost_after_s` after
+    /// the transient.
+    Lost,
+    /// Stopped early ([`Status::Diverged`]).
+    Diverged,
+}
+
+impl Outcome {
+    /// All three, by [`Outcome::name`].
+    pub const ALL: [Self; 3] = [Self::Completed, Self::Lost, Self::Diverged];
+
+    /// The word of files and JSON: `completed`, `lost` or `diverged`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Completed => "completed",
+            Self::Lost => "lost",
+            Self::Diverged => "diverged",
+        }
+    }
+
+    /// The outcome of a [`Outcome::name`].
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|o| o.name() == name)
+    }
+}

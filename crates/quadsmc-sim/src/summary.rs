@@ -7,14 +7,14 @@ use std::collections::BTreeMap;
 use serde::Serialize;
 
 use crate::chattering::SegmentedShare;
-use crate::online::{IntegralOfSquare, MaxAbs, Overshoot, Rms, Settling, TotalVariation};
+use crate::online::{IntegralOfSquare, Lost, MaxAbs, Overshoot, Rms, Settling, TotalVariation};
 use crate::scenario::MetricSettings;
-use crate::status::Status;
+use crate::status::{Outcome, Status};
 
 /// Status and metrics of one run (the keys of `quadsmc run --json`).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Summary {
-    /// `completed` or `diverged`.
+    /// `completed`, `lost` or `diverged` ([`Outcome`]).
     pub status: &'static str,
     /// True when the run stopped early.
     pub diverged: bool,
@@ -22,8 +22,17 @@ pub struct Summary {
     pub diverged_at_s: Option<f64>,
     /// Why it stopped, if it did.
     pub divergence_reason: Option<&'static str>,
+    /// True when the flight was lost (and did not diverge).
+    pub lost: bool,
+    /// When it was lost (s): the end of the first stretch of
+    /// `lost_after_s` above the bound.
+    pub lost_at_s: Option<f64>,
     /// Control steps measured (one sample of every metric each).
     pub samples: usize,
+    /// Control steps at which the controller flew its safe output (hover
+    /// thrust, no torque: its input was unusable, or its laws' output was
+    /// not finite), the trace's `invalid_input` column.
+    pub safe_output_steps: usize,
     /// First time after which ‖e_pos‖ stays within 5 % of its initial value (s).
     pub settling_time_s: Option<f64>,
     /// First time after which ‖e_pos‖ stays within the fixed band `band_m` (s).
@@ -57,7 +66,9 @@ pub struct Summary {
     /// Largest tilt of the thrust axis from vertical over the run (deg).
     pub max_tilt_deg: f64,
     /// Share of the control steps at which the rotors could not deliver
-    /// the inputs (a rotor at a limit, or the allocation desaturating).
+    /// the inputs: commanded speeds outside [Ω_min, Ω_max] (on the ideal
+    /// actuator too, which delivers them all the same), or the allocation
+    /// desaturating.
     pub rotor_limit_share: f64,
     /// The controller's estimates at the end.
     pub final_estimates: BTreeMap<String, f64>,
@@ -79,6 +90,8 @@ pub struct Sample {
     /// Whether the rotors could not deliver the inputs (see
     /// [`crate::body::Rotors::limited`]).
     pub rotor_limited: bool,
+    /// Whether the controller flew its safe output.
+    pub safe_output: bool,
 }
 
 /// The metrics of a run, taken one control step at a time
@@ -101,6 +114,8 @@ pub struct Metrics {
     last_pos_error: f64,
     max_tilt: f64,
     rotor_limited: usize,
+    safe_outputs: usize,
+    lost: Lost,
 }
 
 impl Metrics {
@@ -131,6 +146,8 @@ impl Metrics {
             last_pos_error: f64::NAN,
             max_tilt: 0.0,
             rotor_limited: 0,
+            safe_outputs: 0,
+            lost: Lost::after(after, settings.lost_error_m, settings.lost_after_s),
         }
     }
 
@@ -162,6 +179,8 @@ impl Metrics {
         self.last_pos_error = s.pos_error;
         self.max_tilt = self.max_tilt.max(s.tilt);
         self.rotor_limited += usize::from(s.rotor_limited);
+        self.safe_outputs += usize::from(s.safe_output);
+        self.lost.push(t, s.pos_error);
     }
 
     /// The summary of a run that ended with `status` at time `end` (the
@@ -172,17 +191,23 @@ impl Metrics {
         end: Option<f64>,
         final_estimates: &[(&'static str, f64)],
     ) -> Summary {
-        let (status, diverged_at_s, divergence_reason) = match status {
-            Status::Completed => ("completed", None, None),
-            Status::Diverged { t, reason } => ("diverged", Some(t), Some(reason.name())),
+        let lost_at_s = self.lost.value();
+        let (outcome, diverged_at_s, divergence_reason) = match status {
+            Status::Completed if lost_at_s.is_some() => (Outcome::Lost, None, None),
+            Status::Completed => (Outcome::Completed, None, None),
+            Status::Diverged { t, reason } => (Outcome::Diverged, Some(t), Some(reason.name())),
         };
+        let lost = outcome == Outcome::Lost;
         let settings = self.settings;
         Summary {
-            status,
+            status: outcome.name(),
             diverged: diverged_at_s.is_some(),
             diverged_at_s,
             divergence_reason,
+            lost,
+            lost_at_s: lost_at_s.filter(|_| lost),
             samples: self.samples,
+            safe_output_steps: self.safe_outputs,
             settling_time_s: self.settling.value(),
             settling_time_band_s: self.settling_band.value(),
             band_m: settings.band_m,
@@ -246,4 +271,17 @@ fn short_of_windows(end: Option<f64>, settings: &MetricSettings) -> Option<Strin
 /// its window held no sample.
 pub fn shown(value: Option<f64>, decimals: usize) -> String {
     value.map_or_else(|| "—".to_string(), |v| format!("{v:.decimals$}"))
+}
+
+impl Summary {
+    /// How the run ended.
+    pub fn outcome(&self) -> Outcome {
+        if self.diverged {
+            Outcome::Diverged
+        } else if self.lost {
+            Outcome::Lost
+        } else {
+            Outcome::Completed
+        }
+    }
 }

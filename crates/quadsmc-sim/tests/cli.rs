@@ -92,9 +92,62 @@ fn a_diverging_run_exits_1() {
         &include_str!("../../../scenarios/paper.toml")
             .replace("mode = \"robust\"", "mode = \"as-printed\""),
     );
-    let (code, _, err) = quadsmc(&["run", printed.to_str().unwrap(), "--json"]);
+    let (code, out, err) = quadsmc(&["run", printed.to_str().unwrap(), "--json"]);
     assert_eq!(code, 1);
-    assert!(err.contains("diverged at t = 0.00"), "{err}");
+    assert!(err.contains("diverged at t = 0.7"), "{err}");
+    // Issue 28, item 4: the steps it flew its safe output are counted.
+    assert!(err.contains("flew its safe output"), "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert!(v["safe_output_steps"].as_u64().unwrap() > 300, "{v}");
+}
+
+/// Issue 28, item 4: a reference no controller can use is refused by
+/// `validate` and `run` before anything flies (it flew the safe output on
+/// every step and was called completed).
+#[test]
+fn an_unusable_reference_is_refused() {
+    let wild = scratch(
+        "wild.toml",
+        &include_str!("../../../scenarios/paper.toml").replace("omega = 0.5", "omega = 1e200"),
+    );
+    for command in ["validate", "run"] {
+        let (code, _, err) = quadsmc(&[command, wild.to_str().unwrap()]);
+        assert_eq!(code, 2, "{command}: {err}");
+        assert!(
+            err.contains("field `trajectory` = 2.5e400")
+                || err.contains("field `trajectory` = inf"),
+            "{err}"
+        );
+        assert!(err.contains("within ±1e6"), "{err}");
+    }
+    // Messages give large numbers in short form, not 301 digits.
+    let heavy = scratch(
+        "heavy.toml",
+        &include_str!("../../../scenarios/paper.toml")
+            .replace("preset = \"paper\"", "preset = \"paper\"\nmass = 1e300"),
+    );
+    let (code, _, err) = quadsmc(&["validate", heavy.to_str().unwrap()]);
+    assert_eq!(
+        (code, err.trim()),
+        (2, "quadsmc: field `vehicle.mass` = 1e300: must be <= 1000")
+    );
+}
+
+/// Issue 28, item 5: a flight that loses the reference is `lost`, not
+/// completed (exit 1), and the ideal actuator reports the rotors at their
+/// limits.
+#[test]
+fn a_lost_flight_is_lost_and_the_ideal_rotors_report_their_limits() {
+    let (code, out, err) = quadsmc(&["run", "x500-motor-fault", "--controller", "asmc", "--json"]);
+    assert_eq!(code, 1, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["status"], "lost");
+    assert!(v["lost_at_s"].as_f64().unwrap() > 10.0, "{v}");
+    assert!(err.contains("the flight was lost at t = "), "{err}");
+    let (code, out, _) = quadsmc(&["run", "paper", "--duration", "2", "--json"]);
+    assert_eq!(code, 0);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert!(v["rotor_limit_share"].as_f64().unwrap() > 0.5, "{v}");
 }
 
 #[test]

@@ -365,7 +365,7 @@ fn a_small_batch_completes_and_is_summarised() {
     );
     assert!(p5 <= median && median <= p95);
     let table = quadsmc_sim::montecarlo::table(&d);
-    assert!(table.contains("completed 8, diverged 0"));
+    assert!(table.contains("completed 8, lost 0, diverged 0"));
     assert!(table.contains("final_position_error_m"));
 
     let columns = result.columns();
@@ -500,7 +500,7 @@ fn cli_writes_one_csv_row_per_run_and_the_distribution() {
     assert_eq!(text, String::from_utf8(expected).unwrap());
     let (code, table, _) = quadsmc(&["montecarlo", "paper", "--runs", "2", "--duration", "0.5"]);
     assert_eq!(code, 0);
-    assert!(table.contains("completed 2, diverged 0"), "{table}");
+    assert!(table.contains("completed 2, lost 0, diverged 0"), "{table}");
 }
 
 /// Rows come in run order whatever finishes first; a stop drops the runs

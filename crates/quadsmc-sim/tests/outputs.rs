@@ -177,3 +177,136 @@ fn a_signal_during_a_streamed_trace_leaves_no_file(signal: &str, code: i32) {
         "no output and no temporary file"
     );
 }
+
+/// Issue 28, item 6: a symlink is followed and its target replaced
+/// atomically (the link stays a link); a FIFO and a character device are
+/// written in place, never replaced by a regular file.
+#[cfg(unix)]
+#[test]
+fn special_files_are_written_in_place_and_links_followed() {
+    use std::os::unix::fs::FileTypeExt;
+    let d = dir("special");
+    let target = d.join("target.csv");
+    std::fs::write(&target, "old").unwrap();
+    let link = d.join("link.csv");
+    std::os::unix::fs::symlink(&target, &link).unwrap();
+    let run = |out: &Path| {
+        quadsmc(&[
+            "run",
+            "paper",
+            "--duration",
+            "0.01",
+            "--force",
+            "--out",
+            out.to_str().unwrap(),
+        ])
+    };
+    let (code, _, err) = run(&link);
+    assert_eq!(code, 0, "{err}");
+    assert!(std::fs::symlink_metadata(&link)
+        .unwrap()
+        .file_type()
+        .is_symlink());
+    assert!(std::fs::read_to_string(&target)
+        .unwrap()
+        .starts_with("t [s],"));
+    // A dangling link: its target is made.
+    let dangling = d.join("dangling.csv");
+    std::os::unix::fs::symlink(d.join("made.csv"), &dangling).unwrap();
+    let (code, _, err) = run(&dangling);
+    assert_eq!(code, 0, "{err}");
+    assert!(std::fs::read_to_string(d.join("made.csv"))
+        .unwrap()
+        .starts_with("t [s],"));
+
+    // A FIFO: a reader gets the whole trace; it is still a FIFO after.
+    let fifo = d.join("pipe.csv");
+    let made = std::process::Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .unwrap();
+    assert!(made.success());
+    let reader = {
+        let fifo = fifo.clone();
+        std::thread::spawn(move || std::fs::read_to_string(fifo).unwrap())
+    };
+    let (code, _, err) = run(&fifo);
+    assert_eq!(code, 0, "{err}");
+    let text = reader.join().unwrap();
+    assert!(
+        text.starts_with("t [s],") && text.lines().count() == 1 + 11,
+        "{text}"
+    );
+    assert!(std::fs::metadata(&fifo).unwrap().file_type().is_fifo());
+
+    // /dev/null through a link: still the character device, and `compare`
+    // writes its five files through a directory of them.
+    let null = d.join("null.csv");
+    std::os::unix::fs::symlink("/dev/null", &null).unwrap();
+    let (code, _, err) = run(&null);
+    assert_eq!(code, 0, "{err}");
+    assert!(std::fs::metadata("/dev/null")
+        .unwrap()
+        .file_type()
+        .is_char_device());
+    assert_eq!(
+        files(&d),
+        [
+            "dangling.csv",
+            "link.csv",
+            "made.csv",
+            "null.csv",
+            "pipe.csv",
+            "target.csv"
+        ]
+    );
+}
+
+/// Issue 28, item 6: `compare --out` writes its five files or none: a run
+/// that fails (here a trace that cannot be written, a FIFO nobody reads
+/// being replaced by a directory is not possible, so a full device) leaves
+/// the other four unwritten.
+#[cfg(target_os = "linux")]
+#[test]
+fn compare_writes_all_of_its_files_or_none() {
+    let d = dir("all-or-none");
+    // pc.csv is /dev/full: its trace cannot be written.
+    std::os::unix::fs::symlink("/dev/full", d.join("pc.csv")).unwrap();
+    let (code, _, err) = quadsmc(&["compare", "paper", "--force", "--out", d.to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("pc.csv"), "{err}");
+    assert_eq!(files(&d), ["pc.csv"], "no other trace, no summary.json");
+    std::fs::remove_file(d.join("pc.csv")).unwrap();
+    let (code, _, err) = quadsmc(&["compare", "paper", "--out", d.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(
+        files(&d),
+        ["asmc.csv", "bsmc.csv", "pc.csv", "sbc.csv", "summary.json"]
+    );
+}
+
+/// Block devices are refused.
+#[cfg(unix)]
+#[test]
+fn a_block_device_is_refused() {
+    let Some(block) = ["/dev/loop0", "/dev/sda", "/dev/vda", "/dev/nvme0n1"]
+        .into_iter()
+        .find(|p| Path::new(p).exists())
+    else {
+        return; // no block device to point at (a container)
+    };
+    let d = dir("block");
+    let link = d.join("disk.csv");
+    std::os::unix::fs::symlink(block, &link).unwrap();
+    let (code, _, err) = quadsmc(&[
+        "run",
+        "paper",
+        "--duration",
+        "0.01",
+        "--force",
+        "--out",
+        link.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2);
+    assert!(err.contains("is a block device: not written"), "{err}");
+}

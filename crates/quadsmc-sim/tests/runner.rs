@@ -50,21 +50,35 @@ fn bsmc_chatters_and_pc_does_not() {
     assert!(bsmc.input_total_variation[1].unwrap() > 1000.0 * pc.input_total_variation[1].unwrap());
 }
 
-/// The as-printed PC fails at once on the paper scenario (see the core's
-/// test of the same name): the runner reports NaN at the second step.
+/// The as-printed PC fails on the paper scenario (see the core's test
+/// `as_printed_pc_refuses_its_nan_and_fails_in_the_first_second`): its
+/// first outputs are NaN, which it refuses, so the vehicle flies the safe
+/// output on most steps (the summary counts them and the trace's
+/// `invalid_input` column marks them) until the printed laws, finite
+/// again, tip it past 90° within the first second.
 #[test]
-fn as_printed_pc_diverges_with_nan() {
+fn as_printed_pc_flies_its_safe_output_then_diverges() {
     let text = include_str!("../../../scenarios/paper.toml")
-        .replace("mode = \"robust\"", "mode = \"as-printed\"");
+        .replace("mode = \"robust\"", "mode = \"as-printed\"")
+        .replace("duration = 20.0", "duration = 2.0");
     let scenario = Scenario::from_toml(&text).unwrap();
-    let run = simulate(&scenario, ControllerKind::Pc).unwrap();
+    let (run, trace) = simulate_traced(&scenario, ControllerKind::Pc).unwrap();
     match run.status {
         Status::Diverged { t, reason } => {
-            assert_eq!(reason.name(), "nan");
-            assert!(t <= 0.002, "{t}");
+            assert_eq!(reason.name(), "attitude-past-90deg");
+            assert!(t < 1.0, "{t}");
         }
         Status::Completed => panic!("as printed should diverge"),
     }
+    let safe = run.summary.safe_output_steps;
+    assert!(
+        safe * 2 > run.summary.samples,
+        "{safe} of {}",
+        run.summary.samples
+    );
+    let column = trace.column("invalid_input [-]").unwrap();
+    assert_eq!(column.iter().filter(|x| **x == 1.0).count(), safe);
+    assert_eq!(column[0], 1.0, "the first step is refused");
 }
 
 /// The trace is decimated, the metrics are not.

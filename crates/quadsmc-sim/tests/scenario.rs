@@ -40,7 +40,7 @@ fn a_later_duration_is_checked_as_the_files() {
     let mut s = Scenario::from_toml(PAPER).unwrap();
     let err = s.set_duration(1e9).unwrap_err().to_string();
     assert!(
-        err.starts_with("field `duration` = 1000000000: makes 1e12"),
+        err.starts_with("field `duration` = 1e9: makes 1e12"),
         "{err}"
     );
     assert_eq!(
@@ -220,14 +220,14 @@ fn malformed_scenarios_name_the_field_and_the_value() {
         ),
         (
             edited("duration = 20.0", "duration = 1e9"),
-            "field `duration` = 1000000000: makes 1e12 control steps at 1000 Hz, more than the 1e9 one run may take",
+            "field `duration` = 1e9: makes 1e12 control steps at 1000 Hz, more than the 1e9 one run may take",
         ),
         (
             edited("duration = 20.0", "duration = 1e8")
                 .replace("control_rate = 1000.0", "control_rate = 100.0")
                 .replace("physics_rate = 1000.0", "physics_rate = 100.0")
                 .replace("log_every = 1 ", "log_every = 4611686018427387904 "),
-            "field `duration` = 100000000: makes 1e10 control steps at 100 Hz, more than the 1e9 one run may take",
+            "field `duration` = 1e8: makes 1e10 control steps at 100 Hz, more than the 1e9 one run may take",
         ),
         (
             edited("", "[metrics]\nchattering_segment_s = 1000.0"),

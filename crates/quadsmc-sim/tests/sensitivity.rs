@@ -121,6 +121,7 @@ fn fly_with_pc_in<T: Real>(scenario: &Scenario) -> Summary {
             inputs: inputs.into(),
             tilt: 0.0,
             rotor_limited: false,
+            safe_output: out.limits.invalid_input,
         });
         if k == steps {
             break;

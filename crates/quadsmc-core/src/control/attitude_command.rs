@@ -48,8 +48,11 @@ impl<T: Real> Limits<T> {
     /// thrust_min and every torque_max > 0 (all finite).
     pub fn validate(&self) -> Result<(), ConfigError<T>> {
         let check = Check(Section::Limits);
+        // The bound of the tilt first: it is tighter than every number's.
+        if self.tilt_max.is_finite() {
+            check.below("tilt_max", self.tilt_max, core::f64::consts::FRAC_PI_2)?;
+        }
         check.positive("tilt_max", self.tilt_max)?;
-        check.below("tilt_max", self.tilt_max, core::f64::consts::FRAC_PI_2)?;
         check.non_negative("thrust_min", self.thrust_min)?;
         check.positive("thrust_max", self.thrust_max)?;
         check.above(
@@ -78,21 +81,90 @@ pub struct AttitudeCommand<T: Real> {
     pub thrust_limited: bool,
 }
 
-/// [`Limits`] made ready for the control step: tan(tilt_max) is computed
-/// once here rather than at every step.
+/// How many units of rounding (ε) past a limit [`PreparedLimits::hold`]
+/// lets a setpoint be before it holds it.
+const HOLD_SLACK_ULPS: f64 = 64.0;
+
+/// [`Limits`] made ready for the control step: the tangent, sine and
+/// cosine of tilt_max are computed once here rather than at every step.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PreparedLimits<T: Real> {
     limits: Limits<T>,
     tan_tilt_max: T,
+    sin_tilt_max: T,
+    cos_tilt_max: T,
+    /// 2·(1 − cos tilt_max): a setpoint with φd² + θd² within it is
+    /// within the tilt limit ([`PreparedLimits::hold`]).
+    tilt_circle: T,
 }
 
 impl<T: Real> PreparedLimits<T> {
     /// Prepares `limits`.
     pub fn new(limits: Limits<T>) -> Self {
+        let (sin_tilt_max, cos_tilt_max) = math::sin_cos(limits.tilt_max);
         Self {
             tan_tilt_max: math::tan(limits.tilt_max),
+            sin_tilt_max,
+            cos_tilt_max,
+            tilt_circle: (T::one() - cos_tilt_max) * lit(2.0),
             limits,
         }
+    }
+
+    /// A thrust u1 and attitude (φd, θd) that someone else commanded (an
+    /// attitude setpoint given to the attitude loop) held to the limits,
+    /// as [`PreparedLimits::robust`] holds the position loop's own:
+    ///
+    /// 1. u1 held in [thrust_min, thrust_max] (beyond the slack of
+    ///    rounding, 64ε relative);
+    /// 2. a tilt of the thrust axis acos(cosφd·cosθd) beyond tilt_max (and
+    ///    the same slack) brought back to tilt_max, the direction of its lean kept: the
+    ///    lean (cosφd·sinθd, sinφd) (along and across the heading) scaled
+    ///    to length sin(tilt_max), the vertical cos(tilt_max), then
+    ///    `φd = atan2(across, √(along² + cos²tilt_max))`,
+    ///    `θd = atan2(along, cos tilt_max)`. (Past the limit the lean is
+    ///    never zero: a zero lean is the level attitude.)
+    ///
+    /// φd² + θd² ≤ 2·(1 − cos tilt_max) bounds the tilt (cosφ·cosθ ≥
+    /// (1 − φ²/2)(1 − θ²/2) ≥ 1 − (φ² + θ²)/2, both factors ≥ 0 there),
+    /// so a setpoint inside that circle (34.5° of radius for a 35° limit),
+    /// the common case, is passed on without a trigonometric call.
+    #[inline(always)]
+    pub fn hold(&self, thrust: T, roll: T, pitch: T) -> AttitudeCommand<T> {
+        let limits = &self.limits;
+        // A setpoint the position loop held itself sits on a limit to
+        // within its rounding: it passes to the bit, so that two-rate use
+        // flies as the one-rate step.
+        let slack = T::one() + T::default_epsilon() * lit(HOLD_SLACK_ULPS);
+        let held_thrust = if thrust > limits.thrust_max * slack {
+            limits.thrust_max
+        } else if thrust * slack < limits.thrust_min {
+            limits.thrust_min
+        } else {
+            thrust
+        };
+        let mut cmd = AttitudeCommand {
+            thrust: held_thrust,
+            roll,
+            pitch,
+            tilt_limited: false,
+            thrust_limited: held_thrust != thrust,
+        };
+        if roll * roll + pitch * pitch <= self.tilt_circle {
+            return cmd;
+        }
+        let (s_phi, c_phi) = math::sin_cos(roll);
+        let (s_theta, c_theta) = math::sin_cos(pitch);
+        if c_phi * c_theta * slack >= self.cos_tilt_max {
+            return cmd;
+        }
+        let (along, across) = (c_phi * s_theta, s_phi);
+        let k = self.sin_tilt_max / math::sqrt(along * along + across * across);
+        let (along, across, up) = (along * k, across * k, self.cos_tilt_max);
+        cmd.roll = math::atan2(across, math::sqrt(along * along + up * up));
+        cmd.pitch = math::atan2(along, up);
+        cmd.tilt_limited = true;
+        cmd
     }
 
     /// The limits.
@@ -231,6 +303,42 @@ mod tests {
         assert!(down.thrust_limited && down.thrust >= l.thrust_min);
         let near_max = robust(&Vector3::new(30.0, 0.0, 38.0), 0.0, &l);
         assert!(near_max.thrust <= l.thrust_max + 1e-12);
+    }
+
+    #[test]
+    fn hold_keeps_a_setpoint_inside_the_limits_to_the_bit() {
+        let limits = PreparedLimits::new(limits());
+        for (thrust, roll, pitch) in [(19.62, 0.3, -0.2), (30.0, 0.6, 0.0), (5.0, -0.35, 0.25)] {
+            let cmd = limits.hold(thrust, roll, pitch);
+            assert_eq!((cmd.thrust, cmd.roll, cmd.pitch), (thrust, roll, pitch));
+            assert!(!cmd.tilt_limited && !cmd.thrust_limited);
+        }
+    }
+
+    #[test]
+    fn hold_brings_thrust_and_tilt_back_keeping_the_lean() {
+        let l = limits();
+        let prepared = PreparedLimits::new(l);
+        let high = prepared.hold(1e6, 0.0, 0.0);
+        assert!(high.thrust_limited && high.thrust == l.thrust_max);
+        let low = prepared.hold(1e-3, 0.0, 0.0);
+        assert!(low.thrust_limited && low.thrust == l.thrust_min);
+        for (roll, pitch) in [
+            (0.5, 0.4),
+            (-1.2, 0.1),
+            (0.0, 1.4),
+            (2.5, -2.9),
+            (3.0, 0.0),
+            (core::f64::consts::PI, 0.0),
+        ] {
+            let cmd = prepared.hold(20.0, roll, pitch);
+            assert!(cmd.tilt_limited, "({roll}, {pitch})");
+            let tilt = (cmd.roll.cos() * cmd.pitch.cos()).acos();
+            assert!((tilt - l.tilt_max).abs() < 1e-12, "tilt {tilt}");
+            // The lean's direction: (cosφ·sinθ, sinφ) before and after.
+            let lean = |r: f64, p: f64| (r.cos() * p.sin()).atan2(r.sin());
+            assert!((lean(cmd.roll, cmd.pitch) - lean(roll, pitch)).abs() < 1e-12);
+        }
     }
 
     /// The paper's θd = arctan(·/(u1·cosφd)) with u1 = u_z/(cosφ·cosθ)

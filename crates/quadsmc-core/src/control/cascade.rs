@@ -70,8 +70,9 @@ use crate::control::controller::{
     LimitFlags,
 };
 use crate::control::measurement::Measurement;
-use crate::control::mixer::{residual, InverseMixer, Mixer};
+use crate::control::mixer::{InverseMixer, Mixer};
 use crate::control::tracking::{attitude_errors, attitude_regressors, position_errors, AxisError};
+use crate::frame::Frame;
 use crate::params::Params;
 use crate::real::Real;
 use crate::select;
@@ -237,7 +238,8 @@ pub struct Cascade<T: Real, L: Laws<T>> {
     roll_filter: CommandFilter<T>,
     pitch_filter: CommandFilter<T>,
     /// Ω of the last command, from the rotor speeds the controller's own
-    /// mixer model commands for it, each inside [Ω_min, Ω_max] (a flight
+    /// mixer model commands for it on its frame ([`Cascade::on_frame`]),
+    /// each inside [Ω_min, Ω_max] (a flight
     /// controller knows the speeds it sends, and sends none its motors
     /// cannot run). Unlimited speeds, √max(wᵢ, 0), made Ω a small
     /// difference of speeds up to 10⁴ rad/s with an infinite slope at
@@ -279,6 +281,16 @@ impl<T: Real, L: Laws<T>> Cascade<T, L> {
             omega_r: T::zero(),
             actuator: ActuatorSaturation::default(),
         })
+    }
+
+    /// The same controller for a vehicle whose rotors sit on `frame`: the
+    /// residual rotor speed Ω of its gyroscopic terms comes from the
+    /// speeds that frame's rotors run at for its commands
+    /// ([`InverseMixer::on_frame`]). A cascade is built for the paper's
+    /// plus frame.
+    pub fn on_frame(mut self, frame: Frame) -> Self {
+        self.mixer = self.mixer.on_frame(frame);
+        self
     }
 
     /// The laws.
@@ -352,17 +364,29 @@ impl<T: Real, L: Laws<T>> Cascade<T, L> {
         }
     }
 
-    /// The attitude loop on usable input.
+    /// The attitude loop on usable input; with `hold` (a setpoint from
+    /// outside, not this step's own position loop) the setpoint's thrust
+    /// and tilt are held to the limits first ([`PreparedLimits::hold`]).
     #[inline(always)]
     fn attitude<const LEAKY: bool>(
         &mut self,
         m: &Measurement<T>,
         sp: &AttitudeSetpoint<T>,
+        hold: bool,
         dt: T,
         step: &AdaptStep<T, LEAKY>,
     ) -> ControlOutput<T> {
-        let phi_d = self.roll_filter.update(sp.attitude.x, dt);
-        let theta_d = self.pitch_filter.update(sp.attitude.y, dt);
+        let mut limits = sp.limits;
+        let (thrust, roll, pitch) = if hold {
+            let held = self.limits.hold(sp.thrust, sp.attitude.x, sp.attitude.y);
+            limits.thrust |= held.thrust_limited;
+            limits.tilt |= held.tilt_limited;
+            (held.thrust, held.roll, held.pitch)
+        } else {
+            (sp.thrust, sp.attitude.x, sp.attitude.y)
+        };
+        let phi_d = self.roll_filter.update(roll, dt);
+        let theta_d = self.pitch_filter.update(pitch, dt);
         let [e_phi, e_theta, e_psi] = attitude_errors(m, &phi_d, &theta_d, sp);
         let [r_phi, r_theta, r_psi] = attitude_regressors(&m.euler_rates, self.omega_r);
         let tm = self.limits.limits().torque_max;
@@ -374,11 +398,9 @@ impl<T: Real, L: Laws<T>> Cascade<T, L> {
             attitude_axis(a_theta, &e_theta, &r_theta, tm.y, robust, c_theta, step);
         let (u4, s_psi, sat_psi) = attitude_axis(a_psi, &e_psi, &r_psi, tm.z, robust, c_psi, step);
 
-        let inputs = Vector4::new(sp.thrust, u2, u3, u4);
-        self.omega_r = residual(&self.mixer.commanded_speeds(&inputs));
-        let torque = [sat_phi, sat_theta, sat_psi];
-        let mut limits = sp.limits;
-        limits.torque = torque;
+        let inputs = Vector4::new(thrust, u2, u3, u4);
+        self.omega_r = self.mixer.residual(&self.mixer.commanded_speeds(&inputs));
+        limits.torque = [sat_phi, sat_theta, sat_psi];
         let cut = c_phi || c_theta || c_psi || self.actuator.thrust;
         limits.adaptation_frozen |= L::ADAPTS && (sat_phi || sat_theta || sat_psi || cut);
         ControlOutput {
@@ -401,6 +423,20 @@ impl<T: Real, L: Laws<T>> Cascade<T, L> {
             &[r.yaw, r.yaw_rate, r.yaw_acc],
             dt,
         ) && (self.robust || usable(&[&m.att], &[], dt))
+    }
+
+    /// `out` when every number of it is finite; otherwise the laws have
+    /// left the range where their state means anything: the controller
+    /// starts again from its constructed state and the step gives the safe
+    /// output ([`LimitFlags::invalid_input`]).
+    #[inline(always)]
+    fn finite_or_reset(&mut self, out: ControlOutput<T>) -> ControlOutput<T> {
+        if out.is_finite() {
+            out
+        } else {
+            self.reset();
+            ControlOutput::safe(self.weight())
+        }
     }
 }
 
@@ -441,17 +477,23 @@ impl<T: Real, L: Laws<T>> Controller<T> for Cascade<T, L> {
         reference: &Reference<T>,
         dt: T,
     ) -> AttitudeSetpoint<T> {
+        let yaw = if in_range(m.att.z) {
+            m.att.z
+        } else {
+            T::zero()
+        };
         if !self.position_usable(m, reference, dt) {
-            let yaw = if in_range(m.att.z) {
-                m.att.z
-            } else {
-                T::zero()
-            };
             return AttitudeSetpoint::safe(self.weight(), yaw);
         }
-        match Prepared::new(&self.adaptation, dt) {
+        let sp = match Prepared::new(&self.adaptation, dt) {
             Prepared::Plain(step) => self.position(m, reference, &step),
             Prepared::Leaky(step) => self.position(m, reference, &step),
+        };
+        if sp.is_finite() {
+            sp
+        } else {
+            self.reset();
+            AttitudeSetpoint::safe(self.weight(), yaw)
         }
     }
 
@@ -461,16 +503,24 @@ impl<T: Real, L: Laws<T>> Controller<T> for Cascade<T, L> {
         sp: &AttitudeSetpoint<T>,
         dt: T,
     ) -> ControlOutput<T> {
-        // What the attitude loop reads (s_pos only passes through).
+        // What the attitude loop reads, and s_pos, which it passes on,
+        // finite (it may pass 10⁶ on a usable position step). A thrust
+        // must be > 0: a setpoint never set (all zeros, an attitude loop
+        // started before the position loop) is refused, not flown at zero
+        // thrust.
         let ok = attitude_measured(m)
-            && usable(&[&sp.attitude], &[sp.thrust, sp.yaw_rate, sp.yaw_acc], dt);
+            && usable(&[&sp.attitude], &[sp.thrust, sp.yaw_rate, sp.yaw_acc], dt)
+            && sp.thrust > T::zero()
+            && sp.s_pos.sum().is_finite();
         if !ok {
             return ControlOutput::safe(self.weight());
         }
-        match Prepared::new(&self.adaptation, dt) {
-            Prepared::Plain(step) => self.attitude(m, sp, dt, &step),
-            Prepared::Leaky(step) => self.attitude(m, sp, dt, &step),
-        }
+        let hold = self.robust;
+        let out = match Prepared::new(&self.adaptation, dt) {
+            Prepared::Plain(step) => self.attitude(m, sp, hold, dt, &step),
+            Prepared::Leaky(step) => self.attitude(m, sp, hold, dt, &step),
+        };
+        self.finite_or_reset(out)
     }
 
     fn step(&mut self, m: &Measurement<T>, reference: &Reference<T>, dt: T) -> ControlOutput<T> {
@@ -493,16 +543,17 @@ impl<T: Real, L: Laws<T>> Controller<T> for Cascade<T, L> {
         if !ok {
             return ControlOutput::safe(self.weight());
         }
-        match Prepared::new(&self.adaptation, dt) {
+        let out = match Prepared::new(&self.adaptation, dt) {
             Prepared::Plain(step) => {
                 let sp = self.position(m, reference, &step);
-                self.attitude(m, &sp, dt, &step)
+                self.attitude(m, &sp, false, dt, &step)
             }
             Prepared::Leaky(step) => {
                 let sp = self.position(m, reference, &step);
-                self.attitude(m, &sp, dt, &step)
+                self.attitude(m, &sp, false, dt, &step)
             }
-        }
+        };
+        self.finite_or_reset(out)
     }
 
     fn set_actuator_saturation(&mut self, saturation: ActuatorSaturation) {

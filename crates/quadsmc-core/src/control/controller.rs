@@ -23,12 +23,17 @@ pub struct LimitFlags {
     /// Some adaptation was paused because its output was saturated.
     pub adaptation_frozen: bool,
     /// The measurement, reference, setpoint or dt was not usable (NaN,
-    /// infinite, a component beyond [`MAX_INPUT_MAGNITUDE`], dt ≤ 0 or
-    /// dt > [`MAX_DT`]): the step gave its documented safe output and the
-    /// state of the loop that refused did not change. In two-rate use an
-    /// attitude output carries the flag of its setpoint too: it then flew
-    /// the position loop's safe setpoint (hover thrust, level, yaw held),
-    /// and the attitude loop itself advanced.
+    /// infinite, a component beyond [`MAX_INPUT_MAGNITUDE`], dt outside
+    /// [[`MIN_DT`], [`MAX_DT`]], a setpoint thrust not > 0 or a setpoint
+    /// s_pos not finite): the step gave its documented safe output and the state of
+    /// the loop that refused did not change. Or the laws' output for
+    /// usable input was not finite (the as-printed formulas' NaN; in the
+    /// robust mode never seen by the property tests): the step gave the
+    /// safe output and the controller started again from its constructed
+    /// state ([`Controller::reset`]). In two-rate use an attitude output
+    /// carries the flag of its setpoint too: it then flew the position
+    /// loop's safe setpoint (hover thrust, level, yaw held), and the
+    /// attitude loop itself advanced.
     pub invalid_input: bool,
 }
 
@@ -64,6 +69,15 @@ pub struct AttitudeSetpoint<T: Real> {
 }
 
 impl<T: Real> AttitudeSetpoint<T> {
+    /// Whether every number of the setpoint is finite (a sum's test, as
+    /// [`ControlOutput::is_finite`]).
+    #[inline(always)]
+    pub fn is_finite(&self) -> bool {
+        let sum =
+            self.thrust + self.attitude.sum() + self.yaw_rate + self.yaw_acc + self.s_pos.sum();
+        sum.is_finite()
+    }
+
     /// The safe setpoint for unusable input: hover thrust `weight` = m·g,
     /// level, the given yaw held (rate 0), `invalid_input` set.
     pub fn safe(weight: T, yaw: T) -> Self {
@@ -121,16 +135,19 @@ impl<T: Real> ControlOutput<T> {
     }
 
     /// Whether every number of the output (inputs, references, surfaces)
-    /// is finite.
+    /// is finite, tested as the finiteness of their sum: NaN and ±∞ carry
+    /// through a sum, and one test of it is cheaper on the step's path
+    /// than sixteen. A sum of finite numbers that overflows (numbers near
+    /// the type's largest, which the constructors' bounds keep the laws
+    /// far from) counts as not finite too.
+    #[inline(always)]
     pub fn is_finite(&self) -> bool {
-        let vectors = [
-            &self.attitude_ref,
-            &self.attitude_rate_ref,
-            &self.s_pos,
-            &self.s_att,
-        ];
-        self.inputs.iter().all(|v| v.is_finite())
-            && vectors.iter().flat_map(|v| v.iter()).all(|v| v.is_finite())
+        let sum = self.inputs.sum()
+            + self.attitude_ref.sum()
+            + self.attitude_rate_ref.sum()
+            + self.s_pos.sum()
+            + self.s_att.sum();
+        sum.is_finite()
     }
 }
 
@@ -247,13 +264,21 @@ pub trait Controller<T: Real> {
 
 /// The largest magnitude of a usable measurement, reference or setpoint
 /// component, 10⁶ in SI units (m, rad, m/s, rad/s, m/s², N): far beyond
-/// any flight, and small enough that no product of the laws overflows f32
-/// (fuzzing found NaN outputs of f32 controllers for finite states near
-/// 10²³).
+/// any flight, and small enough that, with the constructors' bounds
+/// ([`crate::config::MAX_MAGNITUDE`], [`crate::Params::validate`]), the
+/// robust laws' products stay finite in f32 (the property tests of
+/// `tests/finite.rs` fly the whole range; fuzzing had found NaN outputs of
+/// f32 controllers for finite states near 10²³). An output that is not
+/// finite all the same is never returned ([`LimitFlags::invalid_input`]).
 pub const MAX_INPUT_MAGNITUDE: f64 = 1e6;
 
 /// The longest usable control period dt (s).
 pub const MAX_DT: f64 = 1.0;
+
+/// The shortest usable control period dt (s), a 1 MHz loop: the laws
+/// divide by dt (an estimate's rate of change), and a shorter period would
+/// let that quotient overflow f32.
+pub const MIN_DT: f64 = 1e-6;
 
 /// Whether `x` is finite with magnitude at most [`MAX_INPUT_MAGNITUDE`]
 /// (`|x| ≤ max` is false for NaN and ±∞).
@@ -262,7 +287,8 @@ pub(crate) fn in_range<T: Real>(x: T) -> bool {
     x.abs() <= lit(MAX_INPUT_MAGNITUDE)
 }
 
-/// Whether every listed number is [`in_range`] and 0 < dt ≤ [`MAX_DT`].
+/// Whether every listed number is [`in_range`] and [`MIN_DT`] ≤ dt ≤
+/// [`MAX_DT`].
 ///
 /// Every component is tested (no early exit): a branch-free pass the
 /// compiler vectorises, cheaper than a chain of predicted branches. The
@@ -277,7 +303,7 @@ pub(crate) fn usable<T: Real>(vectors: &[&Vector3<T>], scalars: &[T], dt: T) -> 
     for v in vectors {
         all &= in_range(v.x) & in_range(v.y) & in_range(v.z);
     }
-    all && dt > T::zero() && dt <= lit(MAX_DT)
+    all && dt >= lit(MIN_DT) && dt <= lit(MAX_DT)
 }
 
 #[cfg(test)]
@@ -311,5 +337,7 @@ mod tests {
         assert!(!usable(&[&v], &[2e6], 1e-3));
         assert!(!usable(&[&v], &[0.5], 0.0));
         assert!(!usable(&[&v], &[0.5], 1.5));
+        assert!(!usable(&[&v], &[0.5], 1e-7));
+        assert!(usable(&[&v], &[0.5], MIN_DT));
     }
 }

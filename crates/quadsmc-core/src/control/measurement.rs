@@ -1,11 +1,15 @@
 //! What a controller measures, in the form firmware has it: position and
 //! velocity from the estimator, attitude as Euler angles or a unit
 //! quaternion, and body rates from the gyro. The paper's laws are written
-//! in Euler-angle rates; the conversion is made once, here.
+//! in Euler-angle rates; the conversion is made once, here, and every
+//! Euler angle is wrapped to (−π, π] once, here, so that every form of one
+//! attitude (a quaternion, angles in [0, 2π), angles a turn off) gives the
+//! controllers the same measurement.
 
 use nalgebra::{UnitQuaternion, Vector3};
 
-use crate::math;
+use crate::control::controller::in_range;
+use crate::math::{self, wrap_angle};
 use crate::real::{lit, Real};
 use crate::state::State;
 
@@ -18,7 +22,8 @@ pub struct Measurement<T: Real> {
     pub pos: Vector3<T>,
     /// Velocity [ẋ, ẏ, ż] (m/s), inertial frame.
     pub vel: Vector3<T>,
-    /// Euler angles Θ = [φ, θ, ψ] (rad).
+    /// Euler angles Θ = [φ, θ, ψ] (rad), each in (−π, π] as the
+    /// constructors leave them ([`wrapped`]).
     pub att: Vector3<T>,
     /// Euler-angle rates [φ̇, θ̇, ψ̇] (rad/s), the rates the laws use
     /// ([`euler_rates`] of the gyro's body rates).
@@ -26,14 +31,15 @@ pub struct Measurement<T: Real> {
 }
 
 impl<T: Real> Measurement<T> {
-    /// From Euler angles and the gyro's body rates ω = [p, q, r] (rad/s,
-    /// body frame), converted by [`euler_rates`].
+    /// From Euler angles (any turn: [`wrapped`]) and the gyro's body rates
+    /// ω = [p, q, r] (rad/s, body frame), converted by [`euler_rates`].
     pub fn from_body_rates(
         pos: Vector3<T>,
         vel: Vector3<T>,
         att: Vector3<T>,
         body_rates: Vector3<T>,
     ) -> Self {
+        let att = wrapped(&att);
         Self {
             pos,
             vel,
@@ -54,15 +60,26 @@ impl<T: Real> Measurement<T> {
     }
 
     /// From a state of the paper's model, whose rates are already
-    /// Euler-angle rates (a simulator's exact measurement).
+    /// Euler-angle rates (a simulator's exact measurement); the angles
+    /// [`wrapped`].
     pub fn from_state(state: &State<T>) -> Self {
         Self {
             pos: state.pos,
             vel: state.vel,
-            att: state.att,
+            att: wrapped(&state.att),
             euler_rates: state.rate,
         }
     }
+}
+
+/// Each Euler angle wrapped to (−π, π] ([`wrap_angle`]): φ = 2π − 0.05
+/// is the roll of −0.05 rad, and gets its torques. An angle already inside
+/// is kept to the bit; one beyond
+/// [`crate::control::controller::MAX_INPUT_MAGNITUDE`] (or NaN, ±∞) is
+/// kept as given, for the step to refuse.
+#[inline(always)]
+pub fn wrapped<T: Real>(att: &Vector3<T>) -> Vector3<T> {
+    att.map(|a| if in_range(a) { wrap_angle(a) } else { a })
 }
 
 /// Body rates ω = [p, q, r] to Euler-angle rates, Θ̇ = W(φ, θ)·ω:

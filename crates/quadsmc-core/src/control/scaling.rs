@@ -53,7 +53,7 @@
 
 use nalgebra::{Vector3, Vector4};
 
-use crate::config::{Check, ConfigError, Problem, Section};
+use crate::config::{Check, ConfigError, Problem, Section, MAX_MAGNITUDE};
 use crate::control::adaptation::AdaptationOptions;
 use crate::control::asmc::AsmcGains;
 use crate::control::attitude_command::Limits;
@@ -70,6 +70,10 @@ use crate::select;
 const FILTER_PAPER: f64 = 50.0;
 /// c_pos*: the paper's fastest position rate (c_y = 40 1/s).
 const C_POS_PAPER: f64 = 40.0;
+/// The slowest loop the rule scales for (Hz): with it and motors of at
+/// most [`crate::model::rigid_body::MotorLag::TAU_MAX`], σ ≥ 1/500 (an
+/// attitude loop at 1 Hz), so that the rule's σ⁻² stays finite.
+pub const RATE_MIN: f64 = 1.0;
 
 /// What the rotors of a vehicle can do, in the controllers' input units.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -131,12 +135,17 @@ pub struct Scaling<T: Real> {
     pub climb_ratio: T,
     /// The output limits of the vehicle's rotors.
     pub limits: Limits<T>,
+    /// Where the vehicle's rotors sit, for the controllers' Ω
+    /// ([`crate::Cascade::on_frame`]).
+    pub frame: Frame,
 }
 
 impl<T: Real> Scaling<T> {
     /// The rule's factors for `vehicle` with its position loop at
     /// `position_rate` and its attitude loop at `attitude_rate` (Hz, each
-    /// finite and > 0). On the paper's vehicle at 1 kHz every factor is 1.
+    /// finite, in [[`RATE_MIN`], 10⁶]), its motors checked
+    /// ([`crate::model::rigid_body::MotorLag::validate`]). On the paper's
+    /// vehicle at 1 kHz every factor is 1.
     ///
     /// ```
     /// use quadsmc_core::control::scaling::Scaling;
@@ -154,8 +163,11 @@ impl<T: Real> Scaling<T> {
         attitude_rate: T,
     ) -> Result<Self, ConfigError<T>> {
         let check = Check(Section::Rates);
-        check.positive("position_rate", position_rate)?;
-        check.positive("attitude_rate", attitude_rate)?;
+        check.within("position_rate", position_rate, RATE_MIN, MAX_MAGNITUDE)?;
+        check.within("attitude_rate", attitude_rate, RATE_MIN, MAX_MAGNITUDE)?;
+        if let Some(lag) = &vehicle.motors {
+            lag.validate()?;
+        }
         let params = &vehicle.params;
         let own = Authority::new(params, vehicle.frame)?;
         let paper_vehicle = Vehicle::<T>::paper();
@@ -190,6 +202,7 @@ impl<T: Real> Scaling<T> {
             authority_ratio: own.torque.component_div(&paper.torque),
             climb_ratio: own.climb / paper.climb,
             limits,
+            frame: vehicle.frame,
         })
     }
 
@@ -213,7 +226,8 @@ impl<T: Real> Scaling<T> {
     }
 
     /// PC for `params` (the vehicle the rule was made for) with the rule's
-    /// gains, boxes and limits and no adaptation options: what the
+    /// gains, boxes and limits, on the vehicle's frame, and no adaptation
+    /// options: what the
     /// simulator flies in a `gain_rule = "scaled"` scenario that sets
     /// nothing by hand.
     pub fn proposed_controller(
@@ -221,14 +235,15 @@ impl<T: Real> Scaling<T> {
         params: &Params<T>,
         mode: PcMode,
     ) -> Result<ProposedController<T>, ConfigError<T>> {
-        ProposedController::new(
+        let pc = ProposedController::new(
             params,
             self.pc_gains(&PcGains::paper()),
             self.pc_bounds(&PcBounds::default()),
             AdaptationOptions::default(),
             self.limits,
             mode,
-        )
+        )?;
+        Ok(pc.on_frame(self.frame))
     }
 
     /// PC's estimate boxes by the rule.

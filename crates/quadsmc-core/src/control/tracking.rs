@@ -7,7 +7,8 @@ use nalgebra::Vector3;
 use crate::control::command_filter::Filtered;
 use crate::control::controller::AttitudeSetpoint;
 use crate::control::measurement::Measurement;
-use crate::real::{lit, Real};
+use crate::math::wrap_angle;
+use crate::real::Real;
 use crate::state::Reference;
 
 /// One axis' tracking error
@@ -61,7 +62,7 @@ pub(crate) fn position_errors<T: Real>(
 
 /// [φ, θ, ψ] errors against the filtered roll and pitch commands and the
 /// setpoint's ψd: e_φ = φ − φd, ė_φ = φ̇ − φ̇d, …, and the yaw error
-/// wrapped, e_ψ = wrap(ψ − ψd) ∈ (−π, π] ([`wrap_angle`]), so that a
+/// wrapped, e_ψ = wrap(ψ − ψd) ∈ (−π, π] ([`crate::math::wrap_angle`]), so that a
 /// reference across the ±π seam is reached the short way.
 pub(crate) fn attitude_errors<T: Real>(
     m: &Measurement<T>,
@@ -92,25 +93,6 @@ pub(crate) fn attitude_errors<T: Real>(
     ]
 }
 
-/// An angle wrapped to (−π, π]: x − 2π·⌈(x − π)/2π⌉, and x itself, to the
-/// bit, when it is already inside. The rounding of the product can leave
-/// the result an ulp past π; one more turn brings it inside.
-#[inline]
-pub fn wrap_angle<T: Real>(x: T) -> T {
-    let pi = T::pi();
-    if x > pi || x <= -pi {
-        let two_pi: T = lit(core::f64::consts::TAU);
-        let wrapped = x - two_pi * ((x - pi) / two_pi).ceil();
-        if wrapped > pi {
-            wrapped - two_pi
-        } else {
-            wrapped
-        }
-    } else {
-        x
-    }
-}
-
 /// The regressors r = (r1, r2, r3) of the three attitude axes, with the
 /// rates (φ̇, θ̇, ψ̇) and the residual rotor speed Ω:
 ///
@@ -126,24 +108,4 @@ pub(crate) fn attitude_regressors<T: Real>(rate: &Vector3<T>, omega_r: T) -> [Ve
         Vector3::new(p * r, p * omega_r, q),
         Vector3::new(p * q, T::zero(), r),
     ]
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use core::f64::consts::PI;
-
-    #[test]
-    fn wrap_keeps_inside_angles_and_maps_the_seam() {
-        for x in [0.0, 1.0, -1.0, PI, -PI + 1e-12, 3.0] {
-            assert_eq!(wrap_angle(x), x);
-        }
-        assert_eq!(wrap_angle(-PI), PI);
-        let deg = PI / 180.0;
-        // Vehicle at −179°, reference at +179°: ψ − ψd = −358°, wrapped +2°.
-        let e = wrap_angle(-179.0 * deg - 179.0 * deg);
-        assert!((e - 2.0 * deg).abs() < 1e-12, "{e}");
-        assert!((wrap_angle(7.0 * PI) - PI).abs() < 1e-12);
-        assert!((wrap_angle(-5.5 * PI) - 0.5 * PI).abs() < 1e-12);
-    }
 }

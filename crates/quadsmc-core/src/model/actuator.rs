@@ -15,7 +15,10 @@ pub struct Actuation<T: Real> {
     pub rotor_speeds: Vector4<T>,
     /// Residual rotor speed Ω (rad/s).
     pub omega_r: T,
-    /// True when the rotor limits changed the inputs.
+    /// True when the commanded rotor speeds fall outside [Ω_min, Ω_max]:
+    /// the rotor-limited actuator held them, so the plant's inputs
+    /// changed; the ideal one delivers the inputs all the same (the same
+    /// test on both, so that "rotors at a limit" means one thing).
     pub clipped: bool,
 }
 
@@ -35,12 +38,12 @@ impl<T: Real> Actuator<T> {
     pub fn apply(&self, u: &Vector4<T>) -> Actuation<T> {
         match self {
             Actuator::Ideal(mixer) => {
-                let rotor_speeds = mixer.unlimited_speeds(u);
+                let RotorSpeeds { speeds, clipped } = mixer.unlimited_speeds(u);
                 Actuation {
                     inputs: *u,
-                    rotor_speeds,
-                    omega_r: residual(&rotor_speeds),
-                    clipped: false,
+                    rotor_speeds: speeds,
+                    omega_r: residual(&speeds),
+                    clipped,
                 }
             }
             Actuator::Limited(mixer) => {

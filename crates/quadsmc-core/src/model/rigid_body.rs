@@ -60,6 +60,21 @@ impl<T: Real> MotorLag<T> {
             tau_down: down,
         })
     }
+
+    /// The longest time constant a motor may have (s): one that needs a
+    /// second to follow its command cannot hold a quadrotor up.
+    pub const TAU_MAX: f64 = 1.0;
+
+    /// Checks that both time constants are finite, > 0 and at most
+    /// [`MotorLag::TAU_MAX`].
+    pub fn validate(&self) -> Result<(), ConfigError<T>> {
+        let check = Check(Section::Params);
+        for (field, tau) in [("tau_up", self.tau_up), ("tau_down", self.tau_down)] {
+            check.positive(field, tau)?;
+            check.at_most(field, tau, Self::TAU_MAX)?;
+        }
+        Ok(())
+    }
 }
 
 /// The state of the rigid-body plant (SI units, inertial frame z up).
@@ -132,7 +147,7 @@ pub struct RigidBody<T: Real> {
 impl<T: Real> RigidBody<T> {
     /// The plant of the vehicle `params` with its rotors in `frame`; motors
     /// follow their commands at once when `motors` is `None`. Checks
-    /// `params` and that both time constants are finite and > 0.
+    /// `params` and the motors ([`MotorLag::validate`]).
     pub fn new(
         params: &Params<T>,
         frame: Frame,
@@ -140,9 +155,7 @@ impl<T: Real> RigidBody<T> {
     ) -> Result<Self, ConfigError<T>> {
         params.validate()?;
         if let Some(lag) = &motors {
-            let check = Check(Section::Params);
-            check.positive("tau_up", lag.tau_up)?;
-            check.positive("tau_down", lag.tau_down)?;
+            lag.validate()?;
         }
         Ok(Self {
             mass: params.mass,

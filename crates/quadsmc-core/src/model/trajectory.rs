@@ -10,6 +10,13 @@ use crate::state::Reference;
 pub trait Trajectory<T: Real> {
     /// The reference at time `t` (s).
     fn reference(&self, t: T) -> Reference<T>;
+
+    /// An upper bound of the magnitude of every component of the
+    /// reference (position, velocity, acceleration, yaw and its rates) over
+    /// t ∈ [0, `until`]: what a simulator checks against the range a
+    /// controller takes before it flies. Not finite when the reference is
+    /// not.
+    fn peak(&self, until: T) -> T;
 }
 
 /// A helix with a sinusoidal yaw (the paper's simulation):
@@ -68,6 +75,24 @@ impl<T: Real> Trajectory<T> for Helix<T> {
             yaw_acc: -a * wy * wy * sy,
         }
     }
+
+    /// The largest of |R| (x, y), |z₀| + |v_z|·t, |R·ω| and |R·ω²| (the
+    /// horizontal rates), |A|, |A·ω_ψ|, |A·ω_ψ²| (yaw and its rates).
+    fn peak(&self, until: T) -> T {
+        let (r, w) = (self.radius.abs(), self.omega.abs());
+        let (a, wy) = (self.yaw_amplitude.abs(), self.yaw_omega.abs());
+        let climb = self.climb_rate.abs();
+        largest([
+            r,
+            self.z0.abs() + climb * until.abs(),
+            climb,
+            r * w,
+            r * w * w,
+            a,
+            a * wy,
+            a * wy * wy,
+        ])
+    }
 }
 
 /// Hold a position and a heading.
@@ -91,6 +116,22 @@ impl<T: Real> Trajectory<T> for Hover<T> {
             yaw_acc: T::zero(),
         }
     }
+
+    fn peak(&self, _until: T) -> T {
+        largest([self.pos.x, self.pos.y, self.pos.z, self.yaw])
+    }
+}
+
+/// The largest |x| of `values`, or the first that is not finite.
+fn largest<T: Real, const N: usize>(values: [T; N]) -> T {
+    let mut peak = T::zero();
+    for x in values {
+        if !x.is_finite() {
+            return x;
+        }
+        peak = peak.max(x.abs());
+    }
+    peak
 }
 
 #[cfg(test)]
@@ -113,6 +154,29 @@ mod tests {
             assert!((d(a.yaw, b.yaw) - m.yaw_rate).abs() < 1e-8);
             assert!((d(a.yaw_rate, b.yaw_rate) - m.yaw_acc).abs() < 1e-8);
         }
+        // The peak bounds every component over the run, and is reached.
+        let peak = helix.peak(20.0);
+        let largest = (0..=2000)
+            .map(|k| helix.reference(k as f64 * 0.01))
+            .map(|r| {
+                let yaw = [r.yaw, r.yaw_rate, r.yaw_acc];
+                r.pos
+                    .iter()
+                    .chain(&r.vel)
+                    .chain(&r.acc)
+                    .chain(&yaw)
+                    .fold(0.0, |m: f64, x| m.max(x.abs()))
+            })
+            .fold(0.0, f64::max);
+        assert!(
+            largest <= peak && peak - largest < 1e-9,
+            "{largest} vs {peak}"
+        );
+        let wild = Helix {
+            omega: 1e200,
+            ..helix
+        };
+        assert!(!wild.peak(20.0).is_finite() || wild.peak(20.0) > 1e300);
         let r0 = helix.reference(0.0);
         assert!((r0.pos.x - 5.0 * 4.0f64.sin()).abs() < 1e-15);
         assert!((r0.pos.y - 5.0 * 4.0f64.cos()).abs() < 1e-15);

@@ -1,7 +1,7 @@
 //! `quadsmc`: run the paper's scenario and others, compare the four
 //! controllers, fly Monte Carlo batches, list and check scenario files.
 //!
-//! Exit status: 0 on success, 1 when a run diverged, 2 on bad input or an
+//! Exit status: 0 on success, 1 when a run diverged or was lost, 2 on bad input or an
 //! output that cannot be written, 128 + the signal's number when Ctrl-C
 //! (SIGINT: 130) or SIGTERM (143) stopped `run --out`, `compare --out` or
 //! `montecarlo` (a Monte Carlo batch keeps its finished runs; a trace being
@@ -259,7 +259,8 @@ impl Stop {
 }
 
 /// `quadsmc montecarlo`: the batch streamed into its CSV as the runs
-/// finish, the table or JSON, and exit 1 when any run diverged, 130 when
+/// finish, the table or JSON, and exit 1 when any run diverged or was
+/// lost, 130 when
 /// Ctrl-C stopped it (the runs that finished are in the CSV and the table).
 #[allow(clippy::too_many_arguments)] // one per command-line option
 fn montecarlo(
@@ -345,12 +346,15 @@ fn montecarlo(
             stop.status(),
             format!("interrupted: {flown} of {runs} runs flown, their rows kept"),
         ))
-    } else if d.diverged == 0 {
+    } else if d.diverged == 0 && d.lost == 0 {
         Ok(())
     } else {
         Err(Failure(
             1,
-            format!("{} of {runs} runs diverged", d.diverged),
+            format!(
+                "of {runs} runs, {} lost the reference and {} diverged",
+                d.lost, d.diverged
+            ),
         ))
     }
 }
@@ -359,9 +363,13 @@ fn montecarlo(
 type Column = (&'static str, fn(&Summary) -> String);
 
 fn status_cell(s: &Summary) -> String {
-    match (s.diverged_at_s, s.divergence_reason) {
-        (Some(t), reason) => format!("diverged at {t:.2} s ({})", reason.unwrap_or("?")),
-        (None, _) => s.status.to_string(),
+    match (s.diverged_at_s, s.lost_at_s) {
+        (Some(t), _) => format!(
+            "diverged at {t:.2} s ({})",
+            s.divergence_reason.unwrap_or("?")
+        ),
+        (None, Some(t)) => format!("lost at {t:.2} s"),
+        (None, None) => s.status.to_string(),
     }
 }
 
@@ -403,7 +411,7 @@ fn scenario_table(names: &[&str], columns: &[Column], markdown: bool) -> Result<
     let mut rows: Vec<Vec<String>> = Vec::new();
     for name in names {
         let scenario = load(name, None)?;
-        let runs = run_all(&scenario, None, &AtomicBool::new(false)).map_err(bad_input)?;
+        let (runs, _) = run_all(&scenario, None, &AtomicBool::new(false)).map_err(bad_input)?;
         let c = comparison(&scenario, &runs);
         for kind in ControllerKind::ALL {
             let Some(s) = c.controllers.get(kind.name()) else {
@@ -490,15 +498,31 @@ fn dispatch(command: Command) -> Result<(), Failure> {
                 ))?;
                 say(to_json(&summary)?)?;
             }
-            match summary.diverged_at_s {
-                Some(t) => Err(Failure(
+            if summary.safe_output_steps > 0 {
+                eprintln!(
+                    "quadsmc: the controller flew its safe output (hover thrust, no torque) \
+                     on {} of {} control steps: its input was unusable or its output not \
+                     finite (the trace's invalid_input column)",
+                    summary.safe_output_steps, summary.samples
+                );
+            }
+            match (summary.diverged_at_s, summary.lost_at_s) {
+                (Some(t), _) => Err(Failure(
                     1,
                     format!(
                         "the run diverged at t = {t:.3} s ({})",
                         summary.divergence_reason.unwrap_or("?")
                     ),
                 )),
-                None => Ok(()),
+                (None, Some(t)) => Err(Failure(
+                    1,
+                    format!(
+                        "the flight was lost at t = {t:.3} s: its position error stayed above \
+                         {} m for {} s (metrics.lost_error_m, metrics.lost_after_s)",
+                        scenario.metrics.lost_error_m, scenario.metrics.lost_after_s
+                    ),
+                )),
+                (None, None) => Ok(()),
             }
         }
         Command::Compare {
@@ -522,14 +546,19 @@ fn dispatch(command: Command) -> Result<(), Failure> {
                 None => Stop::never(),
             };
             let traces = outputs.as_ref().map(|(files, _)| files);
-            let runs = run_all(&scenario, traces, &stop.flag)
-                .map_err(|e| stop.failed(e, "the traces that had not finished were not written"))?;
+            let (runs, staged) = run_all(&scenario, traces, &stop.flag)
+                .map_err(|e| stop.failed(e, "nothing was written"))?;
             let c = comparison(&scenario, &runs);
             let text = to_json(&c)?;
+            // All five files, or none: the traces are committed with the
+            // summary only once it too is written whole.
             if let Some((_, summary)) = &outputs {
-                summary
-                    .write(|w| w.write_all(text.as_bytes()))
+                let ((), summary) = summary
+                    .stage(|w| w.write_all(text.as_bytes()))
                     .map_err(bad_input)?;
+                for file in staged.into_iter().chain([summary]) {
+                    file.commit().map_err(bad_input)?;
+                }
             }
             if json {
                 say(&text)?;
@@ -542,16 +571,16 @@ fn dispatch(command: Command) -> Result<(), Failure> {
                     ))?;
                 }
             }
-            let diverged: Vec<&str> = c
+            let failed: Vec<String> = c
                 .controllers
                 .iter()
-                .filter(|(_, s)| s.diverged)
-                .map(|(n, _)| n.as_str())
+                .filter(|(_, s)| s.diverged || s.lost)
+                .map(|(n, s)| format!("{n} {}", s.status))
                 .collect();
-            if diverged.is_empty() {
+            if failed.is_empty() {
                 Ok(())
             } else {
-                Err(Failure(1, format!("diverged: {}", diverged.join(", "))))
+                Err(Failure(1, failed.join(", ")))
             }
         }
         Command::Montecarlo {

@@ -1,5 +1,6 @@
 //! A batch's distribution: median and percentiles of each metric over the
-//! completed runs, from state whose size is capped whatever the batch's.
+//! runs that flew the whole duration (completed or lost), from state
+//! whose size is capped whatever the batch's.
 //!
 //! Up to [`EXACT_CAP`] values per metric the percentiles are exact (every
 //! value is kept). Beyond it they are estimated from a uniform random
@@ -18,6 +19,7 @@ use serde::Serialize;
 
 use super::rows::Row;
 use crate::controllers::ControllerKind;
+use crate::status::Outcome;
 use crate::summary::Summary;
 
 /// The values kept per metric: exact percentiles up to this many, a
@@ -70,8 +72,8 @@ pub struct Spread {
     pub p5: Option<f64>,
     /// The 95th percentile.
     pub p95: Option<f64>,
-    /// How many completed runs have a value (a run that never settles has
-    /// no settling time).
+    /// How many runs flown whole have a value (a run that never settles
+    /// has no settling time).
     pub count: usize,
 }
 
@@ -108,11 +110,14 @@ pub struct Distribution {
     pub interrupted: bool,
     /// `exact`, or how the percentiles were estimated.
     pub percentiles: String,
-    /// Runs that flew the whole duration.
+    /// Runs that flew the whole duration and kept the reference.
     pub completed: usize,
+    /// Runs that flew the whole duration but lost the reference.
+    pub lost: usize,
     /// Runs that diverged.
     pub diverged: usize,
-    /// The spread of each of [`METRICS`] over the completed runs.
+    /// The spread of each of [`METRICS`] over the runs flown whole
+    /// (completed or lost).
     pub metrics: BTreeMap<&'static str, Spread>,
 }
 
@@ -150,6 +155,7 @@ pub struct Statistics {
     requested: usize,
     runs: usize,
     completed: usize,
+    lost: usize,
     values: Vec<Reservoir>,
     rng: ChaCha8Rng,
 }
@@ -175,6 +181,7 @@ impl Statistics {
             requested,
             runs: 0,
             completed: 0,
+            lost: 0,
             values: METRICS
                 .iter()
                 .map(|_| Reservoir {
@@ -189,18 +196,20 @@ impl Statistics {
     /// Takes the next row.
     pub fn add(&mut self, row: &Row) {
         let s = &row.summary;
-        self.add_values(s.diverged, METRICS.map(|(_, get)| get(s)));
+        self.add_values(s.outcome(), METRICS.map(|(_, get)| get(s)));
     }
 
-    /// Takes the next run by its values alone: whether it diverged and
-    /// each of [`METRICS`] (`None` or NaN where it has none), as a
-    /// campaign gathered from its table's columns has them (Dask's).
-    pub fn add_values(&mut self, diverged: bool, values: [Option<f64>; METRICS.len()]) {
+    /// Takes the next run by its values alone: how it ended and each of
+    /// [`METRICS`] (`None` or NaN where it has none), as a campaign
+    /// gathered from its table's columns has them (Dask's). A lost run's
+    /// metrics count: it flew the whole duration.
+    pub fn add_values(&mut self, outcome: Outcome, values: [Option<f64>; METRICS.len()]) {
         self.runs += 1;
-        if diverged {
-            return;
+        match outcome {
+            Outcome::Diverged => return,
+            Outcome::Lost => self.lost += 1,
+            Outcome::Completed => self.completed += 1,
         }
-        self.completed += 1;
         for (reservoir, value) in self.values.iter_mut().zip(values) {
             if let Some(x) = value.filter(|x| x.is_finite()) {
                 reservoir.add(x, &mut self.rng);
@@ -225,7 +234,8 @@ impl Statistics {
                 "exact".to_string()
             },
             completed: self.completed,
-            diverged: self.runs - self.completed,
+            lost: self.lost,
+            diverged: self.runs - self.completed - self.lost,
             metrics: METRICS
                 .iter()
                 .zip(&self.values)
@@ -261,14 +271,18 @@ pub fn table(d: &Distribution) -> String {
     if d.interrupted {
         let _ = writeln!(s, "interrupted: {} of {} runs flown", d.runs, d.requested);
     }
-    let _ = writeln!(s, "completed {}, diverged {}", d.completed, d.diverged);
+    let _ = writeln!(
+        s,
+        "completed {}, lost {}, diverged {}",
+        d.completed, d.lost, d.diverged
+    );
     if d.percentiles != "exact" {
         let _ = writeln!(s, "percentiles {}", d.percentiles);
     }
     let _ = writeln!(
         s,
         "{:<30}{:>12}{:>12}{:>12}{:>7}",
-        "metric (completed runs)", "median", "5 %", "95 %", "n"
+        "metric (runs flown whole)", "median", "5 %", "95 %", "n"
     );
     for (name, _) in METRICS {
         if let Some(m) = d.metrics.get(name) {

@@ -22,7 +22,7 @@ use crate::controllers::{AnyController, ControllerKind, GainRule, Tuning};
 
 use schema::RawScenario;
 pub use spec::*;
-use validate::{check_steps, positive};
+use validate::{check_reference, check_steps, positive};
 
 /// The built-in scenarios, by name, with their TOML text.
 pub const BUILT_IN: [(&str, &str); 13] = [
@@ -148,11 +148,49 @@ pub enum ScenarioError {
     Unknown(String, String),
 }
 
-fn invalid(field: &str, value: impl std::fmt::Display, reason: &str) -> ScenarioError {
+fn invalid(field: &str, value: impl Shown, reason: &str) -> ScenarioError {
     ScenarioError::Invalid {
         field: field.to_string(),
-        value: value.to_string(),
+        value: value.shown(),
         reason: reason.to_string(),
+    }
+}
+
+/// A refused value as a message shows it: a number in its short form
+/// ([`quadsmc_core::config::Short`]: `1e300`, not 301 digits), text as
+/// it is.
+pub(crate) trait Shown {
+    /// The value's text.
+    fn shown(&self) -> String;
+}
+
+impl Shown for f64 {
+    fn shown(&self) -> String {
+        quadsmc_core::config::Short(*self).to_string()
+    }
+}
+
+impl Shown for String {
+    fn shown(&self) -> String {
+        self.clone()
+    }
+}
+
+impl Shown for i64 {
+    fn shown(&self) -> String {
+        self.to_string()
+    }
+}
+
+impl Shown for usize {
+    fn shown(&self) -> String {
+        self.to_string()
+    }
+}
+
+impl Shown for &str {
+    fn shown(&self) -> String {
+        (*self).to_string()
     }
 }
 
@@ -237,9 +275,11 @@ pub enum PlantModel {
 
 impl Scenario {
     /// Flies `duration` s instead of the file's, refused as the file's
-    /// would be (finite, > 0, within [`MAX_STEPS`]).
+    /// would be (finite, > 0, within [`MAX_STEPS`], the reference usable
+    /// over it).
     pub fn set_duration(&mut self, duration: f64) -> Result<(), ScenarioError> {
         check_steps(positive("duration", duration)?, self.control_rate)?;
+        check_reference(&self.trajectory, duration)?;
         self.duration = duration;
         Ok(())
     }
@@ -269,7 +309,23 @@ impl Scenario {
     /// The controller `kind` with this scenario's vehicle (as the
     /// controller's model), gains, mode and limits.
     pub fn controller_for(&self, kind: ControllerKind) -> Result<AnyController, ConfigError<f64>> {
-        AnyController::new(kind, &self.params, &self.tuning, self.mode, self.limits)
+        AnyController::new(
+            kind,
+            &self.params,
+            self.frame(),
+            &self.tuning,
+            self.mode,
+            self.limits,
+        )
+    }
+
+    /// Where the vehicle's rotors sit: the rigid body's frame, the plus
+    /// frame of the paper's plant.
+    pub fn frame(&self) -> Frame {
+        match self.plant {
+            PlantModel::Paper => Frame::Plus,
+            PlantModel::RigidBody { frame, .. } => frame,
+        }
     }
 
     /// The parameters of the flown vehicle (plant, actuator and hover

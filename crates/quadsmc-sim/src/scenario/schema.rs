@@ -215,6 +215,8 @@ pub(super) struct RawMetrics {
     pub(super) band_m: Option<f64>,
     pub(super) chattering_cutoff_hz: Option<f64>,
     pub(super) chattering_segment_s: Option<f64>,
+    pub(super) lost_error_m: Option<f64>,
+    pub(super) lost_after_s: Option<f64>,
 }
 
 #[derive(Debug, Default, Deserialize)]

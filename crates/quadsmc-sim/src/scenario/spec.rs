@@ -22,6 +22,13 @@ impl Trajectory<f64> for TrajectorySpec {
             TrajectorySpec::Hover(h) => h.reference(t),
         }
     }
+
+    fn peak(&self, until: f64) -> f64 {
+        match self {
+            TrajectorySpec::Helix(h) => h.peak(until),
+            TrajectorySpec::Hover(h) => h.peak(until),
+        }
+    }
 }
 
 /// One disturbance term; a scenario's disturbance is the sum of its terms.
@@ -108,4 +115,9 @@ pub struct MetricSettings {
     /// Chattering: the length of the segments its spectra are taken over
     /// (s; see [`crate::chattering`]).
     pub chattering_segment_s: f64,
+    /// A flight is lost when, after `transient_s`, its position error stays
+    /// above this (m) for `lost_after_s`.
+    pub lost_error_m: f64,
+    /// How long the error must stay above `lost_error_m` (s).
+    pub lost_after_s: f64,
 }

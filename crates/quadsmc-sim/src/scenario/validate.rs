@@ -4,10 +4,10 @@
 use nalgebra::Vector3;
 use quadsmc_core::{
     ConfigError, Dryden, Fault, Faults, Gust, Helix, Hover, Leakage, Limits, Lumped,
-    PaperSinusoids, Params, PcGains, PcMode, Problem, Section, State,
+    PaperSinusoids, Params, PcGains, PcMode, Problem, Section, State, Trajectory,
 };
 
-use quadsmc_core::control::controller::MAX_DT;
+use quadsmc_core::control::controller::{MAX_DT, MAX_INPUT_MAGNITUDE};
 use quadsmc_core::control::scaling::Scaling;
 use quadsmc_core::frame::Frame;
 use quadsmc_core::model::rigid_body::MotorLag;
@@ -180,6 +180,30 @@ impl RawPcGains {
     }
 }
 
+/// Whether the reference of `trajectory` stays usable over a run of
+/// `duration` s: every component finite and within ±[`MAX_INPUT_MAGNITUDE`]
+/// (by [`Trajectory::peak`]), or the controllers would fly their safe
+/// output at every step.
+pub(super) fn check_reference(
+    trajectory: &TrajectorySpec,
+    duration: f64,
+) -> Result<(), ScenarioError> {
+    let peak = trajectory.peak(duration);
+    if peak <= MAX_INPUT_MAGNITUDE {
+        Ok(())
+    } else {
+        Err(invalid(
+            "trajectory",
+            peak,
+            &format!(
+                "is the largest position, velocity, acceleration or yaw (rate) component \
+                 the reference reaches over the {duration} s run: it must be finite and \
+                 within ±{MAX_INPUT_MAGNITUDE:e}, the range a controller takes"
+            ),
+        ))
+    }
+}
+
 /// Whether a run of `duration` s at `control_rate` Hz fits [`MAX_STEPS`].
 pub(super) fn check_steps(duration: f64, control_rate: f64) -> Result<(), ScenarioError> {
     // Both factors are finite and > 0: the product is > 0, or +inf.
@@ -243,6 +267,11 @@ fn loop_every(field: &str, rate: f64, control_rate: f64) -> Result<usize, Scenar
     }
     Ok(every)
 }
+
+/// The default error bound of a lost flight, in arm lengths: ten times
+/// the vehicle's diameter (0.86 m for the Crazyflie, 4.9 m for the x500,
+/// 4 m for the paper's vehicle).
+pub(super) const LOST_ARMS: f64 = 20.0;
 
 /// A core constructor's refusal, with the field path and the value as the
 /// scenario file has them (`tilt_max_deg`, as written, for the tilt limit
@@ -469,8 +498,10 @@ impl RawScenario {
         if let Some(v) = raw_limits.torque_max {
             limits.torque_max = Vector3::from(v);
         }
+        // Every controller built once to check the numbers (the frame,
+        // which only places the rotors of Ω, changes no check).
         for kind in ControllerKind::ALL {
-            AnyController::new(kind, &params, &tuning, mode, limits)
+            AnyController::new(kind, &params, Frame::Plus, &tuning, mode, limits)
                 .map_err(|e| config_error(e, raw_limits.tilt_max_deg))?;
         }
         let m = self.metrics.unwrap_or_default();
@@ -486,6 +517,11 @@ impl RawScenario {
                 m.chattering_segment_s.unwrap_or(1.0),
                 control_rate,
             )?,
+            lost_error_m: positive(
+                "metrics.lost_error_m",
+                m.lost_error_m.unwrap_or(LOST_ARMS * params.arm_length),
+            )?,
+            lost_after_s: positive("metrics.lost_after_s", m.lost_after_s.unwrap_or(1.0))?,
         };
         let position_error_max = positive(
             "divergence.position_error_max",
@@ -553,6 +589,7 @@ impl RawScenario {
                 ))
             }
         };
+        check_reference(&trajectory, duration)?;
         Ok(Scenario {
             name: self.name.unwrap_or_else(|| "unnamed".to_string()),
             description: self.description.unwrap_or_default(),
