@@ -217,7 +217,7 @@ def test_sizes_are_refused_before_anything_is_allocated():
     """A duration whose run would not fit in memory is a ScenarioError
     naming the field, the value and the limit, never an abort of the
     interpreter; so are too many Monte Carlo runs and threads."""
-    with pytest.raises(quadsmc.ScenarioError, match=r"field `duration` = 1000000000: makes 1e12 control steps"):
+    with pytest.raises(quadsmc.ScenarioError, match=r"field `duration` = 1e9: makes 1e12 control steps"):
         quadsmc.simulate("paper", duration=1e9)
     with pytest.raises(quadsmc.ScenarioError, match=r"a log_every of at least 2"):
         quadsmc.simulate("paper", duration=3600.0)
@@ -243,3 +243,46 @@ def test_a_run_shorter_than_its_windows_reports_nan_not_zero():
     assert eight["rms_position_error_m"] > 0 and np.isnan(eight["disturbance_rejection_rms_m"])
     assert "steady_state_s = 10 s" in eight["short_of_windows"]
     assert quadsmc.simulate("paper", "pc", duration=12.0).metrics["short_of_windows"] is None
+
+
+def test_the_scenarios_controller_flies_by_default(asmc_toml):
+    # As `quadsmc run` flies it: the file's `[controller] name`, from a
+    # file or a dict, unless controller= says otherwise.
+    import tomllib
+
+    as_dict = tomllib.loads(asmc_toml.read_text())
+    assert quadsmc.simulate(asmc_toml, duration=0.1).controller == "asmc"
+    assert quadsmc.simulate(as_dict, duration=0.1).controller == "asmc"
+    assert quadsmc.simulate(asmc_toml, "pc", duration=0.1).controller == "pc"
+    assert quadsmc.simulate("paper", duration=0.1, controller=None).controller == "pc"
+    assert quadsmc.montecarlo(asmc_toml, runs=2, duration=0.1)["summary"]["controller"] == "asmc"
+    assert quadsmc.montecarlo(as_dict, runs=2, duration=0.1, controller="sbc")["summary"]["controller"] == "sbc"
+
+
+def test_the_same_attitude_in_any_turn_gives_the_same_inputs():
+    """Issue 28, item 1: roll -0.05 rad and 2π - 0.05 are one attitude
+    (u2 was +46.9 N against -5 843.6 N)."""
+    r = quadsmc.reference(0.0, "paper")
+    x = np.array([0.5, 0.5, 0.0, -0.05, 0.05, 0.05, 0.0, 0.0, 0.01, 0.0, 0.0, 0.0])
+    turned = x.copy()
+    turned[3] += 2 * np.pi
+    turned[5] -= 4 * np.pi
+    for body_rates in (False, True):
+        a = quadsmc.ProposedController().step(x, r, 1e-3, body_rates=body_rates)["inputs"]
+        b = quadsmc.ProposedController().step(turned, r, 1e-3, body_rates=body_rates)["inputs"]
+        assert a[1] > 0
+        np.testing.assert_allclose(b, a, rtol=1e-9, atol=1e-9)
+
+
+def test_a_setpoint_is_held_to_the_attitude_loops_limits():
+    """Issue 28, item 2: the attitude loop holds a setpoint (here an x500's,
+    about 20 N) to its own thrust limit and flags it."""
+    x500 = quadsmc.ProposedController(scenario="x500-helix")
+    cf = quadsmc.ProposedController(scenario="crazyflie-hover")
+    state = np.zeros(12)
+    setpoint = x500.position_step(state, quadsmc.reference(0.0, "x500-helix"), 0.01)
+    assert setpoint.thrust > 10.0
+    out = cf.attitude_step(state, setpoint, 0.002)
+    assert out["limits"]["thrust"] and not out["limits"]["invalid_input"]
+    # The Crazyflie's rotors give 4 b Ω_max² = 0.575 N; the rule holds 2 m g.
+    assert out["inputs"][0] == pytest.approx(min(2 * 0.03 * 9.81, 4 * 2.3e-8 * 2500**2))

@@ -9,6 +9,7 @@ array-likes and numpy scalars that must work, and the messages that must
 name the field."""
 
 import math
+import re
 
 import numpy as np
 import pytest
@@ -156,3 +157,85 @@ def test_a_scenario_file_that_is_not_utf8(tmp_path):
         quadsmc.simulate(path, duration=0.1, vehicle={"mass": 2.0})
     with pytest.raises(quadsmc.ScenarioError, match=r"latin1.toml"):
         quadsmc.simulate(path)
+
+
+def _cyclic() -> dict:
+    d: dict = {}
+    d["x"] = d
+    return d
+
+
+def _deep(n: int) -> dict:
+    top = node = {}
+    for _ in range(n):
+        node["a"] = {}
+        node = node["a"]
+    return top
+
+
+@pytest.mark.parametrize("call, field", [
+    (lambda: quadsmc.simulate("paper", vehicle=_cyclic(), duration=0.05), "vehicle.x"),
+    (lambda: quadsmc.simulate(_cyclic(), duration=0.05), "x"),
+    (lambda: quadsmc.compare("paper", controller=_cyclic(), duration=0.05), "controller.x"),
+    (lambda: quadsmc.montecarlo("paper", runs=2, trajectory=_cyclic(), duration=0.05), "trajectory.x"),
+    (lambda: quadsmc.Sbc(scenario="paper", vehicle=_cyclic()), "vehicle.x"),
+    (lambda: quadsmc.simulate("paper", initial={"position": (lambda v: v.append(v) or v)([0.0])}, duration=0.05),
+     "initial.position[1]"),
+])
+def test_a_self_referential_override_is_a_scenario_error(call, field):
+    with pytest.raises(quadsmc.ScenarioError, match=rf"^field `{re.escape(field)}`: refers back to a table or list"):
+        call()
+
+
+def test_a_deeply_nested_override_is_a_scenario_error():
+    deep = "vehicle" + ".a" * (quadsmc._MAX_DEPTH - 1)
+    with pytest.raises(quadsmc.ScenarioError,
+                       match=rf"^field `{re.escape(deep)}`: nested more than {quadsmc._MAX_DEPTH} tables or lists deep$"):
+        quadsmc.simulate("paper", vehicle=_deep(10_000))
+    with pytest.raises(quadsmc.ScenarioError, match=r"nested more than"):
+        quadsmc.simulate({**_deep(10_000), "name": "deep"})
+    # The same list twice is no cycle.
+    shared = [0.1, 0.0, 0.0]
+    quadsmc.simulate("paper", duration=0.05, initial={"position": shared, "velocity": shared})
+
+
+def test_zero_d_arrays_are_numbers_and_larger_arrays_are_refused():
+    a = quadsmc.simulate("paper", "pc", np.array(0.1))
+    b = quadsmc.simulate("paper", "pc", 0.1)
+    np.testing.assert_array_equal(a.state, b.state)
+    batch = quadsmc.montecarlo(runs=np.array(2), seed=np.array(3), threads=np.array(1), duration=np.array(0.05))
+    np.testing.assert_array_equal(batch["run"], [0, 1])
+    assert batch["summary"]["seed"] == 3
+    for name in ("runs", "seed", "threads", "duration"):
+        with pytest.raises(quadsmc.InputTypeError, match=rf"^{name}: an array of shape \(2,\), not a number$"):
+            quadsmc.montecarlo(**{"runs": 2, "duration": 0.05, name: np.array([1, 2])})
+
+
+@pytest.mark.parametrize("call, field", [
+    (lambda: quadsmc.simulate(vehicle={"mass": None}, duration=0.05), "vehicle.mass"),
+    (lambda: quadsmc.simulate(initial={"position": [0.0, None, 0.0]}, duration=0.05), "initial.position[1]"),
+    (lambda: quadsmc.simulate(log_every=None, duration=0.05), "log_every"),
+    (lambda: quadsmc.montecarlo({"name": None}, runs=2, duration=0.05), "name"),
+    (lambda: quadsmc.compare(vehicle={"mass": None}, duration=0.05), "vehicle.mass"),
+])
+def test_none_in_a_scenario_is_refused_naming_the_field(call, field):
+    with pytest.raises(quadsmc.ScenarioError, match=rf"^field `{re.escape(field)}` = None: "):
+        call()
+
+
+@pytest.mark.parametrize("cls", [quadsmc.Sbc, quadsmc.Bsmc, quadsmc.Asmc])
+def test_the_baselines_refuse_the_as_printed_mode(cls):
+    with pytest.raises(quadsmc.InputError, match=rf"^mode = 'as-printed': PC's only; {cls.__name__} runs the robust"):
+        cls(mode="as-printed")
+    cls(mode="robust")
+    quadsmc.ProposedController(mode="as-printed")
+
+
+def test_threads_are_bounded_by_the_machine():
+    most = quadsmc._quadsmc._max_threads()
+    assert most >= 1
+    for threads in (0, most + 1, 1_000_000):
+        with pytest.raises(quadsmc.InputError) as e:
+            quadsmc.montecarlo(runs=2, threads=threads, duration=0.05)
+        assert str(e.value) == f"threads = {threads}: must be in 1..={most}, the threads this machine runs at once"
+    assert len(quadsmc.montecarlo(runs=2, threads=most, duration=0.05)["run"]) == 2

@@ -5,12 +5,14 @@ worker costing only its chunk, Ctrl-C, bad arguments refused before any
 task, Dask optional, and the command line."""
 
 import csv
+import glob
 import json
 import logging
 import math
 import os
 import re
 import signal
+import stat
 import subprocess
 import sys
 import threading
@@ -20,6 +22,7 @@ import numpy as np
 import pytest
 
 import quadsmc
+from quadsmc import _output
 from quadsmc import distributed as qd
 
 distributed = pytest.importorskip("distributed")
@@ -74,6 +77,14 @@ def no_submit(client, monkeypatch):
     def refuse(*args, **kwargs):
         raise AssertionError("a task was submitted")
     monkeypatch.setattr(client, "submit", refuse)
+
+
+def nothing_flies(client, monkeypatch):
+    """Makes any run, here (the probe) or on a worker, fail the test."""
+    def refuse(*args, **kwargs):
+        raise AssertionError("a run was flown")
+    monkeypatch.setattr(qd, "_probe", refuse)
+    no_submit(client, monkeypatch)
 
 
 def test_the_local_batch_has_both_kinds_of_row(local):
@@ -337,9 +348,122 @@ def test_a_failing_chunk_removes_the_temporary_file(inproc, tmp_path, monkeypatc
     assert os.listdir(tmp_path) == []
 
 
+SHORT = dict(runs=4, vary="mass=±20%", seed=1, duration=0.5)
+
+
+@pytest.fixture(scope="module")
+def short_csv(inproc, tmp_path_factory):
+    """The bytes of the SHORT campaign's CSV, written to a new file."""
+    path = tmp_path_factory.mktemp("short") / "rows.csv"
+    quadsmc.montecarlo("paper", client=inproc, out=path, **SHORT)
+    return path.read_bytes()
+
+
+def test_an_existing_out_is_refused_without_force(inproc, tmp_path, monkeypatch):
+    # Before the probe flies or a task goes out; the file is left as it was.
+    path = tmp_path / "keep.csv"
+    path.write_text("keep me\n")
+    nothing_flies(inproc, monkeypatch)
+    with pytest.raises(quadsmc.InputError, match=r"^out = '.*keep.csv': exists; pass force=True to replace it$"):
+        quadsmc.montecarlo("paper", client=inproc, out=path, **SHORT)
+    assert path.read_text() == "keep me\n"
+    assert os.listdir(tmp_path) == ["keep.csv"]
+
+
+def test_force_replaces_an_existing_out(inproc, short_csv, tmp_path):
+    path = tmp_path / "keep.csv"
+    path.write_text("old\n")
+    got = quadsmc.montecarlo("paper", client=inproc, out=path, force=True, **SHORT)
+    assert got["out"] == os.fspath(path)
+    assert path.read_bytes() == short_csv
+    assert os.listdir(tmp_path) == ["keep.csv"]
+
+
+def test_a_symlinked_out_replaces_its_target_and_stays_a_link(inproc, short_csv, tmp_path):
+    # The temporary file goes beside the target, in another directory than
+    # the link's, and is renamed onto the target; a dangling link (nothing
+    # to replace, so no force needed) gets its target made the same way.
+    data = tmp_path / "data"
+    data.mkdir()
+    (data / "rows.csv").write_text("old\n")
+    links = tmp_path / "links"
+    links.mkdir()
+    (links / "rows.csv").symlink_to(data / "rows.csv")
+    (links / "new.csv").symlink_to("../data/new.csv")
+    quadsmc.montecarlo("paper", client=inproc, out=links / "rows.csv", force=True, **SHORT)
+    quadsmc.montecarlo("paper", client=inproc, out=links / "new.csv", **SHORT)
+    assert os.readlink(links / "rows.csv") == os.fspath(data / "rows.csv")
+    assert os.readlink(links / "new.csv") == "../data/new.csv"
+    assert (data / "rows.csv").read_bytes() == (data / "new.csv").read_bytes() == short_csv
+    assert sorted(os.listdir(data)) == ["new.csv", "rows.csv"]
+    assert sorted(os.listdir(links)) == ["new.csv", "rows.csv"]
+
+
+@pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="POSIX FIFOs")
+def test_a_fifo_out_is_written_in_place(inproc, short_csv, tmp_path):
+    fifo = tmp_path / "rows.csv"
+    os.mkfifo(fifo)
+    read = {}
+
+    def reader() -> None:
+        with open(fifo, "rb") as f:
+            read["bytes"] = f.read()
+
+    thread = threading.Thread(target=reader, daemon=True)
+    thread.start()
+    got = quadsmc.montecarlo("paper", client=inproc, out=fifo, force=True, **SHORT)
+    thread.join(timeout=30)
+    assert got["out"] == os.fspath(fifo)
+    assert read["bytes"] == short_csv
+    assert stat.S_ISFIFO(os.lstat(fifo).st_mode)
+    assert os.listdir(tmp_path) == ["rows.csv"]
+
+
+def test_dev_null_out_stays_a_character_device(inproc, tmp_path):
+    # Through a link, for the .csv suffix; and the shared writer on the path itself.
+    link = tmp_path / "null.csv"
+    link.symlink_to(os.devnull)
+    with pytest.raises(quadsmc.InputError, match=r"exists; pass force=True"):
+        quadsmc.montecarlo("paper", client=inproc, out=link, **SHORT)
+    quadsmc.montecarlo("paper", client=inproc, out=link, force=True, **SHORT)
+    _output.check(os.devnull, True)
+    output = _output.Output(os.devnull)
+    output.file.write("rows\n")
+    output.commit()
+    assert os.path.islink(link) and os.readlink(link) == os.devnull
+    assert stat.S_ISCHR(os.stat(os.devnull).st_mode)
+    assert os.listdir(tmp_path) == ["null.csv"]
+
+
+def test_a_directory_out_is_refused(inproc, tmp_path, monkeypatch):
+    nothing_flies(inproc, monkeypatch)
+    (tmp_path / "rows.csv").mkdir()
+    (tmp_path / "link.parquet").symlink_to(tmp_path / "rows.csv")
+    for name in ("rows.csv", "link.parquet"):
+        path = tmp_path / name
+        with pytest.raises(quadsmc.InputError, match=rf"^out = '{re.escape(os.fspath(path))}': is a directory"):
+            quadsmc.montecarlo("paper", client=inproc, out=path, force=True, **SHORT)
+
+
+@pytest.mark.skipif(not glob.glob("/dev/loop[0-9]*"), reason="no block device to point at")
+def test_a_block_device_out_is_refused(tmp_path):
+    # The check only: nothing is ever opened.
+    link = tmp_path / "disk.csv"
+    link.symlink_to(sorted(glob.glob("/dev/loop[0-9]*"))[-1])
+    with pytest.raises(quadsmc.InputError, match=r"is a block device"):
+        qd._check_out(link, True, "force=True")
+
+
+def test_a_campaign_flies_the_scenarios_controller(inproc, asmc_toml):
+    got = quadsmc.montecarlo(asmc_toml, client=inproc, runs=2, duration=0.2)
+    assert got["summary"]["controller"] == "asmc"
+    assert got["summary"] == quadsmc.montecarlo(asmc_toml, runs=2, duration=0.2, threads=1)["summary"]
+
+
 @pytest.mark.parametrize("runs, message", [
-    (0, r"runs = 0: must be at least 1"),
-    (-3, r"runs = -3: must be at least 1"),
+    (0, r"runs = 0: must be in 1..=9223372036854775807"),
+    (-3, r"runs = -3: must be in 1..=9223372036854775807"),
+    (2**70, r"runs = 1180591620717411303424: must be in 1..=9223372036854775807"),
     (2.5, r"runs: 2.5 is not an integer"),
     (2_000_000, r"runs = 2000000: more than the 1000000 rows .* give out="),
 ])
@@ -354,7 +478,8 @@ def test_bad_runs_are_refused_before_any_task(inproc, monkeypatch, runs, message
     (dict(chunk="x"), r"chunk: 'x' is not an integer"),
     (dict(chunk=True), r"chunk: True is not an integer"),
     (dict(out="rows.txt"), r"out = 'rows.txt': must end in .parquet or .csv"),
-    (dict(out="no/such/dir/rows.csv"), r"out = 'no/such/dir/rows.csv': the directory 'no/such/dir' does not exist"),
+    (dict(out="/proc/quadsmc-none/rows.csv"),
+     r"out = '/proc/quadsmc-none/rows.csv': cannot make the directory '/proc/quadsmc-none'"),
     (dict(progress="yes"), r"progress: 'yes' is not a bool"),
     (dict(out=3), r"out: 3 is not a path"),
 ])
@@ -459,14 +584,61 @@ def test_cli_sigterm_stops_the_campaign_as_ctrl_c_does(tmp_path, sigint):
         assert [int(r["run"]) for r in csv.DictReader(f)] == list(range(n))
 
 
+MOST = quadsmc._quadsmc._max_threads()
+
+
 @pytest.mark.parametrize("args, message", [
-    (["--local", "1", "paper", "--runs", "0"], "argument --runs: 0 must be at least 1"),
-    (["--local", "0", "paper"], "argument --local: 0 must be at least 1"),
+    (["--local", "1", "paper", "--runs", "0"], "argument --runs: 0 must be in 1..=9223372036854775807"),
+    (["--local", "1", "paper", "--runs", "99999999999999999999"],
+     "argument --runs: 99999999999999999999 must be in 1..=9223372036854775807"),
+    (["--local", "0", "paper"], f"argument --local: 0 must be in 1..={MOST}, the worker processes"),
+    (["--local", "1000", "paper"],
+     f"argument --local: 1000 must be in 1..={MOST}, the worker processes this machine runs at once"),
+    (["--local", "1", "paper", "--seed", "-1"], "argument --seed: -1 must be in 0..=18446744073709551615"),
+    (["--local", "1", "paper", "--seed", str(2**64)], f"argument --seed: {2**64} must be in 0..=18446744073709551615"),
+    (["--local", "1", "paper", "--timeout", "0"], "argument --timeout: 0 must be a positive number of seconds"),
+    (["--local", "1", "paper", "--runs", "2000000"], "runs = 2000000: more than the 1000000 rows"),
     (["paper", "--runs", "2"], "one of the arguments --scheduler --local is required"),
+    (["--scheduler", "nowhere", "paper"], "--scheduler 'nowhere': cannot connect"),
     (["--local", "1", "paper", "--vary", "mass=±x%"], "variation `mass=±x%`"),
     (["--local", "1", "paper", "--out", "rows.txt"], "out = 'rows.txt': must end in .parquet or .csv"),
 ])
 def test_cli_bad_arguments_exit_2_naming_them(args, message):
+    # One line, no traceback, before any cluster starts.
     done = _cli(*args)
     assert done.returncode == 2
     assert message in done.stderr
+    assert "Traceback" not in done.stderr
+    assert len(done.stderr.splitlines()) == 1, done.stderr
+
+
+def test_cli_an_unreachable_scheduler_fails_within_the_timeout():
+    start = time.monotonic()
+    done = _cli("--scheduler", "tcp://127.0.0.1:1", "paper")
+    elapsed = time.monotonic() - start
+    assert done.returncode == 2
+    assert "Traceback" not in done.stderr
+    assert done.stderr.startswith("quadsmc.distributed: --scheduler 'tcp://127.0.0.1:1': cannot connect")
+    assert f"--timeout {qd.TIMEOUT_S:g} s" in done.stderr
+    assert elapsed < qd.TIMEOUT_S + 10, elapsed
+
+
+def test_cli_refuses_an_existing_out_unless_force(tmp_path):
+    out = tmp_path / "keep.csv"
+    out.write_text("keep me\n")
+    args = ["--local", "1", "paper", "--runs", "2", "--duration", "0.2", "--out", os.fspath(out)]
+    done = _cli(*args)
+    assert done.returncode == 2
+    assert done.stderr == f"quadsmc.distributed: out = {os.fspath(out)!r}: exists; pass --force to replace it\n"
+    assert out.read_text() == "keep me\n"
+    done = _cli(*args, "--force")
+    assert done.returncode == 0, done.stderr
+    with open(out, newline="", encoding="utf-8") as f:
+        assert [int(r["run"]) for r in csv.DictReader(f)] == [0, 1]
+    assert os.listdir(tmp_path) == ["keep.csv"]
+
+
+def test_cli_flies_the_scenarios_controller(asmc_toml):
+    done = _cli("--local", "1", os.fspath(asmc_toml), "--runs", "2", "--duration", "0.2", "--json")
+    assert done.returncode == 0, done.stderr
+    assert json.loads(done.stdout)["controller"] == "asmc"

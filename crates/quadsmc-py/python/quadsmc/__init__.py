@@ -126,11 +126,20 @@ def _merge(base: dict, overrides: Mapping) -> dict:
     return out
 
 
-def _plain(v: Any, path: str) -> Any:
+# How deep tables and lists may nest in a scenario given as a dict, the
+# top-level table counted (a scenario needs at most 4: a list in
+# [controller.pc]; serde_json, reading the JSON, stops at 128).
+_MAX_DEPTH = 32
+
+
+def _plain(v: Any, path: str, within: tuple = ()) -> Any:
     """A scenario value as JSON takes it: numpy scalars and arrays as
     Python numbers and lists, tuples as lists. JSON has no NaN or infinity,
     so a non-finite number is reported here, with its field path, as the
-    Rust side words it."""
+    Rust side words it; a TOML scenario has no None, nor tables or lists
+    that contain themselves or nest more than _MAX_DEPTH deep, so those
+    are reported too. ``within`` holds the ids of the tables and lists
+    ``v`` is in."""
     if isinstance(v, np.ndarray):
         v = v.tolist()
     elif isinstance(v, np.generic):
@@ -138,11 +147,19 @@ def _plain(v: Any, path: str) -> Any:
     if isinstance(v, float) and not math.isfinite(v):
         shown = "NaN" if math.isnan(v) else ("inf" if v > 0 else "-inf")
         raise ScenarioError(f"field `{path}` = {shown}: must be finite")
+    if v is None:
+        raise ScenarioError(f"field `{path}` = None: a scenario has no None; leave the field out for its default")
+    if isinstance(v, (Mapping, list, tuple)):
+        if id(v) in within:
+            raise ScenarioError(f"field `{path}`: refers back to a table or list it is in (a cycle)")
+        if len(within) == _MAX_DEPTH:
+            raise ScenarioError(f"field `{path}`: nested more than {_MAX_DEPTH} tables or lists deep")
+        within = (*within, id(v))
     if isinstance(v, Mapping):
-        return {str(k): _plain(item, f"{path}.{k}" if path else str(k)) for k, item in v.items()}
+        return {str(k): _plain(item, f"{path}.{k}" if path else str(k), within) for k, item in v.items()}
     if isinstance(v, (list, tuple)):
-        return [_plain(item, f"{path}[{i}]") for i, item in enumerate(v)]
-    if v is None or isinstance(v, (bool, int, float, str)):
+        return [_plain(item, f"{path}[{i}]", within) for i, item in enumerate(v)]
+    if isinstance(v, (bool, int, float, str)):
         return v
     raise ScenarioError(f"field `{path}` = {v!r}: not a number, text, list or table")
 
@@ -154,15 +171,17 @@ def _to_json(value: Any) -> str:
 
 def _source(scenario: str | os.PathLike | Mapping, overrides: Mapping) -> tuple[str, bool]:
     """(text, is_json) for the Rust side: a built-in name or a path as is, a
-    dict (or any scenario with overrides) as JSON."""
+    dict (or any scenario with overrides) as JSON. The dict and the
+    overrides are checked (``_plain``) before they are merged."""
     if isinstance(scenario, Mapping):
-        return _to_json(_merge(dict(scenario), overrides)), True
-    if not isinstance(scenario, (str, os.PathLike)):
+        base = scenario
+    elif not isinstance(scenario, (str, os.PathLike)):
         raise ScenarioError(f"scenario: {scenario!r} is not a name, a path or a dict")
-    name = os.fspath(scenario)
-    if not overrides:
-        return name, False
-    return _to_json(_merge(_scenario_table(name), overrides)), True
+    elif not overrides:
+        return os.fspath(scenario), False
+    else:
+        base = _scenario_table(os.fspath(scenario))
+    return json.dumps(_merge(_plain(base, ""), _plain(overrides, ""))), True
 
 
 def _scenario_table(name: str) -> dict:
@@ -182,20 +201,34 @@ def _scenario_table(name: str) -> dict:
         raise ScenarioError(f"field `.`: {e}") from None
 
 
-def simulate(scenario: str | os.PathLike | Mapping = "paper", controller: str | None = "pc",
+def simulate(scenario: str | os.PathLike | Mapping = "paper", controller: str | None = None,
              duration: float | None = None, **overrides: Any) -> Result:
     """Fly a scenario (built-in name, TOML path, or a dict with the TOML
-    schema) with one controller. Keyword overrides replace top-level keys of
-    the scenario (tables are merged), e.g. ``vehicle={"mass": 2.5}``.
-    Ctrl-C stops the run within 0.05 s and raises ``KeyboardInterrupt``."""
+    schema) with one controller: ``controller`` (pc, sbc, bsmc or asmc),
+    by default the scenario's ``[controller] name`` (PC when it names
+    none), as ``quadsmc run`` flies it. Keyword overrides replace top-level
+    keys of the scenario (tables are merged), e.g. ``vehicle={"mass":
+    2.5}``. Ctrl-C stops the run within 0.05 s and raises
+    ``KeyboardInterrupt``."""
     duration = _duration(duration)
     _controller(controller)
     source, is_json = _source(scenario, overrides)
     return _result(_quadsmc._simulate(source, is_json, controller, duration))
 
 
+def _scalar(name: str, value: Any) -> Any:
+    """A 0-d numpy array as its numpy scalar (``np.array(5)`` as
+    ``np.int64(5)``); any other array refused, naming the argument."""
+    if isinstance(value, np.ndarray):
+        if value.ndim != 0:
+            raise InputTypeError(f"{name}: an array of shape {value.shape}, not a number")
+        return value[()]
+    return value
+
+
 def _duration(duration: Any) -> float | None:
-    """A duration override: any real number (numpy's too), or None."""
+    """A duration override: any real number (numpy's and 0-d arrays too), or None."""
+    duration = _scalar("duration", duration)
     if duration is None:
         return None
     if isinstance(duration, bool) or not isinstance(duration, numbers.Real):
@@ -209,13 +242,31 @@ def _controller(controller: Any) -> None:
         raise InputTypeError(f"controller: {controller!r} is not a str (pc, sbc, bsmc or asmc)")
 
 
-def _integer(name: str, value: Any, low: int, high: int | None = None) -> int:
-    """An integer argument (numpy's too) in low..=high."""
+# The most runs a batch takes (an i64 on the Rust side) and the largest seed (a u64).
+_MAX_RUNS = 2**63 - 1
+_MAX_SEED = 2**64 - 1
+# Why `threads` has the bound it has, as quadsmc_sim::montecarlo words it.
+_THREADS_BOUND = "the threads this machine runs at once"
+
+
+def _bound(value: int, low: int, high: int | None = None, why: str = "") -> str | None:
+    """What ``value`` must be when it is not in low..=high (no ``high``:
+    no upper bound), as the messages say it (``in 1..=2, the threads this
+    machine runs at once``); None when it is in."""
+    if low <= value and (high is None or value <= high):
+        return None
+    bound = f"in {low}..={high}" if high is not None else f"at least {low}"
+    return f"{bound}, {why}" if why else bound
+
+
+def _integer(name: str, value: Any, low: int, high: int | None = None, why: str = "") -> int:
+    """An integer argument (numpy's and 0-d arrays too) in low..=high."""
+    value = _scalar(name, value)
     if isinstance(value, bool) or not isinstance(value, numbers.Integral):
         raise InputTypeError(f"{name}: {value!r} is not an integer")
     value = int(value)
-    if value < low or (high is not None and value > high):
-        bound = f"in {low}..={high}" if high is not None else f"at least {low}"
+    bound = _bound(value, low, high, why)
+    if bound is not None:
         raise InputError(f"{name} = {value}: must be {bound}")
     return value
 
@@ -276,18 +327,20 @@ def compare(scenario: str | os.PathLike | Mapping = "paper", **overrides: Any) -
 
 
 def montecarlo(scenario: str | os.PathLike | Mapping = "paper", runs: int = 100,
-               controller: str | None = "pc", vary: str | Sequence[str] | None = None,
+               controller: str | None = None, vary: str | Sequence[str] | None = None,
                seed: int | None = None, threads: int | None = None,
                duration: float | None = None, *, client: Any = None, chunk: int | None = None,
-               out: str | os.PathLike | None = None, progress: bool = False,
+               out: str | os.PathLike | None = None, force: bool = False, progress: bool = False,
                **overrides: Any) -> dict[str, Any]:
     """Fly ``runs`` randomised copies of a scenario in parallel, as
     ``quadsmc montecarlo``: the plant flies a drawn vehicle while the
-    controller keeps the nominal model. ``vary`` is a list of variations or
+    controller keeps the nominal model. ``controller`` defaults to the
+    scenario's, as for ``simulate``. ``vary`` is a list of variations or
     a comma-separated string of them: ``"mass=±20%"`` or ``"mass=1.8..2.2"``
     for any vehicle parameter, ``"disturbance_scale=0..2"``,
     ``"initial_position=±0.5"`` (m per axis). ``seed`` defaults to the
-    scenario's, ``threads`` to one per core; the rows do not depend on it.
+    scenario's, ``threads`` to one per core (at most the threads this
+    machine runs at once); the rows do not depend on it.
 
     Returns one numpy array per CSV column (``run``, the drawn values,
     ``status``, ``divergence_reason``, ``diverged_at_s``, the metrics; NaN
@@ -304,7 +357,10 @@ def montecarlo(scenario: str | os.PathLike | Mapping = "paper", runs: int = 100,
     that cluster in chunks of ``chunk`` runs, with the same rows bit for
     bit; ``out`` (``.parquet`` or ``.csv``) writes the rows there as the
     chunks complete instead of keeping them, ``progress`` shows a bar.
-    See ``quadsmc.distributed`` and docs/distributed.md."""
+    An existing ``out`` is refused unless ``force=True``; it is then
+    replaced whole (a symlink's target), or written in place when it is a
+    FIFO or a character device. See ``quadsmc.distributed`` and
+    docs/distributed.md."""
     if vary is None:
         vary = ""
     elif not isinstance(vary, str):
@@ -312,9 +368,9 @@ def montecarlo(scenario: str | os.PathLike | Mapping = "paper", runs: int = 100,
             raise InputTypeError(f"vary: {vary!r} is not a str or a list of str")
         vary = ",".join(vary)
     _controller(controller)
-    runs = _integer("runs", runs, 1, 2**63 - 1)
-    seed = None if seed is None else _integer("seed", seed, 0, 2**64 - 1)
-    threads = None if threads is None else _integer("threads", threads, 1, 2**63 - 1)
+    runs = _integer("runs", runs, 1, _MAX_RUNS)
+    seed = None if seed is None else _integer("seed", seed, 0, _MAX_SEED)
+    threads = None if threads is None else _integer("threads", threads, 1, _quadsmc._max_threads(), _THREADS_BOUND)
     duration = _duration(duration)
     source, is_json = _source(scenario, overrides)
     if client is not None:
@@ -324,14 +380,14 @@ def montecarlo(scenario: str | os.PathLike | Mapping = "paper", runs: int = 100,
         try:
             result = distributed.campaign(client, source, is_json, runs=runs, controller=controller,
                                           vary=vary, seed=seed, duration=duration, chunk=chunk, out=out,
-                                          progress=progress)
+                                          force=force, progress=progress)
         except Interrupted as e:
             if "run" in e.result:
                 e.result = Batch(e.result)
             raise
         return Batch(result) if "run" in result else result
-    if chunk is not None or out is not None or progress:
-        raise InputError("chunk, out and progress are for a Dask campaign: give client= too")
+    if chunk is not None or out is not None or force or progress:
+        raise InputError("chunk, out, force and progress are for a Dask campaign: give client= too")
     d = _quadsmc._montecarlo(source, is_json, runs, controller, vary, seed, threads, duration)
     result = Batch((k, v if k == "summary" else np.asarray(v)) for k, v in d.items())
     summary = result["summary"]
@@ -343,6 +399,8 @@ def montecarlo(scenario: str | os.PathLike | Mapping = "paper", runs: int = 100,
 def _step_controller(cls, kind: str, params, gains, mode: str, scenario, overrides):
     """Builds a step controller from its own parameters and gains, or, with
     ``scenario``, exactly as the simulator builds it for that scenario."""
+    if kind != "pc" and isinstance(mode, str) and mode == "as-printed":
+        raise InputError(f"mode = 'as-printed': PC's only; {cls.__name__} runs the robust command")
     if scenario is None:
         if overrides:
             raise InputError(f"unknown arguments {sorted(overrides)} (scenario overrides need scenario=)")
@@ -361,7 +419,9 @@ class ProposedController(_quadsmc.StepController):
     the given ones in place; ``ProposedController(scenario="x500-helix",
     controller={"bounds": {...}})`` builds the controller the simulator flies
     in a scenario (its vehicle, gain rule, every ``[controller.*]`` table,
-    mode and limits), with keyword overrides merged into the scenario."""
+    mode and limits), with keyword overrides merged into the scenario.
+    ``mode="as-printed"`` is PC's only: ``Sbc``, ``Bsmc`` and ``Asmc``
+    refuse it (``InputError``), as the C ABI does."""
 
     def __new__(cls, params: Mapping | None = None, gains: Mapping | None = None, mode: str = "robust",
                 *, scenario: str | os.PathLike | Mapping | None = None, **overrides: Any):

@@ -10,7 +10,7 @@ from typing_extensions import disjoint_base, final
 from .types import Params, PcGains, Reference
 
 __all__ = [
-    "_simulate", "_rust_run_seconds", "_compare", "_montecarlo", "_builtin_scenario", "scenarios",
+    "_simulate", "_rust_run_seconds", "_compare", "_montecarlo", "_builtin_scenario", "_max_threads", "scenarios",
     "paper_params", "plant_derivative", "rigid_body_derivative", "reference", "euler_state",
     "StepController", "Setpoint", "BatchStatistics", "MAX_ROWS_IN_MEMORY",
 ]
@@ -32,6 +32,7 @@ def _montecarlo(
     first: int = ...,
 ) -> dict[str, Any]: ...
 def _builtin_scenario(name: str) -> str | None: ...
+def _max_threads() -> int: ...
 def scenarios() -> list[str]: ...
 def paper_params() -> Params: ...
 def plant_derivative(

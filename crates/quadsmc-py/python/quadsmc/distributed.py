@@ -19,13 +19,11 @@ import argparse
 import csv
 import json
 import math
-import numbers
 import os
 import signal
 import sys
 import threading
 import time
-import uuid
 import warnings
 from contextlib import contextmanager
 from itertools import chain
@@ -33,7 +31,7 @@ from typing import Any, Callable
 
 import numpy as np
 
-from . import _quadsmc
+from . import _MAX_RUNS, _MAX_SEED, _bound, _integer, _output, _quadsmc
 from .errors import InputError, InputTypeError, Interrupted, QuadsmcError, ScenarioError
 
 __all__ = ["campaign", "default_chunk", "MissingDependency", "main"]
@@ -101,41 +99,32 @@ def default_chunk(runs: int, threads: int, seconds_per_run: float) -> int:
     return max(1, min(runs, max(lower, min(spread, upper))))
 
 
-def _count(name: str, value: Any) -> int:
-    """A count argument (numpy's integers too) of at least 1, as an int;
-    refused naming it otherwise."""
-    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
-        raise InputTypeError(f"{name}: {value!r} is not an integer")
-    if value < 1:
-        raise InputError(f"{name} = {value}: must be at least 1")
-    return int(value)
-
-
-def _check_arguments(client, distributed, runs: int, out, progress) -> None:
-    """Refuses a bad client, output or progress flag, or too many rows
-    for memory, naming the argument and its value."""
-    if not isinstance(client, distributed.Client):
-        raise InputTypeError(f"client: {client!r} is not a dask.distributed.Client")
+def _check_options(runs: int, out, force, progress, force_hint: str = "force=True") -> None:
+    """Refuses a bad output, force or progress flag, or too many rows for
+    memory, naming the argument and its value (the output by
+    :func:`_check_out`)."""
+    for name, flag in (("force", force), ("progress", progress)):
+        if not isinstance(flag, bool):
+            raise InputTypeError(f"{name}: {flag!r} is not a bool")
     if out is None and runs > MAX_ROWS_IN_MEMORY:
         raise InputError(f"runs = {runs}: more than the {MAX_ROWS_IN_MEMORY} rows a campaign may return "
                          "in memory; give out= (.parquet or .csv) to stream them to a file")
     if out is not None:
-        _check_out(out)
-    if not isinstance(progress, bool):
-        raise InputTypeError(f"progress: {progress!r} is not a bool")
+        _check_out(out, force, force_hint)
 
 
-def _check_out(out) -> None:
-    """An output path must end in a known suffix and sit in an existing directory."""
+def _check_out(out, force: bool, force_hint: str) -> None:
+    """An output path must end in a known suffix and pass the output
+    rules' checks (:func:`quadsmc._output.check`: no directory or block
+    device, an existing path only with ``force``, the message naming
+    ``force_hint``)."""
     if not isinstance(out, (str, os.PathLike)):
         raise InputTypeError(f"out: {out!r} is not a path (a str or os.PathLike ending in .parquet or .csv)")
     path = os.fspath(out)
     suffix = os.path.splitext(path)[1].lower()
     if suffix not in SUFFIXES:
         raise InputError(f"out = {path!r}: must end in .parquet or .csv")
-    directory = os.path.dirname(path) or "."
-    if not os.path.isdir(directory):
-        raise InputError(f"out = {path!r}: the directory {directory!r} does not exist")
+    _output.check(path, force, force_hint)
     if suffix == ".parquet":
         _require("pyarrow", "out= ending in .parquet")
 
@@ -193,31 +182,35 @@ class _Rows:
 
 
 class _File:
-    """Writes the chunks in run order to a temporary file next to ``path``
-    (created by ``open(..., mode, **options)``), renamed into place by
-    ``result``; ``discard`` removes it."""
+    """Writes the chunks in run order to ``path`` by the output rules
+    (:class:`quadsmc._output.Output`: a temporary file renamed onto the
+    target by ``result``, removed by ``discard``; a FIFO or a character
+    device written in place). ``binary`` and ``options`` are ``open``'s."""
 
-    def __init__(self, path: str, mode: str, **options):
+    def __init__(self, path: str, binary: bool, **options):
         self.path = path
-        directory, name = os.path.split(path)
-        self.temporary = os.path.join(directory, f".{name}.{uuid.uuid4().hex[:12]}.tmp")
-        self.file = open(self.temporary, mode, **options)
+        self.output = _output.Output(path, binary, **options)
+        self.file = self.output.file
 
     def result(self, summary: dict) -> dict[str, Any]:
-        """Closes the file and renames it into place."""
-        self.close()
-        os.replace(self.temporary, self.path)
+        """Ends the format's writer and puts the file in place."""
+        try:
+            self.end()
+        except BaseException:
+            self.output.discard()
+            raise
+        self.output.commit()
         return {"summary": summary, "out": self.path}
 
     def discard(self) -> None:
-        """Closes and removes the temporary file."""
-        self.close()
-        if os.path.exists(self.temporary):
-            os.remove(self.temporary)
+        """Leaves the target as it was (a temporary file removed)."""
+        try:
+            self.end()
+        finally:
+            self.output.discard()
 
-    def close(self) -> None:
-        """Ends the format's writer and closes the file."""
-        self.file.close()
+    def end(self) -> None:
+        """Ends the format's writer (a footer, say); the file stays open."""
 
 
 class _Csv(_File):
@@ -227,7 +220,7 @@ class _Csv(_File):
     no value."""
 
     def __init__(self, path: str):
-        super().__init__(path, "x", encoding="utf-8", newline="")
+        super().__init__(path, False, encoding="utf-8", newline="")
         self.writer = csv.writer(self.file, lineterminator="\n")
         self.header = False
 
@@ -259,7 +252,7 @@ class _Parquet(_File):
 
         self.parquet = pyarrow.parquet
         self.writer: Any = None  # a ParquetWriter once the first chunk gives the schema
-        super().__init__(path, "xb")
+        super().__init__(path, True)
 
     def take(self, columns: dict[str, Any]) -> None:
         """Writes the next chunk as one row group."""
@@ -270,11 +263,11 @@ class _Parquet(_File):
             table = self.pa.table(columns, schema=self.writer.schema)
         self.writer.write_table(table, row_group_size=table.num_rows)
 
-    def close(self) -> None:
+    def end(self) -> None:
+        """Writes the footer (the file stays open)."""
         if self.writer is not None:
             self.writer.close()
             self.writer = None
-        super().close()
 
 
 def _sink(out, template: dict[str, Any]):
@@ -430,7 +423,7 @@ def _gather(client, distributed, spec: tuple, runs: int, size: int,
 
 def campaign(client, source: str, is_json: bool, *, runs: int, controller: str | None = None,
              vary: str = "", seed: int | None = None, duration: float | None = None,
-             chunk: int | None = None, out: str | os.PathLike | None = None,
+             chunk: int | None = None, out: str | os.PathLike | None = None, force: bool = False,
              progress: bool = False) -> dict[str, Any]:
     """A Monte Carlo batch flown on the Dask cluster of ``client`` (a
     ``dask.distributed.Client``), with the rows and summary of the local
@@ -443,7 +436,11 @@ def campaign(client, source: str, is_json: bool, *, runs: int, controller: str |
     local form: one numpy array per column and ``"summary"``. With ``out``
     (``.parquet``: one row group per chunk; ``.csv``: as the CLI's
     montecarlo.csv) the rows go to that file, written whole or not at
-    all, and the return is ``{"summary": ..., "out": path}``.
+    all, and the return is ``{"summary": ..., "out": path}``. ``out``
+    follows the CLI's output rules: a directory is refused, an existing
+    path too unless ``force``; a file (or a symlink's target) is replaced
+    atomically, a FIFO or a character device (``/dev/null``) written in
+    place, a block device refused.
 
     Every argument and the scenario are checked before a task is sent
     (``InputError``, ``ScenarioError``). Ctrl-C cancels the tasks still
@@ -452,13 +449,16 @@ def campaign(client, source: str, is_json: bool, *, runs: int, controller: str |
     and ``.result`` is ``{"summary": ..., "out": path}`` (``"out": None``
     and no file when n is 0)."""
     distributed = _require("distributed", "a Dask campaign (client=)")
-    runs = _count("runs", runs)
-    chunk = None if chunk is None else _count("chunk", chunk)
-    _check_arguments(client, distributed, runs, out, progress)
+    runs = _integer("runs", runs, 1, _MAX_RUNS)
+    chunk = None if chunk is None else _integer("chunk", chunk, 1)
+    if not isinstance(client, distributed.Client):
+        raise InputTypeError(f"client: {client!r} is not a dask.distributed.Client")
+    _check_options(runs, out, force, progress)
     statistics = _quadsmc.BatchStatistics(source, is_json, runs, controller, vary, seed, duration)
     source, is_json = _portable(source, is_json)
     spec = (source, is_json, controller, vary, seed, duration)
     probe, seconds = _probe(spec)
+    size = chunk if chunk is not None else default_chunk(runs, _threads(client), seconds)
     sink = _sink(out, _empty_like(probe))
 
     def interrupted() -> Interrupted:
@@ -474,15 +474,15 @@ def campaign(client, source: str, is_json: bool, *, runs: int, controller: str |
 
     if len(probe["run"]) == 0:
         raise interrupted()
-    size = chunk if chunk is not None else default_chunk(runs, _threads(client), seconds)
-    bar = _bar(progress, runs)
 
     def take(columns: dict) -> None:
         statistics.add(columns)
         sink.take(columns)
 
     stopped = False
+    bar = _NoBar()
     try:
+        bar = _bar(progress, runs)
         _gather(client, distributed, spec, runs, size, take, bar)
     except KeyboardInterrupt:
         stopped = True
@@ -501,34 +501,66 @@ def campaign(client, source: str, is_json: bool, *, runs: int, controller: str |
 # The command line.
 
 
-def _positive(text: str) -> int:
-    """argparse type: an integer of at least 1."""
+# How long the command line waits for --scheduler to answer, by default (s).
+TIMEOUT_S = 5.0
+
+
+def _whole(low: int, high: int | None = None, why: str = "") -> Callable[[str], int]:
+    """argparse type: an integer in low..=high (no ``high``: no upper
+    bound), refused with the bound as quadsmc's arguments word it."""
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+        bound = _bound(value, low, high, why)
+        if bound is not None:
+            raise argparse.ArgumentTypeError(f"{value} must be {bound}")
+        return value
+    return parse
+
+
+def _seconds(text: str) -> float:
+    """argparse type: a positive, finite number of seconds."""
     try:
-        value = int(text)
+        value = float(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"{value} must be at least 1")
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not (math.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"{text} must be a positive number of seconds")
     return value
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse with a bad argument told in one line, exit 2."""
+
+    def error(self, message: str):
+        self.exit(2, f"quadsmc.distributed: {message} (--help for the usage)\n")
+
+
 def _parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="python -m quadsmc.distributed",
         description="A quadsmc Monte Carlo campaign on a Dask cluster: the rows of "
                     "`quadsmc montecarlo`, bit for bit, flown in chunks by Dask workers.")
     where = parser.add_mutually_exclusive_group(required=True)
     where.add_argument("--scheduler", metavar="ADDRESS", help="a running scheduler, e.g. tcp://10.0.0.5:8786")
-    where.add_argument("--local", metavar="N", type=_positive,
-                       help="start a LocalCluster of N single-thread worker processes here")
+    most = _quadsmc._max_threads()
+    where.add_argument("--local", metavar="N", type=_whole(1, most, "the worker processes this machine runs at once"),
+                       help=f"start a LocalCluster of N single-thread worker processes here, N in 1..={most} "
+                            "(the threads this machine runs at once)")
     parser.add_argument("scenario", help="a built-in scenario name or a scenario TOML file")
-    parser.add_argument("--runs", type=_positive, default=100)
-    parser.add_argument("--controller", default="pc")
+    parser.add_argument("--runs", type=_whole(1, _MAX_RUNS), default=100)
+    parser.add_argument("--controller", default=None, help="pc, sbc, bsmc or asmc (default: the scenario's)")
     parser.add_argument("--vary", default="", help="comma-separated variations, e.g. 'mass=±20%%,disturbance_scale=0..2'")
-    parser.add_argument("--seed", type=int, default=None)
+    parser.add_argument("--seed", type=_whole(0, _MAX_SEED), default=None)
     parser.add_argument("--duration", type=float, default=None, help="seconds per run (default: the scenario's)")
-    parser.add_argument("--chunk", type=_positive, default=None, help="runs per task (default: the chunk rule)")
-    parser.add_argument("--out", default=None, help="write the rows to FILE (.parquet or .csv)")
+    parser.add_argument("--chunk", type=_whole(1), default=None, help="runs per task (default: the chunk rule)")
+    parser.add_argument("--out", metavar="FILE", default=None,
+                        help="write the rows to FILE (.parquet or .csv); an existing FILE needs --force")
+    parser.add_argument("--force", action="store_true", help="replace (or write into) an existing --out")
+    parser.add_argument("--timeout", metavar="SECONDS", type=_seconds, default=TIMEOUT_S,
+                        help=f"how long to wait for --scheduler to answer (default {TIMEOUT_S:g})")
     parser.add_argument("--json", action="store_true", help="print the summary as JSON")
     parser.add_argument("--progress", action="store_true", help="show a progress bar (needs tqdm)")
     return parser
@@ -562,7 +594,10 @@ def _connect(args, distributed):
         except BaseException:  # Ctrl-C or SIGTERM included: the cluster shut down
             cluster.close()
             raise
-    return distributed.Client(args.scheduler), None
+    try:
+        return distributed.Client(args.scheduler, timeout=args.timeout), None
+    except (OSError, ValueError) as e:
+        raise InputError(f"--scheduler {args.scheduler!r}: cannot connect ({e}; --timeout {args.timeout:g} s)") from None
 
 
 @contextmanager
@@ -618,13 +653,13 @@ def _campaign(args, received: list[int]) -> int:
     import quadsmc
 
     options = dict(runs=args.runs, controller=args.controller, vary=args.vary, seed=args.seed,
-                   duration=args.duration, chunk=args.chunk, out=args.out, progress=args.progress)
+                   duration=args.duration, chunk=args.chunk, out=args.out, force=args.force,
+                   progress=args.progress)
     try:
         # The scenario, variations and output checked before any cluster starts.
         source, is_json = quadsmc._source(args.scenario, {})
         _quadsmc.BatchStatistics(source, is_json, args.runs, args.controller, args.vary, args.seed, args.duration)
-        if args.out is not None:
-            _check_out(args.out)
+        _check_options(args.runs, args.out, args.force, args.progress, "--force")
         distributed = _require("distributed", "python -m quadsmc.distributed")
         client, cluster = _connect(args, distributed)
     except (InputError, ScenarioError, MissingDependency) as e:
