@@ -111,9 +111,9 @@ impl fmt::Display for Problem {
             Self::NotPositive => f.write_str("must be > 0"),
             Self::Negative => f.write_str("must be >= 0"),
             Self::NotAbove(other) => write!(f, "must exceed `{other}`"),
-            Self::NotBelow(bound) => write!(f, "must be < {}", Short(*bound)),
-            Self::TooSmall(bound) => write!(f, "must be >= {}", Short(*bound)),
-            Self::TooLarge(bound) => write!(f, "must be <= {}", Short(*bound)),
+            Self::NotBelow(bound) => write!(f, "must be < {}", Bound(*bound)),
+            Self::TooSmall(bound) => write!(f, "must be >= {}", Bound(*bound)),
+            Self::TooLarge(bound) => write!(f, "must be <= {}", Bound(*bound)),
         }
     }
 }
@@ -147,6 +147,23 @@ impl<T: Real> fmt::Display for Short<T> {
             write!(f, "{x}")
         } else {
             write!(f, "{x:e}")
+        }
+    }
+}
+
+/// A bound of a [`Problem`] in the short form of [`Short`], chosen by the
+/// binary exponent of its bits (plain from 2⁻¹⁴ up to 2¹⁹, about 6·10⁻⁵
+/// to 5·10⁵): no f64 arithmetic, which the f32 firmware may not hold, in the
+/// core's one formatting code that is not generic.
+struct Bound(f64);
+
+impl fmt::Display for Bound {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let exponent = ((self.0.to_bits() >> 52) & 0x7ff) as i32 - 1023;
+        if self.0.to_bits() << 1 == 0 || (-14..19).contains(&exponent) {
+            write!(f, "{}", self.0)
+        } else {
+            write!(f, "{:e}", self.0)
         }
     }
 }

@@ -425,18 +425,15 @@ impl<T: Real, L: Laws<T>> Cascade<T, L> {
         ) && (self.robust || usable(&[&m.att], &[], dt))
     }
 
-    /// `out` when every number of it is finite; otherwise the laws have
-    /// left the range where their state means anything: the controller
-    /// starts again from its constructed state and the step gives the safe
-    /// output ([`LimitFlags::invalid_input`]).
-    #[inline(always)]
-    fn finite_or_reset(&mut self, out: ControlOutput<T>) -> ControlOutput<T> {
-        if out.is_finite() {
-            out
-        } else {
-            self.reset();
-            ControlOutput::safe(self.weight())
-        }
+    /// After a step whose output was not finite: the laws have left the
+    /// range where their state means anything, so the controller starts
+    /// again from its constructed state and the step gives the safe output
+    /// ([`LimitFlags::invalid_input`]). Out of line, off the step's path.
+    #[cold]
+    #[inline(never)]
+    fn start_again(&mut self) -> ControlOutput<T> {
+        self.reset();
+        ControlOutput::safe(self.weight())
     }
 }
 
@@ -492,7 +489,7 @@ impl<T: Real, L: Laws<T>> Controller<T> for Cascade<T, L> {
         if sp.is_finite() {
             sp
         } else {
-            self.reset();
+            self.start_again();
             AttitudeSetpoint::safe(self.weight(), yaw)
         }
     }
@@ -520,7 +517,11 @@ impl<T: Real, L: Laws<T>> Controller<T> for Cascade<T, L> {
             Prepared::Plain(step) => self.attitude(m, sp, hold, dt, &step),
             Prepared::Leaky(step) => self.attitude(m, sp, hold, dt, &step),
         };
-        self.finite_or_reset(out)
+        if out.is_finite() {
+            out
+        } else {
+            self.start_again()
+        }
     }
 
     fn step(&mut self, m: &Measurement<T>, reference: &Reference<T>, dt: T) -> ControlOutput<T> {
@@ -553,7 +554,11 @@ impl<T: Real, L: Laws<T>> Controller<T> for Cascade<T, L> {
                 self.attitude(m, &sp, false, dt, &step)
             }
         };
-        self.finite_or_reset(out)
+        if out.is_finite() {
+            out
+        } else {
+            self.start_again()
+        }
     }
 
     fn set_actuator_saturation(&mut self, saturation: ActuatorSaturation) {

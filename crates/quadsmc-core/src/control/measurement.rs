@@ -79,7 +79,17 @@ impl<T: Real> Measurement<T> {
 /// kept as given, for the step to refuse.
 #[inline(always)]
 pub fn wrapped<T: Real>(att: &Vector3<T>) -> Vector3<T> {
-    att.map(|a| if in_range(a) { wrap_angle(a) } else { a })
+    Vector3::new(wrapped_one(att.x), wrapped_one(att.y), wrapped_one(att.z))
+}
+
+/// One angle of [`wrapped`].
+#[inline(always)]
+fn wrapped_one<T: Real>(a: T) -> T {
+    if in_range(a) {
+        wrap_angle(a)
+    } else {
+        a
+    }
 }
 
 /// Body rates ω = [p, q, r] to Euler-angle rates, Θ̇ = W(φ, θ)·ω:
