@@ -23,9 +23,12 @@ setup-rust:
 	rustup target add $(TARGET_MCU)
 
 ## A venv with the Python package built by maturin (release, editable).
+## uv installs the packages (about 4 s against pip's 1 to 4 min here).
+PY_PACKAGES := maturin numpy matplotlib pytest nbclient nbformat ipykernel mpmath rotorpy "dask[distributed]" pyarrow pandas polars tqdm mypy
 python:
 	test -x $(PY) || python3 -m venv $(VENV)
-	$(PY) -m pip install -q maturin numpy matplotlib pytest nbclient nbformat ipykernel mpmath rotorpy "dask[distributed]" pyarrow pandas polars tqdm mypy
+	test -x $(VENV)/bin/uv || $(PY) -m pip install -q uv
+	$(VENV)/bin/uv pip install -q --python $(PY) $(PY_PACKAGES)
 	cd crates/quadsmc-py && ../../$(VENV)/bin/maturin develop --release -q
 
 pytest: python
@@ -37,9 +40,11 @@ lint:
 	$(CARGO) fmt --all -- --check
 	$(CARGO) clippy --workspace --all-targets -- -D warnings
 
+## The benches are compiled by `lint`'s clippy --all-targets (their
+## release build is `make bench`'s); quadsmc-py has no Rust test (pytest
+## tests it, through the build maturin makes for it).
 unit:
-	$(CARGO) test --workspace --release
-	$(CARGO) bench -p quadsmc-benches --no-run
+	$(CARGO) test --workspace --release --exclude quadsmc-py
 
 ## Criterion benches (medians in target/criterion).
 bench:

@@ -23,11 +23,12 @@ use quadsmc_core::{
 
 const VALUES: usize = 25;
 
-/// The documented rule of usable input, as the test's oracle.
-fn usable(v: &[f64; VALUES]) -> bool {
+/// The documented rule of usable input, as the test's oracle; `min_dt`
+/// is `MIN_DT` in the working precision (1e-6 rounds below itself in f32).
+fn usable(v: &[f64; VALUES], min_dt: f64) -> bool {
     let (values, dt) = v.split_at(VALUES - 1);
     values.iter().all(|x| x.abs() <= MAX_INPUT_MAGNITUDE)
-        && dt.iter().all(|dt| *dt >= MIN_DT && *dt <= MAX_DT)
+        && dt.iter().all(|dt| *dt >= min_dt && *dt <= MAX_DT)
 }
 
 fn decode(chunk: &[u8], raw: bool) -> f64 {
@@ -73,7 +74,8 @@ fn run<T: Real, C: Controller<T> + Copy + PartialEq + core::fmt::Debug>(
         };
         // The values as T: an f64 within the bound may round past it in f32.
         let as_t = v.map(|x| nalgebra::try_convert::<T, f64>(c(x)).unwrap_or(f64::NAN));
-        if usable(&as_t) {
+        let min_dt = nalgebra::try_convert::<T, f64>(c(MIN_DT)).unwrap_or(MIN_DT);
+        if usable(&as_t, min_dt) {
             assert!(out.is_finite(), "non-finite output {out:?} for {v:?}");
             assert!(!out.limits.invalid_input);
         } else if !two_loops {

@@ -1,4 +1,4 @@
-"""Every ```python block of README.md runs as written.
+"""Every ```python and ```sh block of README.md runs as written.
 
 Each block is its own test case, executed with ``exec`` in a fresh
 namespace, in a temporary working directory that holds a link to the
@@ -23,6 +23,7 @@ README = ROOT / "README.md"
 NEEDED = ("scenarios",)
 
 _FENCE = re.compile(r"^```python[ \t]*\n(.*?)^```[ \t]*$", re.MULTILINE | re.DOTALL)
+_SHELL = re.compile(r"^```sh[ \t]*\n(.*?)^```[ \t]*$", re.MULTILINE | re.DOTALL)
 
 
 def python_blocks(text: str) -> list[tuple[int, str]]:
@@ -72,3 +73,36 @@ def test_readme_block_runs(line, code, workdir):
     # Pad with blank lines so that line numbers in a traceback are README.md's.
     source = "\n" * (line - 1) + code
     exec(compile(source, str(README), "exec"), {"__name__": "__readme__"})
+
+
+def shell_blocks(text: str) -> list[tuple[int, str]]:
+    """(first line number, commands) of each ```sh block but the one of the
+    two set-up commands (`make paper`, `make test`: what runs this test)."""
+    blocks = []
+    for m in _SHELL.finditer(text):
+        if re.search(r"^make ", m.group(1), re.MULTILINE):
+            continue
+        blocks.append((text.count("\n", 0, m.start(1)) + 1, m.group(1)))
+    return blocks
+
+
+SHELL_BLOCKS = shell_blocks(README.read_text(encoding="utf-8"))
+
+
+def test_readme_has_a_command_line_block():
+    assert SHELL_BLOCKS and any("quadsmc " in code for _, code in SHELL_BLOCKS)
+
+
+@pytest.mark.parametrize(
+    ("line", "code"), SHELL_BLOCKS, ids=[_id(i, code) for i, (_, code) in enumerate(SHELL_BLOCKS)]
+)
+def test_readme_shell_block_runs(line, code):
+    """The block as a user types it after `make paper`, from the
+    repository's root (its outputs go to out/, which git ignores), every
+    command's exit status checked (`set -e`)."""
+    import subprocess
+
+    done = subprocess.run(["bash", "-euo", "pipefail", "-c", code], cwd=ROOT,
+                          capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, (
+        f"README.md line {line}: exit {done.returncode}\n{done.stderr[-2000:]}")

@@ -582,3 +582,44 @@ impl<T: Real, L: Laws<T>> Controller<T> for Cascade<T, L> {
         self.laws.estimate_names()
     }
 }
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod tests {
+    use super::*;
+    use crate::control::pc::ProposedController;
+    use crate::model::vehicle::Vehicle;
+    use crate::state::State;
+
+    /// Issue 28, item 12: on an X-frame vehicle the controller's Ω is the
+    /// X frame's rotors' residual (−Σ sᵢ·Ωᵢ of the speeds that frame
+    /// commands), not the plus frame's.
+    #[test]
+    fn omega_comes_from_the_vehicles_own_frame() {
+        let x500 = Vehicle::<f64>::x500();
+        let p = x500.params;
+        let build = || ProposedController::paper(&p, CommandMode::Robust).unwrap();
+        let m = Measurement::from_state(&State {
+            rate: Vector3::new(0.3, -0.2, 0.1),
+            ..State::zero()
+        });
+        let r = Reference {
+            pos: Vector3::new(1.0, -0.5, 0.3),
+            vel: Vector3::zeros(),
+            acc: Vector3::zeros(),
+            yaw: 0.2,
+            yaw_rate: 0.0,
+            yaw_acc: 0.0,
+        };
+        let mut on_x = build().on_frame(Frame::X);
+        let out = on_x.step(&m, &r, 1e-3);
+        let speeds = InverseMixer::new(&Mixer::new(&p))
+            .on_frame(Frame::X)
+            .commanded_speeds(&out.inputs);
+        let signs: Vector4<f64> = Frame::X.yaw_signs();
+        assert!((on_x.omega_r + signs.dot(&speeds)).abs() < 1e-9);
+        let mut on_plus = build();
+        on_plus.step(&m, &r, 1e-3);
+        assert!((on_plus.omega_r - on_x.omega_r).abs() > 1.0, "the frames differ");
+    }
+}

@@ -571,7 +571,7 @@ def _table(summary: dict) -> str:
     lines = [f"{summary['scenario']} / {summary['controller']}, seed {summary['seed']}, "
              f"variations: {', '.join(summary['variations']) or 'none'}",
              f"runs {summary['runs']} of {summary['requested']}: {summary['completed']} completed, "
-             f"{summary['diverged']} diverged; percentiles {summary['percentiles']}",
+             f"{summary['lost']} lost, {summary['diverged']} diverged; percentiles {summary['percentiles']}",
              f"{'metric':<30} {'median':>12} {'p5':>12} {'p95':>12} {'count':>7}"]
 
     def cell(x) -> str:
@@ -641,7 +641,7 @@ def _stopped(message, received: list[int]) -> int:
 
 def main(argv: list[str] | None = None) -> int:
     """The command line; returns the exit status: 0, 1 when a run
-    diverged (as `quadsmc montecarlo`), 2 on bad input, 130 when Ctrl-C
+    diverged or was lost (as `quadsmc montecarlo`), 2 on bad input, 130 when Ctrl-C
     stopped it, 143 when SIGTERM did."""
     args = _parser().parse_args(argv)
     with _stop_as_ctrl_c() as received:
@@ -686,7 +686,7 @@ def _campaign(args, received: list[int]) -> int:
     print(json.dumps(summary, indent=2, ensure_ascii=False) if args.json else _table(summary))
     if args.out is not None:
         print(f"wrote {result['out']}", file=sys.stderr)
-    return 1 if summary["diverged"] else 0
+    return 1 if summary["diverged"] or summary["lost"] else 0
 
 
 if __name__ == "__main__":
