@@ -620,6 +620,9 @@ mod tests {
         assert!((on_x.omega_r + signs.dot(&speeds)).abs() < 1e-9);
         let mut on_plus = build();
         on_plus.step(&m, &r, 1e-3);
-        assert!((on_plus.omega_r - on_x.omega_r).abs() > 1.0, "the frames differ");
+        assert!(
+            (on_plus.omega_r - on_x.omega_r).abs() > 1.0,
+            "the frames differ"
+        );
     }
 }

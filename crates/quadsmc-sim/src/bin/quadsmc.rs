@@ -518,7 +518,7 @@ fn dispatch(command: Command) -> Result<(), Failure> {
                     1,
                     format!(
                         "the flight was lost at t = {t:.3} s: its position error stayed above \
-                         {} m for {} s (metrics.lost_error_m, metrics.lost_after_s)",
+                         {:.3} m for {} s (metrics.lost_error_m, metrics.lost_after_s)",
                         scenario.metrics.lost_error_m, scenario.metrics.lost_after_s
                     ),
                 )),
