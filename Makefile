@@ -12,7 +12,7 @@ PY := $(VENV)/bin/python
 ## Build, fly the paper's scenario with all four controllers, print the
 ## measured Table 4, write CSV traces and PNG figures to out/paper/.
 paper: python
-	$(CARGO) run --release -p quadsmc-sim --bin quadsmc -- compare paper --out out/paper --force
+	$(CARGO) run --release -p quadsmc-cli -- compare paper --out out/paper --force
 	MPLBACKEND=Agg $(PY) -m quadsmc.paper out/paper
 
 ## Everything CI checks, set-up included.
@@ -32,12 +32,15 @@ python:
 	cd crates/quadsmc-py && ../../$(VENV)/bin/maturin develop --release -q
 
 pytest: python
-	$(CARGO) build --release -p quadsmc-sim --bin quadsmc
+	$(CARGO) build --release -p quadsmc-cli
 	$(PY) -m mypy.stubtest quadsmc._quadsmc
 	MPLBACKEND=Agg $(PY) -m pytest tests/python -q
 
+## Formatting, clippy, and no circle between the modules of any crate
+## (nor a control module naming a model one: scripts/module_cycles.py).
 lint:
 	$(CARGO) fmt --all -- --check
+	python3 scripts/module_cycles.py
 	$(CARGO) clippy --workspace --all-targets -- -D warnings
 
 ## The benches are compiled by `lint`'s clippy --all-targets (their
@@ -112,7 +115,7 @@ firmware:
 ## model mismatch, sensor noise and delay, gust): the markdown table of
 ## docs/robustness.md, also written to out/robustness.md.
 robustness:
-	$(CARGO) build --release -p quadsmc-sim --bin quadsmc
+	$(CARGO) build --release -p quadsmc-cli
 	mkdir -p out
 	target/release/quadsmc robustness --markdown | tee out/robustness.md
 

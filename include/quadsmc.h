@@ -92,10 +92,11 @@
 #define QS_LIMIT_INVALID_INPUT (1u << 6)
 
 /**
- * Bytes of a `qs_controller`. What it holds takes 792 with PC, the
- * largest controller (PC 776, SBC 324, BSMC 348, ASMC 420, and a 16-byte
- * header), on x86-64 and on a Cortex-M4F alike; the rest is room for the
- * core to grow without a change of this ABI.
+ * Bytes of a `qs_controller`. What it holds takes 788 with PC, the
+ * largest controller (PC 772, SBC 320, BSMC 344, ASMC 416, and a 16-byte
+ * header: the marker, l, m·g and the kind's tag), on x86-64 and on a
+ * Cortex-M4F alike; the rest is room for the core to grow without a
+ * change of this ABI.
  */
 #define QS_CONTROLLER_SIZE 1024
 

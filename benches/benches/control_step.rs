@@ -7,7 +7,7 @@ use std::time::Instant;
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use quadsmc_benches::{cycle, paper_inputs, StepInput};
-use quadsmc_core::{Asmc, Bsmc, Controller, Params, PcMode, ProposedController, Real, Sbc};
+use quadsmc_core::{Asmc, Bsmc, Controller, Mode, Params, ProposedController, Real, Sbc};
 
 /// Times steps in a loop of our own (`iter_custom`): each step's output is
 /// kept (`black_box(&out)`), and neither criterion's per-iteration closure
@@ -48,7 +48,7 @@ fn in_precision<T: Real>(c: &mut Criterion, suffix: &str) {
     bench_controller(
         c,
         &format!("control_step/pc/{suffix}"),
-        ProposedController::paper(&p, PcMode::Robust),
+        ProposedController::paper(&p, Mode::Robust),
         &inputs,
     );
     bench_controller(

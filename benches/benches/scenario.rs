@@ -39,10 +39,9 @@ fn scenario(c: &mut Criterion) {
     group.finish();
     if let Ok(hover) = Scenario::load("hover-gust") {
         let mut rigid = hover.clone();
-        rigid.plant = PlantModel::RigidBody {
-            frame: Frame::Plus,
-            motors: None,
-        };
+        rigid.plant = PlantModel::RigidBody;
+        rigid.vehicle.frame = Frame::Plus;
+        rigid.vehicle.motors = None;
         let mut group = c.benchmark_group("scenario/hover-gust");
         group.sample_size(20);
         for (name, s) in [("pc/paper-plant", &hover), ("pc/rigid-body", &rigid)] {

@@ -7,12 +7,12 @@ use std::hint::black_box;
 use std::time::Instant;
 
 use quadsmc_benches::{fastest_and_median, paper_inputs, profile_rounds};
-use quadsmc_core::{Controller, Params, PcMode, ProposedController};
+use quadsmc_core::{Controller, Mode, Params, ProposedController};
 
 fn main() {
     let rounds = profile_rounds(100);
     let inputs = paper_inputs::<f64>(1024);
-    let Ok(mut pc) = ProposedController::paper(&Params::paper(), PcMode::Robust) else {
+    let Ok(mut pc) = ProposedController::paper(&Params::paper(), Mode::Robust) else {
         eprintln!("PC did not build");
         std::process::exit(1);
     };

@@ -466,7 +466,7 @@ def main() -> int:
     args = parser.parse_args()
     timing = ["--warm-up-time", "1", "--measurement-time", "3"] if args.quick else []
     run(["cargo", "bench", "-p", "quadsmc-benches", "--", *timing])
-    run(["cargo", "build", "--release", "-p", "quadsmc-sim", "--bin", "quadsmc"])
+    run(["cargo", "build", "--release", "-p", "quadsmc-cli"])
     medians = criterion_medians()
     py = json.loads(run([sys.executable, "benches/scripts/python_overhead.py"], capture_output=True).stdout)
     traced = medians.get("scenario/paper-trace/pc/memory")

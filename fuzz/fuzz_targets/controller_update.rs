@@ -15,10 +15,10 @@
 
 use libfuzzer_sys::fuzz_target;
 use nalgebra::{SVector, Vector3};
-use quadsmc_core::control::controller::{MAX_DT, MAX_INPUT_MAGNITUDE, MIN_DT};
-use quadsmc_core::{
+use quadsmc_core::control::inputs::{MAX_DT, MAX_INPUT_MAGNITUDE, MIN_DT};
+use quadsmc_core::{CascadeOptions, 
     AdaptationOptions, Asmc, Bsmc, ControlOutput, Controller, Leakage, Limits, Measurement,
-    Params, PcBounds, PcGains, PcMode, ProposedController, Real, Reference, Sbc, State,
+    Params, PcBounds, PcGains, Mode, ProposedController, Real, Reference, Sbc, State,
 };
 
 const VALUES: usize = 25;
@@ -113,14 +113,7 @@ fn fly<T: Real>(selector: u8, values: &[[f64; VALUES]]) {
                     T::zero()
                 },
             };
-            ProposedController::new(
-                &p,
-                PcGains::paper(),
-                PcBounds::default(),
-                adaptation,
-                Limits::for_params(&p),
-                PcMode::Robust,
-            )
+            ProposedController::new(&p, PcGains::paper(), PcBounds::default(), CascadeOptions { adaptation: adaptation, mode: Mode::Robust, ..CascadeOptions::new(Limits::for_params(&p)) })
             .map(|pc| run(pc, weight, two_loops, Some(pc.estimate_bounds()), values))
         }
         1 => Sbc::paper(&p).map(|c| run(c, weight, two_loops, None, values)),

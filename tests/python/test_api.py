@@ -36,7 +36,7 @@ def test_result_shapes_and_dtypes(paper_pc):
 
 def cli(*args):
     exe = ROOT / "target" / "release" / "quadsmc"
-    cmd = [str(exe), *args] if exe.exists() else ["cargo", "run", "-q", "--release", "-p", "quadsmc-sim", "--bin", "quadsmc", "--", *args]
+    cmd = [str(exe), *args] if exe.exists() else ["cargo", "run", "-q", "--release", "-p", "quadsmc-cli", "--", *args]
     return subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, check=False)
 
 

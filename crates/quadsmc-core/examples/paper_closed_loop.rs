@@ -7,17 +7,17 @@
 
 use quadsmc_core::model::integrator::step_plant;
 use quadsmc_core::{
-    Actuator, Controller, Helix, Measurement, Mixer, PaperSinusoids, Params, PcMode, Plant,
+    Actuator, Controller, Helix, Measurement, Mixer, Mode, PaperSinusoids, Params, Plant,
     ProposedController, State, Trajectory,
 };
 
 fn main() {
-    for mode in [PcMode::Robust, PcMode::AsPrinted] {
+    for mode in [Mode::Robust, Mode::AsPrinted] {
         fly(mode);
     }
 }
 
-fn fly(mode: PcMode) {
+fn fly(mode: Mode) {
     let params = Params::<f64>::paper();
     let plant = Plant::new(&params);
     let actuator = Actuator::Ideal(Mixer::new(&params));

@@ -22,7 +22,7 @@ pub enum Section {
     /// The output limits, [`crate::Limits`].
     Limits,
     /// The loop rates a controller is scaled for
-    /// ([`crate::control::scaling::Scaling`]).
+    /// ([`crate::tuning::scaling::Scaling`]).
     Rates,
 }
 
@@ -171,7 +171,7 @@ impl fmt::Display for Bound {
 /// The largest magnitude of any number a controller is built from (a gain,
 /// an estimate box, an adaptation option, a limit, a loop rate, a
 /// parameter): 10⁶, the same bound as its inputs'
-/// ([`crate::control::controller::MAX_INPUT_MAGNITUDE`]). Vehicle
+/// ([`crate::control::inputs::MAX_INPUT_MAGNITUDE`]). Vehicle
 /// parameters have tighter ranges of their own ([`crate::Params::validate`]).
 pub const MAX_MAGNITUDE: f64 = 1e6;
 

@@ -24,7 +24,7 @@
 //! |---|---|
 //! | restructured model φ̈ … z̈, aᵢ, bᵢ | [`model::plant::Plant::derivative`], [`params::Coeffs`] |
 //! | uₓ, u_y from u1 and attitude | [`model::plant::lateral_forces`] |
-//! | Ω = Ω1 − Ω2 + Ω3 − Ω4 | [`control::mixer::residual`] |
+//! | Ω = Ω1 − Ω2 + Ω3 − Ω4 | [`mixer::residual`] |
 //! | Θ̇ = W(φ, θ)·ω (body rates to Euler rates, not in the paper) | [`control::measurement::euler_rates`] |
 //! | s_φ, u2, d̂̇1..d̂̇4, Δ̂̇1 | [`control::pc::PcAttitude`] |
 //! | s_z, u1 (uₓ, u_y), μ̂̇, â̇11, Δ̂̇6 | [`control::pc::PcPosition`] |
@@ -48,29 +48,30 @@ pub mod config;
 pub mod control;
 pub mod frame;
 pub mod math;
+pub mod mixer;
 pub mod model;
 pub mod params;
 pub mod real;
+pub mod registry;
 pub mod select;
 pub mod state;
+pub mod tuning;
 
 pub use config::{ConfigError, Problem, Section};
 pub use control::adaptation::{AdaptStep, AdaptationOptions, Leakage};
 pub use control::asmc::{Asmc, AsmcGains, AsmcLaws};
 pub use control::attitude_command::Limits;
 pub use control::bsmc::{Bsmc, BsmcGains, BsmcLaws};
-pub use control::cascade::{
-    AttitudeLaw, Cascade, CascadeOptions, CommandMode, Demand, Laws, PositionLaw,
-};
+pub use control::cascade::{AttitudeLaw, Cascade, CascadeOptions, Demand, Laws, Mode, PositionLaw};
 pub use control::controller::{
     ActuatorSaturation, AttitudeSetpoint, ControlOutput, Controller, Estimates, LimitFlags,
     MAX_ESTIMATES,
 };
 pub use control::measurement::Measurement;
-pub use control::mixer::Mixer;
-pub use control::pc::{PcBounds, PcGains, PcLaws, PcMode, ProposedController};
+pub use control::pc::{PcBounds, PcGains, PcLaws, ProposedController};
 pub use control::sbc::{Sbc, SbcGains, SbcLaws};
 pub use control::tracking::AxisError;
+pub use mixer::Mixer;
 pub use model::actuator::{Actuation, Actuator};
 pub use model::disturbance::{Constant, Disturbance, NoDisturbance, PaperSinusoids, Step};
 pub use model::faults::{Fault, Faults};
@@ -80,6 +81,7 @@ pub use model::trajectory::{Helix, Hover, Trajectory};
 pub use model::wind::{Dryden, Gust, Wind};
 pub use params::{Coeffs, Params};
 pub use real::Real;
+pub use registry::{AnyController, ControllerKind, Tuning};
 pub use state::{Lumped, Reference, State};
 
 /// The README's Rust quick start, compiled and run as a doctest so that it

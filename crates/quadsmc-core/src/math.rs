@@ -192,25 +192,6 @@ pub fn sqrt<T: Elementary>(x: T) -> T {
     x.el_sqrt()
 }
 
-/// An angle wrapped to (−π, π]: x − 2π·⌈(x − π)/2π⌉, and x itself, to the
-/// bit, when it is already inside. The rounding of the product can leave
-/// the result an ulp past π; one more turn brings it inside.
-#[inline]
-pub fn wrap_angle<T: crate::real::Real>(x: T) -> T {
-    let pi = T::pi();
-    if x > pi || x <= -pi {
-        let two_pi: T = crate::real::lit(core::f64::consts::TAU);
-        let wrapped = x - two_pi * ((x - pi) / two_pi).ceil();
-        if wrapped > pi {
-            wrapped - two_pi
-        } else {
-            wrapped
-        }
-    } else {
-        x
-    }
-}
-
 /// The f32-native kernels: f32 arithmetic only (no f64, no table), so
 /// they compile to single-precision FPU instructions on a Cortex-M4F.
 #[allow(clippy::excessive_precision)]
@@ -772,25 +753,5 @@ pub mod f64_native {
             (PI_HI - first) + PI_LO
         };
         signed(angle)
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use core::f64::consts::PI;
-
-    #[test]
-    fn wrap_keeps_inside_angles_and_maps_the_seam() {
-        for x in [0.0, 1.0, -1.0, PI, -PI + 1e-12, 3.0] {
-            assert_eq!(wrap_angle(x), x);
-        }
-        assert_eq!(wrap_angle(-PI), PI);
-        let deg = PI / 180.0;
-        // Vehicle at −179°, reference at +179°: ψ − ψd = −358°, wrapped +2°.
-        let e = wrap_angle(-179.0 * deg - 179.0 * deg);
-        assert!((e - 2.0 * deg).abs() < 1e-12, "{e}");
-        assert!((wrap_angle(7.0 * PI) - PI).abs() < 1e-12);
-        assert!((wrap_angle(-5.5 * PI) - 0.5 * PI).abs() < 1e-12);
     }
 }

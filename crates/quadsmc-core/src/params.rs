@@ -162,7 +162,7 @@ impl<T: Real> Params<T> {
     /// a one-tonne lifter (the Crazyflie and the x500 sit well inside);
     /// narrow enough that the model's coefficients (ratios such as l/Ix,
     /// Jr/Ix, k/m) and the laws' products stay finite in f32 for every
-    /// input within [`crate::control::controller::MAX_INPUT_MAGNITUDE`].
+    /// input within [`crate::control::inputs::MAX_INPUT_MAGNITUDE`].
     /// (Written out field by field so that each bound is a constant of
     /// the working precision: a loop over a table of f64 bounds converted
     /// them at run time, f64 code the f32 firmware may not hold.)

@@ -10,8 +10,8 @@ use common::{fly, paper_initial_state, Sample};
 use nalgebra::{Vector3, Vector4};
 use quadsmc_core::control::asmc::ESTIMATE_NAMES;
 use quadsmc_core::{
-    Asmc, AsmcGains, Bsmc, Controller, Helix, Hover, Measurement, NoDisturbance, PaperSinusoids,
-    Params, PcMode, ProposedController, Real, Sbc, SbcGains, State, Trajectory,
+    Asmc, AsmcGains, Bsmc, Controller, Helix, Hover, Measurement, Mode, NoDisturbance,
+    PaperSinusoids, Params, ProposedController, Real, Sbc, SbcGains, State, Trajectory,
 };
 
 const DT: f64 = 1e-3;
@@ -323,7 +323,7 @@ fn bsmc_chatters_and_pc_does_not() {
     let bsmc = paper_run(&mut Bsmc::paper(&params).unwrap(), |_| {});
     let asmc = paper_run(&mut Asmc::paper(&params).unwrap(), |_| {});
     let pc = paper_run(
-        &mut ProposedController::paper(&params, PcMode::Robust).unwrap(),
+        &mut ProposedController::paper(&params, Mode::Robust).unwrap(),
         |_| {},
     );
     let per_second = bsmc.roll_switches as f64 / (STEPS as f64 * DT - LATE);

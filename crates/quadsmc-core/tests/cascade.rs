@@ -12,7 +12,7 @@ use quadsmc_core::model::integrator::step_plant;
 use quadsmc_core::{
     Actuator, AdaptStep, AdaptationOptions, Asmc, AttitudeLaw, AxisError, Bsmc, Cascade,
     CascadeOptions, ConfigError, ControlOutput, Controller, Demand, Helix, Hover, Laws, Leakage,
-    Limits, Measurement, Mixer, NoDisturbance, PaperSinusoids, Params, PcBounds, PcGains, PcMode,
+    Limits, Measurement, Mixer, Mode, NoDisturbance, PaperSinusoids, Params, PcBounds, PcGains,
     Plant, PositionLaw, Problem, ProposedController, Real, Sbc, Section, State, Trajectory,
 };
 
@@ -85,7 +85,10 @@ fn pd_with<T: Real>(
         kd: c(40.0),
         inv_b: T::one() / b,
     });
-    let options = CascadeOptions::new(Limits::for_params(params), filter_omega);
+    let options = CascadeOptions {
+        filter_omega,
+        ..CascadeOptions::new(Limits::for_params(params))
+    };
     Cascade::from_laws(params, options, PdLaws, pos, att)
 }
 
@@ -160,14 +163,14 @@ fn from_laws_refuses_bad_options() {
         kd: 40.0,
         inv_b: 1.0 / k.b1,
     }; 3];
-    let mut options = CascadeOptions::new(Limits::for_params(&params), 50.0);
+    let mut options = CascadeOptions::new(Limits::for_params(&params));
     options.limits.torque_max.y = f64::NAN;
     let err = Cascade::from_laws(&params, options, PdLaws, pos, att).unwrap_err();
     assert_eq!(
         (err.section, err.field, err.index),
         (Section::Limits, "torque_max", Some(1))
     );
-    let mut options = CascadeOptions::new(Limits::for_params(&params), 50.0);
+    let mut options = CascadeOptions::new(Limits::for_params(&params));
     options.adaptation.dead_zone = -1.0;
     let err = Cascade::from_laws(&params, options, PdLaws, pos, att).unwrap_err();
     assert_eq!((err.section, err.field), (Section::Adaptation, "dead_zone"));
@@ -253,17 +256,27 @@ fn every_controller_step_is_the_two_loops<T: Real>() {
         &p,
         PcGains::paper(),
         PcBounds::default(),
-        leaky,
-        limits,
-        PcMode::Robust,
+        CascadeOptions {
+            adaptation: leaky,
+            mode: Mode::Robust,
+            ..CascadeOptions::new(limits)
+        },
     )
     .unwrap();
-    step_is_the_two_loops("PC", ProposedController::paper(&p, PcMode::Robust).unwrap());
+    step_is_the_two_loops("PC", ProposedController::paper(&p, Mode::Robust).unwrap());
     step_is_the_two_loops("PC leaky", pc_leaky);
     step_is_the_two_loops("SBC", Sbc::paper(&p).unwrap());
     step_is_the_two_loops("BSMC", Bsmc::paper(&p).unwrap());
     step_is_the_two_loops("ASMC", Asmc::paper(&p).unwrap());
-    let asmc_leaky = Asmc::new(&p, quadsmc_core::AsmcGains::paper(), leaky, limits).unwrap();
+    let asmc_leaky = Asmc::new(
+        &p,
+        quadsmc_core::AsmcGains::paper(),
+        CascadeOptions {
+            adaptation: leaky,
+            ..CascadeOptions::new(limits)
+        },
+    )
+    .unwrap();
     step_is_the_two_loops("ASMC leaky", asmc_leaky);
     step_is_the_two_loops("PD", pd(&p));
 }
@@ -359,7 +372,7 @@ fn two_rate_loops_fly_the_paper_scenario() {
         for (name, run, bound) in [
             (
                 "PC",
-                two_rate(ProposedController::paper(&p, PcMode::Robust).unwrap()),
+                two_rate(ProposedController::paper(&p, Mode::Robust).unwrap()),
                 0.1,
             ),
             ("SBC", two_rate(Sbc::paper(&p).unwrap()), 0.2),
@@ -411,7 +424,7 @@ fn attitude_step_takes_any_setpoint_of_its_position_step() {
         assert_eq!(bits(&out), bits(&split), "{name}: s_pos = {}", sp.s_pos);
     }
     let p = Params::<f64>::paper();
-    check("PC", ProposedController::paper(&p, PcMode::Robust).unwrap());
+    check("PC", ProposedController::paper(&p, Mode::Robust).unwrap());
     check("SBC", Sbc::paper(&p).unwrap());
     check("BSMC", Bsmc::paper(&p).unwrap());
     check("ASMC", Asmc::paper(&p).unwrap());
@@ -423,7 +436,7 @@ fn attitude_step_takes_any_setpoint_of_its_position_step() {
 #[test]
 fn position_step_holds_the_measured_yaw_on_a_bad_dt() {
     let p = Params::<f64>::paper();
-    let mut pc = ProposedController::paper(&p, PcMode::Robust).unwrap();
+    let mut pc = ProposedController::paper(&p, Mode::Robust).unwrap();
     let state = State {
         att: Vector3::new(0.0, 0.0, 1.0),
         ..State::zero()
@@ -457,7 +470,7 @@ fn actuator_saturation_pauses_the_channels_it_names() {
     }
     .reference(0.0);
     let estimates = |pc: &ProposedController<f64>| pc.estimates().as_slice().to_vec();
-    let fresh = ProposedController::paper(&p, PcMode::Robust).unwrap();
+    let fresh = ProposedController::paper(&p, Mode::Robust).unwrap();
     let initial = estimates(&fresh);
     // Names of the estimates: roll's d̂ are 0..4, Δ̂1..Δ̂3 12..15, the
     // position's Δ̂4..Δ̂6 15..18, â 18..21, μ̂ 21..24.

@@ -7,8 +7,8 @@
 use core::f64::consts::FRAC_PI_2;
 
 use quadsmc_core::{
-    AdaptationOptions, Asmc, AsmcGains, Bsmc, BsmcGains, ConfigError, Leakage, Limits, Params,
-    PcBounds, PcGains, PcMode, Problem, ProposedController, Sbc, SbcGains, Section,
+    AdaptationOptions, Asmc, AsmcGains, Bsmc, BsmcGains, CascadeOptions, ConfigError, Leakage,
+    Limits, Mode, Params, PcBounds, PcGains, Problem, ProposedController, Sbc, SbcGains, Section,
 };
 
 /// What a field must be.
@@ -163,15 +163,28 @@ fn limits() -> Limits<f64> {
     Limits::for_params(&p())
 }
 
+/// The options of `limits`, `adaptation` and `mode`, the rest the paper's.
+fn options(
+    limits: Limits<f64>,
+    adaptation: AdaptationOptions<f64>,
+    mode: Mode,
+) -> CascadeOptions<f64> {
+    CascadeOptions {
+        adaptation,
+        mode,
+        ..CascadeOptions::new(limits)
+    }
+}
+
 fn pc(
     params: &Params<f64>,
     gains: PcGains<f64>,
     bounds: PcBounds<f64>,
     adaptation: AdaptationOptions<f64>,
     limits: Limits<f64>,
-    mode: PcMode,
+    mode: Mode,
 ) -> Result<(), ConfigError<f64>> {
-    ProposedController::new(params, gains, bounds, adaptation, limits, mode).map(|_| ())
+    ProposedController::new(params, gains, bounds, options(limits, adaptation, mode)).map(|_| ())
 }
 
 fn pc_robust(params: &Params<f64>) -> Result<(), ConfigError<f64>> {
@@ -182,7 +195,7 @@ fn pc_robust(params: &Params<f64>) -> Result<(), ConfigError<f64>> {
         PcBounds::default(),
         d,
         limits(),
-        PcMode::Robust,
+        Mode::Robust,
     )
 }
 
@@ -195,21 +208,20 @@ fn pc_as_printed(params: &Params<f64>) -> Result<(), ConfigError<f64>> {
         PcBounds::default(),
         d,
         l,
-        PcMode::AsPrinted,
+        Mode::AsPrinted,
     )
 }
 
 fn sbc(params: &Params<f64>) -> Result<(), ConfigError<f64>> {
-    Sbc::new(params, SbcGains::paper(), limits()).map(|_| ())
+    Sbc::new(params, SbcGains::paper(), CascadeOptions::new(limits())).map(|_| ())
 }
 
 fn bsmc(params: &Params<f64>) -> Result<(), ConfigError<f64>> {
-    Bsmc::new(params, BsmcGains::paper(), limits()).map(|_| ())
+    Bsmc::new(params, BsmcGains::paper(), CascadeOptions::new(limits())).map(|_| ())
 }
 
 fn asmc(params: &Params<f64>) -> Result<(), ConfigError<f64>> {
-    let d = AdaptationOptions::default();
-    Asmc::new(params, AsmcGains::paper(), d, limits()).map(|_| ())
+    Asmc::new(params, AsmcGains::paper(), CascadeOptions::new(limits())).map(|_| ())
 }
 
 /// The parameters that may be 0 (drags, rotor inertia, lowest rotor speed).
@@ -294,9 +306,8 @@ fn every_bad_pc_gain_is_named() {
         gamma: _,
         beta: _,
         eta: _,
-        filter_omega: _,
     } = PcGains::<f64>::paper();
-    let fields: [Field<PcGains<f64>>; 8] = [
+    let fields: [Field<PcGains<f64>>; 7] = [
         vector("c_att", Positive, |g| g.c_att.as_mut_slice()),
         vector("c_pos", Positive, |g| g.c_pos.as_mut_slice()),
         vector("lambda_att", Positive, |g| g.lambda_att.as_mut_slice()),
@@ -304,16 +315,13 @@ fn every_bad_pc_gain_is_named() {
         vector("gamma", Positive, |g| g.gamma.as_mut_slice()),
         vector("beta", Positive, |g| g.beta.as_mut_slice()),
         vector("eta", Positive, |g| g.eta.as_mut_slice()),
-        scalar("filter_omega", Positive, |g| {
-            core::slice::from_mut(&mut g.filter_omega)
-        }),
     ];
     let d = AdaptationOptions::default();
     let b = PcBounds::default();
     let builds: [Build<PcGains<f64>>; 2] = [
-        ("PC", &|g| pc(&p(), *g, b, d, limits(), PcMode::Robust)),
+        ("PC", &|g| pc(&p(), *g, b, d, limits(), Mode::Robust)),
         ("PC as printed", &|g| {
-            pc(&p(), *g, b, d, limits(), PcMode::AsPrinted)
+            pc(&p(), *g, b, d, limits(), Mode::AsPrinted)
         }),
     ];
     check_fields(Section::Gains, PcGains::paper(), &fields, &builds);
@@ -350,9 +358,9 @@ fn every_bad_pc_bound_is_named() {
     let d = AdaptationOptions::default();
     let g = PcGains::paper();
     let builds: [Build<PcBounds<f64>>; 2] = [
-        ("PC", &|b| pc(&p(), g, *b, d, limits(), PcMode::Robust)),
+        ("PC", &|b| pc(&p(), g, *b, d, limits(), Mode::Robust)),
         ("PC as printed", &|b| {
-            pc(&p(), g, *b, d, limits(), PcMode::AsPrinted)
+            pc(&p(), g, *b, d, limits(), Mode::AsPrinted)
         }),
     ];
     check_fields(Section::Bounds, PcBounds::default(), &fields, &builds);
@@ -391,12 +399,13 @@ fn every_bad_adaptation_option_is_named_by_pc_and_asmc() {
     let b = PcBounds::default();
     let g = PcGains::paper();
     let builds: [Build<AdaptationOptions<f64>>; 3] = [
-        ("PC", &|a| pc(&p(), g, b, *a, limits(), PcMode::Robust)),
+        ("PC", &|a| pc(&p(), g, b, *a, limits(), Mode::Robust)),
         ("PC as printed", &|a| {
-            pc(&p(), g, b, *a, limits(), PcMode::AsPrinted)
+            pc(&p(), g, b, *a, limits(), Mode::AsPrinted)
         }),
         ("ASMC", &|a| {
-            Asmc::new(&p(), AsmcGains::paper(), *a, limits()).map(|_| ())
+            let o = options(limits(), *a, Mode::Robust);
+            Asmc::new(&p(), AsmcGains::paper(), o).map(|_| ())
         }),
     ];
     let leaky = AdaptationOptions {
@@ -438,21 +447,21 @@ fn every_bad_limit_is_named_by_every_controller() {
                 PcBounds::default(),
                 d,
                 *l,
-                PcMode::Robust,
+                Mode::Robust,
             )
         }),
         ("PC as printed", &|l| {
             let b = PcBounds::default();
-            pc(&p(), PcGains::paper(), b, d, *l, PcMode::AsPrinted)
+            pc(&p(), PcGains::paper(), b, d, *l, Mode::AsPrinted)
         }),
         ("SBC", &|l| {
-            Sbc::new(&p(), SbcGains::paper(), *l).map(|_| ())
+            Sbc::new(&p(), SbcGains::paper(), CascadeOptions::new(*l)).map(|_| ())
         }),
         ("BSMC", &|l| {
-            Bsmc::new(&p(), BsmcGains::paper(), *l).map(|_| ())
+            Bsmc::new(&p(), BsmcGains::paper(), CascadeOptions::new(*l)).map(|_| ())
         }),
         ("ASMC", &|l| {
-            Asmc::new(&p(), AsmcGains::paper(), d, *l).map(|_| ())
+            Asmc::new(&p(), AsmcGains::paper(), CascadeOptions::new(*l)).map(|_| ())
         }),
     ];
     check_fields(Section::Limits, limits(), &fields, &builds);
@@ -491,26 +500,24 @@ fn every_bad_sbc_gain_is_named_by_sbc_and_bsmc() {
         k2_att: _,
         k1_pos: _,
         k2_pos: _,
-        filter_omega: _,
     } = SbcGains::<f64>::paper();
-    let fields: [Field<SbcGains<f64>>; 5] = [
+    let fields: [Field<SbcGains<f64>>; 4] = [
         vector("k1_att", Positive, |g| g.k1_att.as_mut_slice()),
         vector("k2_att", Positive, |g| g.k2_att.as_mut_slice()),
         vector("k1_pos", Positive, |g| g.k1_pos.as_mut_slice()),
         vector("k2_pos", Positive, |g| g.k2_pos.as_mut_slice()),
-        scalar("filter_omega", Positive, |g| {
-            core::slice::from_mut(&mut g.filter_omega)
-        }),
     ];
     let builds: [Build<SbcGains<f64>>; 2] = [
-        ("SBC", &|g| Sbc::new(&p(), *g, limits()).map(|_| ())),
+        ("SBC", &|g| {
+            Sbc::new(&p(), *g, CascadeOptions::new(limits())).map(|_| ())
+        }),
         // BSMC's backstepping gains are SBC's, and named as SBC's.
         ("BSMC", &|g| {
             let gains = BsmcGains {
                 backstepping: *g,
                 ..BsmcGains::paper()
             };
-            Bsmc::new(&p(), gains, limits()).map(|_| ())
+            Bsmc::new(&p(), gains, CascadeOptions::new(limits())).map(|_| ())
         }),
     ];
     check_fields(Section::Gains, SbcGains::paper(), &fields, &builds);
@@ -527,8 +534,9 @@ fn every_bad_bsmc_switching_gain_is_named() {
         vector("k_s_att", NonNegative, |g| g.k_s_att.as_mut_slice()),
         vector("k_s_pos", NonNegative, |g| g.k_s_pos.as_mut_slice()),
     ];
-    let builds: [Build<BsmcGains<f64>>; 1] =
-        [("BSMC", &|g| Bsmc::new(&p(), *g, limits()).map(|_| ()))];
+    let builds: [Build<BsmcGains<f64>>; 1] = [("BSMC", &|g| {
+        Bsmc::new(&p(), *g, CascadeOptions::new(limits())).map(|_| ())
+    })];
     check_fields(Section::Gains, BsmcGains::paper(), &fields, &builds);
 }
 
@@ -543,9 +551,8 @@ fn every_bad_asmc_gain_is_named() {
         gamma_pos: _,
         k_max_att: _,
         k_max_pos: _,
-        filter_omega: _,
     } = AsmcGains::<f64>::paper();
-    let fields: [Field<AsmcGains<f64>>; 9] = [
+    let fields: [Field<AsmcGains<f64>>; 8] = [
         vector("c_att", Positive, |g| g.c_att.as_mut_slice()),
         vector("c_pos", Positive, |g| g.c_pos.as_mut_slice()),
         vector("lambda_att", Positive, |g| g.lambda_att.as_mut_slice()),
@@ -554,14 +561,41 @@ fn every_bad_asmc_gain_is_named() {
         vector("gamma_pos", NonNegative, |g| g.gamma_pos.as_mut_slice()),
         vector("k_max_att", NonNegative, |g| g.k_max_att.as_mut_slice()),
         vector("k_max_pos", NonNegative, |g| g.k_max_pos.as_mut_slice()),
-        scalar("filter_omega", Positive, |g| {
-            core::slice::from_mut(&mut g.filter_omega)
+    ];
+    let builds: [Build<AsmcGains<f64>>; 1] = [("ASMC", &|g| {
+        Asmc::new(&p(), *g, CascadeOptions::new(limits())).map(|_| ())
+    })];
+    check_fields(Section::Gains, AsmcGains::paper(), &fields, &builds);
+}
+
+/// The command filter's ω, shared by every controller through its
+/// options, is named as a gain by each.
+#[test]
+fn a_bad_filter_frequency_is_named_by_every_controller() {
+    let fields: [Field<CascadeOptions<f64>>; 1] = [scalar("filter_omega", Positive, |o| {
+        core::slice::from_mut(&mut o.filter_omega)
+    })];
+    let b = PcBounds::default();
+    let builds: [Build<CascadeOptions<f64>>; 4] = [
+        ("PC", &|o| {
+            ProposedController::new(&p(), PcGains::paper(), b, *o).map(|_| ())
+        }),
+        ("SBC", &|o| {
+            Sbc::new(&p(), SbcGains::paper(), *o).map(|_| ())
+        }),
+        ("BSMC", &|o| {
+            Bsmc::new(&p(), BsmcGains::paper(), *o).map(|_| ())
+        }),
+        ("ASMC", &|o| {
+            Asmc::new(&p(), AsmcGains::paper(), *o).map(|_| ())
         }),
     ];
-    let d = AdaptationOptions::default();
-    let builds: [Build<AsmcGains<f64>>; 1] =
-        [("ASMC", &|g| Asmc::new(&p(), *g, d, limits()).map(|_| ()))];
-    check_fields(Section::Gains, AsmcGains::paper(), &fields, &builds);
+    check_fields(
+        Section::Gains,
+        CascadeOptions::new(limits()),
+        &fields,
+        &builds,
+    );
 }
 
 /// The defaults of every struct, and the paper constructors, are accepted
@@ -582,17 +616,19 @@ fn the_defaults_construct() {
         assert_eq!(SbcGains::<T>::default(), SbcGains::paper());
         assert_eq!(BsmcGains::<T>::default(), BsmcGains::paper());
         assert_eq!(AsmcGains::<T>::default(), AsmcGains::paper());
-        for mode in [PcMode::Robust, PcMode::AsPrinted] {
-            let pc =
-                ProposedController::new(&p, PcGains::default(), PcBounds::default(), a, l, mode);
+        let o = CascadeOptions::new(l);
+        assert_eq!(o.adaptation, a);
+        for mode in [Mode::Robust, Mode::AsPrinted] {
+            let options = CascadeOptions { mode, ..o };
+            let pc = ProposedController::new(&p, PcGains::default(), PcBounds::default(), options);
             assert_eq!(pc.unwrap(), ProposedController::paper(&p, mode).unwrap());
         }
-        assert_eq!(PcMode::default(), PcMode::Robust);
-        let sbc = Sbc::new(&p, SbcGains::default(), l).unwrap();
+        assert_eq!(Mode::default(), Mode::Robust);
+        let sbc = Sbc::new(&p, SbcGains::default(), o).unwrap();
         assert_eq!(sbc, Sbc::paper(&p).unwrap());
-        let bsmc = Bsmc::new(&p, BsmcGains::default(), l).unwrap();
+        let bsmc = Bsmc::new(&p, BsmcGains::default(), o).unwrap();
         assert_eq!(bsmc, Bsmc::paper(&p).unwrap());
-        let asmc = Asmc::new(&p, AsmcGains::default(), a, l).unwrap();
+        let asmc = Asmc::new(&p, AsmcGains::default(), o).unwrap();
         assert_eq!(asmc, Asmc::paper(&p).unwrap());
     }
     check::<f64>();
@@ -619,15 +655,7 @@ fn errors_display_the_section_field_value_and_rule() {
     let mut gains = PcGains::paper();
     gains.beta.z = f64::NAN;
     let d = AdaptationOptions::default();
-    let err = pc(
-        &p(),
-        gains,
-        PcBounds::default(),
-        d,
-        limits(),
-        PcMode::Robust,
-    )
-    .unwrap_err();
+    let err = pc(&p(), gains, PcBounds::default(), d, limits(), Mode::Robust).unwrap_err();
     assert_eq!(err.to_string(), "gains.beta[2] = NaN: must be finite");
     assert_eq!(err.path().to_string(), "beta[2]");
 
@@ -635,26 +663,27 @@ fn errors_display_the_section_field_value_and_rule() {
         mu_max: -1.0,
         ..PcBounds::default()
     };
-    let err = pc(&p(), PcGains::paper(), bounds, d, limits(), PcMode::Robust).unwrap_err();
+    let err = pc(&p(), PcGains::paper(), bounds, d, limits(), Mode::Robust).unwrap_err();
     assert_eq!(err.to_string(), "bounds.mu_max = -1: must be >= 0");
 
     let leaky = AdaptationOptions {
         leakage: Leakage::Sigma(0.0),
         dead_zone: 0.0,
     };
-    let err = Asmc::new(&p(), AsmcGains::paper(), leaky, limits()).unwrap_err();
+    let o = options(limits(), leaky, Mode::Robust);
+    let err = Asmc::new(&p(), AsmcGains::paper(), o).unwrap_err();
     assert_eq!(err.to_string(), "adaptation.leakage = 0: must be > 0");
 
     let mut l = limits();
     l.torque_max.z = f64::INFINITY;
-    let err = Bsmc::new(&p(), BsmcGains::paper(), l).unwrap_err();
+    let err = Bsmc::new(&p(), BsmcGains::paper(), CascadeOptions::new(l)).unwrap_err();
     assert_eq!(
         err.to_string(),
         "limits.torque_max[2] = inf: must be finite"
     );
     let mut l = limits();
     l.tilt_max = 2.0;
-    let err = Sbc::new(&p(), SbcGains::paper(), l).unwrap_err();
+    let err = Sbc::new(&p(), SbcGains::paper(), CascadeOptions::new(l)).unwrap_err();
     assert_eq!(
         err.to_string(),
         "limits.tilt_max = 2: must be < 1.5707963267948966"

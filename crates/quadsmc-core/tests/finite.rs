@@ -14,14 +14,13 @@ use common::{reference_of, state_of};
 use core::f64::consts::TAU;
 use nalgebra::{UnitQuaternion, Vector3};
 use proptest::prelude::*;
-use quadsmc_core::control::controller::{MAX_DT, MAX_INPUT_MAGNITUDE, MIN_DT};
-use quadsmc_core::control::gain_matching;
-use quadsmc_core::control::scaling::Scaling;
+use quadsmc_core::control::inputs::{MAX_DT, MAX_INPUT_MAGNITUDE, MIN_DT};
 use quadsmc_core::model::vehicle::Vehicle;
+use quadsmc_core::tuning::scaling::Scaling;
 use quadsmc_core::{
-    AdaptationOptions, Asmc, AttitudeSetpoint, Bsmc, BsmcGains, ControlOutput, Controller,
-    Measurement, Params, PcBounds, PcGains, PcMode, Problem, ProposedController, Real, Sbc,
-    Section,
+    AnyController, AttitudeSetpoint, CascadeOptions, ControlOutput, Controller, ControllerKind,
+    Measurement, Mode, Params, PcBounds, PcGains, Problem, ProposedController, Real, Section,
+    Tuning,
 };
 
 fn c<T: Real>(x: f64) -> T {
@@ -29,42 +28,27 @@ fn c<T: Real>(x: f64) -> T {
 }
 
 /// The four controllers for `vehicle` flown at `rates` (position, attitude
-/// Hz) by the gain rule, as the simulator builds them (baselines matched
-/// to PC's gains); PC in `mode`.
+/// Hz) by the scaling rule, as the simulator builds them (the registry,
+/// baselines matched to PC's gains); PC in `mode`.
 fn controllers<T: Real>(
     vehicle: &Vehicle<T>,
     rates: (f64, f64),
-    mode: PcMode,
-) -> Vec<Box<dyn Controller<T>>> {
+    mode: Mode,
+) -> Vec<AnyController<T>> {
     let s = Scaling::new(vehicle, c(rates.0), c(rates.1)).unwrap();
-    let p = &vehicle.params;
-    let pc = s.pc_gains(&PcGains::paper());
-    let bounds = s.pc_bounds(&PcBounds::default());
-    let bsmc = s.bsmc_gains(&BsmcGains::paper());
-    let none = AdaptationOptions::default();
-    let l = s.limits;
-    vec![
-        Box::new(
-            ProposedController::new(p, pc, bounds, none, l, mode)
-                .unwrap()
-                .on_frame(vehicle.frame),
-        ),
-        Box::new(
-            Sbc::new(p, gain_matching::sbc(&pc), l)
-                .unwrap()
-                .on_frame(vehicle.frame),
-        ),
-        Box::new(
-            Bsmc::new(p, gain_matching::bsmc(&pc, bsmc.k_s_att, bsmc.k_s_pos), l)
-                .unwrap()
-                .on_frame(vehicle.frame),
-        ),
-        Box::new(
-            Asmc::new(p, gain_matching::asmc(&pc, &bounds), none, l)
-                .unwrap()
-                .on_frame(vehicle.frame),
-        ),
+    let options = CascadeOptions {
+        mode,
+        ..s.options(&CascadeOptions::for_params(&vehicle.params))
+    };
+    let tuning = Tuning::scaled(&s);
+    [
+        ControllerKind::Pc,
+        ControllerKind::Sbc,
+        ControllerKind::Bsmc,
+        ControllerKind::Asmc,
     ]
+    .map(|kind| AnyController::new(kind, &vehicle.params, &tuning, options).unwrap())
+    .to_vec()
 }
 
 /// The vehicles and loop rates of the built-in scenarios.
@@ -108,7 +92,7 @@ fn same_attitude_same_torques<T: Real>() {
         let outputs: Vec<ControlOutput<T>> = forms
             .iter()
             .map(|m| {
-                let mut all = controllers(&Vehicle::paper(), (1000.0, 1000.0), PcMode::Robust);
+                let mut all = controllers(&Vehicle::paper(), (1000.0, 1000.0), Mode::Robust);
                 all[k].step(m, &reference, c(1e-3))
             })
             .collect();
@@ -162,7 +146,7 @@ fn setpoints_are_held<T: Real>() {
             attitude: Vector3::new(c(80f64.to_radians()), T::zero(), T::zero()),
             ..good
         };
-        let fresh = || controllers(&vehicle, rates, PcMode::Robust);
+        let fresh = || controllers(&vehicle, rates, Mode::Robust);
         for k in 0..4 {
             let mut ctrl = fresh().remove(k);
             for thrust in [-1000.0, 0.0] {
@@ -219,30 +203,26 @@ fn attitude_setpoints_are_held_to_the_limits_f64() {
 fn construction_refuses_what_would_overflow() {
     let p = Params::<f32>::paper();
     let limits = quadsmc_core::Limits::for_params(&p);
-    let build = |p: &Params<f32>, gains: PcGains<f32>| {
-        ProposedController::new(
-            p,
-            gains,
-            PcBounds::default(),
-            AdaptationOptions::default(),
-            limits,
-            PcMode::AsPrinted,
-        )
-        .unwrap_err()
+    let printed = CascadeOptions {
+        mode: Mode::AsPrinted,
+        ..CascadeOptions::new(limits)
+    };
+    let build = |p: &Params<f32>, options: CascadeOptions<f32>| {
+        ProposedController::new(p, PcGains::paper(), PcBounds::default(), options).unwrap_err()
     };
     let heavy = Params { mass: 1e19, ..p };
-    let e = build(&heavy, PcGains::paper());
+    let e = build(&heavy, printed);
     assert_eq!(
         (e.section, e.field, e.problem),
         (Section::Params, "mass", Problem::TooLarge(1e3))
     );
-    let e = build(&Params { g: 1e30, ..p }, PcGains::paper());
+    let e = build(&Params { g: 1e30, ..p }, printed);
     assert_eq!((e.field, e.problem), ("g", Problem::TooLarge(100.0)));
     let e = build(
         &p,
-        PcGains {
+        CascadeOptions {
             filter_omega: 1e30,
-            ..PcGains::paper()
+            ..printed
         },
     );
     assert_eq!(
@@ -255,7 +235,7 @@ fn construction_refuses_what_would_overflow() {
             arm_length: 1e-30,
             ..p
         },
-        PcGains::paper(),
+        printed,
     );
     assert_eq!(
         (e.field, e.problem),
@@ -297,8 +277,8 @@ fn period() -> impl Strategy<Value = f64> {
 /// finite; PC as printed gives finite numbers or the safe output, flagged.
 fn whole_range<T: Real>(steps: &[([f64; 12], [f64; 12], f64)]) -> Result<(), TestCaseError> {
     for (vehicle, rates) in presets::<T>() {
-        for mode in [PcMode::Robust, PcMode::AsPrinted] {
-            let robust = mode == PcMode::Robust;
+        for mode in [Mode::Robust, Mode::AsPrinted] {
+            let robust = mode == Mode::Robust;
             let mut all = controllers(&vehicle, rates, mode);
             if !robust {
                 all.truncate(1); // the baselines have no as-printed mode

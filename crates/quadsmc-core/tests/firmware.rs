@@ -16,13 +16,13 @@
 
 use nalgebra::Vector4;
 use quadsmc_core::control::allocation::Allocation;
-use quadsmc_core::control::scaling::Scaling;
 use quadsmc_core::model::integrator::step_plant;
 use quadsmc_core::model::rigid_body::RigidBodyState;
 use quadsmc_core::model::vehicle::Vehicle;
+use quadsmc_core::tuning::scaling::Scaling;
 use quadsmc_core::{
-    Actuator, AttitudeSetpoint, ConfigError, Controller, Helix, Measurement, Mixer, NoDisturbance,
-    PaperSinusoids, Params, PcMode, Plant, ProposedController, State, Trajectory,
+    Actuator, AttitudeSetpoint, ConfigError, Controller, Helix, Measurement, Mixer, Mode,
+    NoDisturbance, PaperSinusoids, Params, Plant, ProposedController, State, Trajectory,
 };
 
 /// Absolute part of the agreement tolerance (m).
@@ -39,7 +39,7 @@ fn host_f32_errors() -> Result<Vec<(u32, f32)>, ConfigError<f32>> {
     let actuator = Actuator::Ideal(Mixer::new(&params));
     let trajectory = Helix::paper();
     let disturbance = PaperSinusoids::paper();
-    let mut pc = ProposedController::paper(&params, PcMode::Robust)?;
+    let mut pc = ProposedController::paper(&params, Mode::Robust)?;
     let mut state = State::paper();
     let dt = 1e-3_f32;
     let steps: u32 = 20_000;
@@ -73,7 +73,7 @@ fn host_f32_x500_errors() -> Result<Vec<(u32, f32)>, ConfigError<f32>> {
     let body = vehicle.rigid_body()?;
     let allocation = Allocation::new(&vehicle.params, vehicle.frame).expect("x500 allocates");
     let scaling = Scaling::new(&vehicle, 100.0, 500.0)?;
-    let mut pc = scaling.proposed_controller(&vehicle.params, PcMode::Robust)?;
+    let mut pc = scaling.proposed_controller(&vehicle.params, Mode::Robust)?;
     let trajectory = Helix::paper();
     let hover = vehicle.params.hover_speed();
     let mut state = RigidBodyState::at_rest(trajectory.reference(0.0).pos, Vector4::repeat(hover));

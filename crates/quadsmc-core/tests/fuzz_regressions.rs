@@ -4,9 +4,9 @@
 
 mod common;
 use common::{reference_of, state_of};
-use quadsmc_core::control::controller::{MAX_DT, MAX_INPUT_MAGNITUDE, MIN_DT};
+use quadsmc_core::control::inputs::{MAX_DT, MAX_INPUT_MAGNITUDE, MIN_DT};
 use quadsmc_core::{
-    Asmc, Bsmc, ControlOutput, Controller, Measurement, Params, PcMode, ProposedController, Real,
+    Asmc, Bsmc, ControlOutput, Controller, Measurement, Mode, Params, ProposedController, Real,
     Reference, Sbc, State,
 };
 
@@ -119,7 +119,7 @@ fn subnormal_dt_is_refused_in_f32() {
     let p = Params::<f32>::paper();
     let (s, r, dt) = split_artifact::<f32>(&v);
     assert!(dt < MIN_DT as f32);
-    let mut pc = ProposedController::paper(&p, PcMode::Robust).unwrap();
+    let mut pc = ProposedController::paper(&p, Mode::Robust).unwrap();
     let before = pc;
     for _ in 0..3 {
         let out = pc.step(&Measurement::from_state(&s), &r, dt);
@@ -159,7 +159,7 @@ fn edge<T: Real>() {
             let s = Measurement::from_state(&state_of::<T>(&state));
             let r = reference_of::<T>(&reference);
             let dt = c::<T>(dt);
-            let mut pc = ProposedController::paper(&p, PcMode::Robust).unwrap();
+            let mut pc = ProposedController::paper(&p, Mode::Robust).unwrap();
             let mut sbc = Sbc::paper(&p).unwrap();
             let mut bsmc = Bsmc::paper(&p).unwrap();
             let mut asmc = Asmc::paper(&p).unwrap();

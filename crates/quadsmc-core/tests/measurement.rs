@@ -9,8 +9,8 @@ use core::f64::consts::{FRAC_PI_2, PI};
 use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 use proptest::prelude::*;
 use quadsmc_core::control::measurement::{body_rates, euler_angles, euler_rates};
-use quadsmc_core::math::wrap_angle;
 use quadsmc_core::model::plant::lateral_forces;
+use quadsmc_core::real::wrap_angle;
 use quadsmc_core::Measurement;
 
 /// R_z(ψ)·R_y(θ)·R_x(φ) from elementary rotations.

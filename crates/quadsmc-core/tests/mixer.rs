@@ -3,7 +3,7 @@
 
 use approx::assert_relative_eq;
 use nalgebra::Vector4;
-use quadsmc_core::control::mixer::{residual, InverseMixer};
+use quadsmc_core::mixer::{residual, InverseMixer};
 use quadsmc_core::{Actuator, Mixer, Params, Real};
 
 fn round_trip<T: Real>(tol: f64) {

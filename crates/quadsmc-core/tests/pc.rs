@@ -8,8 +8,8 @@ use common::{fly, paper_initial_state};
 use nalgebra::Vector3;
 use quadsmc_core::control::pc::ESTIMATE_NAMES;
 use quadsmc_core::{
-    Constant, ControlOutput, Controller, Helix, Hover, Lumped, Measurement, NoDisturbance,
-    PaperSinusoids, Params, PcMode, ProposedController, Real, State, Trajectory,
+    Constant, ControlOutput, Controller, Helix, Hover, Lumped, Measurement, Mode, NoDisturbance,
+    PaperSinusoids, Params, ProposedController, Real, State, Trajectory,
 };
 
 const DT: f64 = 1e-3;
@@ -19,7 +19,7 @@ const STEPS: usize = 20_000;
 /// worst position error after 10 s.
 fn paper_run<T: Real>() -> (Vec<Vector3<f64>>, f64, ProposedController<T>) {
     let params = Params::<T>::paper();
-    let mut pc = ProposedController::paper(&params, PcMode::Robust).unwrap();
+    let mut pc = ProposedController::paper(&params, Mode::Robust).unwrap();
     let bounds = pc.estimate_bounds();
     let mut positions = Vec::new();
     let mut late_error = 0.0_f64;
@@ -111,7 +111,7 @@ fn f32_agrees_with_f64_on_the_paper_scenario() {
 #[test]
 fn as_printed_pc_refuses_its_nan_and_fails_in_the_first_second() {
     let params = Params::<f64>::paper();
-    let mut pc = ProposedController::paper(&params, PcMode::AsPrinted).unwrap();
+    let mut pc = ProposedController::paper(&params, Mode::AsPrinted).unwrap();
     let mut outputs = Vec::new();
     let end = fly(
         &params,
@@ -141,7 +141,7 @@ fn disturbance_estimates_converge_to_a_constant_disturbance() {
         pos: target,
         ..State::zero()
     };
-    for mode in [PcMode::Robust, PcMode::AsPrinted] {
+    for mode in [Mode::Robust, Mode::AsPrinted] {
         let mut pc = ProposedController::paper(&params, mode).unwrap();
         let end = fly(
             &params,
@@ -173,7 +173,7 @@ fn disturbance_estimates_converge_to_a_constant_disturbance() {
 #[test]
 fn unusable_input_gives_the_safe_output_and_changes_nothing() {
     let params = Params::<f64>::paper();
-    let mut pc = ProposedController::paper(&params, PcMode::Robust).unwrap();
+    let mut pc = ProposedController::paper(&params, Mode::Robust).unwrap();
     let reference = Helix::paper().reference(0.0);
     let before = pc.estimates();
     let mut bad = paper_initial_state::<f64>();
@@ -201,7 +201,7 @@ fn unusable_input_gives_the_safe_output_and_changes_nothing() {
 #[test]
 fn reset_returns_to_the_constructed_controller() {
     let params = Params::<f64>::paper();
-    let fresh = ProposedController::paper(&params, PcMode::Robust).unwrap();
+    let fresh = ProposedController::paper(&params, Mode::Robust).unwrap();
     let mut pc = fresh;
     fly(
         &params,
@@ -225,7 +225,7 @@ fn reset_returns_to_the_constructed_controller() {
 #[test]
 fn the_gyroscopic_estimate_is_boxed_by_its_regressor_size() {
     let params = Params::<f64>::paper();
-    let pc = ProposedController::paper(&params, PcMode::Robust).unwrap();
+    let pc = ProposedController::paper(&params, Mode::Robust).unwrap();
     let bounds = pc.estimate_bounds();
     let c = params.coeffs();
     for (index, a, b) in [(1, c.a2, c.b1), (5, c.a5, c.b2)] {

@@ -9,14 +9,14 @@
 
 use nalgebra::Vector4;
 use proptest::prelude::*;
-use quadsmc_core::control::controller::{MAX_INPUT_MAGNITUDE, MIN_DT};
+use quadsmc_core::control::inputs::{MAX_INPUT_MAGNITUDE, MIN_DT};
 
 mod common;
 use common::{reference_of, state_of};
 use quadsmc_core::{
-    AdaptationOptions, Asmc, AttitudeSetpoint, Bsmc, ControlOutput, Controller, Leakage, Limits,
-    Lumped, Measurement, Params, PcBounds, PcGains, PcMode, Plant, ProposedController, Real,
-    Reference, Sbc, State,
+    AdaptationOptions, Asmc, AttitudeSetpoint, Bsmc, CascadeOptions, ControlOutput, Controller,
+    Leakage, Limits, Lumped, Measurement, Mode, Params, PcBounds, PcGains, Plant,
+    ProposedController, Real, Reference, Sbc, State,
 };
 
 /// A finite value: mostly flight-sized, sometimes large.
@@ -80,7 +80,7 @@ enum Any<T: Real> {
 impl<T: Real> Any<T> {
     fn all(p: &Params<T>) -> [Self; 4] {
         [
-            Self::Pc(ProposedController::paper(p, PcMode::Robust).unwrap()),
+            Self::Pc(ProposedController::paper(p, Mode::Robust).unwrap()),
             Self::Sbc(Sbc::paper(p).unwrap()),
             Self::Bsmc(Bsmc::paper(p).unwrap()),
             Self::Asmc(Asmc::paper(p).unwrap()),
@@ -306,9 +306,11 @@ fn pc_estimates_bounded<T: Real>(
         &p,
         PcGains::paper(),
         PcBounds::default(),
-        adaptation,
-        Limits::for_params(&p),
-        PcMode::Robust,
+        CascadeOptions {
+            adaptation,
+            mode: Mode::Robust,
+            ..CascadeOptions::new(Limits::for_params(&p))
+        },
     )
     .unwrap();
     let boxes = pc.estimate_bounds();

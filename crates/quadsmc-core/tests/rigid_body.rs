@@ -39,9 +39,7 @@ fn the_plus_frame_produces_the_paper_mixers_inputs() {
     let l = p.arm_length;
     assert!((thrust - u.x).abs() < 1e-12);
     assert!((torque - Vector3::new(l * u.y, l * u.z, u.w)).norm() < 1e-12);
-    assert!(
-        (body.residual(&rotors) - quadsmc_core::control::mixer::residual(&rotors)).abs() < 1e-12
-    );
+    assert!((body.residual(&rotors) - quadsmc_core::mixer::residual(&rotors)).abs() < 1e-12);
 }
 
 /// In the X frame (RotorPy's order) the +y rotors (1 and 4) roll it

@@ -4,10 +4,12 @@
 
 use approx::assert_relative_eq;
 use nalgebra::Vector3;
-use quadsmc_core::control::scaling::{Authority, Scaling};
 use quadsmc_core::frame::Frame;
 use quadsmc_core::model::vehicle::Vehicle;
-use quadsmc_core::{AsmcGains, BsmcGains, Limits, PcBounds, PcGains, Problem, SbcGains, Section};
+use quadsmc_core::tuning::scaling::{Authority, Scaling};
+use quadsmc_core::{
+    AsmcGains, BsmcGains, CascadeOptions, Limits, PcBounds, PcGains, Problem, SbcGains, Section,
+};
 
 #[test]
 fn on_the_papers_vehicle_at_1_khz_the_rule_gives_the_papers_values() {
@@ -75,7 +77,9 @@ fn each_gain_moves_by_its_own_factor() {
     let g = s.pc_gains(&p);
     assert_relative_eq!(g.c_att.y, 18.0 * sigma, max_relative = 1e-12);
     assert_relative_eq!(g.lambda_pos.x, sigma, max_relative = 1e-12);
-    assert_relative_eq!(g.filter_omega, 50.0 * sigma, max_relative = 1e-12);
+    let o = s.options(&CascadeOptions::for_params(&cf));
+    assert_relative_eq!(o.filter_omega, 50.0 * sigma, max_relative = 1e-12);
+    assert_eq!(o.limits, s.limits);
     assert_relative_eq!(g.beta.x, 10.0 * r * s2, max_relative = 1e-12);
     assert_relative_eq!(g.gamma.x, 2.0 * r / s2, max_relative = 1e-12);
     assert_relative_eq!(g.gamma.y, 2.0 * r / sigma, max_relative = 1e-12);

@@ -13,7 +13,7 @@ use common::{fly, to64};
 use nalgebra::Vector3;
 use quadsmc_core::model::integrator::step_plant;
 use quadsmc_core::{
-    Actuator, Asmc, Bsmc, Controller, Hover, Measurement, Mixer, NoDisturbance, Params, PcMode,
+    Actuator, Asmc, Bsmc, Controller, Hover, Measurement, Mixer, Mode, NoDisturbance, Params,
     Plant, ProposedController, Real, Sbc, State, Trajectory,
 };
 
@@ -108,12 +108,12 @@ fn every_controller_turns_the_short_way_across_the_seam_f64() {
     let u4 = [
         check_seam(
             "PC",
-            || ProposedController::paper(&p, PcMode::Robust).unwrap(),
+            || ProposedController::paper(&p, Mode::Robust).unwrap(),
             1e-9,
         ),
         check_seam(
             "PC as printed",
-            || ProposedController::paper(&p, PcMode::AsPrinted).unwrap(),
+            || ProposedController::paper(&p, Mode::AsPrinted).unwrap(),
             1e-9,
         ),
         check_seam("SBC", || Sbc::paper(&p).unwrap(), 1e-9),
@@ -136,7 +136,7 @@ fn every_controller_turns_the_short_way_across_the_seam_f32() {
     let p = Params::<f32>::paper();
     check_seam(
         "PC",
-        || ProposedController::paper(&p, PcMode::Robust).unwrap(),
+        || ProposedController::paper(&p, Mode::Robust).unwrap(),
         3e-5,
     );
     check_seam("SBC", || Sbc::paper(&p).unwrap(), 3e-5);
@@ -152,7 +152,7 @@ fn the_plant_turns_the_short_way_with_that_torque() {
     let plant = Plant::new(&p);
     let actuator = Actuator::Ideal(Mixer::new(&p));
     let start = at_heading::<f64>(-179.0);
-    let mut pc = ProposedController::paper(&p, PcMode::Robust).unwrap();
+    let mut pc = ProposedController::paper(&p, Mode::Robust).unwrap();
     let out = pc.step(
         &Measurement::from_state(&start),
         &hover(179.0).reference(0.0),
@@ -238,7 +238,7 @@ fn every_controller_settles_through_the_seam() {
     let p = Params::<f64>::paper();
     settle(
         "PC",
-        ProposedController::paper(&p, PcMode::Robust).unwrap(),
+        ProposedController::paper(&p, Mode::Robust).unwrap(),
         5e-4,
     );
     settle("SBC", Sbc::paper(&p).unwrap(), 1e-9);

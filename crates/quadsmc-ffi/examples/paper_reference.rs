@@ -13,12 +13,12 @@
 //!
 //! `cargo run --release -p quadsmc-ffi --example paper_reference`
 
-use quadsmc_core::control::gain_matching;
 use quadsmc_core::model::integrator::step_plant;
+use quadsmc_core::tuning::matching;
 use quadsmc_core::{
-    Actuator, AdaptationOptions, Asmc, AttitudeSetpoint, Bsmc, BsmcGains, ConfigError, Controller,
-    Helix, Limits, Measurement, Mixer, PaperSinusoids, Params, PcBounds, PcGains, PcMode, Plant,
-    ProposedController, Sbc, State, Trajectory,
+    Actuator, AdaptationOptions, Asmc, AttitudeSetpoint, Bsmc, BsmcGains, CascadeOptions,
+    ConfigError, Controller, Helix, Limits, Measurement, Mixer, Mode, PaperSinusoids, Params,
+    PcBounds, PcGains, Plant, ProposedController, Sbc, State, Trajectory,
 };
 
 /// Reporting times (control steps at 1 kHz).
@@ -40,20 +40,41 @@ fn main() -> Result<(), ConfigError<f32>> {
     let bounds = PcBounds::default();
     let adaptation = AdaptationOptions::default();
     let k_s = BsmcGains::paper();
-    let new_pc =
-        || ProposedController::new(&params, pc, bounds, adaptation, limits, PcMode::Robust);
+    let new_pc = || {
+        ProposedController::new(
+            &params,
+            pc,
+            bounds,
+            CascadeOptions {
+                adaptation,
+                mode: Mode::Robust,
+                ..CascadeOptions::new(limits)
+            },
+        )
+    };
     fly("pc", &mut new_pc()?, Rates::One);
     fly(
         "sbc",
-        &mut Sbc::new(&params, gain_matching::sbc(&pc), limits)?,
+        &mut Sbc::new(&params, matching::sbc(&pc), CascadeOptions::new(limits))?,
         Rates::One,
     );
-    let bsmc = gain_matching::bsmc(&pc, k_s.k_s_att, k_s.k_s_pos);
-    fly("bsmc", &mut Bsmc::new(&params, bsmc, limits)?, Rates::One);
-    let asmc = gain_matching::asmc(&pc, &bounds);
+    let bsmc = matching::bsmc(&pc, k_s.k_s_att, k_s.k_s_pos);
+    fly(
+        "bsmc",
+        &mut Bsmc::new(&params, bsmc, CascadeOptions::new(limits))?,
+        Rates::One,
+    );
+    let asmc = matching::asmc(&pc, &bounds);
     fly(
         "asmc",
-        &mut Asmc::new(&params, asmc, adaptation, limits)?,
+        &mut Asmc::new(
+            &params,
+            asmc,
+            CascadeOptions {
+                adaptation,
+                ..CascadeOptions::new(limits)
+            },
+        )?,
         Rates::One,
     );
     fly("pc-two-rate", &mut new_pc()?, Rates::Two);

@@ -6,7 +6,7 @@
 
 use nalgebra::{Vector3, Vector4};
 use quadsmc_core::config::MAX_MAGNITUDE;
-use quadsmc_core::{BsmcGains, Limits, Params, PcGains, PcMode};
+use quadsmc_core::{BsmcGains, CascadeOptions, Limits, Mode, Params, PcGains};
 
 use crate::boundary::{self, run};
 use crate::error::{qs_error, Failure};
@@ -169,8 +169,9 @@ pub struct qs_gains {
 }
 
 impl qs_gains {
-    /// The C struct of PC's gains and BSMC's switching gains.
-    pub fn from_core(pc: &PcGains<f32>, bsmc: &BsmcGains<f32>) -> Self {
+    /// The C struct of PC's gains, the command filter's ω and BSMC's
+    /// switching gains.
+    pub fn from_core(pc: &PcGains<f32>, filter_omega: f32, bsmc: &BsmcGains<f32>) -> Self {
         Self {
             c_att: pc.c_att.into(),
             c_pos: pc.c_pos.into(),
@@ -179,7 +180,7 @@ impl qs_gains {
             gamma: pc.gamma.into(),
             beta: pc.beta.into(),
             eta: pc.eta.into(),
-            filter_omega: pc.filter_omega,
+            filter_omega,
             k_s_att: bsmc.k_s_att.into(),
             k_s_pos: bsmc.k_s_pos.into(),
         }
@@ -195,7 +196,6 @@ impl qs_gains {
             gamma: Vector4::from(self.gamma),
             beta: Vector3::from(self.beta),
             eta: Vector3::from(self.eta),
-            filter_omega: self.filter_omega,
         }
     }
 }
@@ -282,10 +282,10 @@ impl qs_limits {
 }
 
 /// PC's mode of a `qs_mode`.
-pub fn mode(mode: qs_mode) -> Result<PcMode, Failure> {
+pub fn mode(mode: qs_mode) -> Result<Mode, Failure> {
     match mode {
-        QS_MODE_ROBUST => Ok(PcMode::Robust),
-        QS_MODE_AS_PRINTED => Ok(PcMode::AsPrinted),
+        QS_MODE_ROBUST => Ok(Mode::Robust),
+        QS_MODE_AS_PRINTED => Ok(Mode::AsPrinted),
         other => Err(Failure::field(
             qs_status::QS_INVALID_ARGUMENT,
             c"mode",
@@ -332,7 +332,12 @@ pub unsafe extern "C" fn qs_gains_paper(out: *mut qs_gains) -> qs_status {
     unsafe {
         run(core::ptr::null_mut(), || {
             let out = boundary::out(out, c"out")?;
-            out.write(qs_gains::from_core(&PcGains::paper(), &BsmcGains::paper()));
+            let filter_omega = CascadeOptions::<f32>::FILTER_OMEGA as f32;
+            out.write(qs_gains::from_core(
+                &PcGains::paper(),
+                filter_omega,
+                &BsmcGains::paper(),
+            ));
             Ok(())
         })
     }
@@ -378,8 +383,9 @@ mod tests {
     fn the_c_structs_round_trip_the_core_values() {
         let p = Params::<f32>::paper();
         assert_eq!(qs_params::from_core(&p).to_core(), p);
-        let gains = qs_gains::from_core(&PcGains::paper(), &BsmcGains::paper());
+        let gains = qs_gains::from_core(&PcGains::paper(), 50.0, &BsmcGains::paper());
         assert_eq!(gains.pc(), PcGains::paper());
+        assert_eq!(gains.filter_omega, 50.0);
         let limits = Limits::for_params(&p);
         let c = qs_limits::from_core(&limits, p.arm_length);
         assert_eq!(c.torque_max[0], 0.2 * 1e6);

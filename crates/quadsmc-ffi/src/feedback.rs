@@ -64,7 +64,7 @@ pub unsafe extern "C" fn qs_set_actuator_saturation(
                 ],
                 thrust: set(QS_SATURATION_THRUST),
             };
-            let c = slot.controller().ok_or_else(storage::not_initialised)?;
+            let c = slot.controller();
             c.set_actuator_saturation(cut);
             Ok(())
         })
@@ -87,7 +87,7 @@ pub unsafe extern "C" fn qs_reset(controller: *mut qs_controller) -> qs_status {
     unsafe {
         run(core::ptr::null_mut(), || {
             let slot = storage::slot(controller)?;
-            let c = slot.controller().ok_or_else(storage::not_initialised)?;
+            let c = slot.controller();
             c.reset();
             Ok(())
         })

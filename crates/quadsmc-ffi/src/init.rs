@@ -3,22 +3,15 @@
 //! core's constructor of the kind, with the baselines' gains matched to
 //! PC's as the simulator matches them.
 
-use nalgebra::Vector3;
-use quadsmc_core::control::gain_matching;
-use quadsmc_core::frame::Frame;
 use quadsmc_core::{
-    AdaptationOptions, Asmc, Bsmc, BsmcGains, Limits, Params, PcBounds, PcGains, PcMode,
-    ProposedController, Sbc,
+    AnyController, BsmcGains, CascadeOptions, ControllerKind, Limits, Mode, Params, Tuning,
 };
 
 use crate::boundary::{self, run};
-use crate::config::{
-    self, qs_gains, qs_kind, qs_limits, qs_mode, qs_params, QS_KIND_ASMC, QS_KIND_BSMC, QS_KIND_PC,
-    QS_KIND_SBC,
-};
+use crate::config::{self, qs_gains, qs_kind, qs_limits, qs_mode, qs_params};
 use crate::error::{qs_error, Failure};
 use crate::status::qs_status;
-use crate::storage::{self, qs_controller, Body, Slot};
+use crate::storage::{self, qs_controller, Slot};
 
 /// Builds the controller `kind` into `*controller`: PC with `*gains` and
 /// `mode`, or a baseline with the gains the matching rule derives from
@@ -75,7 +68,7 @@ fn build(
     gains: &qs_gains,
     limits: &qs_limits,
 ) -> Result<Slot, Failure> {
-    let mode = kind_and_mode(kind, mode)?;
+    let (kind, mode) = kind_and_mode(kind, mode)?;
     let config_error = |e| Failure::config(&e);
     let params: Params<f32> = params.to_core();
     params.validate().map_err(config_error)?;
@@ -86,25 +79,36 @@ fn build(
         k_s_pos: gains.k_s_pos.into(),
         ..BsmcGains::paper()
     };
-    if kind == QS_KIND_BSMC {
+    if kind == ControllerKind::Bsmc {
         k_s.validate().map_err(config_error)?;
     }
     let tuning = Tuning {
         pc,
-        bounds: PcBounds::default(),
         k_s_att: k_s.k_s_att,
         k_s_pos: k_s.k_s_pos,
-        limits: limits.to_core(params.arm_length)?,
-        frame: Frame::Plus,
+        ..Tuning::paper()
     };
-    slot(kind, mode, &params, &tuning)
+    // The filter's ω is named with the gains, before the limits.
+    let options = CascadeOptions {
+        mode,
+        filter_omega: gains.filter_omega,
+        ..CascadeOptions::new(Limits::for_params(&params))
+    };
+    options.validate().map_err(config_error)?;
+    let options = CascadeOptions {
+        limits: limits.to_core(params.arm_length)?,
+        ..options
+    };
+    slot(kind, &params, &tuning, options)
 }
 
-/// PC's mode for the controller `kind` (`QS_INVALID_ARGUMENT` for an
-/// unknown kind or mode, or the as-printed mode for a baseline).
-pub(crate) fn kind_and_mode(kind: qs_kind, mode: qs_mode) -> Result<PcMode, Failure> {
-    let known = matches!(kind, QS_KIND_PC | QS_KIND_SBC | QS_KIND_BSMC | QS_KIND_ASMC);
-    if !known {
+/// The kind of a `qs_kind` and PC's mode for it (`QS_INVALID_ARGUMENT`
+/// for an unknown kind or mode, or the as-printed mode for a baseline).
+pub(crate) fn kind_and_mode(
+    kind: qs_kind,
+    mode: qs_mode,
+) -> Result<(ControllerKind, Mode), Failure> {
+    let Some(known) = ControllerKind::from_code(kind) else {
         return Err(Failure::field(
             qs_status::QS_INVALID_ARGUMENT,
             c"kind",
@@ -113,9 +117,9 @@ pub(crate) fn kind_and_mode(kind: qs_kind, mode: qs_mode) -> Result<PcMode, Fail
             kind as f32,
             c"must be QS_KIND_PC, QS_KIND_SBC, QS_KIND_BSMC or QS_KIND_ASMC",
         ));
-    }
-    let pc_mode = config::mode(mode)?;
-    if kind != QS_KIND_PC && pc_mode != PcMode::Robust {
+    };
+    let mode_of = config::mode(mode)?;
+    if !known.has_as_printed_mode() && mode_of != Mode::Robust {
         return Err(Failure::field(
             qs_status::QS_INVALID_ARGUMENT,
             c"mode",
@@ -125,60 +129,19 @@ pub(crate) fn kind_and_mode(kind: qs_kind, mode: qs_mode) -> Result<PcMode, Fail
             c"QS_MODE_AS_PRINTED is PC's only: the baselines run the robust command",
         ));
     }
-    Ok(pc_mode)
+    Ok((known, mode_of))
 }
 
-/// What a controller is built from besides the vehicle's parameters: PC's
-/// gains and estimate boxes (the baselines' are matched to them), BSMC's
-/// switching gains, the output limits, where the rotors sit.
-pub(crate) struct Tuning {
-    /// PC's gains.
-    pub pc: PcGains<f32>,
-    /// PC's estimate boxes (ASMC's k̂ ceilings).
-    pub bounds: PcBounds<f32>,
-    /// BSMC's attitude switching gains (N, N, N·m).
-    pub k_s_att: Vector3<f32>,
-    /// BSMC's position switching gains (m/s²).
-    pub k_s_pos: Vector3<f32>,
-    /// The output limits.
-    pub limits: Limits<f32>,
-    /// The rotor frame, for the controllers' Ω.
-    pub frame: Frame,
-}
-
-/// The slot of the controller `kind` (known, `mode` checked) for `params`
-/// with `tuning`, the baselines' gains matched to PC's.
+/// The slot of the controller `kind` for `params` with `tuning` and
+/// `options`, built by the core's registry (the baselines' gains matched
+/// to PC's).
 pub(crate) fn slot(
-    kind: qs_kind,
-    mode: PcMode,
+    kind: ControllerKind,
     params: &Params<f32>,
-    tuning: &Tuning,
+    tuning: &Tuning<f32>,
+    options: CascadeOptions<f32>,
 ) -> Result<Slot, Failure> {
-    let config_error = |e| Failure::config(&e);
-    let (pc, bounds, limits, frame) = (tuning.pc, tuning.bounds, tuning.limits, tuning.frame);
-    let adaptation = AdaptationOptions::default();
-    let body = if kind == QS_KIND_PC {
-        let pc = ProposedController::new(params, pc, bounds, adaptation, limits, mode);
-        Body {
-            pc: pc.map_err(config_error)?.on_frame(frame),
-        }
-    } else if kind == QS_KIND_SBC {
-        let sbc = Sbc::new(params, gain_matching::sbc(&pc), limits);
-        Body {
-            sbc: sbc.map_err(config_error)?.on_frame(frame),
-        }
-    } else if kind == QS_KIND_BSMC {
-        let matched = gain_matching::bsmc(&pc, tuning.k_s_att, tuning.k_s_pos);
-        let bsmc = Bsmc::new(params, matched, limits).map_err(config_error)?;
-        Body {
-            bsmc: bsmc.on_frame(frame),
-        }
-    } else {
-        let matched = gain_matching::asmc(&pc, &bounds);
-        let asmc = Asmc::new(params, matched, adaptation, limits).map_err(config_error)?;
-        Body {
-            asmc: asmc.on_frame(frame),
-        }
-    };
-    Ok(Slot::new(params.arm_length, params.weight(), kind, body))
+    let controller =
+        AnyController::new(kind, params, tuning, options).map_err(|e| Failure::config(&e))?;
+    Ok(Slot::new(params.arm_length, params.weight(), controller))
 }

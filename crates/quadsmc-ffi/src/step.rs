@@ -280,7 +280,7 @@ unsafe fn fast<L: Loop>(
         let t = target_given.unchecked();
         let slot = storage::marked_slot(controller)?;
         let (arm, weight) = (slot.arm_length, slot.weight);
-        let core_out = L::step(slot.controller()?, &m, &t, dt);
+        let core_out = L::step(slot.controller(), &m, &t, dt);
         if core_out.flagged() {
             if let Some(status) = refused::<L>(measurement, target, dt, out, error, weight, arm) {
                 return Some(status);
@@ -363,7 +363,7 @@ unsafe fn checked<L: Loop>(
         let (m, t, d) = (measurement.to_core(), target.checked(), usable::period(dt));
         match (m, t, d) {
             (Ok(m), Ok(t), Ok(())) => {
-                let c = slot.controller().ok_or_else(storage::not_initialised)?;
+                let c = slot.controller();
                 let core_out = L::step(c, &m, &t, dt);
                 out.write(core_out.to_c(arm));
                 if core_out.flagged() && !target.carries_invalid() {

@@ -1,23 +1,25 @@
 //! The caller's memory for one controller: [`qs_controller`], a block of
 //! fixed size and alignment, and what [`qs_controller_init`] writes into
-//! it: a [`Slot`] that starts with an init marker and the kind, then the
-//! one controller of that kind.
+//! it: a [`Slot`] that starts with an init marker, then the core's
+//! [`AnyController`], whose tag is the kind (`#[repr(C, u32)]`).
 //!
 //! [`qs_controller_init`]: crate::init::qs_controller_init
 
 use core::mem::{align_of, size_of};
 
-use quadsmc_core::{Asmc32, Bsmc32, Controller, ProposedController32, Sbc32};
+use core::mem::offset_of;
+
+use quadsmc_core::{AnyController, Controller, ControllerKind};
 
 use crate::boundary::{self, check, Out};
-use crate::config::{qs_kind, QS_KIND_ASMC, QS_KIND_BSMC, QS_KIND_PC, QS_KIND_SBC};
 use crate::error::Failure;
 use crate::status::qs_status;
 
-/// Bytes of a `qs_controller`. What it holds takes 792 with PC, the
-/// largest controller (PC 776, SBC 324, BSMC 348, ASMC 420, and a 16-byte
-/// header), on x86-64 and on a Cortex-M4F alike; the rest is room for the
-/// core to grow without a change of this ABI.
+/// Bytes of a `qs_controller`. What it holds takes 788 with PC, the
+/// largest controller (PC 772, SBC 320, BSMC 344, ASMC 416, and a 16-byte
+/// header: the marker, l, m·g and the kind's tag), on x86-64 and on a
+/// Cortex-M4F alike; the rest is room for the core to grow without a
+/// change of this ABI.
 pub const QS_CONTROLLER_SIZE: usize = 1024;
 
 /// Alignment of a `qs_controller` (bytes).
@@ -46,34 +48,18 @@ pub struct qs_controller {
 /// storage.
 const MARKER: u32 = u32::from_be_bytes(*b"QSC1");
 
-/// The controller of a storage, by its kind.
-#[repr(C)]
-#[derive(Clone, Copy)]
-pub union Body {
-    /// `QS_KIND_PC`.
-    pub pc: ProposedController32,
-    /// `QS_KIND_SBC`.
-    pub sbc: Sbc32,
-    /// `QS_KIND_BSMC`.
-    pub bsmc: Bsmc32,
-    /// `QS_KIND_ASMC`.
-    pub asmc: Asmc32,
-}
-
 /// What an initialised `qs_controller` holds.
 #[repr(C)]
 #[derive(Clone, Copy)]
 pub struct Slot {
     /// [`MARKER`] once initialised.
     marker: u32,
-    /// Which field of `body` is live, a `QS_KIND_*`.
-    kind: qs_kind,
     /// The arm length l (m), to turn the core's u2, u3 into torques.
     pub arm_length: f32,
     /// m·g (N), the thrust of the safe outputs the boundary writes itself.
     pub weight: f32,
-    /// The controller.
-    body: Body,
+    /// The controller; its tag (the first u32) is its kind's code.
+    controller: AnyController<f32>,
 }
 
 const _: () = assert!(size_of::<Slot>() <= QS_CONTROLLER_SIZE);
@@ -83,50 +69,28 @@ const _: () = assert!(align_of::<qs_controller>() == QS_CONTROLLER_ALIGN);
 
 impl Slot {
     /// The slot of a built controller.
-    pub fn new(arm_length: f32, weight: f32, kind: qs_kind, body: Body) -> Self {
+    pub fn new(arm_length: f32, weight: f32, controller: AnyController<f32>) -> Self {
         Self {
             marker: MARKER,
-            kind,
             arm_length,
             weight,
-            body,
+            controller,
         }
     }
 
-    /// The live controller behind the contract every kind keeps, or
-    /// `None` when the kind is not one (storage that only looked
-    /// initialised).
-    pub fn controller(&mut self) -> Option<&mut dyn Controller<f32>> {
-        // SAFETY: `kind` names the field `qs_controller_init` wrote; it is
-        // only ever written together with that field (`Slot::new`).
-        unsafe {
-            match self.kind {
-                QS_KIND_PC => Some(&mut self.body.pc),
-                QS_KIND_SBC => Some(&mut self.body.sbc),
-                QS_KIND_BSMC => Some(&mut self.body.bsmc),
-                QS_KIND_ASMC => Some(&mut self.body.asmc),
-                _ => None,
-            }
-        }
+    /// The live controller behind the contract every kind keeps.
+    pub fn controller(&mut self) -> &mut dyn Controller<f32> {
+        self.controller.as_controller()
     }
 
-    /// The live controller, read only (`None` as for [`Slot::controller`]).
-    pub fn view(&self) -> Option<&dyn Controller<f32>> {
-        // SAFETY: as in `Slot::controller`.
-        unsafe {
-            match self.kind {
-                QS_KIND_PC => Some(&self.body.pc),
-                QS_KIND_SBC => Some(&self.body.sbc),
-                QS_KIND_BSMC => Some(&self.body.bsmc),
-                QS_KIND_ASMC => Some(&self.body.asmc),
-                _ => None,
-            }
-        }
+    /// The live controller, read only.
+    pub fn view(&self) -> &dyn Controller<f32> {
+        self.controller.as_view()
     }
 
-    /// The kind, a `QS_KIND_*` (valid once [`Slot::view`] is `Some`).
-    pub fn kind(&self) -> qs_kind {
-        self.kind
+    /// The kind.
+    pub fn kind(&self) -> ControllerKind {
+        self.controller.kind()
     }
 }
 
@@ -141,10 +105,8 @@ impl Slot {
 pub unsafe fn slot<'a>(p: *mut qs_controller) -> Result<&'a mut Slot, Failure> {
     // SAFETY: forwarded contract.
     unsafe { marked(p.cast_const())? };
-    // SAFETY: marked: a whole `Slot` was written there.
-    let slot = unsafe { &mut *p.cast::<Slot>() };
-    slot.view().map(|_| ()).ok_or_else(not_initialised)?;
-    Ok(slot)
+    // SAFETY: marked: a whole `Slot` was written there, its tag a kind's.
+    Ok(unsafe { &mut *p.cast::<Slot>() })
 }
 
 /// The storage `p` as the out-pointer an init writes its slot through,
@@ -164,20 +126,19 @@ pub fn slot_out(p: *mut qs_controller) -> Result<Out<Slot>, Failure> {
 pub unsafe fn slot_ref<'a>(p: *const qs_controller) -> Result<&'a Slot, Failure> {
     // SAFETY: forwarded contract.
     unsafe { marked(p)? };
-    // SAFETY: marked: a whole `Slot` was written there.
-    let slot = unsafe { &*p.cast::<Slot>() };
-    slot.view().map(|_| ()).ok_or_else(not_initialised)?;
-    Ok(slot)
+    // SAFETY: marked: a whole `Slot` was written there, its tag a kind's.
+    Ok(unsafe { &*p.cast::<Slot>() })
 }
 
-/// The pointer checks and the init marker of a storage.
+/// The pointer checks, the init marker and the controller's tag of a
+/// storage.
 ///
 /// # Safety
 /// A non-NULL, aligned `p` must point to a readable `qs_controller`.
 unsafe fn marked(p: *const qs_controller) -> Result<(), Failure> {
     check(p, c"controller")?;
     // SAFETY: checked non-NULL and aligned; readable by the contract.
-    if unsafe { has_marker(p) } {
+    if unsafe { holds_controller(p) } {
         Ok(())
     } else {
         Err(not_initialised())
@@ -192,17 +153,26 @@ unsafe fn marked(p: *const qs_controller) -> Result<(), Failure> {
 /// `p` non-NULL, aligned, and valid as for [`slot`].
 pub unsafe fn marked_slot<'a>(p: *mut qs_controller) -> Option<&'a mut Slot> {
     // SAFETY: forwarded contract; marked: a whole `Slot` was written there.
-    unsafe { has_marker(p.cast_const()).then(|| &mut *p.cast::<Slot>()) }
+    unsafe { holds_controller(p.cast_const()).then(|| &mut *p.cast::<Slot>()) }
 }
 
-/// Whether the storage starts with the init marker.
+/// Whether the storage starts with the init marker and its controller's
+/// tag is a kind's code: the bytes may then be read as a [`Slot`] (a tag
+/// that is no variant's would make the enum's bytes no value at all, so
+/// it is read as a plain u32 first).
 ///
 /// # Safety
 /// `p` non-NULL, aligned and readable.
-unsafe fn has_marker(p: *const qs_controller) -> bool {
-    // SAFETY: `Slot` fits (the assertions above); the marker is a u32 for
-    // which any bits are a value.
-    unsafe { p.cast::<u32>().read_volatile() == MARKER }
+unsafe fn holds_controller(p: *const qs_controller) -> bool {
+    let tag = offset_of!(Slot, controller);
+    // SAFETY: `Slot` fits (the assertions above); the marker and the tag
+    // are u32s, aligned in the 8-aligned storage, for which any bits are a
+    // value.
+    unsafe {
+        p.cast::<u32>().read_volatile() == MARKER
+            && ControllerKind::from_code(p.cast::<u8>().add(tag).cast::<u32>().read_volatile())
+                .is_some()
+    }
 }
 
 /// The failure of storage that holds no controller.
@@ -251,12 +221,12 @@ mod tests {
     fn every_controller_fits_and_the_sizes_are_the_documented_ones() {
         let sizes = [
             size_of::<Slot>(),
-            size_of::<ProposedController32>(),
-            size_of::<Sbc32>(),
-            size_of::<Bsmc32>(),
-            size_of::<Asmc32>(),
+            size_of::<quadsmc_core::ProposedController32>(),
+            size_of::<quadsmc_core::Sbc32>(),
+            size_of::<quadsmc_core::Bsmc32>(),
+            size_of::<quadsmc_core::Asmc32>(),
         ];
-        assert_eq!(sizes, [792, 776, 324, 348, 420]);
+        assert_eq!(sizes, [788, 772, 320, 344, 416]);
         assert!(size_of::<Slot>() <= QS_CONTROLLER_SIZE);
     }
 

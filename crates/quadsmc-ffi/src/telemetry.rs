@@ -2,9 +2,10 @@
 //! their names as static C strings (PC: 24, ASMC: 6, SBC and BSMC: none).
 
 use quadsmc_core::control::{asmc, pc};
+use quadsmc_core::ControllerKind;
 
 use crate::boundary::{self, run};
-use crate::config::{QS_KIND_ASMC, QS_KIND_PC};
+
 use crate::error::{qs_error, Failure};
 use crate::names::c_names;
 use crate::status::qs_status;
@@ -40,7 +41,7 @@ pub unsafe extern "C" fn qs_estimate_count(
         run(core::ptr::null_mut(), || {
             let count = boundary::out(count, c"count")?;
             let slot = storage::slot_ref(controller)?;
-            let c = slot.view().ok_or_else(storage::not_initialised)?;
+            let c = slot.view();
             let n = c.estimate_names().len();
             count.write(u32::try_from(n).unwrap_or(u32::MAX));
             Ok(())
@@ -76,12 +77,12 @@ pub unsafe extern "C" fn qs_estimate(
             let name = boundary::out(name, c"name")?;
             let slot = storage::slot_ref(controller)?;
             let kind = slot.kind();
-            let c = slot.view().ok_or_else(storage::not_initialised)?;
+            let c = slot.view();
             let estimates = c.estimates();
             let i = usize::try_from(index).unwrap_or(usize::MAX);
             let names = match kind {
-                QS_KIND_PC => PC_NAMES.get(i),
-                QS_KIND_ASMC => ASMC_NAMES.get(i),
+                ControllerKind::Pc => PC_NAMES.get(i),
+                ControllerKind::Asmc => ASMC_NAMES.get(i),
                 _ => None,
             };
             match (estimates.as_slice().get(i), names) {

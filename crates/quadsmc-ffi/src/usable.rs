@@ -5,7 +5,7 @@
 
 use core::ffi::CStr;
 
-use quadsmc_core::control::controller::{MAX_DT, MAX_INPUT_MAGNITUDE, MIN_DT};
+use quadsmc_core::control::inputs::{MAX_DT, MAX_INPUT_MAGNITUDE, MIN_DT};
 
 use crate::error::Failure;
 use crate::status::qs_status;

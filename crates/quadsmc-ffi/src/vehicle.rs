@@ -1,4 +1,4 @@
-//! A vehicle for the gain rule (`quadsmc_core::control::scaling`): its
+//! A vehicle for the gain rule (`quadsmc_core::tuning::scaling`): its
 //! parameters, where its rotors sit and how fast its motors follow, and
 //! the published presets. `qs_controller_init_for_vehicle` builds a
 //! controller with the rule's gains, estimate boxes and rotor limits for
@@ -6,16 +6,16 @@
 //! `gain_rule = "scaled"` does: Table 3's gains are one closed loop on the
 //! paper's 2 kg vehicle and diverge on a Crazyflie.
 
-use quadsmc_core::control::scaling::Scaling;
 use quadsmc_core::frame::Frame;
 use quadsmc_core::model::rigid_body::MotorLag;
 use quadsmc_core::model::vehicle::Vehicle;
-use quadsmc_core::{BsmcGains, PcBounds, PcGains};
+use quadsmc_core::tuning::scaling::Scaling;
+use quadsmc_core::{BsmcGains, CascadeOptions, Tuning};
 
 use crate::boundary::{self, run};
 use crate::config::{qs_kind, qs_mode, qs_params};
 use crate::error::{qs_error, Failure};
-use crate::init::{self, Tuning};
+use crate::init;
 use crate::status::qs_status;
 use crate::storage::{self, qs_controller, Slot};
 
@@ -225,25 +225,23 @@ fn build(
     position_rate: f32,
     attitude_rate: f32,
 ) -> Result<Slot, Failure> {
-    let mode = init::kind_and_mode(kind, mode)?;
+    let (kind, mode) = init::kind_and_mode(kind, mode)?;
     let vehicle = vehicle.to_core()?;
     let derived = |e| Failure::for_vehicle(&e);
     let scaling = Scaling::new(&vehicle, position_rate, attitude_rate).map_err(derived)?;
-    let bsmc = scaling.bsmc_gains(&BsmcGains::paper());
-    let tuning = Tuning {
-        pc: scaling.pc_gains(&PcGains::paper()),
-        bounds: scaling.pc_bounds(&PcBounds::default()),
-        k_s_att: bsmc.k_s_att,
-        k_s_pos: bsmc.k_s_pos,
-        limits: scaling.limits,
-        frame: vehicle.frame,
-    };
+    let tuning = Tuning::scaled(&scaling);
     // What the rule derived is checked as the core checks any gain; a
     // refusal names the vehicle the rule was given.
-    tuning.pc.validate().map_err(derived)?;
-    tuning.bounds.validate().map_err(derived)?;
-    bsmc.validate().map_err(derived)?;
-    init::slot(kind, mode, &vehicle.params, &tuning)
+    tuning.validate().map_err(derived)?;
+    scaling
+        .bsmc_gains(&BsmcGains::paper())
+        .validate()
+        .map_err(derived)?;
+    let options = CascadeOptions {
+        mode,
+        ..scaling.options(&CascadeOptions::for_params(&vehicle.params))
+    };
+    init::slot(kind, &vehicle.params, &tuning, options)
 }
 
 #[cfg(test)]
@@ -254,7 +252,7 @@ mod tests {
     use super::*;
     use crate::config::{QS_KIND_PC, QS_KIND_SBC, QS_MODE_ROBUST};
     use crate::storage::QS_CONTROLLER_SIZE;
-    use quadsmc_core::{Controller, Measurement, PcMode, Reference};
+    use quadsmc_core::{Controller, Measurement, Mode, Reference};
 
     /// `qs_controller_init_for_vehicle` into fresh storage: its status, the
     /// storage and the error report's argument.field.
@@ -323,7 +321,7 @@ mod tests {
     fn the_x500_pc_is_the_rules_as_the_firmware_builds_it() {
         let vehicle = Vehicle::<f32>::x500();
         let mut rust = Scaling::new(&vehicle, 100.0, 500.0)
-            .and_then(|s| s.proposed_controller(&vehicle.params, PcMode::Robust))
+            .and_then(|s| s.proposed_controller(&vehicle.params, Mode::Robust))
             .unwrap();
         let (status, mut c, _) =
             init_for(&qs_vehicle::from_core(&vehicle), QS_KIND_PC, (100.0, 500.0));
@@ -345,8 +343,7 @@ mod tests {
         // SAFETY: `c` was initialised above.
         let ours = unsafe { crate::storage::slot(&mut c) }
             .unwrap()
-            .controller()
-            .unwrap();
+            .controller();
         let setpoint = ours.position_step(&m, &r, 0.01);
         assert_eq!(setpoint, rust.position_step(&m, &r, 0.01));
         assert_eq!(

@@ -17,8 +17,8 @@ use pyo3::types::{PyDict, PyList};
 use quadsmc_core::frame::Frame;
 use quadsmc_core::model::rigid_body::{MotorLag, RigidBody, RigidBodyState};
 use quadsmc_core::{
-    ActuatorSaturation, AttitudeSetpoint, ControlOutput, Controller, Limits, Lumped, Measurement,
-    Params, PcGains, PcMode, Plant, Reference, State, Trajectory,
+    ActuatorSaturation, AttitudeSetpoint, CascadeOptions, ControlOutput, Controller, Lumped,
+    Measurement, Mode, Params, PcGains, Plant, Reference, State, Trajectory,
 };
 use quadsmc_sim::compare::{comparison, run_all};
 use quadsmc_sim::controllers::{AnyController, Tuning};
@@ -718,10 +718,17 @@ fn output_to_dict<'py>(
 /// lambda_att, lambda_pos, gamma, beta, eta as sequences, filter_omega a
 /// number); missing keys keep Table 3's values. The core's constructors
 /// check the values.
-fn pc_gains_from_dict(py: Python<'_>, d: Option<&Bound<'_, PyAny>>) -> PyResult<PcGains<f64>> {
+/// PC's gains from a dict (the paper's where a key is left out), and the
+/// command filter's ω its `filter_omega` gives (which every controller
+/// shares through its options), if it does.
+fn pc_gains_from_dict(
+    py: Python<'_>,
+    d: Option<&Bound<'_, PyAny>>,
+) -> PyResult<(PcGains<f64>, Option<f64>)> {
     let mut g = PcGains::paper();
+    let mut filter_omega = None;
     let Some(d) = dict(py, "gains", d)? else {
-        return Ok(g);
+        return Ok((g, filter_omega));
     };
     for (key, value) in entries(py, "gains", &d)? {
         let name = Field("gains", &key);
@@ -741,11 +748,11 @@ fn pc_gains_from_dict(py: Python<'_>, d: Option<&Bound<'_, PyAny>>) -> PyResult<
             "gamma" => {
                 g.gamma = Vector4::from(vector::<4>(py, name, &value)?);
             }
-            "filter_omega" => g.filter_omega = number(py, name, &value)?,
+            "filter_omega" => filter_omega = Some(number(py, name, &value)?),
             _ => return Err(input_error(py, format!("gains: unknown key {key:?}"))),
         }
     }
-    Ok(g)
+    Ok((g, filter_omega))
 }
 
 /// A measurement from a (12,) state: Euler angles with their rates, or
@@ -873,26 +880,26 @@ impl StepController {
         }
         let mode = optional(mode).map(|m| text(py, "mode", m)).transpose()?;
         let mode = mode.as_deref().unwrap_or("robust");
-        let mode = PcMode::from_name(mode).ok_or_else(|| {
+        let mode = Mode::from_name(mode).ok_or_else(|| {
             input_error(
                 py,
                 format!("mode {mode:?}: must be \"robust\" or \"as-printed\""),
             )
         })?;
         let params = params_from_dict(py, params)?;
+        let (pc, filter_omega) = pc_gains_from_dict(py, gains)?;
         let tuning = Tuning {
-            pc: pc_gains_from_dict(py, gains)?,
+            pc,
             ..Tuning::paper()
         };
-        let inner = AnyController::new(
-            kind,
-            &params,
-            Frame::Plus,
-            &tuning,
+        let paper = CascadeOptions::for_params(&params);
+        let options = CascadeOptions {
             mode,
-            Limits::for_params(&params),
-        )
-        .map_err(|e| input_error(py, e))?;
+            filter_omega: filter_omega.unwrap_or(paper.filter_omega),
+            ..paper
+        };
+        let inner =
+            AnyController::new(kind, &params, &tuning, options).map_err(|e| input_error(py, e))?;
         Ok(Self { inner })
     }
 

@@ -84,7 +84,8 @@ impl Body {
                     state: s,
                 }
             }
-            PlantModel::RigidBody { frame, motors } => {
+            PlantModel::RigidBody => {
+                let (frame, motors) = (scenario.vehicle.frame, scenario.vehicle.motors);
                 let body = RigidBody::new(p, frame, motors).ok()?;
                 let hover = p.hover_speed();
                 let state = RigidBodyState {

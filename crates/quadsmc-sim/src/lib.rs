@@ -4,15 +4,15 @@
 //! closed loop with its rates ([`runner`]), where its rows go ([`sink`],
 //! [`trace`], [`columns`]), the metrics of a run taken online
 //! ([`metrics`], [`online`], [`chattering`], [`summary`], [`status`]), the
-//! four-controller comparison of the paper's Table 4 ([`compare`]), Monte
-//! Carlo batches ([`montecarlo`]) and the `quadsmc` command-line tool.
+//! four-controller comparison of the paper's Table 4 ([`compare`]) and Monte
+//! Carlo batches ([`montecarlo`]). The `quadsmc` command-line tool that
+//! drives them is the `quadsmc-cli` crate (`crates/quadsmc-cli`).
 
 pub mod body;
 pub mod chattering;
 pub mod columns;
 pub mod compare;
 pub mod controllers;
-pub mod gain_rule;
 pub mod metrics;
 pub mod montecarlo;
 pub mod online;

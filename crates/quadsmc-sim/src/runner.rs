@@ -223,7 +223,7 @@ struct Loops {
 impl Loops {
     /// The schedule of `scenario` for a control period `dt`.
     fn new(scenario: &Scenario, dt: f64) -> Self {
-        let weight = scenario.params.weight();
+        let weight = scenario.vehicle.params.weight();
         Self {
             position_every: scenario.position_every,
             attitude_every: scenario.attitude_every,

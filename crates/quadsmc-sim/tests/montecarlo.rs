@@ -1,14 +1,12 @@
 //! Monte Carlo batches: the variation grammar and its messages, draws that
 //! stay in their ranges and do not depend on the thread count, the plant
 //! flying the drawn vehicle while the controller keeps the nominal one.
+//! (`quadsmc montecarlo` itself: crates/quadsmc-cli/tests/montecarlo.rs.)
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use quadsmc_sim::montecarlo::{parse_list, percentile, Column, Range, Target, METRICS};
 use quadsmc_sim::scenario::DisturbanceSum;
 use quadsmc_sim::{simulate, ControllerKind, MonteCarlo, Scenario, Variation};
-
-mod common;
-use common::quadsmc;
 
 /// The paper's scenario, shortened.
 fn paper(duration: f64) -> Scenario {
@@ -274,7 +272,7 @@ fn drawn_values_lie_in_their_ranges() {
         let plant = s.plant_params.unwrap();
         assert_eq!((plant.mass, plant.ix), (drawn[0], drawn[1]));
         assert_eq!(
-            s.params, nominal.params,
+            s.vehicle.params, nominal.vehicle.params,
             "the controller's model stays nominal"
         );
         assert_eq!(s.initial.pos.x, nominal.initial.pos.x + drawn[3]);
@@ -307,17 +305,12 @@ fn the_plant_flies_the_drawn_vehicle_and_the_controller_the_nominal_one() {
     let mismatched = Scenario {
         plant_params: Some(quadsmc_core::Params {
             mass: 2.6,
-            ..s.params
+            ..s.vehicle.params
         }),
         ..s.clone()
     };
-    let known = Scenario {
-        params: quadsmc_core::Params {
-            mass: 2.6,
-            ..s.params
-        },
-        ..s.clone()
-    };
+    let mut known = s.clone();
+    known.vehicle.params.mass = 2.6;
     let summary = |sc: &Scenario| simulate(sc, ControllerKind::Pc).unwrap().summary;
     assert_eq!(row.drawn, [2.6]);
     assert_eq!(row.summary, summary(&mismatched));
@@ -428,81 +421,6 @@ fn percentiles_interpolate_between_closest_ranks() {
     assert_eq!(percentile(&[], 0.5), None);
 }
 
-#[test]
-fn cli_bad_variation_exits_2_naming_the_spec() {
-    let (code, out, err) = quadsmc(&[
-        "montecarlo",
-        "paper",
-        "--runs",
-        "2",
-        "--vary",
-        "mass=±20%,ix=10%",
-    ]);
-    assert_eq!(code, 2);
-    assert!(out.is_empty());
-    assert_eq!(
-        err.trim(),
-        "quadsmc: variation `ix=10%`: range `10%`: expected ±P%, A..B or ±D"
-    );
-    let (code, _, err) = quadsmc(&["montecarlo", "paper", "--runs", "0"]);
-    assert_eq!(
-        (code, err.trim()),
-        (2, "quadsmc: runs = 0: must be in 1..=1000000000")
-    );
-}
-
-#[test]
-fn cli_writes_one_csv_row_per_run_and_the_distribution() {
-    let dir = std::env::temp_dir().join(format!("quadsmc-montecarlo-{}", std::process::id()));
-    let (code, out, err) = quadsmc(&[
-        "montecarlo",
-        "paper",
-        "--runs",
-        "4",
-        "--duration",
-        "1",
-        "--controller",
-        "sbc",
-        "--vary",
-        "mass=±20%,disturbance_scale=0..2",
-        "--seed",
-        "5",
-        "--threads",
-        "2",
-        "--out",
-        dir.to_str().unwrap(),
-        "--json",
-    ]);
-    assert_eq!(code, 0, "{err}");
-    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
-    assert_eq!(v["controller"], "sbc");
-    assert_eq!(
-        (v["runs"].as_u64(), v["diverged"].as_u64()),
-        (Some(4), Some(0))
-    );
-    assert_eq!(v["seed"], 5);
-    for key in ["median", "p5", "p95", "count"] {
-        assert!(v["metrics"]["rms_position_error_m"].get(key).is_some());
-    }
-    let text = std::fs::read_to_string(dir.join("montecarlo.csv")).unwrap();
-    assert_eq!(text.lines().count(), 5);
-    assert!(text.starts_with("run,mass,disturbance_scale,status,divergence_reason,diverged_at_s,"));
-    // The CLI's rows are the library's.
-    let s = paper(1.0);
-    let vary = parse_list("mass=±20%,disturbance_scale=0..2").unwrap();
-    let mut expected = Vec::new();
-    MonteCarlo::new(&s, ControllerKind::Sbc, vary, 4, 5)
-        .unwrap()
-        .run(Some(1), &|| ())
-        .unwrap()
-        .write_csv(&mut expected)
-        .unwrap();
-    assert_eq!(text, String::from_utf8(expected).unwrap());
-    let (code, table, _) = quadsmc(&["montecarlo", "paper", "--runs", "2", "--duration", "0.5"]);
-    assert_eq!(code, 0);
-    assert!(table.contains("completed 2, lost 0, diverged 0"), "{table}");
-}
-
 /// Rows come in run order whatever finishes first; a stop drops the runs
 /// in flight, so the rows taken are always runs 0..flown.
 #[test]
@@ -573,68 +491,6 @@ fn statistics_are_exact_up_to_the_cap_and_sampled_beyond() {
     for (q, v) in [(0.05, spread.p5), (0.5, spread.median), (0.95, spread.p95)] {
         assert!((v.unwrap() - q).abs() < 0.01, "q = {q}: {v:?}");
     }
-}
-
-/// Ctrl-C (SIGINT) during `quadsmc montecarlo --out`: exit 130, and the
-/// CSV holds a header and exactly the finished runs, 0..n in order.
-#[cfg(unix)]
-#[test]
-fn sigint_leaves_a_complete_csv_of_the_finished_runs() {
-    a_signal_leaves_a_complete_csv_of_the_finished_runs("INT", 130);
-}
-
-/// SIGTERM (`kill`, or a batch scheduler at a job's time limit) stops the
-/// batch as Ctrl-C does: exit 143 (128 + 15), the finished runs kept.
-#[cfg(unix)]
-#[test]
-fn sigterm_leaves_a_complete_csv_of_the_finished_runs() {
-    a_signal_leaves_a_complete_csv_of_the_finished_runs("TERM", 143);
-}
-
-#[cfg(unix)]
-fn a_signal_leaves_a_complete_csv_of_the_finished_runs(signal: &str, code: i32) {
-    let dir = std::env::temp_dir().join(format!("quadsmc-sig{signal}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    let child = std::process::Command::new(env!("CARGO_BIN_EXE_quadsmc"))
-        .args([
-            "montecarlo",
-            "paper",
-            "--runs",
-            "100000",
-            "--duration",
-            "1",
-            "--out",
-        ])
-        .arg(&dir)
-        .stdout(std::process::Stdio::piped())
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    common::signal_once_writing(&child, signal, &dir, 4096);
-    let out = child.wait_with_output().unwrap();
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(code), "{stderr}");
-    let text = std::fs::read_to_string(dir.join("montecarlo.csv")).unwrap();
-    let runs: Vec<usize> = text
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').next().unwrap().parse().unwrap())
-        .collect();
-    assert!(
-        !runs.is_empty() && runs.len() < 100_000,
-        "{} rows",
-        runs.len()
-    );
-    assert_eq!(runs, (0..runs.len()).collect::<Vec<_>>());
-    assert!(text.ends_with('\n'));
-    let flown = format!(
-        "interrupted: {} of 100000 runs flown, their rows kept",
-        runs.len()
-    );
-    assert!(stderr.contains(&flown), "{stderr}");
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(stdout.contains(&format!("interrupted: {} of 100000 runs flown", runs.len())));
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// A panic while taking a row (or in a run) ends every thread and is

@@ -99,7 +99,7 @@ fn model_mismatch_scales_only_the_plant() {
     )
     .unwrap();
     let nominal = quadsmc_core::Params::<f64>::paper();
-    assert_eq!(s.params, nominal);
+    assert_eq!(s.vehicle.params, nominal);
     let p = s.plant();
     assert_eq!(p.mass, 1.5 * nominal.mass);
     assert_eq!(p.iz, 2.0 * nominal.iz);

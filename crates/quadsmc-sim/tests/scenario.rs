@@ -15,7 +15,7 @@ fn built_in_paper_scenario_is_table_3() {
         (s.duration, s.control_rate, s.substeps, s.log_every),
         (20.0, 1000.0, 1, 1)
     );
-    assert_eq!(s.params, quadsmc_core::Params::paper());
+    assert_eq!(s.vehicle.params, quadsmc_core::Params::paper());
     assert_eq!(s.initial.pos, nalgebra::Vector3::new(0.5, 0.5, 0.0));
     assert_eq!(s.initial.att, nalgebra::Vector3::repeat(0.05));
     assert_eq!(s.initial.vel, nalgebra::Vector3::new(0.0, 0.0, 0.01));
@@ -59,8 +59,8 @@ fn a_later_duration_is_checked_as_the_files() {
 /// a file's own values replace the rule's, one field at a time.
 #[test]
 fn the_scaled_gain_rule_and_its_overrides() {
-    use quadsmc_core::control::scaling::Scaling;
     use quadsmc_core::model::vehicle::Vehicle;
+    use quadsmc_core::tuning::scaling::Scaling;
     use quadsmc_sim::controllers::{GainRule, Tuning};
     let text = PAPER
         .replace("preset = \"paper\"", "preset = \"x500\"")
@@ -72,7 +72,8 @@ fn the_scaled_gain_rule_and_its_overrides() {
     let scaling = Scaling::new(&Vehicle::x500(), 1000.0, 1000.0).unwrap();
     assert_eq!(s.gain_rule, GainRule::Scaled);
     assert_eq!(s.tuning, Tuning::scaled(&scaling));
-    assert_eq!(s.limits, scaling.limits);
+    assert_eq!(s.options.limits, scaling.limits);
+    assert_eq!(s.options.filter_omega, 50.0 * scaling.sigma);
     let overridden = format!(
         "{text}\n[controller.pc]\nbeta = [1.0, 2.0, 3.0]\n[controller.bounds]\nmu_max = 0.5\n\
          [controller.adaptation]\ndead_zone = 0.01\n[controller.bsmc]\nk_s_att = [0.1, 0.2, 0.3]\n\
@@ -82,11 +83,34 @@ fn the_scaled_gain_rule_and_its_overrides() {
     let mut want = Tuning::scaled(&scaling);
     want.pc.beta = nalgebra::Vector3::new(1.0, 2.0, 3.0);
     want.bounds.mu_max = 0.5;
-    want.adaptation.dead_zone = 0.01;
     want.k_s_att = nalgebra::Vector3::new(0.1, 0.2, 0.3);
     assert_eq!(o.tuning, want);
-    assert_eq!(o.limits.thrust_max, 30.0);
-    assert_eq!(o.limits.torque_max, scaling.limits.torque_max);
+    assert_eq!(o.options.adaptation.dead_zone, 0.01);
+    assert_eq!(o.options.limits.thrust_max, 30.0);
+    assert_eq!(o.options.limits.torque_max, scaling.limits.torque_max);
+}
+
+/// The command filter is every controller's, so its ω is a key of
+/// `[controller]`, read into the shared options; `[controller.pc]` no
+/// longer has it.
+#[test]
+fn the_filter_frequency_is_the_controllers_option() {
+    let s = Scenario::from_toml(&edited(
+        "mode = \"robust\"",
+        "mode = \"robust\"\nfilter_omega = 80.0",
+    ))
+    .unwrap();
+    assert_eq!(s.options.filter_omega, 80.0);
+    let old_place = error_of(&edited("", "[controller.pc]\nfilter_omega = 80.0"));
+    assert!(
+        old_place.starts_with("field `controller.pc.filter_omega`: unknown field `filter_omega`"),
+        "{old_place}"
+    );
+    let bad = error_of(&edited(
+        "mode = \"robust\"",
+        "mode = \"robust\"\nfilter_omega = 0.0",
+    ));
+    assert_eq!(bad, "field `controller.filter_omega` = 0: must be > 0");
 }
 
 /// The paper scenario with one line replaced (or appended when `old` is empty).

@@ -11,8 +11,8 @@
 
 use quadsmc_core::model::integrator::step_plant;
 use quadsmc_core::{
-    Actuator, Controller, Helix, Measurement, Mixer, Params, PcMode, Plant, ProposedController,
-    Real, State, Trajectory,
+    Actuator, Controller, Helix, Measurement, Mixer, Mode, Params, Plant, ProposedController, Real,
+    State, Trajectory,
 };
 use quadsmc_sim::summary::{Metrics, Sample};
 use quadsmc_sim::{simulate, ControllerKind, Scenario, Status, Summary};
@@ -98,7 +98,7 @@ fn fly_with_pc_in<T: Real>(scenario: &Scenario) -> Summary {
     let mixer = Mixer::new(params);
     let actuator = Actuator::Ideal(mixer);
     let trajectory_t = Helix::<T>::paper();
-    let mut pc = ProposedController::paper(&Params::<T>::paper(), PcMode::Robust).unwrap();
+    let mut pc = ProposedController::paper(&Params::<T>::paper(), Mode::Robust).unwrap();
     let mut state = scenario.initial;
     let dt = 1.0 / scenario.control_rate;
     let steps = (scenario.duration / dt).round() as usize;

@@ -115,12 +115,10 @@ fn one_hour_with_disturbances_wind_and_noise_neither_diverges_nor_drifts() {
     let start = std::time::Instant::now();
     let scenario = Scenario::from_toml(SOAK).unwrap();
     let pc = ProposedController::new(
-        &scenario.params,
+        &scenario.vehicle.params,
         scenario.tuning.pc,
         scenario.tuning.bounds,
-        scenario.tuning.adaptation,
-        scenario.limits,
-        scenario.mode,
+        scenario.options,
     )
     .unwrap();
     let names = quadsmc_core::Controller::<f64>::estimate_names(&pc);

@@ -44,13 +44,9 @@ fn pc_completes_every_vehicle_scenario() {
             (10, 2),
             "{name}"
         );
-        assert!(matches!(
-            scenario.plant,
-            quadsmc_sim::scenario::PlantModel::RigidBody {
-                motors: Some(_),
-                ..
-            }
-        ));
+        assert_eq!(scenario.plant, quadsmc_sim::scenario::PlantModel::RigidBody);
+        assert!(scenario.vehicle.motors.is_some(), "{name}");
+        assert_eq!(scenario.options.frame, scenario.vehicle.frame, "{name}");
         let s = fly(name, ControllerKind::Pc);
         assert_eq!(s.status, "completed", "{name}");
     }

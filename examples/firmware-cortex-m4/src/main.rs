@@ -6,7 +6,7 @@
 //!    control step), PC's one-rate `step`;
 //! 2. PX4's x500 on the paper's helix as a flight stack flies it: the
 //!    rigid body with its rotor limits and motor lag, PC with the gains of
-//!    the rule (`control::scaling`), the position loop at 100 Hz and the
+//!    the rule (`tuning::scaling`), the position loop at 100 Hz and the
 //!    attitude loop at 500 Hz fed from the quaternion and the body rates,
 //!    the inputs allocated to the rotors (`control::allocation`) and what
 //!    they could not deliver fed back to PC's anti-windup.
@@ -36,13 +36,13 @@ use nalgebra::{Vector3, Vector4};
 use panic_semihosting as _;
 use quadsmc_core::control::allocation::{Allocated, Allocation};
 use quadsmc_core::control::measurement::body_rates;
-use quadsmc_core::control::scaling::Scaling;
+use quadsmc_core::tuning::scaling::Scaling;
 use quadsmc_core::model::integrator::step_plant;
 use quadsmc_core::model::rigid_body::RigidBodyState;
 use quadsmc_core::model::vehicle::Vehicle;
 use quadsmc_core::{
     Actuator, Asmc32, AttitudeSetpoint, Bsmc32, ControlOutput, Controller, Helix, Measurement,
-    Mixer, NoDisturbance, PaperSinusoids, Params, PcMode, Plant, ProposedController,
+    Mixer, NoDisturbance, PaperSinusoids, Params, Mode, Plant, ProposedController,
     ProposedController32, Reference, Sbc32, State, Trajectory,
 };
 
@@ -380,7 +380,7 @@ fn fly_x500(clock: &Clock) -> bool {
 fn x500_pc_new(vehicle: &Vehicle<f32>) -> Option<ProposedController32> {
     let scaling = Scaling::new(vehicle, 100.0, 500.0).ok()?;
     scaling
-        .proposed_controller(&vehicle.params, PcMode::Robust)
+        .proposed_controller(&vehicle.params, Mode::Robust)
         .ok()
 }
 
@@ -416,7 +416,7 @@ fn allocate_x500(allocation: &Allocation<f32>, inputs: &Vector4<f32>) -> Allocat
 /// attribute its flash (`llvm-nm -S`).
 #[inline(never)]
 fn pc_new(params: &Params<f32>) -> Option<ProposedController32> {
-    ProposedController::paper(params, PcMode::Robust).ok()
+    ProposedController::paper(params, Mode::Robust).ok()
 }
 
 /// The measurement of `state` as a flight stack has it, from the gyro's

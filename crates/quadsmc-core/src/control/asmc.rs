@@ -9,9 +9,10 @@
 use nalgebra::Vector3;
 
 use crate::config::{Check, ConfigError, Section};
-use crate::control::adaptation::{AdaptStep, AdaptationOptions};
-use crate::control::attitude_command::Limits;
-use crate::control::cascade::{AttitudeLaw, Cascade, CascadeOptions, Demand, Laws, PositionLaw};
+use crate::control::adaptation::AdaptStep;
+use crate::control::cascade::{
+    AttitudeLaw, Cascade, CascadeOptions, Demand, Laws, Mode, PositionLaw,
+};
 use crate::control::controller::Estimates;
 use crate::control::nominal::{
     position_drag, switched_demand, switched_input, AttitudeModel, Design,
@@ -23,7 +24,7 @@ use crate::select;
 
 /// Gains of ASMC. The defaults equal PC's (Table 3's c, our λ, the
 /// disturbance rates and boxes), as the gain-matching rule
-/// ([`crate::control::gain_matching`]) sets them.
+/// ([`crate::tuning::matching`]) sets them.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct AsmcGains<T: Real> {
@@ -44,9 +45,6 @@ pub struct AsmcGains<T: Real> {
     pub k_max_att: Vector3<T>,
     /// Ceiling ≥ 0 of k̂_x, k̂_y, k̂_z (m/s²); default 5.
     pub k_max_pos: Vector3<T>,
-    /// Natural frequency of the roll/pitch command filter (rad/s) > 0;
-    /// default 50.
-    pub filter_omega: T,
 }
 
 impl<T: Real> AsmcGains<T> {
@@ -61,12 +59,11 @@ impl<T: Real> AsmcGains<T> {
             gamma_pos: Vector3::repeat(lit(3.0)),
             k_max_att: Vector3::repeat(lit(5.0)),
             k_max_pos: Vector3::repeat(lit(5.0)),
-            filter_omega: lit(50.0),
         }
     }
 
-    /// Checks that c, λ and the filter frequency are finite and > 0 and
-    /// that the rates and ceilings are finite and ≥ 0.
+    /// Checks that c and λ are finite and > 0 and that the rates and
+    /// ceilings are finite and ≥ 0.
     pub fn validate(&self) -> Result<(), ConfigError<T>> {
         let check = Check(Section::Gains);
         check.positive_each("c_att", self.c_att.as_slice())?;
@@ -76,8 +73,7 @@ impl<T: Real> AsmcGains<T> {
         check.non_negative_each("gamma_att", self.gamma_att.as_slice())?;
         check.non_negative_each("gamma_pos", self.gamma_pos.as_slice())?;
         check.non_negative_each("k_max_att", self.k_max_att.as_slice())?;
-        check.non_negative_each("k_max_pos", self.k_max_pos.as_slice())?;
-        check.positive("filter_omega", self.filter_omega)
+        check.non_negative_each("k_max_pos", self.k_max_pos.as_slice())
     }
 }
 
@@ -250,7 +246,7 @@ impl<T: Real> Laws<T> for AsmcLaws<T> {
 /// nominal model q̈ = f + b·u: the laws of [`AsmcPosition`] and
 /// [`AsmcAttitude`] with the gain of [`SwitchGain`], optionally with
 /// leakage k̂̇ = γ_k·|s| − σ·k̂ and a dead zone |s| < δ
-/// ([`AdaptationOptions`]).
+/// ([`crate::AdaptationOptions`]).
 ///
 /// PC's law at its initial estimates, with k̂·sign(s) in place of Δ̂.
 /// With ṡ = −c·s + b(Δ − k̂·sign(s)) and any k* ≥ |Δ|,
@@ -262,21 +258,24 @@ pub type Asmc<T> = Cascade<T, AsmcLaws<T>>;
 
 impl<T: Real> Cascade<T, AsmcLaws<T>> {
     /// ASMC for the controller's model `params` (which may differ from the
-    /// plant's), with every k̂ = 0; checks the parameters, gains, options
-    /// and limits.
+    /// plant's), with every k̂ = 0; checks the parameters, gains and
+    /// options (its adaptation options among them). It runs the robust
+    /// command (`options.mode` is not read, as for [`crate::Sbc`]).
     ///
     /// ```
-    /// use quadsmc_core::{AdaptationOptions, Asmc, AsmcGains, Leakage, Limits, Params};
+    /// use quadsmc_core::{AdaptationOptions, Asmc, AsmcGains, CascadeOptions, Leakage, Params};
     ///
     /// let p = Params::<f64>::paper();
-    /// let leaky = AdaptationOptions { leakage: Leakage::Sigma(0.05), dead_zone: 0.0 };
-    /// assert!(Asmc::new(&p, AsmcGains::paper(), leaky, Limits::for_params(&p)).is_ok());
+    /// let leaky = CascadeOptions {
+    ///     adaptation: AdaptationOptions { leakage: Leakage::Sigma(0.05), dead_zone: 0.0 },
+    ///     ..CascadeOptions::for_params(&p)
+    /// };
+    /// assert!(Asmc::new(&p, AsmcGains::paper(), leaky).is_ok());
     /// ```
     pub fn new(
         params: &Params<T>,
         gains: AsmcGains<T>,
-        adaptation: AdaptationOptions<T>,
-        limits: Limits<T>,
+        options: CascadeOptions<T>,
     ) -> Result<Self, ConfigError<T>> {
         gains.validate()?;
         let g = &gains;
@@ -312,20 +311,18 @@ impl<T: Real> Cascade<T, AsmcLaws<T>> {
             a(l.z, c.z, m_psi, gm.z, km.z),
         ];
         let options = CascadeOptions {
-            adaptation,
-            ..CascadeOptions::new(limits, gains.filter_omega)
+            mode: Mode::Robust,
+            ..options
         };
         Cascade::from_laws(params, options, AsmcLaws { gains }, pos, att)
     }
 
-    /// ASMC with the default gains, no adaptation options and the default
-    /// limits.
+    /// ASMC with the default gains and options.
     pub fn paper(params: &Params<T>) -> Result<Self, ConfigError<T>> {
         Self::new(
             params,
             AsmcGains::paper(),
-            AdaptationOptions::default(),
-            Limits::for_params(params),
+            CascadeOptions::for_params(params),
         )
     }
 
@@ -339,6 +336,7 @@ impl<T: Real> Cascade<T, AsmcLaws<T>> {
 #[allow(clippy::unwrap_used, clippy::indexing_slicing)]
 mod tests {
     use super::*;
+    use crate::control::adaptation::AdaptationOptions;
     use crate::control::adaptation::Leakage;
     use crate::control::controller::{ControlOutput, Controller};
     use crate::control::measurement::Measurement;
@@ -347,14 +345,11 @@ mod tests {
 
     fn asmc_with(leakage: Leakage<f64>, dead_zone: f64) -> Asmc<f64> {
         let params = Params::<f64>::paper();
-        let adaptation = AdaptationOptions { leakage, dead_zone };
-        Asmc::new(
-            &params,
-            AsmcGains::paper(),
-            adaptation,
-            Limits::for_params(&params),
-        )
-        .unwrap()
+        let options = CascadeOptions {
+            adaptation: AdaptationOptions { leakage, dead_zone },
+            ..CascadeOptions::for_params(&params)
+        };
+        Asmc::new(&params, AsmcGains::paper(), options).unwrap()
     }
 
     fn hover(state: &State<f64>) -> Reference<f64> {

@@ -8,9 +8,8 @@
 use nalgebra::Vector3;
 
 use crate::config::{Check, ConfigError, Section};
-use crate::control::attitude_command::Limits;
 use crate::control::backstepping::{backstepping_axes, BacksteppingAttitude, BacksteppingPosition};
-use crate::control::cascade::{Cascade, CascadeOptions, Laws};
+use crate::control::cascade::{Cascade, CascadeOptions, Laws, Mode};
 use crate::control::sbc::SbcGains;
 use crate::params::Params;
 use crate::real::{lit, Real};
@@ -19,7 +18,7 @@ use crate::real::{lit, Real};
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct BsmcGains<T: Real> {
-    /// k1, k2 and the command filter, as SBC's ([`SbcGains::paper`]).
+    /// k1 and k2, as SBC's ([`SbcGains::paper`]).
     pub backstepping: SbcGains<T>,
     /// [k_s,φ, k_s,θ, k_s,ψ] ≥ 0 (N, N, N·m), in the units of u2, u3, u4
     /// where Δ1..Δ3 enter; default 1.5 (typical: 1..3 times the bound on
@@ -98,18 +97,19 @@ pub type Bsmc<T> = Cascade<T, BsmcLaws<T>>;
 
 impl<T: Real> Cascade<T, BsmcLaws<T>> {
     /// BSMC for the controller's model `params` (which may differ from the
-    /// plant's); checks the parameters, gains and limits.
+    /// plant's); checks the parameters, gains and options. It runs the
+    /// robust command (`options.mode` is not read, as for [`crate::Sbc`]).
     ///
     /// ```
-    /// use quadsmc_core::{Bsmc, BsmcGains, Limits, Params};
+    /// use quadsmc_core::{Bsmc, BsmcGains, CascadeOptions, Params};
     ///
     /// let p = Params::<f64>::paper();
-    /// assert!(Bsmc::new(&p, BsmcGains::paper(), Limits::for_params(&p)).is_ok());
+    /// assert!(Bsmc::new(&p, BsmcGains::paper(), CascadeOptions::for_params(&p)).is_ok());
     /// ```
     pub fn new(
         params: &Params<T>,
         gains: BsmcGains<T>,
-        limits: Limits<T>,
+        options: CascadeOptions<T>,
     ) -> Result<Self, ConfigError<T>> {
         gains.validate()?;
         let b = &gains.backstepping;
@@ -118,13 +118,20 @@ impl<T: Real> Cascade<T, BsmcLaws<T>> {
             [b.k1_pos, b.k2_pos, gains.k_s_pos],
             [b.k1_att, b.k2_att, gains.k_s_att],
         );
-        let options = CascadeOptions::new(limits, b.filter_omega);
+        let options = CascadeOptions {
+            mode: Mode::Robust,
+            ..options
+        };
         Cascade::from_laws(params, options, BsmcLaws { gains }, pos, att)
     }
 
-    /// BSMC with [`BsmcGains::paper`] and the default limits.
+    /// BSMC with [`BsmcGains::paper`] and the default options.
     pub fn paper(params: &Params<T>) -> Result<Self, ConfigError<T>> {
-        Self::new(params, BsmcGains::paper(), Limits::for_params(params))
+        Self::new(
+            params,
+            BsmcGains::paper(),
+            CascadeOptions::for_params(params),
+        )
     }
 
     /// The gains.

@@ -51,7 +51,7 @@
 //! let c = p.coeffs();
 //! let pos = [Pd { kp: 4.0, kd: 4.0, inv_b: 1.0 }; 3];
 //! let att = [c.b1, c.b2, c.b3].map(|b| Pd { kp: 400.0, kd: 40.0, inv_b: 1.0 / b });
-//! let options = CascadeOptions::new(Limits::for_params(&p), 50.0);
+//! let options = CascadeOptions::new(Limits::for_params(&p));
 //! let mut pd = Cascade::from_laws(&p, options, PdLaws, pos, att).unwrap();
 //!
 //! let hover = Hover { pos: Vector3::new(0.0, 0.0, 1.0), yaw: 0.0 }.reference(0.0);
@@ -66,15 +66,15 @@ use crate::control::adaptation::{AdaptStep, AdaptationOptions, Prepared};
 use crate::control::attitude_command::{self, Limits, PreparedLimits};
 use crate::control::command_filter::CommandFilter;
 use crate::control::controller::{
-    in_range, usable, ActuatorSaturation, AttitudeSetpoint, ControlOutput, Controller, Estimates,
-    LimitFlags,
+    ActuatorSaturation, AttitudeSetpoint, ControlOutput, Controller, Estimates, LimitFlags,
 };
+use crate::control::inputs::{in_range, usable};
 use crate::control::measurement::Measurement;
-use crate::control::mixer::{InverseMixer, Mixer};
 use crate::control::tracking::{attitude_errors, attitude_regressors, position_errors, AxisError};
 use crate::frame::Frame;
+use crate::mixer::{InverseMixer, Mixer};
 use crate::params::Params;
-use crate::real::Real;
+use crate::real::{lit, Real};
 use crate::select;
 use crate::state::Reference;
 
@@ -169,7 +169,7 @@ pub trait Laws<T: Real>: Copy {
 /// act.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-pub enum CommandMode {
+pub enum Mode {
     /// The exact inverse with tilt, thrust and torque limits
     /// ([`PreparedLimits::robust`]); the default.
     #[default]
@@ -179,8 +179,8 @@ pub enum CommandMode {
     AsPrinted,
 }
 
-impl CommandMode {
-    /// Both modes, by [`CommandMode::name`].
+impl Mode {
+    /// Both modes, by [`Mode::name`].
     pub const ALL: [Self; 2] = [Self::Robust, Self::AsPrinted];
 
     /// The name scenario files and Python use: `robust` or `as-printed`.
@@ -191,34 +191,61 @@ impl CommandMode {
         }
     }
 
-    /// The mode of a [`CommandMode::name`].
+    /// The mode of a [`Mode::name`].
     pub fn from_name(name: &str) -> Option<Self> {
         Self::ALL.into_iter().find(|m| m.name() == name)
     }
 }
 
-/// What the cascade itself is built from, beside the vehicle and the laws.
+/// What every cascade is built from besides the vehicle's parameters and
+/// its laws: the options all controllers share, in one place.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CascadeOptions<T: Real> {
     /// Output limits.
     pub limits: Limits<T>,
-    /// Natural frequency ω > 0 of the roll/pitch command filter (rad/s).
+    /// Natural frequency ω > 0 of the roll/pitch command filter (rad/s),
+    /// not in the paper. We take 50 ([`CascadeOptions::FILTER_OMEGA`]):
+    /// five times the attitude slope λ_att, so the filter adds little lag,
+    /// and ω·h = 0.05 at 1 kHz.
     pub filter_omega: T,
     /// Leakage and dead zone of every adaptive law.
     pub adaptation: AdaptationOptions<T>,
     /// Robust or as-printed attitude command.
-    pub command: CommandMode,
+    pub mode: Mode,
+    /// Where the vehicle's rotors sit: the residual rotor speed Ω of the
+    /// gyroscopic terms comes from the speeds that frame's rotors run at
+    /// for the commands ([`InverseMixer::on_frame`]).
+    pub frame: Frame,
 }
 
 impl<T: Real> CascadeOptions<T> {
-    /// `limits` and `filter_omega`, no adaptation options, robust command.
-    pub fn new(limits: Limits<T>, filter_omega: T) -> Self {
+    /// The command filter's ω of [`CascadeOptions::new`] (rad/s).
+    pub const FILTER_OMEGA: f64 = 50.0;
+
+    /// `limits` with the paper's options: ω = 50 rad/s, no adaptation
+    /// options, the robust command, the plus frame.
+    pub fn new(limits: Limits<T>) -> Self {
         Self {
             limits,
-            filter_omega,
+            filter_omega: lit(Self::FILTER_OMEGA),
             adaptation: AdaptationOptions::default(),
-            command: CommandMode::Robust,
+            mode: Mode::Robust,
+            frame: Frame::Plus,
         }
+    }
+
+    /// The paper's options ([`CascadeOptions::new`]) with the default
+    /// limits of `params` ([`Limits::for_params`]).
+    pub fn for_params(params: &Params<T>) -> Self {
+        Self::new(Limits::for_params(params))
+    }
+
+    /// Checks the filter frequency (named as a gain, `gains.filter_omega`),
+    /// the limits and the adaptation options, in that order.
+    pub fn validate(&self) -> Result<(), ConfigError<T>> {
+        Check(Section::Gains).positive("filter_omega", self.filter_omega)?;
+        self.limits.validate()?;
+        self.adaptation.validate()
     }
 }
 
@@ -238,7 +265,7 @@ pub struct Cascade<T: Real, L: Laws<T>> {
     roll_filter: CommandFilter<T>,
     pitch_filter: CommandFilter<T>,
     /// Ω of the last command, from the rotor speeds the controller's own
-    /// mixer model commands for it on its frame ([`Cascade::on_frame`]),
+    /// mixer model commands for it on its frame ([`CascadeOptions::frame`]),
     /// each inside [Ω_min, Ω_max] (a flight
     /// controller knows the speeds it sends, and sends none its motors
     /// cannot run). Unlimited speeds, √max(wᵢ, 0), made Ω a small
@@ -253,8 +280,8 @@ pub struct Cascade<T: Real, L: Laws<T>> {
 impl<T: Real, L: Laws<T>> Cascade<T, L> {
     /// The cascade for the controller's model `params` (which may differ
     /// from the plant's), with the laws `laws` and its axes `pos` = [x, y,
-    /// z] and `att` = [φ, θ, ψ]. Checks `params`, the limits, the filter
-    /// frequency and the adaptation options.
+    /// z] and `att` = [φ, θ, ψ]. Checks `params` and the options
+    /// ([`CascadeOptions::validate`]).
     pub fn from_laws(
         params: &Params<T>,
         options: CascadeOptions<T>,
@@ -263,34 +290,22 @@ impl<T: Real, L: Laws<T>> Cascade<T, L> {
         att: [L::Attitude; 3],
     ) -> Result<Self, ConfigError<T>> {
         params.validate()?;
-        options.limits.validate()?;
-        options.adaptation.validate()?;
-        Check(Section::Gains).positive("filter_omega", options.filter_omega)?;
+        options.validate()?;
         Ok(Self {
             laws,
             pos,
             att,
             mass: params.mass,
             g: params.g,
-            mixer: InverseMixer::new(&Mixer::new(params)),
+            mixer: InverseMixer::new(&Mixer::new(params)).on_frame(options.frame),
             limits: PreparedLimits::new(options.limits),
             adaptation: options.adaptation,
-            robust: options.command == CommandMode::Robust,
+            robust: options.mode == Mode::Robust,
             roll_filter: CommandFilter::new(options.filter_omega),
             pitch_filter: CommandFilter::new(options.filter_omega),
             omega_r: T::zero(),
             actuator: ActuatorSaturation::default(),
         })
-    }
-
-    /// The same controller for a vehicle whose rotors sit on `frame`: the
-    /// residual rotor speed Ω of its gyroscopic terms comes from the
-    /// speeds that frame's rotors run at for its commands
-    /// ([`InverseMixer::on_frame`]). A cascade is built for the paper's
-    /// plus frame.
-    pub fn on_frame(mut self, frame: Frame) -> Self {
-        self.mixer = self.mixer.on_frame(frame);
-        self
     }
 
     /// The laws.
@@ -587,7 +602,7 @@ impl<T: Real, L: Laws<T>> Controller<T> for Cascade<T, L> {
 #[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
-    use crate::control::pc::ProposedController;
+    use crate::control::pc::{PcBounds, PcGains, ProposedController};
     use crate::model::vehicle::Vehicle;
     use crate::state::State;
 
@@ -598,7 +613,13 @@ mod tests {
     fn omega_comes_from_the_vehicles_own_frame() {
         let x500 = Vehicle::<f64>::x500();
         let p = x500.params;
-        let build = || ProposedController::paper(&p, CommandMode::Robust).unwrap();
+        let on = |frame| {
+            let options = CascadeOptions {
+                frame,
+                ..CascadeOptions::for_params(&p)
+            };
+            ProposedController::new(&p, PcGains::paper(), PcBounds::default(), options).unwrap()
+        };
         let m = Measurement::from_state(&State {
             rate: Vector3::new(0.3, -0.2, 0.1),
             ..State::zero()
@@ -611,14 +632,14 @@ mod tests {
             yaw_rate: 0.0,
             yaw_acc: 0.0,
         };
-        let mut on_x = build().on_frame(Frame::X);
+        let mut on_x = on(Frame::X);
         let out = on_x.step(&m, &r, 1e-3);
         let speeds = InverseMixer::new(&Mixer::new(&p))
             .on_frame(Frame::X)
             .commanded_speeds(&out.inputs);
         let signs: Vector4<f64> = Frame::X.yaw_signs();
         assert!((on_x.omega_r + signs.dot(&speeds)).abs() < 1e-9);
-        let mut on_plus = build();
+        let mut on_plus = on(Frame::Plus);
         on_plus.step(&m, &r, 1e-3);
         assert!(
             (on_plus.omega_r - on_x.omega_r).abs() > 1.0,

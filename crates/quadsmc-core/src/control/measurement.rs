@@ -8,8 +8,9 @@
 
 use nalgebra::{UnitQuaternion, Vector3};
 
-use crate::control::controller::in_range;
-use crate::math::{self, wrap_angle};
+use crate::control::inputs::in_range;
+use crate::math;
+use crate::real::wrap_angle;
 use crate::real::{lit, Real};
 use crate::state::State;
 
@@ -75,7 +76,7 @@ impl<T: Real> Measurement<T> {
 /// Each Euler angle wrapped to (−π, π] ([`wrap_angle`]): φ = 2π − 0.05
 /// is the roll of −0.05 rad, and gets its torques. An angle already inside
 /// is kept to the bit; one beyond
-/// [`crate::control::controller::MAX_INPUT_MAGNITUDE`] (or NaN, ±∞) is
+/// [`crate::control::inputs::MAX_INPUT_MAGNITUDE`] (or NaN, ±∞) is
 /// kept as given, for the step to refuse.
 #[inline(always)]
 pub fn wrapped<T: Real>(att: &Vector3<T>) -> Vector3<T> {
@@ -102,7 +103,7 @@ fn wrapped_one<T: Real>(a: T) -> T {
 ///
 /// W is singular at θ = ±90°, where the Euler angles themselves are: near
 /// it φ̇ and ψ̇ grow as 1/cosθ, and once they pass
-/// [`crate::control::controller::MAX_INPUT_MAGNITUDE`] a controller given
+/// [`crate::control::inputs::MAX_INPUT_MAGNITUDE`] a controller given
 /// them returns its safe output.
 pub fn euler_rates<T: Real>(att: &Vector3<T>, body_rates: &Vector3<T>) -> Vector3<T> {
     let (s_phi, c_phi) = math::sin_cos(att.x);

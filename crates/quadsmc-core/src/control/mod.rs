@@ -1,11 +1,9 @@
 //! The controllers and what they need: the [`controller::Controller`]
 //! contract and its [`measurement::Measurement`], the shared
 //! [`cascade::Cascade`], the attitude command and its limits, the command
-//! filter, the adaptation options, the mixer and the allocation to a
-//! rotor frame, the gain rule that scales them to a vehicle, the rule that
-//! matches the baselines' gains to PC's, and the four controllers (PC,
-//! SBC, BSMC, ASMC) as sets of per-axis laws. This is what firmware
-//! links.
+//! filter, the adaptation options, the allocation to a rotor frame, and
+//! the four controllers (PC, SBC, BSMC, ASMC) as sets of per-axis laws.
+//! This is what firmware links; it depends on nothing in [`crate::model`].
 
 pub mod adaptation;
 pub mod allocation;
@@ -16,11 +14,9 @@ pub mod bsmc;
 pub mod cascade;
 pub mod command_filter;
 pub mod controller;
-pub mod gain_matching;
+pub mod inputs;
 pub mod measurement;
-pub mod mixer;
 pub mod nominal;
 pub mod pc;
 pub mod sbc;
-pub mod scaling;
 pub mod tracking;

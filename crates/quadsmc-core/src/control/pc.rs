@@ -5,7 +5,7 @@
 //! ([`crate::control::attitude_command`]) → command filter (φd, φ̇d, φ̈d) → attitude loop →
 //! u2, u3, u4.
 //!
-//! Two modes ([`PcMode`]): `AsPrinted` runs the paper's formulas verbatim,
+//! Two modes ([`Mode`]): `AsPrinted` runs the paper's formulas verbatim,
 //! without any bound, so their failures can be seen; `Robust` (the default)
 //! uses the exact inverse `θd = atan2(…)`, `u1 = ‖(uₓ, u_y, u_z)‖`, tilt,
 //! thrust and torque limits, projection of every estimate into a box, and
@@ -14,10 +14,9 @@
 use nalgebra::{Vector2, Vector3, Vector4};
 
 use crate::config::{Check, ConfigError, Section};
-use crate::control::adaptation::{AdaptStep, AdaptationOptions};
-use crate::control::attitude_command::Limits;
+use crate::control::adaptation::AdaptStep;
 use crate::control::cascade::{
-    AttitudeLaw, Cascade, CascadeOptions, CommandMode, Demand, Laws, PositionLaw,
+    AttitudeLaw, Cascade, CascadeOptions, Demand, Laws, Mode, PositionLaw,
 };
 use crate::control::controller::{Estimates, MAX_ESTIMATES};
 use crate::control::tracking::AxisError;
@@ -25,15 +24,9 @@ use crate::params::Params;
 use crate::real::{lit, Real};
 use crate::select;
 
-/// Which version of the laws runs: [`CommandMode::Robust`] (exact attitude
-/// inverse, limits, projection, adaptation paused under saturation) or
-/// [`CommandMode::AsPrinted`] (the paper's formulas as printed, no limits
-/// and no bounds). The cascade's command mode, named for PC, which is the
-/// one controller that offers both.
-pub type PcMode = CommandMode;
-
-/// Gains of PC. Table 3 gives c, γ, β and η; λ and the filter bandwidth
-/// are ours (see each field).
+/// Gains of PC. Table 3 gives c, γ, β and η; λ is ours (see each field);
+/// the command filter's bandwidth, which every controller shares, is
+/// [`CascadeOptions::filter_omega`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct PcGains<T: Real> {
@@ -55,14 +48,10 @@ pub struct PcGains<T: Real> {
     pub beta: Vector3<T>,
     /// [η1, η2, η3] = 3 (Table 3), the rates of μ̂, â9..â11 and Δ̂4..Δ̂6.
     pub eta: Vector3<T>,
-    /// Natural frequency ω of the roll/pitch command filter (rad/s), not in
-    /// the paper. We take 50: five times the attitude slope λ_att, so the
-    /// filter adds little lag, and ω·h = 0.05 at 1 kHz.
-    pub filter_omega: T,
 }
 
 impl<T: Real> PcGains<T> {
-    /// Table 3's gains with our λ and filter bandwidth.
+    /// Table 3's gains with our λ.
     pub fn paper() -> Self {
         Self {
             c_att: Vector3::new(lit(15.0), lit(18.0), lit(10.0)),
@@ -72,7 +61,6 @@ impl<T: Real> PcGains<T> {
             gamma: Vector4::repeat(lit(2.0)),
             beta: Vector3::new(lit(10.0), lit(10.0), lit(12.0)),
             eta: Vector3::repeat(lit(3.0)),
-            filter_omega: lit(50.0),
         }
     }
 }
@@ -87,8 +75,7 @@ impl<T: Real> PcGains<T> {
         check.positive_each("lambda_pos", self.lambda_pos.as_slice())?;
         check.positive_each("gamma", self.gamma.as_slice())?;
         check.positive_each("beta", self.beta.as_slice())?;
-        check.positive_each("eta", self.eta.as_slice())?;
-        check.positive("filter_omega", self.filter_omega)
+        check.positive_each("eta", self.eta.as_slice())
     }
 }
 
@@ -119,7 +106,7 @@ pub struct PcBounds<T: Real> {
     /// [|Δ̂1|, |Δ̂2|, |Δ̂3|] ≤ [5 N, 5 N, 5 N·m] (each ≥ 0): five times the
     /// paper's disturbance. One per axis, in the axis' input units, so a
     /// vehicle whose yaw authority is a small share of its roll authority
-    /// (every real one) gets a box to match ([`crate::control::scaling`]).
+    /// (every real one) gets a box to match ([`crate::tuning::scaling`]).
     pub delta_att_max: Vector3<T>,
     /// |Δ̂4..6| ≤ 5 m/s² (≥ 0).
     pub delta_pos_max: T,
@@ -406,7 +393,7 @@ pub struct PcLaws<T: Real> {
     /// The estimate boxes.
     pub bounds: PcBounds<T>,
     /// The mode.
-    pub mode: PcMode,
+    pub mode: Mode,
 }
 
 impl<T: Real> Laws<T> for PcLaws<T> {
@@ -457,38 +444,33 @@ pub type ProposedController<T> = Cascade<T, PcLaws<T>>;
 
 impl<T: Real> Cascade<T, PcLaws<T>> {
     /// PC for the controller's model `params` (which may differ from the
-    /// plant's), checking the parameters, gains, bounds, adaptation options
-    /// and limits. Initial estimates come from that model: d̂ = (a/b, …,
-    /// 1/b), â = k/m, Δ̂ = 0, μ̂ = 0.
+    /// plant's), checking the parameters, gains, bounds and the options
+    /// (limits, filter, adaptation). Initial estimates come from that
+    /// model: d̂ = (a/b, …, 1/b), â = k/m, Δ̂ = 0, μ̂ = 0.
     ///
     /// ```
-    /// use quadsmc_core::{AdaptationOptions, Limits, Params, PcBounds, PcGains, PcMode, ProposedController};
+    /// use quadsmc_core::{CascadeOptions, Params, PcBounds, PcGains, ProposedController};
     ///
     /// let p = Params::<f32>::paper();
-    /// let limits = Limits::for_params(&p);
-    /// let pc = ProposedController::new(
-    ///     &p, PcGains::paper(), PcBounds::default(), AdaptationOptions::default(), limits, PcMode::Robust,
-    /// );
+    /// let options = CascadeOptions::for_params(&p);
+    /// let pc = ProposedController::new(&p, PcGains::paper(), PcBounds::default(), options);
     /// assert!(pc.is_ok());
     /// let mut gains = PcGains::paper();
     /// gains.beta.z = f32::NAN;
-    /// let err = ProposedController::new(
-    ///     &p, gains, PcBounds::default(), AdaptationOptions::default(), limits, PcMode::Robust,
-    /// ).unwrap_err();
+    /// let err = ProposedController::new(&p, gains, PcBounds::default(), options).unwrap_err();
     /// assert_eq!(err.to_string(), "gains.beta[2] = NaN: must be finite");
     /// ```
     pub fn new(
         params: &Params<T>,
         gains: PcGains<T>,
         bounds: PcBounds<T>,
-        adaptation: AdaptationOptions<T>,
-        limits: Limits<T>,
-        mode: PcMode,
+        options: CascadeOptions<T>,
     ) -> Result<Self, ConfigError<T>> {
         params.validate()?;
         gains.validate()?;
         bounds.validate()?;
-        let robust = mode == PcMode::Robust;
+        let mode = options.mode;
+        let robust = mode == Mode::Robust;
         let c = params.coeffs();
         let channel = |a_couple: T, a_gyro: T, a_drag: T, b: T| AttitudeChannel {
             d_hat: Vector4::new(a_couple / b, a_gyro / b, a_drag / b, T::one() / b),
@@ -548,11 +530,6 @@ impl<T: Real> Cascade<T, PcLaws<T>> {
             position(c.a10, lp.y, cp.y),
             position(c.a11, lp.z, cp.z),
         ];
-        let options = CascadeOptions {
-            adaptation,
-            command: mode,
-            ..CascadeOptions::new(limits, gains.filter_omega)
-        };
         let laws = PcLaws {
             gains,
             bounds,
@@ -561,21 +538,18 @@ impl<T: Real> Cascade<T, PcLaws<T>> {
         Cascade::from_laws(params, options, laws, pos, att)
     }
 
-    /// PC with the paper's gains, default bounds and limits, no adaptation
-    /// options, in `mode`.
-    pub fn paper(params: &Params<T>, mode: PcMode) -> Result<Self, ConfigError<T>> {
-        Self::new(
-            params,
-            PcGains::paper(),
-            PcBounds::default(),
-            AdaptationOptions::default(),
-            Limits::for_params(params),
+    /// PC with the paper's gains, default bounds, limits and options, in
+    /// `mode`.
+    pub fn paper(params: &Params<T>, mode: Mode) -> Result<Self, ConfigError<T>> {
+        let options = CascadeOptions {
             mode,
-        )
+            ..CascadeOptions::for_params(params)
+        };
+        Self::new(params, PcGains::paper(), PcBounds::default(), options)
     }
 
     /// The mode the controller runs in.
-    pub fn mode(&self) -> PcMode {
+    pub fn mode(&self) -> Mode {
         self.laws().mode
     }
 
@@ -616,7 +590,7 @@ impl<T: Real> Cascade<T, PcLaws<T>> {
 #[allow(clippy::unwrap_used, clippy::indexing_slicing)]
 mod tests {
     use super::*;
-    use crate::control::adaptation::Leakage;
+    use crate::control::adaptation::{AdaptationOptions, Leakage};
     use crate::control::controller::Controller;
     use crate::control::measurement::Measurement;
     use crate::model::trajectory::{Hover, Trajectory};
@@ -744,15 +718,11 @@ mod tests {
 
     fn pc_with(leakage: Leakage<f64>, dead_zone: f64) -> ProposedController<f64> {
         let params = Params::<f64>::paper();
-        ProposedController::new(
-            &params,
-            PcGains::paper(),
-            PcBounds::default(),
-            AdaptationOptions { leakage, dead_zone },
-            Limits::for_params(&params),
-            PcMode::Robust,
-        )
-        .unwrap()
+        let options = CascadeOptions {
+            adaptation: AdaptationOptions { leakage, dead_zone },
+            ..CascadeOptions::for_params(&params)
+        };
+        ProposedController::new(&params, PcGains::paper(), PcBounds::default(), options).unwrap()
     }
 
     /// One step of `pc` on the exact measurement of `state`.
@@ -888,7 +858,7 @@ mod tests {
         use crate::model::trajectory::Helix;
         let params = Params::<f64>::paper();
         let helix = Helix::<f64>::paper();
-        let mut default = ProposedController::paper(&params, PcMode::Robust).unwrap();
+        let mut default = ProposedController::paper(&params, Mode::Robust).unwrap();
         let mut off = pc_with(Leakage::None, 0.0);
         let mut leaky = pc_with(Leakage::Sigma(1e-3), 0.0);
         let (mut state, _) = off_reference();

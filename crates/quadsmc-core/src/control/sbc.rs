@@ -9,14 +9,13 @@
 use nalgebra::Vector3;
 
 use crate::config::{Check, ConfigError, Section};
-use crate::control::attitude_command::Limits;
 use crate::control::backstepping::{backstepping_axes, BacksteppingAttitude, BacksteppingPosition};
-use crate::control::cascade::{Cascade, CascadeOptions, Laws};
+use crate::control::cascade::{Cascade, CascadeOptions, Laws, Mode};
 use crate::params::Params;
 use crate::real::{lit, Real};
 
 /// Gains of SBC. The defaults equal PC's λ and Table 3's c, as the
-/// gain-matching rule ([`crate::control::gain_matching`]) sets them.
+/// gain-matching rule ([`crate::tuning::matching`]) sets them.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct SbcGains<T: Real> {
@@ -30,9 +29,6 @@ pub struct SbcGains<T: Real> {
     pub k1_pos: Vector3<T>,
     /// [k2_x, k2_y, k2_z] > 0 (1/s); default [20, 40, 10] (typical 2..50).
     pub k2_pos: Vector3<T>,
-    /// Natural frequency of the roll/pitch command filter (rad/s) > 0;
-    /// default 50.
-    pub filter_omega: T,
 }
 
 impl<T: Real> SbcGains<T> {
@@ -43,7 +39,6 @@ impl<T: Real> SbcGains<T> {
             k2_att: Vector3::new(lit(15.0), lit(18.0), lit(10.0)),
             k1_pos: Vector3::repeat(lit(1.0)),
             k2_pos: Vector3::new(lit(20.0), lit(40.0), lit(10.0)),
-            filter_omega: lit(50.0),
         }
     }
 
@@ -53,8 +48,7 @@ impl<T: Real> SbcGains<T> {
         check.positive_each("k1_att", self.k1_att.as_slice())?;
         check.positive_each("k2_att", self.k2_att.as_slice())?;
         check.positive_each("k1_pos", self.k1_pos.as_slice())?;
-        check.positive_each("k2_pos", self.k2_pos.as_slice())?;
-        check.positive("filter_omega", self.filter_omega)
+        check.positive_each("k2_pos", self.k2_pos.as_slice())
     }
 }
 
@@ -93,23 +87,25 @@ pub type Sbc<T> = Cascade<T, SbcLaws<T>>;
 
 impl<T: Real> Cascade<T, SbcLaws<T>> {
     /// SBC for the controller's model `params` (which may differ from the
-    /// plant's); checks the parameters, gains and limits.
+    /// plant's); checks the parameters, gains and options. It runs the
+    /// robust command (the as-printed mode is PC's, [`Mode::AsPrinted`]):
+    /// `options.mode` is not read.
     ///
     /// ```
-    /// use quadsmc_core::{Limits, Params, Sbc, SbcGains};
+    /// use quadsmc_core::{CascadeOptions, Params, Sbc, SbcGains};
     ///
     /// let p = Params::<f32>::paper();
-    /// let sbc = Sbc::new(&p, SbcGains::paper(), Limits::for_params(&p)).unwrap();
+    /// let sbc = Sbc::new(&p, SbcGains::paper(), CascadeOptions::for_params(&p)).unwrap();
     /// let mut bad = SbcGains::paper();
     /// bad.k2_pos.y = -1.0;
-    /// let err = Sbc::new(&p, bad, Limits::for_params(&p)).unwrap_err();
+    /// let err = Sbc::new(&p, bad, CascadeOptions::for_params(&p)).unwrap_err();
     /// assert_eq!(err.to_string(), "gains.k2_pos[1] = -1: must be > 0");
     /// # let _ = sbc;
     /// ```
     pub fn new(
         params: &Params<T>,
         gains: SbcGains<T>,
-        limits: Limits<T>,
+        options: CascadeOptions<T>,
     ) -> Result<Self, ConfigError<T>> {
         gains.validate()?;
         let zero = Vector3::zeros();
@@ -118,13 +114,20 @@ impl<T: Real> Cascade<T, SbcLaws<T>> {
             [gains.k1_pos, gains.k2_pos, zero],
             [gains.k1_att, gains.k2_att, zero],
         );
-        let options = CascadeOptions::new(limits, gains.filter_omega);
+        let options = CascadeOptions {
+            mode: Mode::Robust,
+            ..options
+        };
         Cascade::from_laws(params, options, SbcLaws { gains }, pos, att)
     }
 
-    /// SBC with the default gains and limits.
+    /// SBC with the default gains and options.
     pub fn paper(params: &Params<T>) -> Result<Self, ConfigError<T>> {
-        Self::new(params, SbcGains::paper(), Limits::for_params(params))
+        Self::new(
+            params,
+            SbcGains::paper(),
+            CascadeOptions::for_params(params),
+        )
     }
 
     /// The gains.

@@ -7,7 +7,7 @@ use nalgebra::Vector3;
 use crate::control::command_filter::Filtered;
 use crate::control::controller::AttitudeSetpoint;
 use crate::control::measurement::Measurement;
-use crate::math::wrap_angle;
+use crate::real::wrap_angle;
 use crate::real::Real;
 use crate::state::Reference;
 
@@ -62,7 +62,7 @@ pub(crate) fn position_errors<T: Real>(
 
 /// [φ, θ, ψ] errors against the filtered roll and pitch commands and the
 /// setpoint's ψd: e_φ = φ − φd, ė_φ = φ̇ − φ̇d, …, and the yaw error
-/// wrapped, e_ψ = wrap(ψ − ψd) ∈ (−π, π] ([`crate::math::wrap_angle`]), so that a
+/// wrapped, e_ψ = wrap(ψ − ψd) ∈ (−π, π] ([`crate::real::wrap_angle`]), so that a
 /// reference across the ±π seam is reached the short way.
 pub(crate) fn attitude_errors<T: Real>(
     m: &Measurement<T>,

@@ -3,7 +3,7 @@
 
 use nalgebra::Vector4;
 
-use crate::control::mixer::{residual, Mixer, RotorSpeeds};
+use crate::mixer::{residual, Mixer, RotorSpeeds};
 use crate::real::Real;
 
 /// What the actuators deliver to the plant for a commanded input.

@@ -20,7 +20,7 @@
 
 use nalgebra::Vector4;
 
-use crate::control::mixer::{residual, Mixer};
+use crate::mixer::{residual, Mixer};
 use crate::model::actuator::Actuation;
 use crate::real::Real;
 

@@ -234,7 +234,7 @@ impl MonteCarlo {
         if runs == 0 || runs > MAX_RUNS {
             return Err(MonteCarloError::Runs(runs));
         }
-        check_domain(&scenario.params, &variations)?;
+        check_domain(&scenario.vehicle.params, &variations)?;
         let controller = scenario
             .controller_for(controller)
             .map_err(MonteCarloError::Controller)?;
@@ -281,7 +281,7 @@ impl MonteCarlo {
         let mut rng = ChaCha8Rng::seed_from_u64(self.seed);
         rng.set_stream(index as u64);
         let mut scenario = self.scenario.clone();
-        let mut plant = scenario.params;
+        let mut plant = scenario.vehicle.params;
         let mut drawn = Vec::new();
         for v in &self.variations {
             match v.target {
@@ -324,7 +324,7 @@ impl MonteCarlo {
     /// Run `index`'s row, flown with `sink` (which may stop it).
     fn fly_into<S: Sink>(&self, index: usize, sink: &mut S) -> Result<Row, S::Error> {
         let (drawn, scenario) = self.draw(index);
-        let run = fly_any(&scenario, self.controller.clone(), sink)?;
+        let run = fly_any(&scenario, self.controller, sink)?;
         Ok(Row {
             run: index,
             drawn,

@@ -13,10 +13,8 @@ mod validate;
 
 use std::path::Path;
 
-use quadsmc_core::{ConfigError, Faults, Limits, Params, PcMode, State};
-
-use quadsmc_core::frame::Frame;
-use quadsmc_core::model::rigid_body::MotorLag;
+use quadsmc_core::model::vehicle::Vehicle;
+use quadsmc_core::{CascadeOptions, ConfigError, Faults, Params, State};
 
 use crate::controllers::{AnyController, ControllerKind, GainRule, Tuning};
 
@@ -217,9 +215,10 @@ pub struct Scenario {
     pub log_every: usize,
     /// Seed of the scenario's random parts.
     pub seed: u64,
-    /// The vehicle, as the controller models it (and as the plant flies
-    /// it, unless `plant_params` says otherwise).
-    pub params: Params<f64>,
+    /// The vehicle: its parameters as the controller models them (and as
+    /// the plant flies them, unless `plant_params` says otherwise), its
+    /// rotor frame and its motors (the rigid-body plant's).
+    pub vehicle: Vehicle<f64>,
     /// The vehicle the plant actually flies, when it differs from the
     /// controller's model `params` (model mismatch, as in Monte Carlo
     /// batches); `None` in every scenario read from a file. See
@@ -227,12 +226,14 @@ pub struct Scenario {
     pub plant_params: Option<Params<f64>>,
     /// The controller `run` flies by default.
     pub controller: ControllerKind,
-    /// PC's mode.
-    pub mode: PcMode,
     /// Which rule gave the gains (before the file's own values).
     pub gain_rule: GainRule,
     /// The gains every controller is built from.
     pub tuning: Tuning,
+    /// The options every controller shares: limits, command filter,
+    /// adaptation, PC's mode, the rotor frame of Ω (the vehicle's on the
+    /// rigid body, the plus frame on the paper's plant).
+    pub options: CascadeOptions<f64>,
     /// What to follow.
     pub trajectory: TrajectorySpec,
     /// What pushes the vehicle off.
@@ -241,8 +242,6 @@ pub struct Scenario {
     pub initial: State<f64>,
     /// Ideal or limited actuators.
     pub actuator: ActuatorKind,
-    /// Output limits shared by every controller.
-    pub limits: Limits<f64>,
     /// Metric windows.
     pub metrics: MetricSettings,
     /// A run diverges when the position error exceeds this (m).
@@ -258,19 +257,14 @@ pub struct Scenario {
 }
 
 /// The plant of a scenario (`plant = "paper" | "rigid-body"`).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum PlantModel {
     /// The paper's Euler-angle model behind the `[actuator]` (the default).
     Paper,
     /// The rigid body of [`quadsmc_core::model::rigid_body`] with the
     /// vehicle's frame and motors, its rotors commanded through
     /// [`quadsmc_core::control::allocation::Allocation`].
-    RigidBody {
-        /// Where the rotors sit.
-        frame: Frame,
-        /// Motor lag (`None`: motors follow their command at once).
-        motors: Option<MotorLag<f64>>,
-    },
+    RigidBody,
 }
 
 impl Scenario {
@@ -307,31 +301,15 @@ impl Scenario {
     }
 
     /// The controller `kind` with this scenario's vehicle (as the
-    /// controller's model), gains, mode and limits.
+    /// controller's model), gains and options.
     pub fn controller_for(&self, kind: ControllerKind) -> Result<AnyController, ConfigError<f64>> {
-        AnyController::new(
-            kind,
-            &self.params,
-            self.frame(),
-            &self.tuning,
-            self.mode,
-            self.limits,
-        )
-    }
-
-    /// Where the vehicle's rotors sit: the rigid body's frame, the plus
-    /// frame of the paper's plant.
-    pub fn frame(&self) -> Frame {
-        match self.plant {
-            PlantModel::Paper => Frame::Plus,
-            PlantModel::RigidBody { frame, .. } => frame,
-        }
+        AnyController::new(kind, &self.vehicle.params, &self.tuning, self.options)
     }
 
     /// The parameters of the flown vehicle (plant, actuator and hover
     /// weight): `plant_params` when set, else the model `params`.
     pub fn plant(&self) -> &Params<f64> {
-        self.plant_params.as_ref().unwrap_or(&self.params)
+        self.plant_params.as_ref().unwrap_or(&self.vehicle.params)
     }
 
     /// A built-in scenario by name, or else a TOML file by path.

@@ -113,6 +113,7 @@ pub(super) struct RawController {
     pub(super) mode: Option<String>,
     pub(super) gain_rule: Option<String>,
     pub(super) sigma: Option<f64>,
+    pub(super) filter_omega: Option<f64>,
     pub(super) pc: Option<RawPcGains>,
     pub(super) bounds: Option<RawBounds>,
     pub(super) adaptation: Option<RawAdaptation>,
@@ -154,7 +155,6 @@ pub(super) struct RawPcGains {
     pub(super) gamma: Option<[f64; 4]>,
     pub(super) beta: Option<[f64; 3]>,
     pub(super) eta: Option<[f64; 3]>,
-    pub(super) filter_omega: Option<f64>,
 }
 
 #[derive(Debug, Deserialize)]

@@ -3,17 +3,18 @@
 
 use nalgebra::Vector3;
 use quadsmc_core::{
-    ConfigError, Dryden, Fault, Faults, Gust, Helix, Hover, Leakage, Limits, Lumped,
-    PaperSinusoids, Params, PcGains, PcMode, Problem, Section, State, Trajectory,
+    CascadeOptions, ConfigError, Dryden, Fault, Faults, Gust, Helix, Hover, Leakage, Lumped, Mode,
+    PaperSinusoids, Params, PcGains, Problem, Section, State, Trajectory,
 };
 
-use quadsmc_core::control::controller::{MAX_DT, MAX_INPUT_MAGNITUDE};
-use quadsmc_core::control::scaling::Scaling;
+use quadsmc_core::control::inputs::{MAX_DT, MAX_INPUT_MAGNITUDE};
 use quadsmc_core::frame::Frame;
 use quadsmc_core::model::rigid_body::MotorLag;
 use quadsmc_core::model::vehicle::Vehicle;
+use quadsmc_core::tuning::scaling::Scaling;
 
 use crate::controllers::{AnyController, ControllerKind, GainRule, Tuning};
+use quadsmc_core::registry::KindNames;
 
 use super::schema::*;
 use super::*;
@@ -109,12 +110,12 @@ impl RawVehicle {
 impl RawController {
     /// The gains of the rule with the given ones in place of its values;
     /// the core's constructors check them (see [`RawScenario::validate`]).
-    fn tuning(self, rule: Tuning) -> Tuning {
+    fn tuning(&self, rule: Tuning) -> Tuning {
         let mut t = rule;
-        if let Some(pc) = self.pc {
+        if let Some(pc) = &self.pc {
             t.pc = pc.gains(t.pc);
         }
-        if let Some(b) = self.bounds {
+        if let Some(b) = &self.bounds {
             let scalars = [
                 (b.param_rel, &mut t.bounds.param_rel),
                 (b.delta_pos_max, &mut t.bounds.delta_pos_max),
@@ -133,15 +134,7 @@ impl RawController {
                 t.bounds.delta_att_max = v.into();
             }
         }
-        if let Some(a) = self.adaptation {
-            if let Some(sigma) = a.leakage {
-                t.adaptation.leakage = Leakage::Sigma(sigma);
-            }
-            if let Some(v) = a.dead_zone {
-                t.adaptation.dead_zone = v;
-            }
-        }
-        if let Some(k) = self.bsmc {
+        if let Some(k) = &self.bsmc {
             if let Some(v) = k.k_s_att {
                 t.k_s_att = v.into();
             }
@@ -151,11 +144,29 @@ impl RawController {
         }
         t
     }
+
+    /// The options of the rule with the given command filter, adaptation
+    /// options and `mode` in place of its own.
+    fn options(&self, rule: CascadeOptions<f64>, mode: Mode) -> CascadeOptions<f64> {
+        let mut o = CascadeOptions { mode, ..rule };
+        if let Some(w) = self.filter_omega {
+            o.filter_omega = w;
+        }
+        if let Some(a) = &self.adaptation {
+            if let Some(sigma) = a.leakage {
+                o.adaptation.leakage = Leakage::Sigma(sigma);
+            }
+            if let Some(v) = a.dead_zone {
+                o.adaptation.dead_zone = v;
+            }
+        }
+        o
+    }
 }
 
 impl RawPcGains {
     /// `base` with the given gains in place of its own.
-    fn gains(self, base: PcGains<f64>) -> PcGains<f64> {
+    fn gains(&self, base: PcGains<f64>) -> PcGains<f64> {
         let mut g = base;
         let triples = [
             (self.c_att, &mut g.c_att),
@@ -172,9 +183,6 @@ impl RawPcGains {
         }
         if let Some(v) = self.gamma {
             g.gamma = v.into();
-        }
-        if let Some(w) = self.filter_omega {
-            g.filter_omega = w;
         }
         g
     }
@@ -284,6 +292,10 @@ fn config_error(e: ConfigError<f64>, tilt_max_deg: Option<f64>) -> ScenarioError
         (Section::Gains, "k_s_att" | "k_s_pos") => {
             invalid(&format!("controller.bsmc.{path}"), e.value, &reason)
         }
+        // The command filter is every controller's (`[controller]`).
+        (Section::Gains, "filter_omega") => {
+            invalid(&format!("controller.{path}"), e.value, &reason)
+        }
         (Section::Gains, _) => invalid(&format!("controller.pc.{path}"), e.value, &reason),
         (Section::Limits, "tilt_max") => {
             let reason = match e.problem {
@@ -357,13 +369,13 @@ impl RawScenario {
                 invalid(
                     "controller.name",
                     format!("\"{name}\""),
-                    "must be one of pc, sbc, bsmc, asmc",
+                    &format!("must be one of {KindNames}"),
                 )
             })?,
         };
         let mode = match controller.mode.as_deref() {
-            None => PcMode::Robust,
-            Some(name) => PcMode::from_name(name).ok_or_else(|| {
+            None => Mode::Robust,
+            Some(name) => Mode::from_name(name).ok_or_else(|| {
                 invalid(
                     "controller.mode",
                     format!("\"{name}\""),
@@ -382,8 +394,9 @@ impl RawScenario {
                 ))
             }
         };
-        let (rule, rule_limits) = match (gain_rule, controller.sigma) {
-            (GainRule::Paper, None) => (Tuning::paper(), Limits::for_params(&params)),
+        let paper_options = CascadeOptions::for_params(&params);
+        let (rule, rule_options) = match (gain_rule, controller.sigma) {
+            (GainRule::Paper, None) => (Tuning::paper(), paper_options),
             (GainRule::Paper, Some(sigma)) => {
                 return Err(invalid(
                     "controller.sigma",
@@ -404,9 +417,10 @@ impl RawScenario {
                     }
                     scaling.sigma = sigma;
                 }
-                (Tuning::scaled(&scaling), scaling.limits)
+                (Tuning::scaled(&scaling), scaling.options(&paper_options))
             }
         };
+        let mut options = controller.options(rule_options, mode);
         let tuning = controller.tuning(rule);
         let trajectory = match self.trajectory {
             None => TrajectorySpec::Helix(Helix::paper()),
@@ -485,7 +499,7 @@ impl RawScenario {
             }
         };
         let raw_limits = self.limits.unwrap_or_default();
-        let mut limits = rule_limits;
+        let limits = &mut options.limits;
         if let Some(deg) = raw_limits.tilt_max_deg {
             limits.tilt_max = deg.to_radians();
         }
@@ -501,7 +515,7 @@ impl RawScenario {
         // Every controller built once to check the numbers (the frame,
         // which only places the rotors of Ω, changes no check).
         for kind in ControllerKind::ALL {
-            AnyController::new(kind, &params, Frame::Plus, &tuning, mode, limits)
+            AnyController::new(kind, &params, &tuning, options)
                 .map_err(|e| config_error(e, raw_limits.tilt_max_deg))?;
         }
         let m = self.metrics.unwrap_or_default();
@@ -576,10 +590,7 @@ impl RawScenario {
                         }
                     }
                 }
-                PlantModel::RigidBody {
-                    frame: vehicle.frame,
-                    motors: vehicle.motors,
-                }
+                PlantModel::RigidBody
             }
             Some(other) => {
                 return Err(invalid(
@@ -588,6 +599,12 @@ impl RawScenario {
                     "must be \"paper\" or \"rigid-body\"",
                 ))
             }
+        };
+        // The controllers' Ω from the rotors the plant flies: the vehicle's
+        // on the rigid body; the paper's plant is the plus frame's.
+        options.frame = match plant {
+            PlantModel::Paper => Frame::Plus,
+            PlantModel::RigidBody => vehicle.frame,
         };
         check_reference(&trajectory, duration)?;
         Ok(Scenario {
@@ -600,17 +617,16 @@ impl RawScenario {
             substeps: substeps as u32,
             log_every,
             seed: self.seed.unwrap_or(0),
-            params,
+            vehicle,
             plant_params,
             controller: kind,
-            mode,
             gain_rule,
             tuning,
+            options,
             trajectory,
             disturbance: DisturbanceSum(terms),
             initial,
             actuator,
-            limits,
             metrics,
             position_error_max,
             wind,

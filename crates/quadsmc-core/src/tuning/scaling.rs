@@ -54,11 +54,11 @@
 use nalgebra::{Vector3, Vector4};
 
 use crate::config::{Check, ConfigError, Problem, Section, MAX_MAGNITUDE};
-use crate::control::adaptation::AdaptationOptions;
 use crate::control::asmc::AsmcGains;
 use crate::control::attitude_command::Limits;
 use crate::control::bsmc::BsmcGains;
-use crate::control::pc::{PcBounds, PcGains, PcMode, ProposedController};
+use crate::control::cascade::{CascadeOptions, Mode};
+use crate::control::pc::{PcBounds, PcGains, ProposedController};
 use crate::control::sbc::SbcGains;
 use crate::frame::Frame;
 use crate::model::vehicle::Vehicle;
@@ -136,7 +136,7 @@ pub struct Scaling<T: Real> {
     /// The output limits of the vehicle's rotors.
     pub limits: Limits<T>,
     /// Where the vehicle's rotors sit, for the controllers' Ω
-    /// ([`crate::Cascade::on_frame`]).
+    /// ([`CascadeOptions::frame`]).
     pub frame: Frame,
 }
 
@@ -148,7 +148,7 @@ impl<T: Real> Scaling<T> {
     /// vehicle at 1 kHz every factor is 1.
     ///
     /// ```
-    /// use quadsmc_core::control::scaling::Scaling;
+    /// use quadsmc_core::tuning::scaling::Scaling;
     /// use quadsmc_core::model::vehicle::Vehicle;
     /// use quadsmc_core::PcGains;
     ///
@@ -221,29 +221,40 @@ impl<T: Real> Scaling<T> {
                 .component_mul(&Vector4::new(r / s2, r / s, r / s, r / s2)),
             beta: paper.beta.component_mul(&self.input_gain_ratio) * s2,
             eta: paper.eta.component_mul(&Vector3::new(s2, T::one() / s, s2)),
-            filter_omega: paper.filter_omega * s,
+        }
+    }
+
+    /// The options every controller shares, by the rule: the command
+    /// filter's ω × σ, the rotors' limits and the vehicle's frame, the
+    /// rest of `paper` as it is.
+    pub fn options(&self, paper: &CascadeOptions<T>) -> CascadeOptions<T> {
+        CascadeOptions {
+            limits: self.limits,
+            filter_omega: paper.filter_omega * self.sigma,
+            frame: self.frame,
+            ..*paper
         }
     }
 
     /// PC for `params` (the vehicle the rule was made for) with the rule's
-    /// gains, boxes and limits, on the vehicle's frame, and no adaptation
-    /// options: what the
-    /// simulator flies in a `gain_rule = "scaled"` scenario that sets
-    /// nothing by hand.
+    /// gains, boxes and options (limits, filter, frame), no adaptation
+    /// options, in `mode`: what the simulator flies in a
+    /// `gain_rule = "scaled"` scenario that sets nothing by hand.
     pub fn proposed_controller(
         &self,
         params: &Params<T>,
-        mode: PcMode,
+        mode: Mode,
     ) -> Result<ProposedController<T>, ConfigError<T>> {
-        let pc = ProposedController::new(
+        let options = CascadeOptions {
+            mode,
+            ..self.options(&CascadeOptions::for_params(params))
+        };
+        ProposedController::new(
             params,
             self.pc_gains(&PcGains::paper()),
             self.pc_bounds(&PcBounds::default()),
-            AdaptationOptions::default(),
-            self.limits,
-            mode,
-        )?;
-        Ok(pc.on_frame(self.frame))
+            options,
+        )
     }
 
     /// PC's estimate boxes by the rule.
@@ -264,7 +275,6 @@ impl<T: Real> Scaling<T> {
             k2_att: paper.k2_att * s,
             k1_pos: paper.k1_pos * s,
             k2_pos: paper.k2_pos * s,
-            filter_omega: paper.filter_omega * s,
         }
     }
 
@@ -292,7 +302,6 @@ impl<T: Real> Scaling<T> {
             gamma_pos: paper.gamma_pos * s2,
             k_max_att: paper.k_max_att.component_mul(&self.authority_ratio),
             k_max_pos: paper.k_max_pos * self.climb_ratio,
-            filter_omega: paper.filter_omega * s,
         }
     }
 }

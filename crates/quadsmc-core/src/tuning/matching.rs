@@ -1,17 +1,18 @@
-//! How the baselines' gains follow from PC's: one rule, applied to every
-//! scenario alike by the simulator (`quadsmc_sim::gain_rule` re-exports
-//! it) and by the C ABI (`quadsmc-ffi`), so that a controller built from
-//! the same PC gains is the same controller wherever it is built.
+//! How the baselines' gains follow from PC's: one rule, applied by the
+//! registry ([`crate::AnyController::new`]) wherever a controller is built
+//! (simulator, Python, C ABI), so that a controller built from the same PC
+//! gains is the same controller everywhere.
 //!
-//! - SBC and BSMC: k1 = λ and k2 = c on each channel, and PC's command
-//!   filter. PC's nominal error dynamics are (s + λ)(s + c); SBC's are
+//! - SBC and BSMC: k1 = λ and k2 = c on each channel (every controller
+//!   shares the command filter of its [`crate::CascadeOptions`]). PC's
+//!   nominal error dynamics are (s + λ)(s + c); SBC's are
 //!   s² + (k1 + k2)s + (1 + k1·k2), whose roots are −λ and −c moved by the
 //!   backstepping cross term −z1, by about 1/(c − λ) when |c − λ| > 2
 //!   (φ: −10.2, −14.8 instead of −10, −15; x: −1.05, −19.95 instead of
 //!   −1, −20) and to −10 ± 1i for ψ, where c = λ. BSMC adds its own
 //!   switching gains k_s ([`BsmcGains::paper`]'s k_s = 1.5 unless the
 //!   caller says otherwise).
-//! - ASMC: the same c, λ and command filter (so its nominal error dynamics
+//! - ASMC: the same c and λ (so its nominal error dynamics
 //!   are PC's); k̂ plays the part of PC's |Δ̂|, so it adapts at PC's
 //!   disturbance rates (γ_k = β for attitude, η3 for position) inside PC's
 //!   disturbance box [0, Δ_max].
@@ -34,7 +35,6 @@ pub fn sbc<T: Real>(pc: &PcGains<T>) -> SbcGains<T> {
         k2_att: pc.c_att,
         k1_pos: pc.lambda_pos,
         k2_pos: pc.c_pos,
-        filter_omega: pc.filter_omega,
     }
 }
 
@@ -59,7 +59,6 @@ pub fn asmc<T: Real>(pc: &PcGains<T>, bounds: &PcBounds<T>) -> AsmcGains<T> {
         gamma_pos: Vector3::repeat(pc.eta.z),
         k_max_att: bounds.delta_att_max,
         k_max_pos: Vector3::repeat(bounds.delta_pos_max),
-        filter_omega: pc.filter_omega,
     }
 }
 
@@ -67,8 +66,8 @@ pub fn asmc<T: Real>(pc: &PcGains<T>, bounds: &PcBounds<T>) -> AsmcGains<T> {
 #[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
-    use crate::control::scaling::Scaling;
     use crate::model::vehicle::Vehicle;
+    use crate::tuning::scaling::Scaling;
 
     #[test]
     fn the_rule_on_table_3_gives_the_core_defaults() {

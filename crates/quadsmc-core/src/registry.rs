@@ -1,0 +1,373 @@
+//! The controllers of the crate by kind, in one table: their names and
+//! descriptions ([`ControllerKind`]), what all of them are built from
+//! besides the vehicle ([`Tuning`]), and one of them built by one function
+//! ([`AnyController::new`]). The simulator, the Python package and the C
+//! ABI build their controllers here, so a controller is the same wherever
+//! it is built; `AnyController` is `#[repr(C, u32)]` (its tag is the
+//! kind's code) so that the C ABI's storage holds it as it is.
+//!
+//! A controller added later is its law file, a variant here (kind, name,
+//! description, its arm of [`AnyController::new`] and of the dispatch),
+//! and its gains in the rules of [`crate::tuning`].
+
+use core::fmt;
+
+use nalgebra::Vector3;
+
+use crate::config::ConfigError;
+use crate::control::asmc::Asmc;
+use crate::control::bsmc::{Bsmc, BsmcGains};
+use crate::control::cascade::CascadeOptions;
+use crate::control::controller::{
+    ActuatorSaturation, AttitudeSetpoint, ControlOutput, Controller, Estimates,
+};
+use crate::control::measurement::Measurement;
+use crate::control::pc::{PcBounds, PcGains, ProposedController};
+use crate::control::sbc::Sbc;
+use crate::params::Params;
+use crate::real::Real;
+use crate::state::Reference;
+use crate::tuning::matching;
+use crate::tuning::scaling::Scaling;
+
+/// Which controller: one of the crate's four. The discriminant is the
+/// kind's code in the C ABI (`QS_KIND_*`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[repr(u32)]
+pub enum ControllerKind {
+    /// The proposed dual-prediction adaptive sliding mode.
+    Pc = 0,
+    /// Standard backstepping.
+    Sbc = 1,
+    /// Backstepping sliding mode.
+    Bsmc = 2,
+    /// Adaptive sliding mode.
+    Asmc = 3,
+}
+
+impl ControllerKind {
+    /// Every kind, in the paper's column order (SBC, BSMC, ASMC, PC).
+    pub const ALL: [Self; 4] = [Self::Sbc, Self::Bsmc, Self::Asmc, Self::Pc];
+
+    /// The short name of the command line, files and Python.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Sbc => "sbc",
+            Self::Bsmc => "bsmc",
+            Self::Asmc => "asmc",
+            Self::Pc => "pc",
+        }
+    }
+
+    /// One line on what it is.
+    pub fn description(self) -> &'static str {
+        match self {
+            Self::Sbc => "standard backstepping (the paper's first baseline)",
+            Self::Bsmc => "backstepping sliding mode (the paper's second baseline)",
+            Self::Asmc => "adaptive sliding mode (the paper's third baseline)",
+            Self::Pc => "the proposed dual-prediction adaptive sliding mode",
+        }
+    }
+
+    /// The kind called `name`.
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|k| k.name() == name)
+    }
+
+    /// The kind of a C ABI code.
+    pub fn from_code(code: u32) -> Option<Self> {
+        Self::ALL.into_iter().find(|k| *k as u32 == code)
+    }
+
+    /// Whether the kind runs the paper's formulas as printed too
+    /// ([`crate::Mode::AsPrinted`]): PC's only; the baselines run the
+    /// robust command.
+    pub fn has_as_printed_mode(self) -> bool {
+        self == Self::Pc
+    }
+}
+
+impl fmt::Display for ControllerKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// A name that is no [`ControllerKind`]'s.
+#[cfg(feature = "std")]
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct UnknownController(pub std::string::String);
+
+#[cfg(feature = "std")]
+impl fmt::Display for UnknownController {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "unknown controller `{}`: must be one of {KindNames}",
+            self.0
+        )
+    }
+}
+
+#[cfg(feature = "std")]
+impl core::error::Error for UnknownController {}
+
+#[cfg(feature = "std")]
+impl core::str::FromStr for ControllerKind {
+    type Err = UnknownController;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Self::from_name(s).ok_or_else(|| UnknownController(s.into()))
+    }
+}
+
+/// The names of [`ControllerKind::ALL`] in order, comma-separated: what an
+/// error message or a help text lists.
+#[derive(Clone, Copy, Debug)]
+pub struct KindNames;
+
+impl fmt::Display for KindNames {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        // The order a user reads them in: PC first, then the paper's.
+        let order = [
+            ControllerKind::Pc,
+            ControllerKind::Sbc,
+            ControllerKind::Bsmc,
+            ControllerKind::Asmc,
+        ];
+        for (i, kind) in order.into_iter().enumerate() {
+            if i > 0 {
+                f.write_str(", ")?;
+            }
+            f.write_str(kind.name())?;
+        }
+        Ok(())
+    }
+}
+
+/// The gains the controllers are built from, besides the options they
+/// share ([`CascadeOptions`]): PC's gains and boxes and BSMC's switching
+/// gains. The baselines' other gains follow from PC's by the matching
+/// rule ([`crate::tuning::matching`]), so a change of PC's gains moves all
+/// four together.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Tuning<T: Real> {
+    /// PC's gains.
+    pub pc: PcGains<T>,
+    /// PC's estimate boxes (and ASMC's ceilings).
+    pub bounds: PcBounds<T>,
+    /// BSMC's attitude switching gains (N, N, N·m).
+    pub k_s_att: Vector3<T>,
+    /// BSMC's position switching gains (m/s²).
+    pub k_s_pos: Vector3<T>,
+}
+
+impl<T: Real> Tuning<T> {
+    /// Table 3's gains, the default boxes and options, k_s = 1.5.
+    pub fn paper() -> Self {
+        let bsmc = BsmcGains::paper();
+        Self {
+            pc: PcGains::paper(),
+            bounds: PcBounds::default(),
+            k_s_att: bsmc.k_s_att,
+            k_s_pos: bsmc.k_s_pos,
+        }
+    }
+
+    /// [`Tuning::paper`] by the scaling rule for a vehicle.
+    pub fn scaled(scaling: &Scaling<T>) -> Self {
+        let paper = Self::paper();
+        let bsmc = scaling.bsmc_gains(&BsmcGains::paper());
+        Self {
+            pc: scaling.pc_gains(&paper.pc),
+            bounds: scaling.pc_bounds(&paper.bounds),
+            k_s_att: bsmc.k_s_att,
+            k_s_pos: bsmc.k_s_pos,
+        }
+    }
+
+    /// Checks PC's gains and boxes, which every controller's gains derive
+    /// from: a bad one is reported under PC's name, not under the baseline
+    /// gain it would become. (The adaptation options and BSMC's k_s are
+    /// checked by the constructors that read them.)
+    pub fn validate(&self) -> Result<(), ConfigError<T>> {
+        self.pc.validate()?;
+        self.bounds.validate()
+    }
+}
+
+impl<T: Real> Default for Tuning<T> {
+    fn default() -> Self {
+        Self::paper()
+    }
+}
+
+/// One of the crate's controllers, built for a vehicle. It is a
+/// [`Controller`] (each call dispatched on the kind); match on it to run
+/// one controller's loop monomorphised.
+#[allow(clippy::large_enum_variant)] // held by value: one per flight
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C, u32)]
+pub enum AnyController<T: Real> {
+    /// The proposed controller.
+    Pc(ProposedController<T>) = ControllerKind::Pc as u32,
+    /// Standard backstepping.
+    Sbc(Sbc<T>) = ControllerKind::Sbc as u32,
+    /// Backstepping sliding mode.
+    Bsmc(Bsmc<T>) = ControllerKind::Bsmc as u32,
+    /// Adaptive sliding mode.
+    Asmc(Asmc<T>) = ControllerKind::Asmc as u32,
+}
+
+impl<T: Real> AnyController<T> {
+    /// The controller `kind` for the model `params` with `tuning` and
+    /// the shared `options` (limits, command filter, adaptation, mode,
+    /// rotor frame); the baselines' gains come from PC's by the matching
+    /// rule, and they run the robust command whatever `options.mode` (the
+    /// as-printed mode is PC's: [`ControllerKind::has_as_printed_mode`]).
+    /// Checks the tuning first (a bad gain is named as PC's), then the
+    /// kind's own constructor checks every number.
+    pub fn new(
+        kind: ControllerKind,
+        params: &Params<T>,
+        tuning: &Tuning<T>,
+        options: CascadeOptions<T>,
+    ) -> Result<Self, ConfigError<T>> {
+        tuning.validate()?;
+        let Tuning {
+            pc,
+            bounds,
+            k_s_att,
+            k_s_pos,
+        } = *tuning;
+        Ok(match kind {
+            ControllerKind::Pc => Self::Pc(ProposedController::new(params, pc, bounds, options)?),
+            ControllerKind::Sbc => Self::Sbc(Sbc::new(params, matching::sbc(&pc), options)?),
+            ControllerKind::Bsmc => Self::Bsmc(Bsmc::new(
+                params,
+                matching::bsmc(&pc, k_s_att, k_s_pos),
+                options,
+            )?),
+            ControllerKind::Asmc => {
+                Self::Asmc(Asmc::new(params, matching::asmc(&pc, &bounds), options)?)
+            }
+        })
+    }
+
+    /// Which kind it is.
+    pub fn kind(&self) -> ControllerKind {
+        match self {
+            Self::Pc(_) => ControllerKind::Pc,
+            Self::Sbc(_) => ControllerKind::Sbc,
+            Self::Bsmc(_) => ControllerKind::Bsmc,
+            Self::Asmc(_) => ControllerKind::Asmc,
+        }
+    }
+
+    /// The controller behind the kind, as the contract every kind keeps.
+    #[inline(always)]
+    pub fn as_controller(&mut self) -> &mut dyn Controller<T> {
+        match self {
+            Self::Pc(c) => c,
+            Self::Sbc(c) => c,
+            Self::Bsmc(c) => c,
+            Self::Asmc(c) => c,
+        }
+    }
+
+    /// The same, read only.
+    #[inline(always)]
+    pub fn as_view(&self) -> &dyn Controller<T> {
+        match self {
+            Self::Pc(c) => c,
+            Self::Sbc(c) => c,
+            Self::Bsmc(c) => c,
+            Self::Asmc(c) => c,
+        }
+    }
+
+    /// The weight m·g of the controller's model (N), the thrust of its
+    /// safe output.
+    pub fn weight(&self) -> T {
+        match self {
+            Self::Pc(c) => c.weight(),
+            Self::Sbc(c) => c.weight(),
+            Self::Bsmc(c) => c.weight(),
+            Self::Asmc(c) => c.weight(),
+        }
+    }
+}
+
+impl<T: Real> Controller<T> for AnyController<T> {
+    #[inline(always)]
+    fn position_step(
+        &mut self,
+        m: &Measurement<T>,
+        reference: &Reference<T>,
+        dt: T,
+    ) -> AttitudeSetpoint<T> {
+        self.as_controller().position_step(m, reference, dt)
+    }
+
+    #[inline(always)]
+    fn attitude_step(
+        &mut self,
+        m: &Measurement<T>,
+        setpoint: &AttitudeSetpoint<T>,
+        dt: T,
+    ) -> ControlOutput<T> {
+        self.as_controller().attitude_step(m, setpoint, dt)
+    }
+
+    #[inline(always)]
+    fn step(&mut self, m: &Measurement<T>, reference: &Reference<T>, dt: T) -> ControlOutput<T> {
+        self.as_controller().step(m, reference, dt)
+    }
+
+    fn set_actuator_saturation(&mut self, saturation: ActuatorSaturation) {
+        self.as_controller().set_actuator_saturation(saturation);
+    }
+
+    fn reset(&mut self) {
+        self.as_controller().reset();
+    }
+
+    fn estimates(&self) -> Estimates<T> {
+        self.as_view().estimates()
+    }
+
+    fn estimate_names(&self) -> &'static [&'static str] {
+        self.as_view().estimate_names()
+    }
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn kinds_round_trip_by_name_and_code() {
+        for kind in ControllerKind::ALL {
+            assert_eq!(ControllerKind::from_name(kind.name()), Some(kind));
+            assert_eq!(ControllerKind::from_code(kind as u32), Some(kind));
+        }
+        assert_eq!(ControllerKind::from_name("pid"), None);
+        assert_eq!(ControllerKind::from_code(4), None);
+    }
+
+    #[test]
+    fn each_kind_builds_its_controller() {
+        let p = Params::<f64>::paper();
+        for kind in ControllerKind::ALL {
+            let c = AnyController::new(kind, &p, &Tuning::paper(), CascadeOptions::for_params(&p))
+                .unwrap();
+            assert_eq!(c.kind(), kind);
+            assert_eq!(c.weight(), p.weight());
+        }
+        let mut bad = Tuning::paper();
+        bad.pc.beta.x = -1.0;
+        let options = CascadeOptions::for_params(&p);
+        let e = AnyController::new(ControllerKind::Sbc, &p, &bad, options).unwrap_err();
+        assert_eq!(e.field, "beta", "named as PC's gain");
+    }
+}
