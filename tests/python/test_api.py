@@ -140,6 +140,11 @@ def test_errors_are_typed_and_name_the_field():
         quadsmc.Sbc(gains={"c_att": [1.0, 2.0]})
     with pytest.raises(quadsmc.InputError, match=r"gains.c_att\[1\] = -2: must be > 0"):
         quadsmc.Sbc(gains={"c_att": [1.0, -2.0, 3.0]})
+    with pytest.raises(quadsmc.InputError, match=r'gains: unknown key "k1_att": must be one of c_att, c_pos, .*, '
+                                                 r'mu_max, k_s_att, k_s_pos, filter_omega'):
+        quadsmc.Sbc(gains={"k1_att": [1.0, 1.0, 1.0]})
+    with pytest.raises(quadsmc.InputError, match=r"gains.mu_max: \[0.5\] is not a number"):
+        quadsmc.ProposedController(gains={"mu_max": [0.5]})
     assert issubclass(quadsmc.ScenarioError, quadsmc.QuadsmcError)
 
 
@@ -286,3 +291,22 @@ def test_a_setpoint_is_held_to_the_attitude_loops_limits():
     assert out["limits"]["thrust"] and not out["limits"]["invalid_input"]
     # The Crazyflie's rotors give 4 b Ω_max² = 0.575 N; the rule holds 2 m g.
     assert out["inputs"][0] == pytest.approx(min(2 * 0.03 * 9.81, 4 * 2.3e-8 * 2500**2))
+
+
+def test_gains_take_every_key_of_the_scenario_tables():
+    """A controller's gains= takes PC's gains, its boxes and BSMC's
+    switching gains by their scenario names: each moves the controller
+    the scenario's table moves."""
+    state = np.zeros(12)
+    state[3] = 0.1
+    ref = quadsmc.reference(0.0)
+    u2 = lambda c: c.step(state, ref, 1e-3)["inputs"][1]  # noqa: E731
+    paper = u2(quadsmc.Bsmc())
+    stronger = u2(quadsmc.Bsmc(gains={"k_s_att": [3.0, 1.5, 1.5]}))
+    as_scenario = u2(quadsmc.Bsmc(scenario="paper", controller={"bsmc": {"k_s_att": [3.0, 1.5, 1.5]}}))
+    assert stronger == as_scenario != paper
+    boxed = quadsmc.ProposedController(gains={"delta_att_max": [0.0, 0.0, 0.0]})
+    free = quadsmc.ProposedController()
+    for _ in range(50):
+        held, moved = (c.step(state, ref, 1e-3)["estimates"]["delta1_hat"] for c in (boxed, free))
+    assert held == 0.0 != moved

@@ -64,3 +64,20 @@ def test_errors():
         quadsmc.montecarlo(runs=0, duration=0.1)
     with pytest.raises(quadsmc.InputError, match=r"threads = 0"):
         quadsmc.montecarlo(runs=1, threads=0, duration=0.1)
+
+
+def test_the_metric_table_names_the_batch_columns_and_the_run_metrics(batch):
+    """quadsmc.metrics() is the simulator's one metric table: its batch
+    metrics are the batch's last columns, in order, and every other key is
+    a metric of a run (u2_total_variation is the run's
+    input_total_variation[1])."""
+    table = quadsmc.metrics()
+    assert {"key", "label", "unit", "definition", "window", "batch"} <= set(table[0])
+    batch_keys = [m["key"] for m in table if m["batch"]]
+    assert list(batch)[-1 - len(batch_keys):-1] == batch_keys
+    assert set(batch["summary"]["metrics"]) == set(batch_keys)
+    run = quadsmc.simulate("paper", "pc", duration=1.0).metrics
+    for m in table:
+        if m["key"] != "u2_total_variation":
+            assert m["key"] in run, m["key"]
+    assert {m["window"] for m in table} == {"run", "transient", "steady-state"}

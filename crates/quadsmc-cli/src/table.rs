@@ -7,7 +7,10 @@ use std::sync::atomic::AtomicBool;
 use clap::Args;
 use quadsmc_sim::compare::{comparison, run_all};
 use quadsmc_sim::scenario::{ROBUSTNESS, VEHICLES};
-use quadsmc_sim::summary::{shown, Summary};
+use quadsmc_sim::summary::{
+    Metric, Shown, Summary, CHATTERING_INDEX, CONTROL_EFFORT, DISTURBANCE_REJECTION,
+    MAX_POSITION_ERROR, MAX_TILT, RMS_POSITION_ERROR, ROTOR_LIMIT_SHARE, SETTLING_TIME,
+};
 use quadsmc_sim::ControllerKind;
 
 use crate::args::MarkdownArg;
@@ -40,8 +43,9 @@ pub fn vehicles(args: VehiclesArgs) -> Result<(), Failure> {
     scenario_table(&VEHICLES, &VEHICLE_COLUMNS, args.markdown.markdown)
 }
 
-/// One column of a scenario table: its header and its cell for a summary.
-type Column = (&'static str, fn(&Summary) -> String);
+/// The metric columns of a scenario table after the status: each metric
+/// under its short name, written as the table writes it.
+type Columns = [(&'static Metric, Shown)];
 
 fn status_cell(s: &Summary) -> String {
     match (s.diverged_at_s, s.lost_at_s) {
@@ -55,39 +59,30 @@ fn status_cell(s: &Summary) -> String {
 }
 
 /// The columns of `quadsmc robustness`.
-const ROBUSTNESS_COLUMNS: [Column; 5] = [
-    ("status", status_cell),
-    ("settling (5 %)", |s| {
-        s.settling_time_s
-            .map_or_else(|| "never".to_string(), |v| format!("{v:.2} s"))
-    }),
-    ("RMS error [m]", |s| shown(s.rms_position_error_m, 4)),
-    ("dist. rejection RMS [m]", |s| {
-        shown(s.disturbance_rejection_rms_m, 4)
-    }),
-    ("chattering [-]", |s| shown(s.chattering_index, 4)),
+const ROBUSTNESS_COLUMNS: [(&Metric, Shown); 4] = [
+    (&SETTLING_TIME, Shown::Seconds),
+    (&RMS_POSITION_ERROR, Shown::Decimals(4)),
+    (&DISTURBANCE_REJECTION, Shown::Decimals(4)),
+    (&CHATTERING_INDEX, Shown::Decimals(4)),
 ];
 
 /// The columns of `quadsmc vehicles`: with the metrics, what the rotors
 /// had to give.
-const VEHICLE_COLUMNS: [Column; 7] = [
-    ("status", status_cell),
-    ("RMS error [m]", |s| shown(s.rms_position_error_m, 4)),
-    ("max error [m]", |s| shown(s.max_position_error_m, 4)),
-    ("max tilt [deg]", |s| format!("{:.1}", s.max_tilt_deg)),
-    ("rotors at a limit [%]", |s| {
-        format!("{:.1}", 100.0 * s.rotor_limit_share)
-    }),
-    ("chattering [-]", |s| shown(s.chattering_index, 4)),
-    ("control effort", |s| format!("{:.4}", s.control_effort)),
+const VEHICLE_COLUMNS: [(&Metric, Shown); 6] = [
+    (&RMS_POSITION_ERROR, Shown::Decimals(4)),
+    (&MAX_POSITION_ERROR, Shown::Decimals(4)),
+    (&MAX_TILT, Shown::Decimals(1)),
+    (&ROTOR_LIMIT_SHARE, Shown::Percent),
+    (&CHATTERING_INDEX, Shown::Decimals(4)),
+    (&CONTROL_EFFORT, Shown::Decimals(4)),
 ];
 
 /// The four controllers on each scenario of `names`, one row per
 /// scenario and controller, as a markdown or a plain table.
-fn scenario_table(names: &[&str], columns: &[Column], markdown: bool) -> Result<(), Failure> {
-    let header: Vec<&str> = ["scenario", "controller"]
+fn scenario_table(names: &[&str], columns: &Columns, markdown: bool) -> Result<(), Failure> {
+    let header: Vec<&str> = ["scenario", "controller", "status"]
         .into_iter()
-        .chain(columns.iter().map(|(h, _)| *h))
+        .chain(columns.iter().map(|(m, _)| m.short))
         .collect();
     let mut rows: Vec<Vec<String>> = Vec::new();
     for name in names {
@@ -98,9 +93,9 @@ fn scenario_table(names: &[&str], columns: &[Column], markdown: bool) -> Result<
             let Some(s) = c.controllers.get(kind.name()) else {
                 continue;
             };
-            let cells = columns.iter().map(|(_, cell)| cell(s));
+            let cells = columns.iter().map(|(m, shown)| shown.cell((m.value)(s)));
             rows.push(
-                [name.to_string(), kind.name().to_string()]
+                [name.to_string(), kind.name().to_string(), status_cell(s)]
                     .into_iter()
                     .chain(cells)
                     .collect(),

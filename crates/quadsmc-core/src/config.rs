@@ -2,7 +2,9 @@
 //! [`ConfigError`] names the section, the field (with its component) and
 //! the value, and `Check` holds the few rules every constructor applies:
 //! every number finite and at most [`MAX_MAGNITUDE`], with the sign (and,
-//! for a vehicle, the range) its field needs.
+//! for a vehicle, the range) its field needs. A gains struct lists its
+//! fields once ([`Fields`]): its check, the scenario files, Python and the
+//! C ABI's messages all read that list.
 
 use core::fmt;
 
@@ -287,15 +289,6 @@ impl Check {
         self.each(field, values, positive_rule)
     }
 
-    /// Every component finite and ≥ 0.
-    pub(crate) fn non_negative_each<T: Real>(
-        self,
-        field: &'static str,
-        values: &[T],
-    ) -> Result<(), ConfigError<T>> {
-        self.each(field, values, non_negative_rule)
-    }
-
     fn each<T: Real>(
         self,
         field: &'static str,
@@ -337,6 +330,156 @@ impl Check {
         } else {
             Err(self.error(field, None, value, Problem::NotBelow(bound)))
         }
+    }
+}
+
+/// The sign every number of a field must have (besides finite and at
+/// most [`MAX_MAGNITUDE`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Sign {
+    /// > 0.
+    Positive,
+    /// ≥ 0.
+    NonNegative,
+}
+
+/// One field of a [`Fields`] struct: its name, the sign of its numbers and
+/// the numbers themselves (one for a scalar, whose messages carry no
+/// index).
+#[derive(Debug)]
+pub struct Field<'a, T> {
+    /// The name, as in the struct, the scenario file, Python and C.
+    pub name: &'static str,
+    /// What sign each number must have.
+    pub sign: Sign,
+    /// The numbers.
+    pub numbers: &'a mut [T],
+    /// Whether it is a vector (`name[i]` in messages) or a scalar.
+    pub vector: bool,
+}
+
+impl<'a, T> Field<'a, T> {
+    /// A scalar field.
+    pub fn scalar(name: &'static str, sign: Sign, x: &'a mut T) -> Self {
+        Self {
+            name,
+            sign,
+            numbers: core::slice::from_mut(x),
+            vector: false,
+        }
+    }
+
+    /// A vector field.
+    pub fn vector(name: &'static str, sign: Sign, numbers: &'a mut [T]) -> Self {
+        Self {
+            name,
+            sign,
+            numbers,
+            vector: true,
+        }
+    }
+
+    /// Its shape.
+    pub fn shape(&self) -> Shape {
+        Shape {
+            len: self.numbers.len(),
+            vector: self.vector,
+        }
+    }
+}
+
+/// Why [`Fields::set`] refused a field.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SetError {
+    /// No field has that name.
+    Unknown,
+    /// The field is not of the given shape: it is this one.
+    Shape(Shape),
+}
+
+/// What a field holds: `len` numbers, as a vector or (one) as a scalar.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Shape {
+    /// How many numbers.
+    pub len: usize,
+    /// A vector (a list in a file or a dict) or a scalar (a number).
+    pub vector: bool,
+}
+
+/// A configuration struct of named fields of numbers (a controller's gains
+/// or boxes), listed once by [`Fields::visit`]: the check of every number
+/// ([`Fields::check`]), the keys of a scenario file's table and of a Python
+/// dict ([`Fields::shape`], [`Fields::set`]) and the names of the C ABI's
+/// messages all read that list.
+pub trait Fields<T: Real>: Copy {
+    /// The section its errors name.
+    const SECTION: Section;
+
+    /// Calls `f` on every field, in declaration order.
+    fn visit(&mut self, f: &mut dyn FnMut(Field<'_, T>));
+
+    /// The first field whose number is not finite, above [`MAX_MAGNITUDE`]
+    /// or of the wrong sign, named with its component.
+    fn check(&self) -> Result<(), ConfigError<T>> {
+        let check = Check(Self::SECTION);
+        let mut first = Ok(());
+        self.clone_visit(&mut |field| {
+            if first.is_err() {
+                return;
+            }
+            let rule = match field.sign {
+                Sign::Positive => positive_rule,
+                Sign::NonNegative => non_negative_rule,
+            };
+            first = if field.vector {
+                check.each(field.name, field.numbers, rule)
+            } else {
+                field
+                    .numbers
+                    .iter()
+                    .try_for_each(|x| check.at(field.name, None, *x, rule))
+            };
+        });
+        first
+    }
+
+    /// The shape of the field `name`, if there is one.
+    fn shape(&self, name: &str) -> Option<Shape> {
+        let mut found = None;
+        self.clone_visit(&mut |field| {
+            if field.name == name {
+                found = Some(field.shape());
+            }
+        });
+        found
+    }
+
+    /// The field `name` set to `numbers`, given as a vector or a scalar:
+    /// refused unless the field is of that shape.
+    fn set(&mut self, name: &str, numbers: &[T], vector: bool) -> Result<(), SetError> {
+        let mut result = Err(SetError::Unknown);
+        self.visit(&mut |field| {
+            if field.name != name {
+                return;
+            }
+            let given = Shape {
+                len: numbers.len(),
+                vector,
+            };
+            result = if field.shape() == given {
+                field.numbers.copy_from_slice(numbers);
+                Ok(())
+            } else {
+                Err(SetError::Shape(field.shape()))
+            };
+        });
+        result
+    }
+
+    /// Calls `f` on every field of a copy: the names and numbers to read.
+    fn clone_visit(&self, f: &mut dyn FnMut(Field<'_, T>)) {
+        let mut copy = *self;
+        copy.visit(f);
     }
 }
 

@@ -57,11 +57,11 @@ pub mod select;
 pub mod state;
 pub mod tuning;
 
-pub use config::{ConfigError, Problem, Section};
+pub use config::{ConfigError, Field, Fields, Problem, Section, SetError, Shape, Sign};
 pub use control::adaptation::{AdaptStep, AdaptationOptions, Leakage};
 pub use control::asmc::{Asmc, AsmcGains, AsmcLaws};
 pub use control::attitude_command::Limits;
-pub use control::bsmc::{Bsmc, BsmcGains, BsmcLaws};
+pub use control::bsmc::{Bsmc, BsmcGains, BsmcLaws, SwitchingGains};
 pub use control::cascade::{AttitudeLaw, Cascade, CascadeOptions, Demand, Laws, Mode, PositionLaw};
 pub use control::controller::{
     ActuatorSaturation, AttitudeSetpoint, ControlOutput, Controller, Estimates, LimitFlags,
@@ -70,6 +70,7 @@ pub use control::controller::{
 pub use control::measurement::Measurement;
 pub use control::pc::{PcBounds, PcGains, PcLaws, ProposedController};
 pub use control::sbc::{Sbc, SbcGains, SbcLaws};
+pub use control::surface::SurfaceGains;
 pub use control::tracking::AxisError;
 pub use mixer::Mixer;
 pub use model::actuator::{Actuation, Actuator};

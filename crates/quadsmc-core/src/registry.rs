@@ -12,11 +12,9 @@
 
 use core::fmt;
 
-use nalgebra::Vector3;
-
-use crate::config::ConfigError;
+use crate::config::{ConfigError, Field, Fields, SetError, Shape};
 use crate::control::asmc::Asmc;
-use crate::control::bsmc::{Bsmc, BsmcGains};
+use crate::control::bsmc::{Bsmc, SwitchingGains};
 use crate::control::cascade::CascadeOptions;
 use crate::control::controller::{
     ActuatorSaturation, AttitudeSetpoint, ControlOutput, Controller, Estimates,
@@ -155,40 +153,66 @@ pub struct Tuning<T: Real> {
     pub pc: PcGains<T>,
     /// PC's estimate boxes (and ASMC's ceilings).
     pub bounds: PcBounds<T>,
-    /// BSMC's attitude switching gains (N, N, N·m).
-    pub k_s_att: Vector3<T>,
-    /// BSMC's position switching gains (m/s²).
-    pub k_s_pos: Vector3<T>,
+    /// BSMC's switching gains.
+    pub switching: SwitchingGains<T>,
 }
 
 impl<T: Real> Tuning<T> {
-    /// Table 3's gains, the default boxes and options, k_s = 1.5.
+    /// Table 3's gains, the default boxes, k_s = 1.5.
     pub fn paper() -> Self {
-        let bsmc = BsmcGains::paper();
         Self {
             pc: PcGains::paper(),
             bounds: PcBounds::default(),
-            k_s_att: bsmc.k_s_att,
-            k_s_pos: bsmc.k_s_pos,
+            switching: SwitchingGains::paper(),
         }
     }
 
     /// [`Tuning::paper`] by the scaling rule for a vehicle.
     pub fn scaled(scaling: &Scaling<T>) -> Self {
         let paper = Self::paper();
-        let bsmc = scaling.bsmc_gains(&BsmcGains::paper());
         Self {
             pc: scaling.pc_gains(&paper.pc),
             bounds: scaling.pc_bounds(&paper.bounds),
-            k_s_att: bsmc.k_s_att,
-            k_s_pos: bsmc.k_s_pos,
+            switching: scaling.switching_gains(&paper.switching),
+        }
+    }
+
+    /// Calls `f` on every field of PC's gains, then its boxes, then BSMC's
+    /// switching gains: the keys of a Python `gains` dict (the scenario
+    /// file has a table for each).
+    pub fn visit(&mut self, f: &mut dyn FnMut(Field<'_, T>)) {
+        self.pc.visit(f);
+        self.bounds.visit(f);
+        self.switching.visit(f);
+    }
+
+    /// The shape of the field `name` of [`Tuning::visit`], if there is one.
+    pub fn shape(&self, name: &str) -> Option<Shape> {
+        [
+            self.pc.shape(name),
+            self.bounds.shape(name),
+            self.switching.shape(name),
+        ]
+        .into_iter()
+        .flatten()
+        .next()
+    }
+
+    /// The field `name` of [`Tuning::visit`] set to `numbers` (see
+    /// [`Fields::set`]).
+    pub fn set(&mut self, name: &str, numbers: &[T], vector: bool) -> Result<(), SetError> {
+        match self.pc.set(name, numbers, vector) {
+            Err(SetError::Unknown) => match self.bounds.set(name, numbers, vector) {
+                Err(SetError::Unknown) => self.switching.set(name, numbers, vector),
+                other => other,
+            },
+            other => other,
         }
     }
 
     /// Checks PC's gains and boxes, which every controller's gains derive
     /// from: a bad one is reported under PC's name, not under the baseline
-    /// gain it would become. (The adaptation options and BSMC's k_s are
-    /// checked by the constructors that read them.)
+    /// gain it would become. (BSMC's k_s are checked by its constructor.)
     pub fn validate(&self) -> Result<(), ConfigError<T>> {
         self.pc.validate()?;
         self.bounds.validate()
@@ -236,17 +260,14 @@ impl<T: Real> AnyController<T> {
         let Tuning {
             pc,
             bounds,
-            k_s_att,
-            k_s_pos,
+            switching,
         } = *tuning;
         Ok(match kind {
             ControllerKind::Pc => Self::Pc(ProposedController::new(params, pc, bounds, options)?),
             ControllerKind::Sbc => Self::Sbc(Sbc::new(params, matching::sbc(&pc), options)?),
-            ControllerKind::Bsmc => Self::Bsmc(Bsmc::new(
-                params,
-                matching::bsmc(&pc, k_s_att, k_s_pos),
-                options,
-            )?),
+            ControllerKind::Bsmc => {
+                Self::Bsmc(Bsmc::new(params, matching::bsmc(&pc, switching), options)?)
+            }
             ControllerKind::Asmc => {
                 Self::Asmc(Asmc::new(params, matching::asmc(&pc, &bounds), options)?)
             }
@@ -282,17 +303,6 @@ impl<T: Real> AnyController<T> {
             Self::Sbc(c) => c,
             Self::Bsmc(c) => c,
             Self::Asmc(c) => c,
-        }
-    }
-
-    /// The weight m·g of the controller's model (N), the thrust of its
-    /// safe output.
-    pub fn weight(&self) -> T {
-        match self {
-            Self::Pc(c) => c.weight(),
-            Self::Sbc(c) => c.weight(),
-            Self::Bsmc(c) => c.weight(),
-            Self::Asmc(c) => c.weight(),
         }
     }
 }
@@ -362,7 +372,6 @@ mod tests {
             let c = AnyController::new(kind, &p, &Tuning::paper(), CascadeOptions::for_params(&p))
                 .unwrap();
             assert_eq!(c.kind(), kind);
-            assert_eq!(c.weight(), p.weight());
         }
         let mut bad = Tuning::paper();
         bad.pc.beta.x = -1.0;

@@ -19,7 +19,7 @@ fn inside(v: &Vehicle<f64>, speeds: &Vector4<f64>) -> bool {
 /// in the plus frame they are the paper mixer's speeds.
 #[test]
 fn reachable_inputs_are_allocated_exactly() {
-    for name in Vehicle::<f64>::PRESETS {
+    for (name, _) in Vehicle::<f64>::PRESETS {
         let v = Vehicle::<f64>::preset(name).unwrap();
         let alloc = Allocation::new(&v.params, v.frame).unwrap();
         let w = v.params.weight();

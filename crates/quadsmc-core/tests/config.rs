@@ -9,6 +9,7 @@ use core::f64::consts::FRAC_PI_2;
 use quadsmc_core::{
     AdaptationOptions, Asmc, AsmcGains, Bsmc, BsmcGains, CascadeOptions, ConfigError, Leakage,
     Limits, Mode, Params, PcBounds, PcGains, Problem, ProposedController, Sbc, SbcGains, Section,
+    SurfaceGains, SwitchingGains,
 };
 
 /// What a field must be.
@@ -299,19 +300,26 @@ fn every_bad_parameter_is_named_by_every_controller() {
 fn every_bad_pc_gain_is_named() {
     // Every field of PcGains is in the table (a new field fails to compile here).
     let PcGains {
-        c_att: _,
-        c_pos: _,
-        lambda_att: _,
-        lambda_pos: _,
+        surfaces:
+            SurfaceGains {
+                c_att: _,
+                c_pos: _,
+                lambda_att: _,
+                lambda_pos: _,
+            },
         gamma: _,
         beta: _,
         eta: _,
     } = PcGains::<f64>::paper();
     let fields: [Field<PcGains<f64>>; 7] = [
-        vector("c_att", Positive, |g| g.c_att.as_mut_slice()),
-        vector("c_pos", Positive, |g| g.c_pos.as_mut_slice()),
-        vector("lambda_att", Positive, |g| g.lambda_att.as_mut_slice()),
-        vector("lambda_pos", Positive, |g| g.lambda_pos.as_mut_slice()),
+        vector("c_att", Positive, |g| g.surfaces.c_att.as_mut_slice()),
+        vector("c_pos", Positive, |g| g.surfaces.c_pos.as_mut_slice()),
+        vector("lambda_att", Positive, |g| {
+            g.surfaces.lambda_att.as_mut_slice()
+        }),
+        vector("lambda_pos", Positive, |g| {
+            g.surfaces.lambda_pos.as_mut_slice()
+        }),
         vector("gamma", Positive, |g| g.gamma.as_mut_slice()),
         vector("beta", Positive, |g| g.beta.as_mut_slice()),
         vector("eta", Positive, |g| g.eta.as_mut_slice()),
@@ -527,12 +535,18 @@ fn every_bad_sbc_gain_is_named_by_sbc_and_bsmc() {
 fn every_bad_bsmc_switching_gain_is_named() {
     let BsmcGains {
         backstepping: _,
-        k_s_att: _,
-        k_s_pos: _,
+        switching: SwitchingGains {
+            k_s_att: _,
+            k_s_pos: _,
+        },
     } = BsmcGains::<f64>::paper();
     let fields: [Field<BsmcGains<f64>>; 2] = [
-        vector("k_s_att", NonNegative, |g| g.k_s_att.as_mut_slice()),
-        vector("k_s_pos", NonNegative, |g| g.k_s_pos.as_mut_slice()),
+        vector("k_s_att", NonNegative, |g| {
+            g.switching.k_s_att.as_mut_slice()
+        }),
+        vector("k_s_pos", NonNegative, |g| {
+            g.switching.k_s_pos.as_mut_slice()
+        }),
     ];
     let builds: [Build<BsmcGains<f64>>; 1] = [("BSMC", &|g| {
         Bsmc::new(&p(), *g, CascadeOptions::new(limits())).map(|_| ())
@@ -543,20 +557,27 @@ fn every_bad_bsmc_switching_gain_is_named() {
 #[test]
 fn every_bad_asmc_gain_is_named() {
     let AsmcGains {
-        c_att: _,
-        c_pos: _,
-        lambda_att: _,
-        lambda_pos: _,
+        surfaces:
+            SurfaceGains {
+                c_att: _,
+                c_pos: _,
+                lambda_att: _,
+                lambda_pos: _,
+            },
         gamma_att: _,
         gamma_pos: _,
         k_max_att: _,
         k_max_pos: _,
     } = AsmcGains::<f64>::paper();
     let fields: [Field<AsmcGains<f64>>; 8] = [
-        vector("c_att", Positive, |g| g.c_att.as_mut_slice()),
-        vector("c_pos", Positive, |g| g.c_pos.as_mut_slice()),
-        vector("lambda_att", Positive, |g| g.lambda_att.as_mut_slice()),
-        vector("lambda_pos", Positive, |g| g.lambda_pos.as_mut_slice()),
+        vector("c_att", Positive, |g| g.surfaces.c_att.as_mut_slice()),
+        vector("c_pos", Positive, |g| g.surfaces.c_pos.as_mut_slice()),
+        vector("lambda_att", Positive, |g| {
+            g.surfaces.lambda_att.as_mut_slice()
+        }),
+        vector("lambda_pos", Positive, |g| {
+            g.surfaces.lambda_pos.as_mut_slice()
+        }),
         vector("gamma_att", NonNegative, |g| g.gamma_att.as_mut_slice()),
         vector("gamma_pos", NonNegative, |g| g.gamma_pos.as_mut_slice()),
         vector("k_max_att", NonNegative, |g| g.k_max_att.as_mut_slice()),

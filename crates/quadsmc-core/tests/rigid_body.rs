@@ -249,7 +249,7 @@ fn bad_time_constants_are_named() {
 /// and a positive thrust margin.
 #[test]
 fn every_vehicle_preset_hovers_inside_its_rotor_limits() {
-    for name in Vehicle::<f64>::PRESETS {
+    for (name, _) in Vehicle::<f64>::PRESETS {
         let v = Vehicle::<f64>::preset(name).unwrap();
         let body = v.rigid_body().unwrap();
         let hover = v.params.hover_speed();

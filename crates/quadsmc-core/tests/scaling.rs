@@ -75,8 +75,8 @@ fn each_gain_moves_by_its_own_factor() {
     assert_relative_eq!(s.input_gain_ratio.x, r, max_relative = 1e-12);
     let p = PcGains::paper();
     let g = s.pc_gains(&p);
-    assert_relative_eq!(g.c_att.y, 18.0 * sigma, max_relative = 1e-12);
-    assert_relative_eq!(g.lambda_pos.x, sigma, max_relative = 1e-12);
+    assert_relative_eq!(g.surfaces.c_att.y, 18.0 * sigma, max_relative = 1e-12);
+    assert_relative_eq!(g.surfaces.lambda_pos.x, sigma, max_relative = 1e-12);
     let o = s.options(&CascadeOptions::for_params(&cf));
     assert_relative_eq!(o.filter_omega, 50.0 * sigma, max_relative = 1e-12);
     assert_eq!(o.limits, s.limits);

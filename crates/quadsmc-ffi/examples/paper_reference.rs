@@ -39,7 +39,7 @@ fn main() -> Result<(), ConfigError<f32>> {
     let pc = PcGains::paper();
     let bounds = PcBounds::default();
     let adaptation = AdaptationOptions::default();
-    let k_s = BsmcGains::paper();
+    let switching = BsmcGains::paper().switching;
     let new_pc = || {
         ProposedController::new(
             &params,
@@ -58,7 +58,7 @@ fn main() -> Result<(), ConfigError<f32>> {
         &mut Sbc::new(&params, matching::sbc(&pc), CascadeOptions::new(limits))?,
         Rates::One,
     );
-    let bsmc = matching::bsmc(&pc, k_s.k_s_att, k_s.k_s_pos);
+    let bsmc = matching::bsmc(&pc, switching);
     fly(
         "bsmc",
         &mut Bsmc::new(&params, bsmc, CascadeOptions::new(limits))?,

@@ -6,7 +6,7 @@
 
 use nalgebra::{Vector3, Vector4};
 use quadsmc_core::config::MAX_MAGNITUDE;
-use quadsmc_core::{BsmcGains, CascadeOptions, Limits, Mode, Params, PcGains};
+use quadsmc_core::{CascadeOptions, Limits, Mode, Params, PcGains, SurfaceGains, SwitchingGains};
 
 use crate::boundary::{self, run};
 use crate::error::{qs_error, Failure};
@@ -171,31 +171,42 @@ pub struct qs_gains {
 impl qs_gains {
     /// The C struct of PC's gains, the command filter's ω and BSMC's
     /// switching gains.
-    pub fn from_core(pc: &PcGains<f32>, filter_omega: f32, bsmc: &BsmcGains<f32>) -> Self {
+    pub fn from_core(pc: &PcGains<f32>, filter_omega: f32, k_s: &SwitchingGains<f32>) -> Self {
+        let s = &pc.surfaces;
         Self {
-            c_att: pc.c_att.into(),
-            c_pos: pc.c_pos.into(),
-            lambda_att: pc.lambda_att.into(),
-            lambda_pos: pc.lambda_pos.into(),
+            c_att: s.c_att.into(),
+            c_pos: s.c_pos.into(),
+            lambda_att: s.lambda_att.into(),
+            lambda_pos: s.lambda_pos.into(),
             gamma: pc.gamma.into(),
             beta: pc.beta.into(),
             eta: pc.eta.into(),
             filter_omega,
-            k_s_att: bsmc.k_s_att.into(),
-            k_s_pos: bsmc.k_s_pos.into(),
+            k_s_att: k_s.k_s_att.into(),
+            k_s_pos: k_s.k_s_pos.into(),
         }
     }
 
     /// PC's gains (not yet validated).
     pub fn pc(&self) -> PcGains<f32> {
         PcGains {
-            c_att: Vector3::from(self.c_att),
-            c_pos: Vector3::from(self.c_pos),
-            lambda_att: Vector3::from(self.lambda_att),
-            lambda_pos: Vector3::from(self.lambda_pos),
+            surfaces: SurfaceGains {
+                c_att: Vector3::from(self.c_att),
+                c_pos: Vector3::from(self.c_pos),
+                lambda_att: Vector3::from(self.lambda_att),
+                lambda_pos: Vector3::from(self.lambda_pos),
+            },
             gamma: Vector4::from(self.gamma),
             beta: Vector3::from(self.beta),
             eta: Vector3::from(self.eta),
+        }
+    }
+
+    /// BSMC's switching gains (not yet validated).
+    pub fn switching(&self) -> SwitchingGains<f32> {
+        SwitchingGains {
+            k_s_att: Vector3::from(self.k_s_att),
+            k_s_pos: Vector3::from(self.k_s_pos),
         }
     }
 }
@@ -336,7 +347,7 @@ pub unsafe extern "C" fn qs_gains_paper(out: *mut qs_gains) -> qs_status {
             out.write(qs_gains::from_core(
                 &PcGains::paper(),
                 filter_omega,
-                &BsmcGains::paper(),
+                &SwitchingGains::paper(),
             ));
             Ok(())
         })
@@ -383,7 +394,7 @@ mod tests {
     fn the_c_structs_round_trip_the_core_values() {
         let p = Params::<f32>::paper();
         assert_eq!(qs_params::from_core(&p).to_core(), p);
-        let gains = qs_gains::from_core(&PcGains::paper(), 50.0, &BsmcGains::paper());
+        let gains = qs_gains::from_core(&PcGains::paper(), 50.0, &SwitchingGains::paper());
         assert_eq!(gains.pc(), PcGains::paper());
         assert_eq!(gains.filter_omega, 50.0);
         let limits = Limits::for_params(&p);

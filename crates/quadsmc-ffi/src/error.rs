@@ -235,7 +235,7 @@ impl Failure {
 #[allow(clippy::expect_used)]
 mod tests {
     use super::*;
-    use quadsmc_core::{Limits, Params, PcGains};
+    use quadsmc_core::{AsmcGains, Fields, Limits, Params, PcGains, SbcGains, SwitchingGains};
 
     fn text(p: *const c_char) -> &'static str {
         // SAFETY: every pointer of a Failure is a static C string.
@@ -257,6 +257,23 @@ mod tests {
             assert_eq!(text(failure.detail.field), name);
             assert_eq!(text(failure.detail.argument), "params");
             assert_eq!(text(failure.detail.message), "must be finite");
+        }
+    }
+
+    /// A gain the core names (through the one description of each gain
+    /// struct) is a name the C side can return. PC's boxes are not here:
+    /// the C ABI takes the default ones.
+    #[test]
+    fn every_gain_field_has_its_c_name() {
+        let mut names = Vec::new();
+        let mut collect = |field: quadsmc_core::Field<'_, f32>| names.push(field.name);
+        PcGains::<f32>::paper().visit(&mut collect);
+        SwitchingGains::<f32>::paper().visit(&mut collect);
+        SbcGains::<f32>::paper().visit(&mut collect);
+        AsmcGains::<f32>::paper().visit(&mut collect);
+        assert!(names.len() > 15, "{names:?}");
+        for name in names {
+            assert!(FIELD_NAMES.find(name).is_some(), "{name} has no C name");
         }
     }
 

@@ -4,7 +4,7 @@
 //! PC's as the simulator matches them.
 
 use quadsmc_core::{
-    AnyController, BsmcGains, CascadeOptions, ControllerKind, Limits, Mode, Params, Tuning,
+    AnyController, CascadeOptions, ControllerKind, Fields, Limits, Mode, Params, Tuning,
 };
 
 use crate::boundary::{self, run};
@@ -74,18 +74,13 @@ fn build(
     params.validate().map_err(config_error)?;
     let pc = gains.pc();
     pc.validate().map_err(config_error)?;
-    let k_s = BsmcGains {
-        k_s_att: gains.k_s_att.into(),
-        k_s_pos: gains.k_s_pos.into(),
-        ..BsmcGains::paper()
-    };
+    let switching = gains.switching();
     if kind == ControllerKind::Bsmc {
-        k_s.validate().map_err(config_error)?;
+        switching.check().map_err(config_error)?;
     }
     let tuning = Tuning {
         pc,
-        k_s_att: k_s.k_s_att,
-        k_s_pos: k_s.k_s_pos,
+        switching,
         ..Tuning::paper()
     };
     // The filter's ω is named with the gains, before the limits.

@@ -10,7 +10,7 @@ use quadsmc_core::frame::Frame;
 use quadsmc_core::model::rigid_body::MotorLag;
 use quadsmc_core::model::vehicle::Vehicle;
 use quadsmc_core::tuning::scaling::Scaling;
-use quadsmc_core::{BsmcGains, CascadeOptions, Tuning};
+use quadsmc_core::{CascadeOptions, Fields, Tuning};
 
 use crate::boundary::{self, run};
 use crate::config::{qs_kind, qs_mode, qs_params};
@@ -233,10 +233,7 @@ fn build(
     // What the rule derived is checked as the core checks any gain; a
     // refusal names the vehicle the rule was given.
     tuning.validate().map_err(derived)?;
-    scaling
-        .bsmc_gains(&BsmcGains::paper())
-        .validate()
-        .map_err(derived)?;
+    tuning.switching.check().map_err(derived)?;
     let options = CascadeOptions {
         mode,
         ..scaling.options(&CascadeOptions::for_params(&vehicle.params))

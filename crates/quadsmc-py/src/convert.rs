@@ -123,6 +123,25 @@ pub fn vector<const N: usize>(
     Ok(out)
 }
 
+/// `value` as `len` numbers, as [`vector`] reads them: a gains field,
+/// whose vectors hold 2, 3 or 4.
+pub fn numbers(
+    py: Python<'_>,
+    name: impl std::fmt::Display + Copy,
+    value: &Bound<'_, PyAny>,
+    len: usize,
+) -> PyResult<Vec<f64>> {
+    match len {
+        2 => vector::<2>(py, name, value).map(|v| v.to_vec()),
+        3 => vector::<3>(py, name, value).map(|v| v.to_vec()),
+        4 => vector::<4>(py, name, value).map(|v| v.to_vec()),
+        _ => Err(input_error(
+            py,
+            format!("{name}: a vector of {len} numbers is not read from Python"),
+        )),
+    }
+}
+
 /// [`vector`], every value finite.
 pub fn finite_vector<const N: usize>(
     py: Python<'_>,

@@ -8,8 +8,8 @@ use nalgebra::{Quaternion, UnitQuaternion, Vector3, Vector4};
 mod convert;
 
 use convert::{
-    dict, entries, finite_number, finite_vector, flag, input_error, number, scenario_error, text,
-    type_error, vector, Field,
+    dict, entries, finite_number, finite_vector, flag, input_error, number, numbers,
+    scenario_error, text, type_error, vector, Field,
 };
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
@@ -18,17 +18,18 @@ use quadsmc_core::frame::Frame;
 use quadsmc_core::model::rigid_body::{MotorLag, RigidBody, RigidBodyState};
 use quadsmc_core::{
     ActuatorSaturation, AttitudeSetpoint, CascadeOptions, ControlOutput, Controller, Lumped,
-    Measurement, Mode, Params, PcGains, Plant, Reference, State, Trajectory,
+    Measurement, Mode, Params, Plant, Reference, State, Trajectory,
 };
 use quadsmc_sim::compare::{comparison, run_all};
 use quadsmc_sim::controllers::{AnyController, Tuning};
 use quadsmc_sim::montecarlo::{
-    parse_list, Column, Distribution, MonteCarlo, MonteCarloError, Statistics, METRICS,
+    parse_list, Column, Distribution, MonteCarlo, MonteCarloError, Statistics,
 };
 use quadsmc_sim::runner::fly_any;
 use quadsmc_sim::scenario::BUILT_IN;
 use quadsmc_sim::sink::{Sink, Stopped};
 use quadsmc_sim::status::Outcome;
+use quadsmc_sim::summary::{BATCH_METRICS, METRICS};
 use quadsmc_sim::trace::Trace;
 use quadsmc_sim::{simulate_traced, ControllerKind, Run, Scenario};
 
@@ -384,11 +385,11 @@ impl BatchStatistics {
             .get_item("status")?
             .ok_or_else(|| input_error(py, "rows: no column \"status\""))?
             .extract()?;
-        let metrics = METRICS
+        let metrics = BATCH_METRICS
             .iter()
-            .map(|(name, _)| column(name))
+            .map(|m| column(m.key))
             .collect::<PyResult<Vec<_>>>()?;
-        if let Some((name, c)) = METRICS
+        if let Some((m, c)) = BATCH_METRICS
             .iter()
             .zip(&metrics)
             .find(|(_, c)| c.len() != status.len())
@@ -397,7 +398,7 @@ impl BatchStatistics {
                 py,
                 format!(
                     "rows[{:?}]: {} values for {} runs",
-                    name.0,
+                    m.key,
                     c.len(),
                     status.len()
                 ),
@@ -433,6 +434,28 @@ impl BatchStatistics {
 #[pyfunction]
 fn _max_threads() -> usize {
     MonteCarlo::threads(None).unwrap_or(1)
+}
+
+/// The metrics of a run, in the comparison's order: each a dict of `key`
+/// (the name in `Result.metrics`, JSON and Monte Carlo columns), `label`,
+/// `unit`, `definition`, `window` (`run`, `transient`, `steady-state`: a
+/// windowed metric is NaN when the run ends before its window) and
+/// `batch` (a column of Monte Carlo batches).
+#[pyfunction]
+fn metrics(py: Python<'_>) -> PyResult<Vec<Bound<'_, PyDict>>> {
+    METRICS
+        .iter()
+        .map(|m| {
+            let d = PyDict::new(py);
+            d.set_item("key", m.key)?;
+            d.set_item("label", m.label)?;
+            d.set_item("unit", m.unit)?;
+            d.set_item("definition", m.definition)?;
+            d.set_item("window", m.window.name())?;
+            d.set_item("batch", BATCH_METRICS.iter().any(|b| b.key == m.key))?;
+            Ok(d)
+        })
+        .collect()
 }
 
 /// The TOML text of a built-in scenario, or None.
@@ -714,45 +737,47 @@ fn output_to_dict<'py>(
     Ok(d)
 }
 
-/// PC's gains from a dict with the keys of `PcGains` (c_att, c_pos,
-/// lambda_att, lambda_pos, gamma, beta, eta as sequences, filter_omega a
-/// number); missing keys keep Table 3's values. The core's constructors
-/// check the values.
-/// PC's gains from a dict (the paper's where a key is left out), and the
-/// command filter's ω its `filter_omega` gives (which every controller
-/// shares through its options), if it does.
-fn pc_gains_from_dict(
+/// The tuning from a `gains` dict: any field of PC's gains, its estimate
+/// boxes and BSMC's switching gains by its core name ([`Tuning::visit`]),
+/// the paper's value where a key is left out; and the command filter's ω
+/// of its `filter_omega` (which every controller shares through its
+/// options), if it has one. The core's constructors check the values.
+fn tuning_from_dict(
     py: Python<'_>,
     d: Option<&Bound<'_, PyAny>>,
-) -> PyResult<(PcGains<f64>, Option<f64>)> {
-    let mut g = PcGains::paper();
+) -> PyResult<(Tuning, Option<f64>)> {
+    let mut t = Tuning::paper();
     let mut filter_omega = None;
     let Some(d) = dict(py, "gains", d)? else {
-        return Ok((g, filter_omega));
+        return Ok((t, filter_omega));
     };
     for (key, value) in entries(py, "gains", &d)? {
         let name = Field("gains", &key);
-        match key.as_str() {
-            "c_att" | "c_pos" | "lambda_att" | "lambda_pos" | "beta" | "eta" => {
-                let v = vector::<3>(py, name, &value)?;
-                let slot = match key.as_str() {
-                    "c_att" => &mut g.c_att,
-                    "c_pos" => &mut g.c_pos,
-                    "lambda_att" => &mut g.lambda_att,
-                    "lambda_pos" => &mut g.lambda_pos,
-                    "beta" => &mut g.beta,
-                    _ => &mut g.eta,
-                };
-                *slot = Vector3::from(v);
-            }
-            "gamma" => {
-                g.gamma = Vector4::from(vector::<4>(py, name, &value)?);
-            }
-            "filter_omega" => filter_omega = Some(number(py, name, &value)?),
-            _ => return Err(input_error(py, format!("gains: unknown key {key:?}"))),
+        if key == "filter_omega" {
+            filter_omega = Some(number(py, name, &value)?);
+            continue;
         }
+        let Some(shape) = t.shape(&key) else {
+            let mut names = Vec::new();
+            t.visit(&mut |f| names.push(f.name));
+            names.push("filter_omega");
+            return Err(input_error(
+                py,
+                format!(
+                    "gains: unknown key {key:?}: must be one of {}",
+                    names.join(", ")
+                ),
+            ));
+        };
+        let given = if shape.vector {
+            numbers(py, name, &value, shape.len)?
+        } else {
+            vec![number(py, name, &value)?]
+        };
+        t.set(&key, &given, shape.vector)
+            .map_err(|e| input_error(py, format!("{name}: {e:?}")))?;
     }
-    Ok((g, filter_omega))
+    Ok((t, filter_omega))
 }
 
 /// A measurement from a (12,) state: Euler angles with their rates, or
@@ -887,11 +912,7 @@ impl StepController {
             )
         })?;
         let params = params_from_dict(py, params)?;
-        let (pc, filter_omega) = pc_gains_from_dict(py, gains)?;
-        let tuning = Tuning {
-            pc,
-            ..Tuning::paper()
-        };
+        let (tuning, filter_omega) = tuning_from_dict(py, gains)?;
         let paper = CascadeOptions::for_params(&params);
         let options = CascadeOptions {
             mode,
@@ -1017,6 +1038,7 @@ fn _quadsmc(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(_builtin_scenario, m)?)?;
     m.add_function(wrap_pyfunction!(_max_threads, m)?)?;
     m.add_function(wrap_pyfunction!(scenarios, m)?)?;
+    m.add_function(wrap_pyfunction!(metrics, m)?)?;
     m.add_function(wrap_pyfunction!(paper_params, m)?)?;
     m.add_function(wrap_pyfunction!(plant_derivative, m)?)?;
     m.add_function(wrap_pyfunction!(rigid_body_derivative, m)?)?;

@@ -21,7 +21,7 @@
 //! one FFT plan serves every whole segment (a record shorter than one
 //! segment plans its own length, once). The window keeps the edges of a slow
 //! input's segments from leaking power above the cut-off: the whole-record
-//! definition used before, [`crate::metrics::high_frequency_share`], has no
+//! definition used before, [`crate::record::high_frequency_share`], has no
 //! window, and its edges alone gave SBC and PC 3.7·10⁻⁴ on the paper's
 //! scenario, where this estimate reads 7·10⁻¹¹ and 2·10⁻⁴. docs/metrics.md
 //! compares the two.

@@ -12,33 +12,37 @@ use crate::output::{Output, Staged};
 use crate::runner::{simulate_into, simulate_staged, Run, SimError};
 use crate::scenario::Scenario;
 use crate::sink::Until;
-use crate::summary::{shown, Summary};
+use crate::summary::{
+    Summary, ATTITUDE_OVERSHOOT, CHATTERING_INDEX, DISTURBANCE_REJECTION, FINAL_POSITION_ERROR,
+    METRICS, SETTLING_TIME,
+};
 
 /// The paper's Table 4, per controller in [`ControllerKind::ALL`] order
-/// (SBC, BSMC, ASMC, PC): settling time, attitude overshoot, chattering,
-/// disturbance rejection, adaptation.
+/// (SBC, BSMC, ASMC, PC), under the row it is a claim about: a metric's
+/// key, or `estimates` for the row of the estimates adapted.
 pub const PAPER_CLAIMS: [(&str, [&str; 4]); 5] = [
     (
-        "settling time (5 %)",
+        SETTLING_TIME.key,
         [">10 s (oscill.)", "~4-6 s", "~4-6 s", "~1 s"],
     ),
     (
-        "attitude overshoot",
+        ATTITUDE_OVERSHOOT.key,
         ["very high", "high", "moderate", "very low"],
     ),
     (
-        "input chattering",
+        CHATTERING_INDEX.key,
         ["low", "severe", "moderate", "negligible"],
     ),
     (
-        "disturbance rejection",
+        DISTURBANCE_REJECTION.key,
         ["poor", "good", "good", "excellent"],
     ),
-    (
-        "parameter adaptation",
-        ["no", "no", "gains only", "params + dist."],
-    ),
+    (ESTIMATES_ROW, ["no", "no", "gains only", "params + dist."]),
 ];
+
+/// The key of the comparison's last row, the estimates each controller
+/// adapts.
+const ESTIMATES_ROW: &str = "estimates";
 
 /// `quadsmc compare --json`: the scenario's name and each controller's summary.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -99,11 +103,9 @@ pub fn comparison(scenario: &Scenario, runs: &[Run]) -> Comparison {
     }
 }
 
-fn seconds(x: Option<f64>) -> String {
-    x.map_or_else(|| "never".to_string(), |v| format!("{v:.2} s"))
-}
-
-/// The measured Table 4 with the paper's claim under each number.
+/// The measured Table 4 with the paper's claim under each number: the
+/// status, the metrics of [`METRICS`] but the final error (a Monte Carlo
+/// column, not a row of the comparison), the estimates adapted.
 pub fn table(c: &Comparison) -> String {
     let summaries: Vec<Option<&Summary>> = ControllerKind::ALL
         .iter()
@@ -121,90 +123,27 @@ pub fn table(c: &Comparison) -> String {
         .map(|s| s.band_m)
         .next()
         .unwrap_or(0.1);
-    let rows: Vec<(String, Vec<String>, Option<usize>)> = vec![
-        (
-            "status".into(),
-            cell(&|s| match (s.diverged_at_s, s.lost_at_s) {
-                (Some(t), _) => format!("diverged {t:.2} s"),
-                (None, Some(t)) => format!("lost {t:.2} s"),
-                (None, None) => "completed".into(),
-            }),
-            None,
-        ),
-        (
-            "settling time (5 %)".into(),
-            cell(&|s| seconds(s.settling_time_s)),
-            Some(0),
-        ),
-        (
-            format!("settling time ({band} m band)"),
-            cell(&|s| seconds(s.settling_time_band_s)),
-            None,
-        ),
-        (
-            "RMS position error [m]".into(),
-            cell(&|s| shown(s.rms_position_error_m, 4)),
-            None,
-        ),
-        (
-            "max position error [m]".into(),
-            cell(&|s| shown(s.max_position_error_m, 4)),
-            None,
-        ),
-        (
-            "max tilt [deg]".into(),
-            cell(&|s| format!("{:.1}", s.max_tilt_deg)),
-            None,
-        ),
-        (
-            "rotors at a limit [% steps]".into(),
-            cell(&|s| format!("{:.1}", 100.0 * s.rotor_limit_share)),
-            None,
-        ),
-        (
-            "safe output flown [steps]".into(),
-            cell(&|s| s.safe_output_steps.to_string()),
-            None,
-        ),
-        (
-            "attitude overshoot [rad]".into(),
-            cell(&|s| format!("{:.4}", s.attitude_overshoot_rad)),
-            Some(1),
-        ),
-        (
-            "attitude error peak [rad]".into(),
-            cell(&|s| format!("{:.4}", s.attitude_error_peak_rad)),
-            None,
-        ),
-        (
-            "chattering index [-]".into(),
-            cell(&|s| shown(s.chattering_index, 4)),
-            Some(2),
-        ),
-        (
-            "u2 total variation [N/s]".into(),
-            cell(&|s| shown(s.input_total_variation[1], 1)),
-            None,
-        ),
-        (
-            "disturbance rejection [m]".into(),
-            cell(&|s| shown(s.disturbance_rejection_rms_m, 4)),
-            Some(3),
-        ),
-        (
-            "control effort".into(),
-            cell(&|s| format!("{:.1}", s.control_effort)),
-            None,
-        ),
-        (
-            "estimates adapted".into(),
-            cell(&|s| match s.final_estimates.len() {
-                0 => "none".into(),
-                n => format!("{n}"),
-            }),
-            Some(4),
-        ),
-    ];
+    let status = cell(&|s| match (s.diverged_at_s, s.lost_at_s) {
+        (Some(t), _) => format!("diverged {t:.2} s"),
+        (None, Some(t)) => format!("lost {t:.2} s"),
+        (None, None) => "completed".into(),
+    });
+    let estimates = cell(&|s| match s.final_estimates.len() {
+        0 => "none".into(),
+        n => format!("{n}"),
+    });
+    let rows: Vec<(String, Vec<String>, &str)> = std::iter::once(("status".into(), status, ""))
+        .chain(
+            METRICS
+                .iter()
+                .filter(|m| m.key != FINAL_POSITION_ERROR.key)
+                .map(|m| {
+                    let label = m.label.replace("{band}", &band.to_string());
+                    (label, cell(&|s| m.cell(s)), m.key)
+                }),
+        )
+        .chain([("estimates adapted".into(), estimates, ESTIMATES_ROW)])
+        .collect();
     let mut out = String::new();
     let _ = writeln!(
         out,
@@ -216,13 +155,13 @@ pub fn table(c: &Comparison) -> String {
         "{:<30}{:>18}{:>18}{:>18}{:>18}",
         "metric", "SBC", "BSMC", "ASMC", "PC"
     );
-    for (name, cells, claim) in rows {
+    for (name, cells, key) in rows {
         let _ = write!(out, "{name:<30}");
         for v in &cells {
             let _ = write!(out, "{v:>18}");
         }
         let _ = writeln!(out);
-        if let Some((_, claims)) = claim.and_then(|i| PAPER_CLAIMS.get(i)) {
+        if let Some((_, claims)) = PAPER_CLAIMS.iter().find(|(k, _)| *k == key) {
             let _ = write!(out, "{:<30}", "");
             for v in claims {
                 let _ = write!(out, "{:>18}", format!("({v})"));

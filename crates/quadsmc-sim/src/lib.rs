@@ -2,8 +2,10 @@
 //!
 //! Scenarios from TOML ([`scenario`]), the sensors ([`sensors`]), the
 //! closed loop with its rates ([`runner`]), where its rows go ([`sink`],
-//! [`trace`], [`columns`]), the metrics of a run taken online
-//! ([`metrics`], [`online`], [`chattering`], [`summary`], [`status`]), the
+//! [`trace`], [`columns`]), the metrics of a run, defined once in
+//! [`summary::METRICS`] and taken online ([`summary`], [`online`],
+//! [`chattering`], [`status`]; [`record`] has the whole-record
+//! definitions they are tested against), the
 //! four-controller comparison of the paper's Table 4 ([`compare`]) and Monte
 //! Carlo batches ([`montecarlo`]). The `quadsmc` command-line tool that
 //! drives them is the `quadsmc-cli` crate (`crates/quadsmc-cli`).
@@ -13,10 +15,10 @@ pub mod chattering;
 pub mod columns;
 pub mod compare;
 pub mod controllers;
-pub mod metrics;
 pub mod montecarlo;
 pub mod online;
 pub mod output;
+pub mod record;
 pub mod runner;
 pub mod scenario;
 pub mod sensors;

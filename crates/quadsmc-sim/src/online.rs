@@ -1,11 +1,11 @@
-//! The metrics of [`crate::metrics`] computed online: each accumulator
+//! The metrics of [`crate::record`] computed online: each accumulator
 //! takes the samples one at a time, in time order, with state that does
 //! not grow with the run, and gives the same number, bit for bit, as its
 //! slice function on the whole record (same operations in the same order);
 //! and [`Lost`], the test that calls a flight lost. The chattering index
 //! has its own module, [`crate::chattering`].
 
-/// [`crate::metrics::rms_between`] over the samples with t0 ≤ t ≤ t1.
+/// [`crate::record::rms_between`] over the samples with t0 ≤ t ≤ t1.
 #[derive(Clone, Copy, Debug)]
 pub struct Rms {
     t0: f64,
@@ -15,7 +15,7 @@ pub struct Rms {
 }
 
 impl Rms {
-    /// The RMS over t0 ≤ t ≤ t1 (t1 = ∞ for [`crate::metrics::rms_after`]).
+    /// The RMS over t0 ≤ t ≤ t1 (t1 = ∞ for [`crate::record::rms_after`]).
     pub fn between(t0: f64, t1: f64) -> Self {
         Self {
             t0,
@@ -39,7 +39,7 @@ impl Rms {
     }
 }
 
-/// [`crate::metrics::max_abs_after`]: the largest |x| over t ≥ t0.
+/// [`crate::record::max_abs_after`]: the largest |x| over t ≥ t0.
 #[derive(Clone, Copy, Debug)]
 pub struct MaxAbs {
     t0: f64,
@@ -65,7 +65,7 @@ impl MaxAbs {
     }
 }
 
-/// [`crate::metrics::settling_time`] and its relative form: the time of the
+/// [`crate::record::settling_time`] and its relative form: the time of the
 /// first sample after the last one outside the band.
 #[derive(Clone, Copy, Debug)]
 pub struct Settling {
@@ -124,7 +124,7 @@ impl Settling {
     }
 }
 
-/// [`crate::metrics::overshoot`]: the largest excursion past zero, opposite
+/// [`crate::record::overshoot`]: the largest excursion past zero, opposite
 /// to the sign of the first non-zero sample, from the first crossing on.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Overshoot {
@@ -154,7 +154,7 @@ impl Overshoot {
     }
 }
 
-/// [`crate::metrics::total_variation_rate`] over the samples with t ≥ t0:
+/// [`crate::record::total_variation_rate`] over the samples with t ≥ t0:
 /// Σ|u\[k+1\] − u\[k\]| over the time between the first and the last.
 #[derive(Clone, Copy, Debug)]
 pub struct TotalVariation {
@@ -196,7 +196,7 @@ impl TotalVariation {
     }
 }
 
-/// [`crate::metrics::integral_of_square`]: ∫ u² dt by the trapezoid rule.
+/// [`crate::record::integral_of_square`]: ∫ u² dt by the trapezoid rule.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct IntegralOfSquare {
     last: Option<(f64, f64)>,
@@ -268,7 +268,7 @@ impl Lost {
 #[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
-    use crate::metrics;
+    use crate::record;
 
     #[test]
     fn lost_needs_the_whole_hold_above_the_bound_after_t0() {
@@ -332,22 +332,19 @@ mod tests {
             energy.push(*tk, *xk);
         }
         let k0 = t.partition_point(|v| *v < 5.0);
-        assert_eq!(rms.value(), metrics::rms_after(&t, &x, 5.0));
-        assert_eq!(window.value(), metrics::rms_between(&t, &x, 2.0, 9.0));
-        assert_eq!(max.value(), metrics::max_abs_after(&t, &x, 5.0));
-        assert_eq!(settle.value(), metrics::settling_time(&t, &x, 0.05));
+        assert_eq!(rms.value(), record::rms_after(&t, &x, 5.0));
+        assert_eq!(window.value(), record::rms_between(&t, &x, 2.0, 9.0));
+        assert_eq!(max.value(), record::max_abs_after(&t, &x, 5.0));
+        assert_eq!(settle.value(), record::settling_time(&t, &x, 0.05));
         assert!(settle.value().is_some_and(|s| s > 18.0));
         assert_eq!(
             settle_relative.value(),
-            metrics::settling_time_relative(&t, &x, 0.05)
+            record::settling_time_relative(&t, &x, 0.05)
         );
-        assert_eq!(overshoot.value(), metrics::overshoot(&x));
+        assert_eq!(overshoot.value(), record::overshoot(&x));
         assert!(overshoot.value() > 0.1);
-        assert_eq!(
-            tv.value(),
-            metrics::total_variation_rate(&t[k0..], &x[k0..])
-        );
-        assert_eq!(energy.value(), metrics::integral_of_square(&t, &x));
+        assert_eq!(tv.value(), record::total_variation_rate(&t[k0..], &x[k0..]));
+        assert_eq!(energy.value(), record::integral_of_square(&t, &x));
     }
 
     #[test]

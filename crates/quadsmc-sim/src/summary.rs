@@ -1,6 +1,14 @@
-//! The numbers of a run: status and the metrics of [`crate::metrics`]
-//! taken online from every control step, with the windows of the
-//! scenario's [`MetricSettings`].
+//! The numbers of a run: its status and its metrics, taken online from
+//! every control step ([`Metrics`]) with the windows of the scenario's
+//! [`MetricSettings`], and the table of the metrics ([`METRICS`]): each
+//! one's key, labels, unit, definition, window and value, which the
+//! comparison, the command line's tables, the Monte Carlo columns and
+//! statistics ([`BATCH_METRICS`]) and Python all read.
+//!
+//! A metric added later is, in this file, its [`Summary`] field, its
+//! accumulator in [`Metrics`] (from [`crate::online`] when it needs a new
+//! kind), its [`Metric`] and its place in [`METRICS`] (and in
+//! [`BATCH_METRICS`] to be in Monte Carlo batches).
 
 use std::collections::BTreeMap;
 
@@ -44,7 +52,7 @@ pub struct Summary {
     pub rms_position_error_m: Option<f64>,
     /// Max of ‖e_pos‖ over t ≥ transient_s (m).
     pub max_position_error_m: Option<f64>,
-    /// Largest overshoot past zero of eφ, eθ, eψ (rad), see [`crate::metrics::overshoot`].
+    /// Largest overshoot past zero of eφ, eθ, eψ (rad), see [`crate::record::overshoot`].
     pub attitude_overshoot_rad: f64,
     /// Largest |eφ|, |eθ|, |eψ| over the whole run (rad).
     pub attitude_error_peak_rad: f64,
@@ -267,9 +275,290 @@ fn short_of_windows(end: Option<f64>, settings: &MetricSettings) -> Option<Strin
         .then(|| format!("the run ends at {end} s, before {}", missing.join(" and ")))
 }
 
-/// A metric for a table: `decimals` digits after the point, or `—` when
-/// its window held no sample.
-pub fn shown(value: Option<f64>, decimals: usize) -> String {
+/// Which samples of a run a metric is taken over.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Window {
+    /// Every sample.
+    Run,
+    /// t ≥ `transient_s`: no value when the run ends before.
+    Transient,
+    /// t ≥ `steady_state_s`: no value when the run ends before.
+    SteadyState,
+}
+
+impl Window {
+    /// `run`, `transient` or `steady-state`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Run => "run",
+            Self::Transient => "transient",
+            Self::SteadyState => "steady-state",
+        }
+    }
+}
+
+/// How a table writes a metric's value.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Shown {
+    /// With this many digits after the point; `—` when there is no value.
+    Decimals(usize),
+    /// In seconds, `1.23 s`; `never` when there is no value (a settling
+    /// time that never came).
+    Seconds,
+    /// A share as a percentage with one decimal.
+    Percent,
+}
+
+impl Shown {
+    /// `value` as this form writes it.
+    pub fn cell(self, value: Option<f64>) -> String {
+        match (self, value) {
+            (Self::Decimals(decimals), _) => shown(value, decimals),
+            (Self::Seconds, Some(v)) => format!("{v:.2} s"),
+            (Self::Seconds, None) => "never".to_string(),
+            (Self::Percent, v) => shown(v.map(|v| 100.0 * v), 1),
+        }
+    }
+}
+
+/// One metric of a run, defined once.
+#[derive(Clone, Copy, Debug)]
+pub struct Metric {
+    /// Its key: the [`Summary`] field (JSON), the Monte Carlo column, the
+    /// Python name.
+    pub key: &'static str,
+    /// Its row name in the comparison (Table 4), with the unit;
+    /// `{band}` stands for the scenario's `band_m`.
+    pub label: &'static str,
+    /// Its column name in the wide tables (`quadsmc robustness`,
+    /// `quadsmc vehicles`).
+    pub short: &'static str,
+    /// Its unit (`-` for a ratio, `mixed` for a sum of unlike squares).
+    pub unit: &'static str,
+    /// What it is, in one line.
+    pub definition: &'static str,
+    /// The samples it is taken over.
+    pub window: Window,
+    /// How the comparison writes it.
+    pub shown: Shown,
+    /// Its value in a run's summary; `None` when its window held no sample
+    /// (or a settling time never came).
+    pub value: fn(&Summary) -> Option<f64>,
+}
+
+impl Metric {
+    /// Its value in `summary`, as the comparison writes it.
+    pub fn cell(&self, summary: &Summary) -> String {
+        self.shown.cell((self.value)(summary))
+    }
+}
+
+/// ‖e_pos‖ settled within 5 % of its initial value.
+pub const SETTLING_TIME: Metric = Metric {
+    key: "settling_time_s",
+    label: "settling time (5 %)",
+    short: "settling (5 %)",
+    unit: "s",
+    definition: "first time after which ‖e_pos‖ stays within 5 % of its initial value",
+    window: Window::Run,
+    shown: Shown::Seconds,
+    value: |s| s.settling_time_s,
+};
+
+/// ‖e_pos‖ settled within a fixed band.
+pub const SETTLING_TIME_BAND: Metric = Metric {
+    key: "settling_time_band_s",
+    label: "settling time ({band} m band)",
+    short: "settling (band)",
+    unit: "s",
+    definition: "first time after which ‖e_pos‖ stays within the fixed band `band_m`",
+    window: Window::Run,
+    shown: Shown::Seconds,
+    value: |s| s.settling_time_band_s,
+};
+
+/// RMS of the position error.
+pub const RMS_POSITION_ERROR: Metric = Metric {
+    key: "rms_position_error_m",
+    label: "RMS position error [m]",
+    short: "RMS error [m]",
+    unit: "m",
+    definition: "RMS of ‖e_pos‖",
+    window: Window::Transient,
+    shown: Shown::Decimals(4),
+    value: |s| s.rms_position_error_m,
+};
+
+/// Largest position error.
+pub const MAX_POSITION_ERROR: Metric = Metric {
+    key: "max_position_error_m",
+    label: "max position error [m]",
+    short: "max error [m]",
+    unit: "m",
+    definition: "largest ‖e_pos‖",
+    window: Window::Transient,
+    shown: Shown::Decimals(4),
+    value: |s| s.max_position_error_m,
+};
+
+/// Largest tilt of the thrust axis.
+pub const MAX_TILT: Metric = Metric {
+    key: "max_tilt_deg",
+    label: "max tilt [deg]",
+    short: "max tilt [deg]",
+    unit: "deg",
+    definition: "largest tilt of the thrust axis from vertical",
+    window: Window::Run,
+    shown: Shown::Decimals(1),
+    value: |s| Some(s.max_tilt_deg),
+};
+
+/// Share of the steps the rotors could not deliver.
+pub const ROTOR_LIMIT_SHARE: Metric = Metric {
+    key: "rotor_limit_share",
+    label: "rotors at a limit [% steps]",
+    short: "rotors at a limit [%]",
+    unit: "-",
+    definition: "share of the steps whose commanded rotor speeds fall outside [Ω_min, Ω_max] \
+                 (or whose allocation desaturated)",
+    window: Window::Run,
+    shown: Shown::Percent,
+    value: |s| Some(s.rotor_limit_share),
+};
+
+/// Steps flown on the safe output.
+pub const SAFE_OUTPUT_STEPS: Metric = Metric {
+    key: "safe_output_steps",
+    label: "safe output flown [steps]",
+    short: "safe output [steps]",
+    unit: "steps",
+    definition: "control steps at which the controller flew its safe output",
+    window: Window::Run,
+    shown: Shown::Decimals(0),
+    value: |s| Some(s.safe_output_steps as f64),
+};
+
+/// Overshoot of the attitude errors.
+pub const ATTITUDE_OVERSHOOT: Metric = Metric {
+    key: "attitude_overshoot_rad",
+    label: "attitude overshoot [rad]",
+    short: "attitude overshoot [rad]",
+    unit: "rad",
+    definition: "largest excursion past zero of eφ, eθ, eψ after their first zero crossing",
+    window: Window::Run,
+    shown: Shown::Decimals(4),
+    value: |s| Some(s.attitude_overshoot_rad),
+};
+
+/// Peak of the attitude errors.
+pub const ATTITUDE_ERROR_PEAK: Metric = Metric {
+    key: "attitude_error_peak_rad",
+    label: "attitude error peak [rad]",
+    short: "attitude peak [rad]",
+    unit: "rad",
+    definition: "largest |eφ|, |eθ|, |eψ|",
+    window: Window::Run,
+    shown: Shown::Decimals(4),
+    value: |s| Some(s.attitude_error_peak_rad),
+};
+
+/// Input power above the chattering cut-off.
+pub const CHATTERING_INDEX: Metric = Metric {
+    key: "chattering_index",
+    label: "chattering index [-]",
+    short: "chattering [-]",
+    unit: "-",
+    definition: "largest share, over u1..u4, of input power above the cut-off frequency",
+    window: Window::Transient,
+    shown: Shown::Decimals(4),
+    value: |s| s.chattering_index,
+};
+
+/// Total variation of the roll torque input.
+pub const U2_TOTAL_VARIATION: Metric = Metric {
+    key: "u2_total_variation",
+    label: "u2 total variation [N/s]",
+    short: "u2 variation [N/s]",
+    unit: "N/s",
+    definition: "Σ|u2[k+1] − u2[k]| per second (the second of `input_total_variation`)",
+    window: Window::Transient,
+    shown: Shown::Decimals(1),
+    value: |s| s.input_total_variation[1],
+};
+
+/// Position error where only the disturbance drives it.
+pub const DISTURBANCE_REJECTION: Metric = Metric {
+    key: "disturbance_rejection_rms_m",
+    label: "disturbance rejection [m]",
+    short: "dist. rejection RMS [m]",
+    unit: "m",
+    definition: "RMS of ‖e_pos‖ where only the disturbance drives it",
+    window: Window::SteadyState,
+    shown: Shown::Decimals(4),
+    value: |s| s.disturbance_rejection_rms_m,
+};
+
+/// Effort of the inputs beyond hover.
+pub const CONTROL_EFFORT: Metric = Metric {
+    key: "control_effort",
+    label: "control effort",
+    short: "control effort",
+    unit: "mixed",
+    definition: "∫ (u1 − m·g)² + u2² + u3² + u4² dt (trapezoid rule; for relative use)",
+    window: Window::Run,
+    shown: Shown::Decimals(1),
+    value: |s| Some(s.control_effort),
+};
+
+/// Position error at the end.
+pub const FINAL_POSITION_ERROR: Metric = Metric {
+    key: "final_position_error_m",
+    label: "final position error [m]",
+    short: "final error [m]",
+    unit: "m",
+    definition: "‖e_pos‖ at the last sample",
+    window: Window::Run,
+    shown: Shown::Decimals(4),
+    value: |s| Some(s.final_position_error_m),
+};
+
+/// Every metric, in the order of the comparison's rows.
+pub const METRICS: [&Metric; 14] = [
+    &SETTLING_TIME,
+    &SETTLING_TIME_BAND,
+    &RMS_POSITION_ERROR,
+    &MAX_POSITION_ERROR,
+    &MAX_TILT,
+    &ROTOR_LIMIT_SHARE,
+    &SAFE_OUTPUT_STEPS,
+    &ATTITUDE_OVERSHOOT,
+    &ATTITUDE_ERROR_PEAK,
+    &CHATTERING_INDEX,
+    &U2_TOTAL_VARIATION,
+    &DISTURBANCE_REJECTION,
+    &CONTROL_EFFORT,
+    &FINAL_POSITION_ERROR,
+];
+
+/// The metrics of a Monte Carlo batch, in its columns' order: each row's
+/// and each of the distribution's.
+pub const BATCH_METRICS: [&Metric; 11] = [
+    &SETTLING_TIME,
+    &SETTLING_TIME_BAND,
+    &RMS_POSITION_ERROR,
+    &MAX_POSITION_ERROR,
+    &ATTITUDE_OVERSHOOT,
+    &ATTITUDE_ERROR_PEAK,
+    &CHATTERING_INDEX,
+    &U2_TOTAL_VARIATION,
+    &DISTURBANCE_REJECTION,
+    &CONTROL_EFFORT,
+    &FINAL_POSITION_ERROR,
+];
+
+/// A value for a table: `decimals` digits after the point, or `—` when
+/// there is none.
+fn shown(value: Option<f64>, decimals: usize) -> String {
     value.map_or_else(|| "—".to_string(), |v| format!("{v:.decimals$}"))
 }
 

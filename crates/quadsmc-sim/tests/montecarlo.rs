@@ -4,8 +4,9 @@
 //! (`quadsmc montecarlo` itself: crates/quadsmc-cli/tests/montecarlo.rs.)
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-use quadsmc_sim::montecarlo::{parse_list, percentile, Column, Range, Target, METRICS};
+use quadsmc_sim::montecarlo::{parse_list, percentile, Column, Range, Target};
 use quadsmc_sim::scenario::DisturbanceSum;
+use quadsmc_sim::summary::BATCH_METRICS;
 use quadsmc_sim::{simulate, ControllerKind, MonteCarlo, Scenario, Variation};
 
 /// The paper's scenario, shortened.
@@ -348,7 +349,7 @@ fn a_small_batch_completes_and_is_summarised() {
     assert_eq!(result.rows.len(), 8);
     let d = result.distribution();
     assert_eq!((d.runs, d.completed, d.diverged), (8, 8, 0));
-    assert_eq!(d.metrics.len(), METRICS.len());
+    assert_eq!(d.metrics.len(), BATCH_METRICS.len());
     let final_error = d.metrics["final_position_error_m"];
     assert_eq!(final_error.count, 8);
     let (p5, median, p95) = (
@@ -380,7 +381,7 @@ fn a_small_batch_completes_and_is_summarised() {
             "settling_time_band_s"
         ]
     );
-    assert_eq!(names.len(), 10 + METRICS.len());
+    assert_eq!(names.len(), 10 + BATCH_METRICS.len());
     assert!(matches!(&columns[7].1, Column::Text(v) if v.iter().all(|s| *s == "completed")));
     let mut csv = Vec::new();
     result.write_csv(&mut csv).unwrap();

@@ -83,7 +83,7 @@ fn the_scaled_gain_rule_and_its_overrides() {
     let mut want = Tuning::scaled(&scaling);
     want.pc.beta = nalgebra::Vector3::new(1.0, 2.0, 3.0);
     want.bounds.mu_max = 0.5;
-    want.k_s_att = nalgebra::Vector3::new(0.1, 0.2, 0.3);
+    want.switching.k_s_att = nalgebra::Vector3::new(0.1, 0.2, 0.3);
     assert_eq!(o.tuning, want);
     assert_eq!(o.options.adaptation.dead_zone, 0.01);
     assert_eq!(o.options.limits.thrust_max, 30.0);

@@ -1,5 +1,5 @@
 //! The online metrics against the whole-record definitions of
-//! `quadsmc_sim::metrics` on the paper scenario: the run's trace, kept at
+//! `quadsmc_sim::record` on the paper scenario: the run's trace, kept at
 //! every step, is the record; every metric but the chattering index is the
 //! same number, bit for bit. The chattering index (now Welch's estimate,
 //! see `quadsmc_sim::chattering`) is printed next to the whole-record FFT.
@@ -9,7 +9,7 @@
 //! the leakage of its unwindowed edges, which the Hann window removes.
 #![allow(clippy::unwrap_used, clippy::indexing_slicing)]
 
-use quadsmc_sim::metrics;
+use quadsmc_sim::record;
 use quadsmc_sim::trace::Trace;
 use quadsmc_sim::{simulate_traced, ControllerKind, Scenario, Summary};
 
@@ -57,22 +57,22 @@ fn from_the_record(trace: &Trace, scenario: &Scenario, run: &Summary) -> Summary
     let limited = col(trace, "rotor_limited");
     let mut s = run.clone();
     s.samples = t.len();
-    s.settling_time_s = metrics::settling_time_relative(&t, &pos_error, 0.05);
-    s.settling_time_band_s = metrics::settling_time(&t, &pos_error, settings.band_m);
-    s.rms_position_error_m = metrics::rms_after(&t, &pos_error, settings.transient_s);
-    s.max_position_error_m = metrics::max_abs_after(&t, &pos_error, settings.transient_s);
+    s.settling_time_s = record::settling_time_relative(&t, &pos_error, 0.05);
+    s.settling_time_band_s = record::settling_time(&t, &pos_error, settings.band_m);
+    s.rms_position_error_m = record::rms_after(&t, &pos_error, settings.transient_s);
+    s.max_position_error_m = record::max_abs_after(&t, &pos_error, settings.transient_s);
     s.attitude_overshoot_rad = att_error
         .iter()
-        .map(|e| metrics::overshoot(e))
+        .map(|e| record::overshoot(e))
         .fold(0.0, f64::max);
     s.attitude_error_peak_rad = att_error
         .iter()
-        .filter_map(|e| metrics::max_abs_after(&t, e, f64::NEG_INFINITY))
+        .filter_map(|e| record::max_abs_after(&t, e, f64::NEG_INFINITY))
         .fold(0.0, f64::max);
     s.chattering_index = inputs
         .iter()
         .map(|u| {
-            metrics::high_frequency_share(
+            record::high_frequency_share(
                 &u[k0..],
                 scenario.control_rate,
                 settings.chattering_cutoff_hz,
@@ -81,9 +81,9 @@ fn from_the_record(trace: &Trace, scenario: &Scenario, run: &Summary) -> Summary
         .try_fold(0.0, |most: f64, share| share.map(|v| most.max(v)));
     s.input_total_variation = inputs
         .each_ref()
-        .map(|u| metrics::total_variation_rate(&t[k0..], &u[k0..]));
-    s.disturbance_rejection_rms_m = metrics::rms_after(&t, &pos_error, settings.steady_state_s);
-    s.control_effort = metrics::integral_of_square(&t, &effort);
+        .map(|u| record::total_variation_rate(&t[k0..], &u[k0..]));
+    s.disturbance_rejection_rms_m = record::rms_after(&t, &pos_error, settings.steady_state_s);
+    s.control_effort = record::integral_of_square(&t, &effort);
     s.final_position_error_m = *pos_error.last().unwrap();
     s.max_tilt_deg = tilt.to_degrees();
     s.rotor_limit_share = limited.iter().filter(|v| **v == 1.0).count() as f64 / t.len() as f64;

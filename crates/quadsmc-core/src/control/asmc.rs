@@ -8,7 +8,7 @@
 
 use nalgebra::Vector3;
 
-use crate::config::{Check, ConfigError, Section};
+use crate::config::{ConfigError, Field, Fields, Section, Sign};
 use crate::control::adaptation::AdaptStep;
 use crate::control::cascade::{
     AttitudeLaw, Cascade, CascadeOptions, Demand, Laws, Mode, PositionLaw,
@@ -17,6 +17,7 @@ use crate::control::controller::Estimates;
 use crate::control::nominal::{
     position_drag, switched_demand, switched_input, AttitudeModel, Design,
 };
+use crate::control::surface::SurfaceGains;
 use crate::control::tracking::AxisError;
 use crate::params::Params;
 use crate::real::{lit, Real};
@@ -28,14 +29,8 @@ use crate::select;
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct AsmcGains<T: Real> {
-    /// [c_φ, c_θ, c_ψ] > 0 (1/s), rate of ṡ = −c·s; default [15, 18, 10].
-    pub c_att: Vector3<T>,
-    /// [c_x, c_y, c_z] > 0 (1/s); default [20, 40, 10].
-    pub c_pos: Vector3<T>,
-    /// [λ_φ, λ_θ, λ_ψ] > 0 (1/s), slope of s = ė + λ·e; default 10.
-    pub lambda_att: Vector3<T>,
-    /// [λ_x, λ_y, λ_z] > 0 (1/s); default 1.
-    pub lambda_pos: Vector3<T>,
+    /// c and λ of every channel, PC's ([`SurfaceGains::paper`]).
+    pub surfaces: SurfaceGains<T>,
     /// [γ_k,φ, γ_k,θ, γ_k,ψ] ≥ 0, rates of k̂̇ = γ_k·|s| (N per rad for
     /// roll and pitch, N·m per rad for yaw); default [10, 10, 12].
     pub gamma_att: Vector3<T>,
@@ -51,10 +46,7 @@ impl<T: Real> AsmcGains<T> {
     /// The defaults above.
     pub fn paper() -> Self {
         Self {
-            c_att: Vector3::new(lit(15.0), lit(18.0), lit(10.0)),
-            c_pos: Vector3::new(lit(20.0), lit(40.0), lit(10.0)),
-            lambda_att: Vector3::repeat(lit(10.0)),
-            lambda_pos: Vector3::repeat(lit(1.0)),
+            surfaces: SurfaceGains::paper(),
             gamma_att: Vector3::new(lit(10.0), lit(10.0), lit(12.0)),
             gamma_pos: Vector3::repeat(lit(3.0)),
             k_max_att: Vector3::repeat(lit(5.0)),
@@ -65,15 +57,36 @@ impl<T: Real> AsmcGains<T> {
     /// Checks that c and λ are finite and > 0 and that the rates and
     /// ceilings are finite and ≥ 0.
     pub fn validate(&self) -> Result<(), ConfigError<T>> {
-        let check = Check(Section::Gains);
-        check.positive_each("c_att", self.c_att.as_slice())?;
-        check.positive_each("c_pos", self.c_pos.as_slice())?;
-        check.positive_each("lambda_att", self.lambda_att.as_slice())?;
-        check.positive_each("lambda_pos", self.lambda_pos.as_slice())?;
-        check.non_negative_each("gamma_att", self.gamma_att.as_slice())?;
-        check.non_negative_each("gamma_pos", self.gamma_pos.as_slice())?;
-        check.non_negative_each("k_max_att", self.k_max_att.as_slice())?;
-        check.non_negative_each("k_max_pos", self.k_max_pos.as_slice())
+        self.check()
+    }
+}
+
+impl<T: Real> Fields<T> for AsmcGains<T> {
+    const SECTION: Section = Section::Gains;
+
+    /// c and λ (> 0), then the rates and ceilings (≥ 0).
+    fn visit(&mut self, f: &mut dyn FnMut(Field<'_, T>)) {
+        self.surfaces.visit(f);
+        f(Field::vector(
+            "gamma_att",
+            Sign::NonNegative,
+            self.gamma_att.as_mut_slice(),
+        ));
+        f(Field::vector(
+            "gamma_pos",
+            Sign::NonNegative,
+            self.gamma_pos.as_mut_slice(),
+        ));
+        f(Field::vector(
+            "k_max_att",
+            Sign::NonNegative,
+            self.k_max_att.as_mut_slice(),
+        ));
+        f(Field::vector(
+            "k_max_pos",
+            Sign::NonNegative,
+            self.k_max_pos.as_mut_slice(),
+        ));
     }
 }
 
@@ -291,7 +304,12 @@ impl<T: Real> Cascade<T, AsmcLaws<T>> {
             drag,
             switch: switch(gamma, k_max),
         };
-        let (l, c, gm, km) = (g.lambda_pos, g.c_pos, g.gamma_pos, g.k_max_pos);
+        let (l, c, gm, km) = (
+            g.surfaces.lambda_pos,
+            g.surfaces.c_pos,
+            g.gamma_pos,
+            g.k_max_pos,
+        );
         let pos = [
             p(l.x, c.x, dx, gm.x, km.x),
             p(l.y, c.y, dy, gm.y, km.y),
@@ -304,7 +322,12 @@ impl<T: Real> Cascade<T, AsmcLaws<T>> {
             model,
             switch: switch(gamma, k_max),
         };
-        let (l, c, gm, km) = (g.lambda_att, g.c_att, g.gamma_att, g.k_max_att);
+        let (l, c, gm, km) = (
+            g.surfaces.lambda_att,
+            g.surfaces.c_att,
+            g.gamma_att,
+            g.k_max_att,
+        );
         let att = [
             a(l.x, c.x, m_phi, gm.x, km.x),
             a(l.y, c.y, m_theta, gm.y, km.y),

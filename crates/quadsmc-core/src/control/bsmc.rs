@@ -7,19 +7,17 @@
 
 use nalgebra::Vector3;
 
-use crate::config::{Check, ConfigError, Section};
+use crate::config::{ConfigError, Field, Fields, Section, Sign};
 use crate::control::backstepping::{backstepping_axes, BacksteppingAttitude, BacksteppingPosition};
 use crate::control::cascade::{Cascade, CascadeOptions, Laws, Mode};
 use crate::control::sbc::SbcGains;
 use crate::params::Params;
 use crate::real::{lit, Real};
 
-/// Gains of BSMC: SBC's gains and the switching gains.
+/// BSMC's switching gains k_s, on top of SBC's backstepping.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-pub struct BsmcGains<T: Real> {
-    /// k1 and k2, as SBC's ([`SbcGains::paper`]).
-    pub backstepping: SbcGains<T>,
+pub struct SwitchingGains<T: Real> {
     /// [k_s,φ, k_s,θ, k_s,ψ] ≥ 0 (N, N, N·m), in the units of u2, u3, u4
     /// where Δ1..Δ3 enter; default 1.5 (typical: 1..3 times the bound on
     /// |Δ|).
@@ -28,8 +26,8 @@ pub struct BsmcGains<T: Real> {
     pub k_s_pos: Vector3<T>,
 }
 
-impl<T: Real> BsmcGains<T> {
-    /// SBC's default gains and k_s = 1.5 on every channel.
+impl<T: Real> SwitchingGains<T> {
+    /// k_s = 1.5 on every channel.
     ///
     /// The paper's disturbances are bounded by |Δ1..3| ≤ 1 (N, N, N·m)
     /// and |Δ4..6| ≤ 1 m/s². With ż2 = −z1 − k2·z2 + b(Δ − k_s·sign(z2))
@@ -45,18 +43,59 @@ impl<T: Real> BsmcGains<T> {
     /// by half.
     pub fn paper() -> Self {
         Self {
-            backstepping: SbcGains::paper(),
             k_s_att: Vector3::repeat(lit(1.5)),
             k_s_pos: Vector3::repeat(lit(1.5)),
+        }
+    }
+}
+
+impl<T: Real> Default for SwitchingGains<T> {
+    fn default() -> Self {
+        Self::paper()
+    }
+}
+
+impl<T: Real> Fields<T> for SwitchingGains<T> {
+    const SECTION: Section = Section::Gains;
+
+    /// Every k_s ≥ 0.
+    fn visit(&mut self, f: &mut dyn FnMut(Field<'_, T>)) {
+        f(Field::vector(
+            "k_s_att",
+            Sign::NonNegative,
+            self.k_s_att.as_mut_slice(),
+        ));
+        f(Field::vector(
+            "k_s_pos",
+            Sign::NonNegative,
+            self.k_s_pos.as_mut_slice(),
+        ));
+    }
+}
+
+/// Gains of BSMC: SBC's gains and the switching gains.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct BsmcGains<T: Real> {
+    /// k1 and k2, as SBC's ([`SbcGains::paper`]).
+    pub backstepping: SbcGains<T>,
+    /// k_s ([`SwitchingGains::paper`]).
+    pub switching: SwitchingGains<T>,
+}
+
+impl<T: Real> BsmcGains<T> {
+    /// SBC's default gains and k_s = 1.5 on every channel.
+    pub fn paper() -> Self {
+        Self {
+            backstepping: SbcGains::paper(),
+            switching: SwitchingGains::paper(),
         }
     }
 
     /// Checks SBC's gains and that every k_s is finite and ≥ 0.
     pub fn validate(&self) -> Result<(), ConfigError<T>> {
         self.backstepping.validate()?;
-        let check = Check(Section::Gains);
-        check.non_negative_each("k_s_att", self.k_s_att.as_slice())?;
-        check.non_negative_each("k_s_pos", self.k_s_pos.as_slice())
+        self.switching.check()
     }
 }
 
@@ -115,8 +154,8 @@ impl<T: Real> Cascade<T, BsmcLaws<T>> {
         let b = &gains.backstepping;
         let (pos, att) = backstepping_axes(
             params,
-            [b.k1_pos, b.k2_pos, gains.k_s_pos],
-            [b.k1_att, b.k2_att, gains.k_s_att],
+            [b.k1_pos, b.k2_pos, gains.switching.k_s_pos],
+            [b.k1_att, b.k2_att, gains.switching.k_s_att],
         );
         let options = CascadeOptions {
             mode: Mode::Robust,

@@ -19,4 +19,5 @@ pub mod measurement;
 pub mod nominal;
 pub mod pc;
 pub mod sbc;
+pub mod surface;
 pub mod tracking;

@@ -13,35 +13,26 @@
 
 use nalgebra::{Vector2, Vector3, Vector4};
 
-use crate::config::{Check, ConfigError, Section};
+use crate::config::{Check, ConfigError, Field, Fields, Section, Sign};
 use crate::control::adaptation::AdaptStep;
 use crate::control::cascade::{
     AttitudeLaw, Cascade, CascadeOptions, Demand, Laws, Mode, PositionLaw,
 };
 use crate::control::controller::{Estimates, MAX_ESTIMATES};
+use crate::control::surface::SurfaceGains;
 use crate::control::tracking::AxisError;
 use crate::params::Params;
 use crate::real::{lit, Real};
 use crate::select;
 
-/// Gains of PC. Table 3 gives c, γ, β and η; λ is ours (see each field);
-/// the command filter's bandwidth, which every controller shares, is
-/// [`CascadeOptions::filter_omega`].
+/// Gains of PC: the surfaces' c and λ ([`SurfaceGains`]) and the rates of
+/// its estimates (Table 3's γ, β, η); the command filter's bandwidth,
+/// which every controller shares, is [`CascadeOptions::filter_omega`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct PcGains<T: Real> {
-    /// [c_φ, c_θ, c_ψ] = [15, 18, 10] (Table 3), rate of ṡ = −c·s (1/s).
-    pub c_att: Vector3<T>,
-    /// [c_x, c_y, c_z] = [20, 40, 10] (Table 3) (1/s).
-    pub c_pos: Vector3<T>,
-    /// [λ_φ, λ_θ, λ_ψ] (1/s), not in Table 3. We take 10: on s = 0 the angle
-    /// error decays as e^{−λt}, and 10 rad/s keeps the attitude loop ten
-    /// times faster than the position slope λ_pos, the usual separation of
-    /// a cascade.
-    pub lambda_att: Vector3<T>,
-    /// [λ_x, λ_y, λ_z] (1/s), not in Table 3. We take 1: a 1 s position
-    /// time constant on the surface, a tenth of the attitude slope.
-    pub lambda_pos: Vector3<T>,
+    /// c and λ of every channel.
+    pub surfaces: SurfaceGains<T>,
     /// [γ1, γ2, γ3, γ4] = 2 (Table 3), the rates of d̂1..d̂4 (all three axes).
     pub gamma: Vector4<T>,
     /// [β1, β2, β3] = [10, 10, 12] (Table 3), the rates of Δ̂1..Δ̂3.
@@ -54,28 +45,40 @@ impl<T: Real> PcGains<T> {
     /// Table 3's gains with our λ.
     pub fn paper() -> Self {
         Self {
-            c_att: Vector3::new(lit(15.0), lit(18.0), lit(10.0)),
-            c_pos: Vector3::new(lit(20.0), lit(40.0), lit(10.0)),
-            lambda_att: Vector3::repeat(lit(10.0)),
-            lambda_pos: Vector3::repeat(lit(1.0)),
+            surfaces: SurfaceGains::paper(),
             gamma: Vector4::repeat(lit(2.0)),
             beta: Vector3::new(lit(10.0), lit(10.0), lit(12.0)),
             eta: Vector3::repeat(lit(3.0)),
         }
     }
-}
 
-impl<T: Real> PcGains<T> {
     /// Checks that every gain is finite and > 0.
     pub fn validate(&self) -> Result<(), ConfigError<T>> {
-        let check = Check(Section::Gains);
-        check.positive_each("c_att", self.c_att.as_slice())?;
-        check.positive_each("c_pos", self.c_pos.as_slice())?;
-        check.positive_each("lambda_att", self.lambda_att.as_slice())?;
-        check.positive_each("lambda_pos", self.lambda_pos.as_slice())?;
-        check.positive_each("gamma", self.gamma.as_slice())?;
-        check.positive_each("beta", self.beta.as_slice())?;
-        check.positive_each("eta", self.eta.as_slice())
+        self.check()
+    }
+}
+
+impl<T: Real> Fields<T> for PcGains<T> {
+    const SECTION: Section = Section::Gains;
+
+    /// The surfaces' c and λ, then γ, β, η: every gain > 0.
+    fn visit(&mut self, f: &mut dyn FnMut(Field<'_, T>)) {
+        self.surfaces.visit(f);
+        f(Field::vector(
+            "gamma",
+            Sign::Positive,
+            self.gamma.as_mut_slice(),
+        ));
+        f(Field::vector(
+            "beta",
+            Sign::Positive,
+            self.beta.as_mut_slice(),
+        ));
+        f(Field::vector(
+            "eta",
+            Sign::Positive,
+            self.eta.as_mut_slice(),
+        ));
     }
 }
 
@@ -134,20 +137,49 @@ impl<T: Real> PcBounds<T> {
     /// Checks that every bound is finite and ≥ 0, and 0 < `d4_ratio[0]` <
     /// `d4_ratio[1]`.
     pub fn validate(&self) -> Result<(), ConfigError<T>> {
-        let check = Check(Section::Bounds);
-        check.non_negative("param_rel", self.param_rel)?;
-        check.positive_each("d4_ratio", self.d4_ratio.as_slice())?;
-        check.above(
+        self.check()?;
+        Check(Section::Bounds).above(
             "d4_ratio",
             Some(1),
             self.d4_ratio.y,
             "d4_ratio[0]",
             self.d4_ratio.x,
-        )?;
-        check.non_negative_each("delta_att_max", self.delta_att_max.as_slice())?;
-        check.non_negative("delta_pos_max", self.delta_pos_max)?;
-        check.non_negative("a_pos_max", self.a_pos_max)?;
-        check.non_negative("mu_max", self.mu_max)
+        )
+    }
+}
+
+impl<T: Real> Fields<T> for PcBounds<T> {
+    const SECTION: Section = Section::Bounds;
+
+    /// Every bound ≥ 0 but the d4 ratios, > 0 (and ordered: see
+    /// [`PcBounds::validate`]).
+    fn visit(&mut self, f: &mut dyn FnMut(Field<'_, T>)) {
+        f(Field::scalar(
+            "param_rel",
+            Sign::NonNegative,
+            &mut self.param_rel,
+        ));
+        f(Field::vector(
+            "d4_ratio",
+            Sign::Positive,
+            self.d4_ratio.as_mut_slice(),
+        ));
+        f(Field::vector(
+            "delta_att_max",
+            Sign::NonNegative,
+            self.delta_att_max.as_mut_slice(),
+        ));
+        f(Field::scalar(
+            "delta_pos_max",
+            Sign::NonNegative,
+            &mut self.delta_pos_max,
+        ));
+        f(Field::scalar(
+            "a_pos_max",
+            Sign::NonNegative,
+            &mut self.a_pos_max,
+        ));
+        f(Field::scalar("mu_max", Sign::NonNegative, &mut self.mu_max));
     }
 }
 
@@ -499,7 +531,7 @@ impl<T: Real> Cascade<T, PcLaws<T>> {
             robust,
             bounds: box_of(&ch, delta_max),
         };
-        let (la, ca, be) = (gains.lambda_att, gains.c_att, gains.beta);
+        let (la, ca, be) = (gains.surfaces.lambda_att, gains.surfaces.c_att, gains.beta);
         let dm = bounds.delta_att_max;
         let att = [
             axis(channel(c.a1, c.a2, c.a3, c.b1), la.x, ca.x, be.x, dm.x),
@@ -524,7 +556,7 @@ impl<T: Real> Cascade<T, PcLaws<T>> {
                 delta_max: bounds.delta_pos_max,
             }
         };
-        let (lp, cp) = (gains.lambda_pos, gains.c_pos);
+        let (lp, cp) = (gains.surfaces.lambda_pos, gains.surfaces.c_pos);
         let pos = [
             position(c.a9, lp.x, cp.x),
             position(c.a10, lp.y, cp.y),

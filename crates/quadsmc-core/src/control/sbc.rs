@@ -8,7 +8,7 @@
 
 use nalgebra::Vector3;
 
-use crate::config::{Check, ConfigError, Section};
+use crate::config::{ConfigError, Field, Fields, Section, Sign};
 use crate::control::backstepping::{backstepping_axes, BacksteppingAttitude, BacksteppingPosition};
 use crate::control::cascade::{Cascade, CascadeOptions, Laws, Mode};
 use crate::params::Params;
@@ -44,11 +44,35 @@ impl<T: Real> SbcGains<T> {
 
     /// Checks that every gain is finite and > 0.
     pub fn validate(&self) -> Result<(), ConfigError<T>> {
-        let check = Check(Section::Gains);
-        check.positive_each("k1_att", self.k1_att.as_slice())?;
-        check.positive_each("k2_att", self.k2_att.as_slice())?;
-        check.positive_each("k1_pos", self.k1_pos.as_slice())?;
-        check.positive_each("k2_pos", self.k2_pos.as_slice())
+        self.check()
+    }
+}
+
+impl<T: Real> Fields<T> for SbcGains<T> {
+    const SECTION: Section = Section::Gains;
+
+    /// Every k1 and k2 > 0.
+    fn visit(&mut self, f: &mut dyn FnMut(Field<'_, T>)) {
+        f(Field::vector(
+            "k1_att",
+            Sign::Positive,
+            self.k1_att.as_mut_slice(),
+        ));
+        f(Field::vector(
+            "k2_att",
+            Sign::Positive,
+            self.k2_att.as_mut_slice(),
+        ));
+        f(Field::vector(
+            "k1_pos",
+            Sign::Positive,
+            self.k1_pos.as_mut_slice(),
+        ));
+        f(Field::vector(
+            "k2_pos",
+            Sign::Positive,
+            self.k2_pos.as_mut_slice(),
+        ));
     }
 }
 

@@ -20,6 +20,9 @@ pub struct Vehicle<T: Real> {
     pub motors: Option<MotorLag<T>>,
 }
 
+/// A named vehicle preset: its name and its constructor.
+pub type Preset<T> = (&'static str, fn() -> Vehicle<T>);
+
 impl<T: Real> Vehicle<T> {
     /// The paper's vehicle ([`Params::paper`]): plus frame, ideal motors.
     pub fn paper() -> Self {
@@ -121,18 +124,21 @@ impl<T: Real> Vehicle<T> {
         }
     }
 
-    /// The preset called `name`: `paper`, `crazyflie` or `x500`.
-    pub fn preset(name: &str) -> Option<Self> {
-        match name {
-            "paper" => Some(Self::paper()),
-            "crazyflie" => Some(Self::crazyflie()),
-            "x500" => Some(Self::x500()),
-            _ => None,
-        }
-    }
+    /// Every preset by name, in one table: a vehicle added later is its
+    /// constructor above and its row here.
+    pub const PRESETS: [Preset<T>; 3] = [
+        ("paper", Self::paper),
+        ("crazyflie", Self::crazyflie),
+        ("x500", Self::x500),
+    ];
 
-    /// The names [`Vehicle::preset`] knows.
-    pub const PRESETS: [&'static str; 3] = ["paper", "crazyflie", "x500"];
+    /// The preset called `name` (one of [`Vehicle::PRESETS`]).
+    pub fn preset(name: &str) -> Option<Self> {
+        Self::PRESETS
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, make)| make())
+    }
 
     /// The rigid-body plant of this vehicle (checks the parameters and the
     /// motor time constants).

@@ -23,38 +23,34 @@
 use nalgebra::Vector3;
 
 use crate::control::asmc::AsmcGains;
-use crate::control::bsmc::BsmcGains;
+use crate::control::bsmc::{BsmcGains, SwitchingGains};
 use crate::control::pc::{PcBounds, PcGains};
 use crate::control::sbc::SbcGains;
 use crate::real::Real;
 
 /// SBC's gains matched to PC's.
 pub fn sbc<T: Real>(pc: &PcGains<T>) -> SbcGains<T> {
+    let s = &pc.surfaces;
     SbcGains {
-        k1_att: pc.lambda_att,
-        k2_att: pc.c_att,
-        k1_pos: pc.lambda_pos,
-        k2_pos: pc.c_pos,
+        k1_att: s.lambda_att,
+        k2_att: s.c_att,
+        k1_pos: s.lambda_pos,
+        k2_pos: s.c_pos,
     }
 }
 
-/// BSMC's gains: SBC's matched gains and the switching gains k_s
-/// (`k_s_att` in N, N, N·m; `k_s_pos` in m/s²).
-pub fn bsmc<T: Real>(pc: &PcGains<T>, k_s_att: Vector3<T>, k_s_pos: Vector3<T>) -> BsmcGains<T> {
+/// BSMC's gains: SBC's matched gains and the switching gains k_s.
+pub fn bsmc<T: Real>(pc: &PcGains<T>, switching: SwitchingGains<T>) -> BsmcGains<T> {
     BsmcGains {
         backstepping: sbc(pc),
-        k_s_att,
-        k_s_pos,
+        switching,
     }
 }
 
 /// ASMC's gains matched to PC's gains and estimate boxes.
 pub fn asmc<T: Real>(pc: &PcGains<T>, bounds: &PcBounds<T>) -> AsmcGains<T> {
     AsmcGains {
-        c_att: pc.c_att,
-        c_pos: pc.c_pos,
-        lambda_att: pc.lambda_att,
-        lambda_pos: pc.lambda_pos,
+        surfaces: pc.surfaces,
         gamma_att: pc.beta,
         gamma_pos: Vector3::repeat(pc.eta.z),
         k_max_att: bounds.delta_att_max,
@@ -73,8 +69,7 @@ mod tests {
     fn the_rule_on_table_3_gives_the_core_defaults() {
         let pc = PcGains::<f64>::paper();
         assert_eq!(sbc(&pc), SbcGains::paper());
-        let k_s = BsmcGains::<f64>::paper();
-        assert_eq!(bsmc(&pc, k_s.k_s_att, k_s.k_s_pos), BsmcGains::paper());
+        assert_eq!(bsmc(&pc, SwitchingGains::paper()), BsmcGains::paper());
         assert_eq!(asmc(&pc, &PcBounds::default()), AsmcGains::paper());
         // The same in the firmware's precision.
         let pc = PcGains::<f32>::paper();
@@ -90,12 +85,9 @@ mod tests {
             let scaling = Scaling::new(&vehicle, 100.0, 500.0).unwrap();
             let pc = scaling.pc_gains(&PcGains::paper());
             let bounds = scaling.pc_bounds(&PcBounds::default());
-            let k_s = scaling.bsmc_gains(&BsmcGains::paper());
+            let k_s = scaling.switching_gains(&SwitchingGains::paper());
             assert_eq!(sbc(&pc), scaling.sbc_gains(&SbcGains::paper()));
-            assert_eq!(
-                bsmc(&pc, k_s.k_s_att, k_s.k_s_pos),
-                scaling.bsmc_gains(&BsmcGains::paper())
-            );
+            assert_eq!(bsmc(&pc, k_s), scaling.bsmc_gains(&BsmcGains::paper()));
             let (a, b) = (asmc(&pc, &bounds), scaling.asmc_gains(&AsmcGains::paper()));
             // β·r_b·σ² against γ_k·r_b·σ²: the same product in another order.
             for (x, y) in a.gamma_att.iter().zip(b.gamma_att.iter()) {
@@ -114,11 +106,11 @@ mod tests {
     #[test]
     fn a_change_of_pc_gains_moves_every_baseline() {
         let mut pc = PcGains::<f64>::paper();
-        pc.c_pos.y = 25.0;
+        pc.surfaces.c_pos.y = 25.0;
         pc.beta.x = 4.0;
         assert_eq!(sbc(&pc).k2_pos.y, 25.0);
-        let k_s = Vector3::repeat(1.5);
-        assert_eq!(bsmc(&pc, k_s, k_s).backstepping.k2_pos.y, 25.0);
+        let k_s = SwitchingGains::paper();
+        assert_eq!(bsmc(&pc, k_s).backstepping.k2_pos.y, 25.0);
         assert_eq!(asmc(&pc, &PcBounds::default()).gamma_att.x, 4.0);
     }
 }

@@ -56,10 +56,11 @@ use nalgebra::{Vector3, Vector4};
 use crate::config::{Check, ConfigError, Problem, Section, MAX_MAGNITUDE};
 use crate::control::asmc::AsmcGains;
 use crate::control::attitude_command::Limits;
-use crate::control::bsmc::BsmcGains;
+use crate::control::bsmc::{BsmcGains, SwitchingGains};
 use crate::control::cascade::{CascadeOptions, Mode};
 use crate::control::pc::{PcBounds, PcGains, ProposedController};
 use crate::control::sbc::SbcGains;
+use crate::control::surface::SurfaceGains;
 use crate::frame::Frame;
 use crate::model::vehicle::Vehicle;
 use crate::params::Params;
@@ -206,16 +207,24 @@ impl<T: Real> Scaling<T> {
         })
     }
 
+    /// c and λ by the rule: rates × σ.
+    pub fn surface_gains(&self, paper: &SurfaceGains<T>) -> SurfaceGains<T> {
+        let s = self.sigma;
+        SurfaceGains {
+            c_att: paper.c_att * s,
+            c_pos: paper.c_pos * s,
+            lambda_att: paper.lambda_att * s,
+            lambda_pos: paper.lambda_pos * s,
+        }
+    }
+
     /// PC's gains by the rule.
     pub fn pc_gains(&self, paper: &PcGains<T>) -> PcGains<T> {
         let s = self.sigma;
         let s2 = s * s;
         let r = self.input_gain_ratio.x;
         PcGains {
-            c_att: paper.c_att * s,
-            c_pos: paper.c_pos * s,
-            lambda_att: paper.lambda_att * s,
-            lambda_pos: paper.lambda_pos * s,
+            surfaces: self.surface_gains(&paper.surfaces),
             gamma: paper
                 .gamma
                 .component_mul(&Vector4::new(r / s2, r / s, r / s, r / s2)),
@@ -278,26 +287,28 @@ impl<T: Real> Scaling<T> {
         }
     }
 
-    /// BSMC's gains by the rule: SBC's, and the switching gains as the
-    /// disturbance boxes.
+    /// BSMC's switching gains by the rule: as the disturbance boxes.
+    pub fn switching_gains(&self, paper: &SwitchingGains<T>) -> SwitchingGains<T> {
+        SwitchingGains {
+            k_s_att: paper.k_s_att.component_mul(&self.authority_ratio),
+            k_s_pos: paper.k_s_pos * self.climb_ratio,
+        }
+    }
+
+    /// BSMC's gains by the rule: SBC's and the switching gains'.
     pub fn bsmc_gains(&self, paper: &BsmcGains<T>) -> BsmcGains<T> {
         BsmcGains {
             backstepping: self.sbc_gains(&paper.backstepping),
-            k_s_att: paper.k_s_att.component_mul(&self.authority_ratio),
-            k_s_pos: paper.k_s_pos * self.climb_ratio,
+            switching: self.switching_gains(&paper.switching),
         }
     }
 
     /// ASMC's gains by the rule: rates × σ, k̂'s rates as PC's Δ̂'s, its
     /// ceilings as PC's boxes.
     pub fn asmc_gains(&self, paper: &AsmcGains<T>) -> AsmcGains<T> {
-        let s = self.sigma;
-        let s2 = s * s;
+        let s2 = self.sigma * self.sigma;
         AsmcGains {
-            c_att: paper.c_att * s,
-            c_pos: paper.c_pos * s,
-            lambda_att: paper.lambda_att * s,
-            lambda_pos: paper.lambda_pos * s,
+            surfaces: self.surface_gains(&paper.surfaces),
             gamma_att: paper.gamma_att.component_mul(&self.input_gain_ratio) * s2,
             gamma_pos: paper.gamma_pos * s2,
             k_max_att: paper.k_max_att.component_mul(&self.authority_ratio),

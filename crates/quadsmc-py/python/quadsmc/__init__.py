@@ -22,7 +22,7 @@ from .errors import InputError, InputTypeError, Interrupted, QuadsmcError, Scena
 __all__ = [
     "Result", "Batch", "simulate", "compare", "montecarlo", "paper_params", "plant_derivative",
     "rigid_body_derivative", "euler_state", "reference", "Setpoint",
-    "scenarios", "ProposedController", "Sbc", "Bsmc", "Asmc",
+    "scenarios", "metrics", "ProposedController", "Sbc", "Bsmc", "Asmc",
     "QuadsmcError", "ScenarioError", "InputError", "InputTypeError", "Interrupted",
 ]
 
@@ -33,6 +33,7 @@ euler_state = _quadsmc.euler_state
 Setpoint = _quadsmc.Setpoint
 reference = _quadsmc.reference
 scenarios = _quadsmc.scenarios
+metrics = _quadsmc.metrics
 
 
 @dataclass(frozen=True)
@@ -279,14 +280,13 @@ _SLIDING = ["s_x", "s_y", "s_z", "s_phi", "s_theta", "s_psi"]
 
 # The metrics measured over a window of the run (after transient_s or
 # steady_state_s): NaN, not None, when the run ends before the window.
-_WINDOWED = ("rms_position_error_m", "max_position_error_m", "chattering_index",
-             "disturbance_rejection_rms_m")
+_WINDOWED = tuple(m["key"] for m in _quadsmc.metrics() if m["window"] != "run")
 
 
 def _metrics(m: dict) -> dict:
     out = dict(m)
     for key in _WINDOWED:
-        if out.get(key) is None:
+        if key in out and out[key] is None:
             out[key] = math.nan
     out["input_total_variation"] = [math.nan if v is None else v for v in out["input_total_variation"]]
     return out
@@ -416,7 +416,8 @@ class ProposedController(_quadsmc.StepController):
     """The proposed dual-prediction adaptive SMC, one step at a time.
 
     ``ProposedController(params, gains, mode)`` takes the paper's gains with
-    the given ones in place; ``ProposedController(scenario="x500-helix",
+    the given ones in place (``gains``: the keys of ``quadsmc.types.Gains``,
+    PC's gains, its boxes, BSMC's switching gains, ``filter_omega``); ``ProposedController(scenario="x500-helix",
     controller={"bounds": {...}})`` builds the controller the simulator flies
     in a scenario (its vehicle, gain rule, every ``[controller.*]`` table,
     mode and limits), with keyword overrides merged into the scenario.
@@ -429,7 +430,8 @@ class ProposedController(_quadsmc.StepController):
 
 
 class Sbc(_quadsmc.StepController):
-    """Standard backstepping (gains matched to PC's); see ProposedController."""
+    """Standard backstepping. ``gains`` are PC's (``quadsmc.types.Gains``), from which
+    its own follow by the matching rule; see ProposedController."""
 
     def __new__(cls, params: Mapping | None = None, gains: Mapping | None = None, mode: str = "robust",
                 *, scenario: str | os.PathLike | Mapping | None = None, **overrides: Any):
@@ -437,7 +439,8 @@ class Sbc(_quadsmc.StepController):
 
 
 class Bsmc(_quadsmc.StepController):
-    """Backstepping sliding mode (gains matched to PC's); see ProposedController."""
+    """Backstepping sliding mode. ``gains`` are PC's (``quadsmc.types.Gains``), from which
+    its own follow by the matching rule; see ProposedController."""
 
     def __new__(cls, params: Mapping | None = None, gains: Mapping | None = None, mode: str = "robust",
                 *, scenario: str | os.PathLike | Mapping | None = None, **overrides: Any):
@@ -445,7 +448,8 @@ class Bsmc(_quadsmc.StepController):
 
 
 class Asmc(_quadsmc.StepController):
-    """Adaptive sliding mode (gains matched to PC's); see ProposedController."""
+    """Adaptive sliding mode. ``gains`` are PC's (``quadsmc.types.Gains``), from which
+    its own follow by the matching rule; see ProposedController."""
 
     def __new__(cls, params: Mapping | None = None, gains: Mapping | None = None, mode: str = "robust",
                 *, scenario: str | os.PathLike | Mapping | None = None, **overrides: Any):

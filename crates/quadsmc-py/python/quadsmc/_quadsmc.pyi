@@ -7,10 +7,10 @@ import numpy as np
 import numpy.typing as npt
 from typing_extensions import disjoint_base, final
 
-from .types import Params, PcGains, Reference
+from .types import Gains, Params, Reference
 
 __all__ = [
-    "_simulate", "_rust_run_seconds", "_compare", "_montecarlo", "_builtin_scenario", "_max_threads", "scenarios",
+    "_simulate", "_rust_run_seconds", "_compare", "_montecarlo", "_builtin_scenario", "_max_threads", "scenarios", "metrics",
     "paper_params", "plant_derivative", "rigid_body_derivative", "reference", "euler_state",
     "StepController", "Setpoint", "BatchStatistics", "MAX_ROWS_IN_MEMORY",
 ]
@@ -34,6 +34,7 @@ def _montecarlo(
 def _builtin_scenario(name: str) -> str | None: ...
 def _max_threads() -> int: ...
 def scenarios() -> list[str]: ...
+def metrics() -> list[dict[str, Any]]: ...
 def paper_params() -> Params: ...
 def plant_derivative(
     state: npt.ArrayLike,
@@ -86,7 +87,7 @@ class StepController:
         cls,
         kind: str,
         params: Params | Mapping[str, float] | None = ...,
-        gains: PcGains | Mapping[str, Any] | None = ...,
+        gains: Gains | Mapping[str, Any] | None = ...,
         mode: str | None = ...,
         scenario: str | None = ...,
         is_json: bool = ...,

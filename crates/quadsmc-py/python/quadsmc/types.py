@@ -32,8 +32,13 @@ class Params(TypedDict, total=False):
     omega_max: float
 
 
-class PcGains(TypedDict, total=False):
-    """The proposed controller's gains (Table 3 for missing keys)."""
+class Gains(TypedDict, total=False):
+    """A controller's tuning, in the core's names: PC's gains (the
+    scenario's ``[controller.pc]``), its estimate boxes
+    (``[controller.bounds]``), BSMC's switching gains
+    (``[controller.bsmc]``) and the command filter's ``filter_omega``
+    (``[controller]``); the paper's value for a missing key. SBC's, BSMC's
+    and ASMC's own gains follow from PC's by the matching rule."""
 
     c_att: Sequence[float]
     c_pos: Sequence[float]
@@ -42,6 +47,14 @@ class PcGains(TypedDict, total=False):
     gamma: Sequence[float]
     beta: Sequence[float]
     eta: Sequence[float]
+    param_rel: float
+    d4_ratio: Sequence[float]
+    delta_att_max: Sequence[float]
+    delta_pos_max: float
+    a_pos_max: float
+    mu_max: float
+    k_s_att: Sequence[float]
+    k_s_pos: Sequence[float]
     filter_omega: float
 
 

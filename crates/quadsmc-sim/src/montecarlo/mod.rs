@@ -56,7 +56,7 @@ use crate::scenario::Scenario;
 use crate::sink::{Discard, Sink, Until};
 
 pub use rows::{Batch, Cell, Column, CsvRows, Row};
-pub use stats::{percentile, table, Distribution, Metric, Spread, Statistics, EXACT_CAP, METRICS};
+pub use stats::{percentile, table, Distribution, Spread, Statistics, EXACT_CAP};
 use variation::{check_domain, param_slot, parameter_names, scale_disturbance};
 pub use variation::{parse_list, Range, Target, Variation};
 

@@ -1,9 +1,8 @@
 //! A batch's rows: one per run, its draws and its metrics, as CSV and as
 //! typed columns.
 
-use super::stats::{Distribution, Statistics, METRICS};
 use crate::controllers::ControllerKind;
-use crate::summary::Summary;
+use crate::summary::{Summary, BATCH_METRICS};
 
 /// One run of a batch.
 #[derive(Clone, Debug, PartialEq)]
@@ -58,13 +57,13 @@ impl Cell {
 
 /// The columns' names for a batch drawing `drawn_names`: `run`, the drawn
 /// values, `status`, `divergence_reason`, `diverged_at_s`, then
-/// [`METRICS`]; [`cells`] gives a row's fields in the same order.
+/// [`BATCH_METRICS`]; [`cells`] gives a row's fields in the same order.
 fn headers(drawn_names: &[&'static str]) -> Vec<&'static str> {
     ["run"]
         .into_iter()
         .chain(drawn_names.iter().copied())
         .chain(["status", "divergence_reason", "diverged_at_s"])
-        .chain(METRICS.iter().map(|(name, _)| *name))
+        .chain(BATCH_METRICS.iter().map(|m| m.key))
         .collect()
 }
 
@@ -79,7 +78,11 @@ fn cells(row: &Row) -> impl Iterator<Item = Cell> + '_ {
             Cell::Text(s.divergence_reason.unwrap_or("")),
             Cell::Number(s.diverged_at_s),
         ])
-        .chain(METRICS.iter().map(move |(_, get)| Cell::Number(get(s))))
+        .chain(
+            BATCH_METRICS
+                .iter()
+                .map(move |m| Cell::Number((m.value)(s))),
+        )
 }
 
 /// Writes a batch's rows as CSV as they come: the header line first, then
@@ -160,21 +163,6 @@ impl Batch {
             }
         }
         columns
-    }
-
-    /// The distribution of the batch's metrics (see [`Statistics`]).
-    pub fn distribution(&self) -> Distribution {
-        let mut statistics = Statistics::new(
-            &self.scenario,
-            self.controller,
-            self.seed,
-            self.variations.clone(),
-            self.rows.len(),
-        );
-        for row in &self.rows {
-            statistics.add(row);
-        }
-        statistics.distribution()
     }
 
     /// Writes the table as CSV, a header line then one line per run.

@@ -17,37 +17,14 @@ use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
-use super::rows::Row;
+use super::rows::{Batch, Row};
 use crate::controllers::ControllerKind;
 use crate::status::Outcome;
-use crate::summary::Summary;
+use crate::summary::BATCH_METRICS;
 
 /// The values kept per metric: exact percentiles up to this many, a
 /// uniform sample of this many beyond (0.8 MB per metric).
 pub const EXACT_CAP: usize = 100_000;
-
-/// A metric of the batch table: its name (the [`Summary`] key) and how to
-/// read it from a summary (`None` when the run has no value).
-pub type Metric = (&'static str, fn(&Summary) -> Option<f64>);
-
-/// The metrics of each row and of the distribution, in column order.
-pub const METRICS: [Metric; 11] = [
-    ("settling_time_s", |s| s.settling_time_s),
-    ("settling_time_band_s", |s| s.settling_time_band_s),
-    ("rms_position_error_m", |s| s.rms_position_error_m),
-    ("max_position_error_m", |s| s.max_position_error_m),
-    ("attitude_overshoot_rad", |s| Some(s.attitude_overshoot_rad)),
-    ("attitude_error_peak_rad", |s| {
-        Some(s.attitude_error_peak_rad)
-    }),
-    ("chattering_index", |s| s.chattering_index),
-    ("u2_total_variation", |s| s.input_total_variation[1]),
-    ("disturbance_rejection_rms_m", |s| {
-        s.disturbance_rejection_rms_m
-    }),
-    ("control_effort", |s| Some(s.control_effort)),
-    ("final_position_error_m", |s| Some(s.final_position_error_m)),
-];
 
 /// The `q`-quantile (q in [0, 1]) of `values` with linear interpolation
 /// between closest ranks: with the values sorted, x₍ₖ₎ + (h − k)·(x₍ₖ₊₁₎ − x₍ₖ₎)
@@ -116,7 +93,7 @@ pub struct Distribution {
     pub lost: usize,
     /// Runs that diverged.
     pub diverged: usize,
-    /// The spread of each of [`METRICS`] over the runs flown whole
+    /// The spread of each of [`BATCH_METRICS`] over the runs flown whole
     /// (completed or lost).
     pub metrics: BTreeMap<&'static str, Spread>,
 }
@@ -182,7 +159,7 @@ impl Statistics {
             runs: 0,
             completed: 0,
             lost: 0,
-            values: METRICS
+            values: BATCH_METRICS
                 .iter()
                 .map(|_| Reservoir {
                     kept: Vec::new(),
@@ -196,14 +173,14 @@ impl Statistics {
     /// Takes the next row.
     pub fn add(&mut self, row: &Row) {
         let s = &row.summary;
-        self.add_values(s.outcome(), METRICS.map(|(_, get)| get(s)));
+        self.add_values(s.outcome(), BATCH_METRICS.map(|m| (m.value)(s)));
     }
 
     /// Takes the next run by its values alone: how it ended and each of
-    /// [`METRICS`] (`None` or NaN where it has none), as a campaign
+    /// [`BATCH_METRICS`] (`None` or NaN where it has none), as a campaign
     /// gathered from its table's columns has them (Dask's). A lost run's
     /// metrics count: it flew the whole duration.
-    pub fn add_values(&mut self, outcome: Outcome, values: [Option<f64>; METRICS.len()]) {
+    pub fn add_values(&mut self, outcome: Outcome, values: [Option<f64>; BATCH_METRICS.len()]) {
         self.runs += 1;
         match outcome {
             Outcome::Diverged => return,
@@ -236,10 +213,10 @@ impl Statistics {
             completed: self.completed,
             lost: self.lost,
             diverged: self.runs - self.completed - self.lost,
-            metrics: METRICS
+            metrics: BATCH_METRICS
                 .iter()
                 .zip(&self.values)
-                .map(|((name, _), r)| (*name, Spread::of_sample(&r.kept, r.seen)))
+                .map(|(m, r)| (m.key, Spread::of_sample(&r.kept, r.seen)))
                 .collect(),
         }
     }
@@ -255,7 +232,7 @@ fn cell(x: Option<f64>) -> String {
     }
 }
 
-/// The distribution as a text table, metrics in [`METRICS`] order.
+/// The distribution as a text table, metrics in [`BATCH_METRICS`] order.
 pub fn table(d: &Distribution) -> String {
     let mut s = String::new();
     let varied = if d.variations.is_empty() {
@@ -284,7 +261,7 @@ pub fn table(d: &Distribution) -> String {
         "{:<30}{:>12}{:>12}{:>12}{:>7}",
         "metric (runs flown whole)", "median", "5 %", "95 %", "n"
     );
-    for (name, _) in METRICS {
+    for name in BATCH_METRICS.map(|m| m.key) {
         if let Some(m) = d.metrics.get(name) {
             let _ = writeln!(
                 s,
@@ -297,4 +274,21 @@ pub fn table(d: &Distribution) -> String {
         }
     }
     s
+}
+
+impl Batch {
+    /// The distribution of the batch's metrics (see [`Statistics`]).
+    pub fn distribution(&self) -> Distribution {
+        let mut statistics = Statistics::new(
+            &self.scenario,
+            self.controller,
+            self.seed,
+            self.variations.clone(),
+            self.rows.len(),
+        );
+        for row in &self.rows {
+            statistics.add(row);
+        }
+        statistics.distribution()
+    }
 }

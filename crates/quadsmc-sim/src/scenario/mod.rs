@@ -7,6 +7,7 @@
 //! parts of a scenario) and this file (the built-in scenarios, the limits,
 //! the errors, [`Scenario`] and its loading).
 
+mod overrides;
 mod schema;
 pub mod spec;
 mod validate;
@@ -151,6 +152,17 @@ fn invalid(field: &str, value: impl Shown, reason: &str) -> ScenarioError {
         field: field.to_string(),
         value: value.shown(),
         reason: reason.to_string(),
+    }
+}
+
+/// The names a word must be one of, as a message lists them:
+/// `"paper", "crazyflie" or "x500"`.
+fn one_of(names: &[&str]) -> String {
+    let quoted: Vec<String> = names.iter().map(|n| format!("\"{n}\"")).collect();
+    match quoted.split_last() {
+        Some((last, [])) => last.clone(),
+        Some((last, rest)) => format!("{} or {last}", rest.join(", ")),
+        None => String::new(),
     }
 }
 

@@ -1,7 +1,10 @@
 //! The scenario file as written: serde structs that refuse unknown
 //! fields, every value optional until [`super::validate`] checks it.
 
+use quadsmc_core::{PcBounds, PcGains, SwitchingGains};
 use serde::Deserialize;
+
+use super::overrides::Overrides;
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -114,21 +117,10 @@ pub(super) struct RawController {
     pub(super) gain_rule: Option<String>,
     pub(super) sigma: Option<f64>,
     pub(super) filter_omega: Option<f64>,
-    pub(super) pc: Option<RawPcGains>,
-    pub(super) bounds: Option<RawBounds>,
+    pub(super) pc: Option<Overrides<PcGains<f64>>>,
+    pub(super) bounds: Option<Overrides<PcBounds<f64>>>,
     pub(super) adaptation: Option<RawAdaptation>,
-    pub(super) bsmc: Option<RawBsmc>,
-}
-
-#[derive(Debug, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub(super) struct RawBounds {
-    pub(super) param_rel: Option<f64>,
-    pub(super) d4_ratio: Option<[f64; 2]>,
-    pub(super) delta_att_max: Option<[f64; 3]>,
-    pub(super) delta_pos_max: Option<f64>,
-    pub(super) a_pos_max: Option<f64>,
-    pub(super) mu_max: Option<f64>,
+    pub(super) bsmc: Option<Overrides<SwitchingGains<f64>>>,
 }
 
 #[derive(Debug, Default, Deserialize)]
@@ -136,25 +128,6 @@ pub(super) struct RawBounds {
 pub(super) struct RawAdaptation {
     pub(super) leakage: Option<f64>,
     pub(super) dead_zone: Option<f64>,
-}
-
-#[derive(Debug, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub(super) struct RawBsmc {
-    pub(super) k_s_att: Option<[f64; 3]>,
-    pub(super) k_s_pos: Option<[f64; 3]>,
-}
-
-#[derive(Debug, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub(super) struct RawPcGains {
-    pub(super) c_att: Option<[f64; 3]>,
-    pub(super) c_pos: Option<[f64; 3]>,
-    pub(super) lambda_att: Option<[f64; 3]>,
-    pub(super) lambda_pos: Option<[f64; 3]>,
-    pub(super) gamma: Option<[f64; 4]>,
-    pub(super) beta: Option<[f64; 3]>,
-    pub(super) eta: Option<[f64; 3]>,
 }
 
 #[derive(Debug, Deserialize)]

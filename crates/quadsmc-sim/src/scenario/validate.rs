@@ -4,7 +4,7 @@
 use nalgebra::Vector3;
 use quadsmc_core::{
     CascadeOptions, ConfigError, Dryden, Fault, Faults, Gust, Helix, Hover, Leakage, Lumped, Mode,
-    PaperSinusoids, Params, PcGains, Problem, Section, State, Trajectory,
+    PaperSinusoids, Params, Problem, Section, State, Trajectory,
 };
 
 use quadsmc_core::control::inputs::{MAX_DT, MAX_INPUT_MAGNITUDE};
@@ -54,10 +54,11 @@ impl RawVehicle {
     fn validate(self) -> Result<Vehicle<f64>, ScenarioError> {
         let name = self.preset.as_deref().unwrap_or("paper");
         let Some(mut v) = Vehicle::preset(name) else {
+            let names = Vehicle::<f64>::PRESETS.map(|(n, _)| n);
             return Err(invalid(
                 "vehicle.preset",
                 format!("\"{name}\""),
-                "must be \"paper\", \"crazyflie\" or \"x500\"",
+                &format!("must be {}", one_of(&names)),
             ));
         };
         let p = &mut v.params;
@@ -111,38 +112,17 @@ impl RawController {
     /// The gains of the rule with the given ones in place of its values;
     /// the core's constructors check them (see [`RawScenario::validate`]).
     fn tuning(&self, rule: Tuning) -> Tuning {
-        let mut t = rule;
-        if let Some(pc) = &self.pc {
-            t.pc = pc.gains(t.pc);
+        Tuning {
+            pc: self.pc.as_ref().map_or(rule.pc, |o| o.apply(rule.pc)),
+            bounds: self
+                .bounds
+                .as_ref()
+                .map_or(rule.bounds, |o| o.apply(rule.bounds)),
+            switching: self
+                .bsmc
+                .as_ref()
+                .map_or(rule.switching, |o| o.apply(rule.switching)),
         }
-        if let Some(b) = &self.bounds {
-            let scalars = [
-                (b.param_rel, &mut t.bounds.param_rel),
-                (b.delta_pos_max, &mut t.bounds.delta_pos_max),
-                (b.a_pos_max, &mut t.bounds.a_pos_max),
-                (b.mu_max, &mut t.bounds.mu_max),
-            ];
-            for (given, slot) in scalars {
-                if let Some(v) = given {
-                    *slot = v;
-                }
-            }
-            if let Some(v) = b.d4_ratio {
-                t.bounds.d4_ratio = v.into();
-            }
-            if let Some(v) = b.delta_att_max {
-                t.bounds.delta_att_max = v.into();
-            }
-        }
-        if let Some(k) = &self.bsmc {
-            if let Some(v) = k.k_s_att {
-                t.k_s_att = v.into();
-            }
-            if let Some(v) = k.k_s_pos {
-                t.k_s_pos = v.into();
-            }
-        }
-        t
     }
 
     /// The options of the rule with the given command filter, adaptation
@@ -161,30 +141,6 @@ impl RawController {
             }
         }
         o
-    }
-}
-
-impl RawPcGains {
-    /// `base` with the given gains in place of its own.
-    fn gains(&self, base: PcGains<f64>) -> PcGains<f64> {
-        let mut g = base;
-        let triples = [
-            (self.c_att, &mut g.c_att),
-            (self.c_pos, &mut g.c_pos),
-            (self.lambda_att, &mut g.lambda_att),
-            (self.lambda_pos, &mut g.lambda_pos),
-            (self.beta, &mut g.beta),
-            (self.eta, &mut g.eta),
-        ];
-        for (given, slot) in triples {
-            if let Some(v) = given {
-                *slot = Vector3::from(v);
-            }
-        }
-        if let Some(v) = self.gamma {
-            g.gamma = v.into();
-        }
-        g
     }
 }
 
@@ -379,7 +335,7 @@ impl RawScenario {
                 invalid(
                     "controller.mode",
                     format!("\"{name}\""),
-                    "must be \"robust\" or \"as-printed\"",
+                    &format!("must be {}", one_of(&Mode::ALL.map(Mode::name))),
                 )
             })?,
         };

@@ -1,8 +1,9 @@
-//! Performance metrics of closed-loop runs, as functions of whole records:
-//! the definitions. The simulator computes them online, sample by sample
-//! ([`crate::online`], bit for bit the same numbers), and the chattering
-//! index by Welch's method ([`crate::chattering`]); these functions are the
-//! reference the online ones are tested against.
+//! The metrics of [`crate::summary::METRICS`] as functions of whole
+//! records: the reference definitions. The simulator computes them online,
+//! sample by sample ([`crate::online`], bit for bit the same numbers), and
+//! the chattering index by Welch's method ([`crate::chattering`]); these
+//! functions are what the online ones are tested against, and what a user
+//! measures a recorded trace with.
 //!
 //! Every metric is a pure function over sampled signals given as `&[f64]`
 //! slices. Time vectors `t` are in seconds and strictly increasing; they may
