@@ -1,10 +1,13 @@
 //! The backstepping axes of SBC and BSMC (BSMC's with the switch
-//! −k_s·sign(z2), SBC's with k_s = 0).
+//! −k_s·sign(z2), SBC's with k_s = 0) and the cascade both build from them.
 
 use nalgebra::Vector3;
 
+use crate::config::ConfigError;
 use crate::control::adaptation::AdaptStep;
-use crate::control::cascade::{AttitudeLaw, Demand, PositionLaw};
+use crate::control::cascade::{
+    AttitudeLaw, Cascade, CascadeOptions, Demand, Laws, Mode, PositionLaw,
+};
 use crate::control::nominal::{
     position_drag, switched_demand, switched_input, AttitudeModel, Design,
 };
@@ -73,29 +76,42 @@ impl<T: Real> AttitudeLaw<T> for BacksteppingAttitude<T> {
     }
 }
 
-/// The backstepping axes of a vehicle for per-loop gains k1, k2 and
-/// switching gains k_s (position [x, y, z], attitude [φ, θ, ψ]).
-pub fn backstepping_axes<T: Real>(
+/// The backstepping cascade of SBC and BSMC for per-loop gains k1, k2 and
+/// switching gains k_s (position [x, y, z], attitude [φ, θ, ψ]; k_s = 0
+/// for SBC), holding `laws` (the gains as the user gave them).
+///
+/// Both run the robust attitude command: the as-printed mode is PC's
+/// ([`Mode::AsPrinted`]), so `options.mode` is not read.
+pub fn backstepping_cascade<T, L>(
     params: &Params<T>,
+    options: CascadeOptions<T>,
+    laws: L,
     pos: [Vector3<T>; 3],
     att: [Vector3<T>; 3],
-) -> ([BacksteppingPosition<T>; 3], [BacksteppingAttitude<T>; 3]) {
+) -> Result<Cascade<T, L>, ConfigError<T>>
+where
+    T: Real,
+    L: Laws<T, Position = BacksteppingPosition<T>, Attitude = BacksteppingAttitude<T>>,
+{
     let [k1p, k2p, ksp] = pos;
     let [k1a, k2a, ksa] = att;
     let [dx, dy, dz] = position_drag(params);
     let [m_phi, m_theta, m_psi] = AttitudeModel::of(params);
     let p = |k1, k2, k_s, drag| BacksteppingPosition { k1, k2, k_s, drag };
     let a = |k1, k2, k_s, model| BacksteppingAttitude { k1, k2, k_s, model };
-    (
-        [
-            p(k1p.x, k2p.x, ksp.x, dx),
-            p(k1p.y, k2p.y, ksp.y, dy),
-            p(k1p.z, k2p.z, ksp.z, dz),
-        ],
-        [
-            a(k1a.x, k2a.x, ksa.x, m_phi),
-            a(k1a.y, k2a.y, ksa.y, m_theta),
-            a(k1a.z, k2a.z, ksa.z, m_psi),
-        ],
-    )
+    let position = [
+        p(k1p.x, k2p.x, ksp.x, dx),
+        p(k1p.y, k2p.y, ksp.y, dy),
+        p(k1p.z, k2p.z, ksp.z, dz),
+    ];
+    let attitude = [
+        a(k1a.x, k2a.x, ksa.x, m_phi),
+        a(k1a.y, k2a.y, ksa.y, m_theta),
+        a(k1a.z, k2a.z, ksa.z, m_psi),
+    ];
+    let options = CascadeOptions {
+        mode: Mode::Robust,
+        ..options
+    };
+    Cascade::from_laws(params, options, laws, position, attitude)
 }

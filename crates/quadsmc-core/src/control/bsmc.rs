@@ -8,8 +8,10 @@
 use nalgebra::Vector3;
 
 use crate::config::{ConfigError, Field, Fields, Section, Sign};
-use crate::control::backstepping::{backstepping_axes, BacksteppingAttitude, BacksteppingPosition};
-use crate::control::cascade::{Cascade, CascadeOptions, Laws, Mode};
+use crate::control::backstepping::{
+    backstepping_cascade, BacksteppingAttitude, BacksteppingPosition,
+};
+use crate::control::cascade::{Cascade, CascadeOptions, Laws};
 use crate::control::sbc::SbcGains;
 use crate::params::Params;
 use crate::real::{lit, Real};
@@ -151,17 +153,10 @@ impl<T: Real> Cascade<T, BsmcLaws<T>> {
         options: CascadeOptions<T>,
     ) -> Result<Self, ConfigError<T>> {
         gains.validate()?;
-        let b = &gains.backstepping;
-        let (pos, att) = backstepping_axes(
-            params,
-            [b.k1_pos, b.k2_pos, gains.switching.k_s_pos],
-            [b.k1_att, b.k2_att, gains.switching.k_s_att],
-        );
-        let options = CascadeOptions {
-            mode: Mode::Robust,
-            ..options
-        };
-        Cascade::from_laws(params, options, BsmcLaws { gains }, pos, att)
+        let (b, k_s) = (&gains.backstepping, &gains.switching);
+        let pos = [b.k1_pos, b.k2_pos, k_s.k_s_pos];
+        let att = [b.k1_att, b.k2_att, k_s.k_s_att];
+        backstepping_cascade(params, options, BsmcLaws { gains }, pos, att)
     }
 
     /// BSMC with [`BsmcGains::paper`] and the default options.

@@ -9,8 +9,10 @@
 use nalgebra::Vector3;
 
 use crate::config::{ConfigError, Field, Fields, Section, Sign};
-use crate::control::backstepping::{backstepping_axes, BacksteppingAttitude, BacksteppingPosition};
-use crate::control::cascade::{Cascade, CascadeOptions, Laws, Mode};
+use crate::control::backstepping::{
+    backstepping_cascade, BacksteppingAttitude, BacksteppingPosition,
+};
+use crate::control::cascade::{Cascade, CascadeOptions, Laws};
 use crate::params::Params;
 use crate::real::{lit, Real};
 
@@ -112,7 +114,7 @@ pub type Sbc<T> = Cascade<T, SbcLaws<T>>;
 impl<T: Real> Cascade<T, SbcLaws<T>> {
     /// SBC for the controller's model `params` (which may differ from the
     /// plant's); checks the parameters, gains and options. It runs the
-    /// robust command (the as-printed mode is PC's, [`Mode::AsPrinted`]):
+    /// robust command (the as-printed mode is PC's, [`crate::Mode::AsPrinted`]):
     /// `options.mode` is not read.
     ///
     /// ```
@@ -133,16 +135,9 @@ impl<T: Real> Cascade<T, SbcLaws<T>> {
     ) -> Result<Self, ConfigError<T>> {
         gains.validate()?;
         let zero = Vector3::zeros();
-        let (pos, att) = backstepping_axes(
-            params,
-            [gains.k1_pos, gains.k2_pos, zero],
-            [gains.k1_att, gains.k2_att, zero],
-        );
-        let options = CascadeOptions {
-            mode: Mode::Robust,
-            ..options
-        };
-        Cascade::from_laws(params, options, SbcLaws { gains }, pos, att)
+        let pos = [gains.k1_pos, gains.k2_pos, zero];
+        let att = [gains.k1_att, gains.k2_att, zero];
+        backstepping_cascade(params, options, SbcLaws { gains }, pos, att)
     }
 
     /// SBC with the default gains and options.
