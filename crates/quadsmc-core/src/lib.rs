@@ -82,7 +82,7 @@ pub use model::trajectory::{Helix, Hover, Trajectory};
 pub use model::wind::{Dryden, Gust, Wind};
 pub use params::{Coeffs, Params};
 pub use real::Real;
-pub use registry::{AnyController, ControllerKind, Tuning};
+pub use registry::{AnyController, ControllerKind, ControllerTask, Tuning};
 pub use state::{Lumped, Reference, State};
 
 /// The README's Rust quick start, compiled and run as a doctest so that it

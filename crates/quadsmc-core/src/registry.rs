@@ -225,6 +225,15 @@ impl<T: Real> Default for Tuning<T> {
     }
 }
 
+/// Work done with a controller whatever its kind, generic over its type:
+/// [`AnyController::run`] hands it the controller it holds.
+pub trait ControllerTask<T: Real> {
+    /// What the work gives.
+    type Output;
+    /// The work, on the controller `kind`.
+    fn run<C: Controller<T>>(self, kind: ControllerKind, controller: C) -> Self::Output;
+}
+
 /// One of the crate's controllers, built for a vehicle. It is a
 /// [`Controller`] (each call dispatched on the kind); match on it to run
 /// one controller's loop monomorphised.
@@ -281,6 +290,19 @@ impl<T: Real> AnyController<T> {
             Self::Sbc(_) => ControllerKind::Sbc,
             Self::Bsmc(_) => ControllerKind::Bsmc,
             Self::Asmc(_) => ControllerKind::Asmc,
+        }
+    }
+
+    /// `task` run with the controller held, by value, as its own type: a
+    /// loop written once over [`Controller`] is compiled per kind, with no
+    /// dispatch per step (the simulator's closed loop runs this way).
+    pub fn run<R: ControllerTask<T>>(self, task: R) -> R::Output {
+        let kind = self.kind();
+        match self {
+            Self::Pc(c) => task.run(kind, c),
+            Self::Sbc(c) => task.run(kind, c),
+            Self::Bsmc(c) => task.run(kind, c),
+            Self::Asmc(c) => task.run(kind, c),
         }
     }
 

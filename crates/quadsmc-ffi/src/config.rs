@@ -26,6 +26,11 @@ pub const QS_KIND_BSMC: qs_kind = 2;
 /// (6 estimates).
 pub const QS_KIND_ASMC: qs_kind = 3;
 
+/// What an unknown `kind` is told: the codes above, one per
+/// [`quadsmc_core::ControllerKind`].
+pub(crate) const KIND_CODES: &core::ffi::CStr =
+    c"must be QS_KIND_PC, QS_KIND_SBC, QS_KIND_BSMC or QS_KIND_ASMC";
+
 /// How PC's attitude command is computed: one of `QS_MODE_*`.
 #[allow(non_camel_case_types)]
 pub type qs_mode = u32;
@@ -414,5 +419,18 @@ mod tests {
             failure.map(|f| (f.detail.index, f.detail.value)),
             Some((1, -0.5))
         );
+    }
+
+    #[test]
+    fn every_kind_has_its_code_and_is_named_in_the_message() {
+        use quadsmc_core::ControllerKind;
+        let codes = [QS_KIND_PC, QS_KIND_SBC, QS_KIND_BSMC, QS_KIND_ASMC];
+        assert_eq!(codes.len(), ControllerKind::ALL.len());
+        let message = KIND_CODES.to_str().unwrap_or("");
+        for kind in ControllerKind::ALL {
+            assert!(codes.contains(&(kind as qs_kind)), "{kind} has no QS_KIND_");
+            let name = format!("QS_KIND_{}", kind.name().to_uppercase());
+            assert!(message.contains(&name), "{name} is not in {message:?}");
+        }
     }
 }

@@ -110,7 +110,7 @@ pub(crate) fn kind_and_mode(
             c"",
             -1,
             kind as f32,
-            c"must be QS_KIND_PC, QS_KIND_SBC, QS_KIND_BSMC or QS_KIND_ASMC",
+            config::KIND_CODES,
         ));
     };
     let mode_of = config::mode(mode)?;

@@ -11,8 +11,8 @@ use std::sync::atomic::AtomicBool;
 
 use quadsmc_core::model::wind::drag_disturbance;
 use quadsmc_core::{
-    AttitudeSetpoint, ConfigError, ControlOutput, Controller, Disturbance, Lumped, Measurement,
-    Trajectory, Wind,
+    AttitudeSetpoint, ConfigError, ControlOutput, Controller, ControllerTask, Disturbance, Lumped,
+    Measurement, Trajectory, Wind,
 };
 
 use crate::body::Body;
@@ -145,11 +145,19 @@ pub fn fly_any<S: Sink>(
     controller: AnyController,
     sink: &mut S,
 ) -> Result<Run, S::Error> {
-    match controller {
-        AnyController::Pc(c) => fly(scenario, ControllerKind::Pc, c, sink),
-        AnyController::Sbc(c) => fly(scenario, ControllerKind::Sbc, c, sink),
-        AnyController::Bsmc(c) => fly(scenario, ControllerKind::Bsmc, c, sink),
-        AnyController::Asmc(c) => fly(scenario, ControllerKind::Asmc, c, sink),
+    controller.run(Flight { scenario, sink })
+}
+
+/// A flight of `scenario` into `sink`, waiting for its controller.
+struct Flight<'a, S> {
+    scenario: &'a Scenario,
+    sink: &'a mut S,
+}
+
+impl<S: Sink> ControllerTask<f64> for Flight<'_, S> {
+    type Output = Result<Run, S::Error>;
+    fn run<C: Controller<f64>>(self, kind: ControllerKind, controller: C) -> Self::Output {
+        fly(self.scenario, kind, controller, self.sink)
     }
 }
 
