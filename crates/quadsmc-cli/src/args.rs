@@ -7,6 +7,7 @@
 use std::path::PathBuf;
 
 use clap::Args;
+use quadsmc_sim::controllers::KindNames;
 use quadsmc_sim::{ControllerKind, Scenario};
 
 use crate::report::{bad_input, load, Failure};
@@ -28,9 +29,14 @@ impl ScenarioArg {
 /// `--controller`: the controller to fly.
 #[derive(Args)]
 pub struct ControllerArg {
-    /// pc, sbc, bsmc or asmc (default: the scenario's controller).
-    #[arg(long)]
+    /// One of the registry's kinds (default: the scenario's controller).
+    #[arg(long, help = controller_help())]
     pub controller: Option<String>,
+}
+
+/// `--controller`'s help: the kinds of the registry.
+fn controller_help() -> String {
+    format!("{KindNames} (default: the scenario's controller)")
 }
 
 impl ControllerArg {

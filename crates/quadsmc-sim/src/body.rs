@@ -9,7 +9,7 @@ use quadsmc_core::control::allocation::{Allocated, Allocation};
 use quadsmc_core::control::measurement::{body_rates, euler_angles, euler_rates};
 use quadsmc_core::model::integrator::step_plant;
 use quadsmc_core::model::rigid_body::{RigidBody, RigidBodyState};
-use quadsmc_core::{Actuator, ActuatorSaturation, Disturbance, Mixer, Plant, State};
+use quadsmc_core::{Actuator, ActuatorSaturation, Disturbance, Faults, Mixer, Plant, State};
 
 #[cfg(doc)]
 use quadsmc_core::Measurement;
@@ -133,21 +133,21 @@ impl Body {
     /// Holds the controller's inputs `u` over the period starting at `t`:
     /// through the actuator and faults, or the allocation with the faults
     /// acting on the rigid body's rotors.
-    pub fn actuate(&mut self, scenario: &Scenario, t: f64, u: &Vector4<f64>) {
+    pub fn actuate(&mut self, faults: &Faults<f64>, t: f64, u: &Vector4<f64>) {
         match self {
             Body::Paper {
                 actuator,
                 mixer,
                 actuation,
                 ..
-            } => *actuation = scenario.faults.apply(t, mixer, &actuator.apply(u)),
+            } => *actuation = faults.apply(t, mixer, &actuator.apply(u)),
             Body::Rigid {
                 body,
                 allocation,
                 allocated,
                 ..
             } => {
-                body.set_faults(scenario.faults.rotor_faults(t));
+                body.set_faults(faults.rotor_faults(t));
                 *allocated = allocation.allocate(u);
             }
         }

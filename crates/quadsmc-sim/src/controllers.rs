@@ -2,7 +2,7 @@
 //! ([`quadsmc_core::registry`]) in the simulator's precision, and where a
 //! scenario's gains start from.
 
-pub use quadsmc_core::registry::{ControllerKind, UnknownController};
+pub use quadsmc_core::registry::{ControllerKind, KindNames, UnknownController};
 
 /// One of the controllers, built for a scenario (the core's, in f64).
 pub type AnyController = quadsmc_core::AnyController<f64>;

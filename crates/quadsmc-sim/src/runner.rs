@@ -338,7 +338,7 @@ pub fn fly<C: Controller<f64>, S: Sink>(
             None => Measurement::from_state(&state),
         };
         let out = loops.tick(&mut controller, &measured, &reference, dt);
-        body.actuate(scenario, t, &out.inputs);
+        body.actuate(&scenario.faults, t, &out.inputs);
         if let Some(saturation) = body.saturation() {
             controller.set_actuator_saturation(saturation);
         }
