@@ -24,6 +24,7 @@ import pytest
 import quadsmc
 from quadsmc import _output
 from quadsmc import distributed as qd
+from quadsmc import distributed_cli
 
 distributed = pytest.importorskip("distributed")
 pq = pytest.importorskip("pyarrow.parquet")
@@ -542,6 +543,21 @@ def test_cli_on_a_local_cluster(tmp_path):
         assert [int(r["run"]) for r in csv.DictReader(f)] == [0, 1, 2, 3]
 
 
+@pytest.mark.skipif(not os.path.exists(os.path.join(REPO, "target", "release", "quadsmc")),
+                    reason="no release build of the quadsmc CLI")
+def test_cli_prints_the_table_of_quadsmc_montecarlo(local):
+    args = ["paper", "--runs", "20", "--vary", ",".join(VARY), "--seed", "5", "--duration", "1.0"]
+    done = _cli("--local", "1", *args)
+    assert done.returncode == 1, done.stderr  # some runs diverge, as for quadsmc montecarlo
+    rust = subprocess.run([os.path.join(REPO, "target", "release", "quadsmc"), "montecarlo", *args],
+                          capture_output=True, text=True, check=False, timeout=60)
+    assert rust.returncode == 1, rust.stderr
+    # The CLI's table, then its timing line.
+    assert rust.stdout.startswith(done.stdout)
+    assert re.match(r"20 runs in ", rust.stdout[len(done.stdout):])
+    assert done.stdout == quadsmc._quadsmc._summary_table(local["summary"])
+
+
 @pytest.mark.skipif(os.name != "posix", reason="POSIX signals")
 @pytest.mark.parametrize("sigint", [signal.SIG_DFL, signal.SIG_IGN], ids=["default", "ignored"])
 def test_cli_sigterm_stops_the_campaign_as_ctrl_c_does(tmp_path, sigint):
@@ -619,8 +635,8 @@ def test_cli_an_unreachable_scheduler_fails_within_the_timeout():
     assert done.returncode == 2
     assert "Traceback" not in done.stderr
     assert done.stderr.startswith("quadsmc.distributed: --scheduler 'tcp://127.0.0.1:1': cannot connect")
-    assert f"--timeout {qd.TIMEOUT_S:g} s" in done.stderr
-    assert elapsed < qd.TIMEOUT_S + 10, elapsed
+    assert f"--timeout {distributed_cli.TIMEOUT_S:g} s" in done.stderr
+    assert elapsed < distributed_cli.TIMEOUT_S + 10, elapsed
 
 
 def test_cli_refuses_an_existing_out_unless_force(tmp_path):

@@ -1,4 +1,4 @@
-"""Type stubs of the compiled module (crates/quadsmc-py/src/lib.rs).
+"""Type stubs of the compiled module (crates/quadsmc-py/src/, registered in lib.rs).
 `make test` checks them against the module with mypy's stubtest."""
 
 from typing import Any, Mapping
@@ -10,7 +10,8 @@ from typing_extensions import disjoint_base, final
 from .types import Gains, Params, Reference
 
 __all__ = [
-    "_simulate", "_rust_run_seconds", "_compare", "_montecarlo", "_builtin_scenario", "_max_threads", "scenarios", "metrics",
+    "_simulate", "_rust_run_seconds", "_compare", "_montecarlo", "_csv_rows", "_summary_table", "_builtin_scenario",
+    "_max_threads", "scenarios", "metrics",
     "paper_params", "plant_derivative", "rigid_body_derivative", "reference", "euler_state",
     "StepController", "Setpoint", "BatchStatistics", "MAX_ROWS_IN_MEMORY",
 ]
@@ -31,6 +32,8 @@ def _montecarlo(
     duration: float | None = ...,
     first: int = ...,
 ) -> dict[str, Any]: ...
+def _csv_rows(columns: Mapping[str, Any], header: bool) -> str: ...
+def _summary_table(summary: Mapping[str, Any]) -> str: ...
 def _builtin_scenario(name: str) -> str | None: ...
 def _max_threads() -> int: ...
 def scenarios() -> list[str]: ...
