@@ -310,3 +310,19 @@ def test_gains_take_every_key_of_the_scenario_tables():
     for _ in range(50):
         held, moved = (c.step(state, ref, 1e-3)["estimates"]["delta1_hat"] for c in (boxed, free))
     assert held == 0.0 != moved
+
+
+def test_controllers_lists_the_registry_and_every_name_flies():
+    """quadsmc.controllers() is the core's registry: every name it lists
+    flies through simulate, and a name outside it is refused with the list."""
+    kinds = quadsmc.controllers()
+    names = [k["name"] for k in kinds]
+    assert names[0] == "pc" and sorted(names) == ["asmc", "bsmc", "pc", "sbc"]
+    assert all(k["description"] for k in kinds)
+    for name in names:
+        r = quadsmc.simulate("paper", name, duration=0.05)
+        assert r.status == "completed", name
+    with pytest.raises(quadsmc.InputError, match="must be one of pc, sbc, bsmc, asmc"):
+        quadsmc.simulate("paper", "lqr", duration=0.05)
+    with pytest.raises(quadsmc.InputTypeError, match="one of pc, sbc, bsmc, asmc"):
+        quadsmc.simulate("paper", 3, duration=0.05)

@@ -125,13 +125,10 @@ pub struct KindNames;
 
 impl fmt::Display for KindNames {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        // The order a user reads them in: PC first, then the paper's.
-        let order = [
-            ControllerKind::Pc,
-            ControllerKind::Sbc,
-            ControllerKind::Bsmc,
-            ControllerKind::Asmc,
-        ];
+        // The order a user reads them in: by code, PC first, then the
+        // paper's baselines.
+        let mut order = ControllerKind::ALL;
+        order.sort_unstable();
         for (i, kind) in order.into_iter().enumerate() {
             if i > 0 {
                 f.write_str(", ")?;

@@ -10,6 +10,7 @@ use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use quadsmc_sim::compare::{comparison, run_all};
+use quadsmc_sim::controllers::ControllerKind;
 use quadsmc_sim::montecarlo::{parse_list, table, Cell, MonteCarlo, MonteCarloError, Statistics};
 use quadsmc_sim::runner::fly_any;
 use quadsmc_sim::scenario::BUILT_IN;
@@ -382,6 +383,24 @@ pub(crate) fn metrics(py: Python<'_>) -> PyResult<Vec<Bound<'_, PyDict>>> {
             d.set_item("definition", m.definition)?;
             d.set_item("window", m.window.name())?;
             d.set_item("batch", BATCH_METRICS.iter().any(|b| b.key == m.key))?;
+            Ok(d)
+        })
+        .collect()
+}
+
+/// The controllers of the registry, in the order a user reads them (PC,
+/// then the paper's baselines): each a dict of `name` (what `controller=`
+/// takes) and `description`.
+#[pyfunction]
+pub(crate) fn controllers(py: Python<'_>) -> PyResult<Vec<Bound<'_, PyDict>>> {
+    let mut kinds = ControllerKind::ALL;
+    kinds.sort_unstable();
+    kinds
+        .iter()
+        .map(|k| {
+            let d = PyDict::new(py);
+            d.set_item("name", k.name())?;
+            d.set_item("description", k.description())?;
             Ok(d)
         })
         .collect()

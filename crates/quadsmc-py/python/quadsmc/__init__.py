@@ -22,7 +22,7 @@ from .errors import InputError, InputTypeError, Interrupted, QuadsmcError, Scena
 __all__ = [
     "Result", "Batch", "simulate", "compare", "montecarlo", "paper_params", "plant_derivative",
     "rigid_body_derivative", "euler_state", "reference", "Setpoint",
-    "scenarios", "metrics", "ProposedController", "Sbc", "Bsmc", "Asmc",
+    "scenarios", "metrics", "controllers", "ProposedController", "Sbc", "Bsmc", "Asmc",
     "QuadsmcError", "ScenarioError", "InputError", "InputTypeError", "Interrupted",
 ]
 
@@ -34,6 +34,9 @@ Setpoint = _quadsmc.Setpoint
 reference = _quadsmc.reference
 scenarios = _quadsmc.scenarios
 metrics = _quadsmc.metrics
+controllers = _quadsmc.controllers
+# The controller names, as error messages list them.
+_KINDS = ", ".join(c["name"] for c in _quadsmc.controllers())
 
 
 @dataclass(frozen=True)
@@ -205,7 +208,7 @@ def _scenario_table(name: str) -> dict:
 def simulate(scenario: str | os.PathLike | Mapping = "paper", controller: str | None = None,
              duration: float | None = None, **overrides: Any) -> Result:
     """Fly a scenario (built-in name, TOML path, or a dict with the TOML
-    schema) with one controller: ``controller`` (pc, sbc, bsmc or asmc),
+    schema) with one controller: ``controller`` (a name of ``controllers()``),
     by default the scenario's ``[controller] name`` (PC when it names
     none), as ``quadsmc run`` flies it. Keyword overrides replace top-level
     keys of the scenario (tables are merged), e.g. ``vehicle={"mass":
@@ -240,7 +243,7 @@ def _duration(duration: Any) -> float | None:
 def _controller(controller: Any) -> None:
     """Refuses a controller name that is not text (the Rust side checks the name)."""
     if controller is not None and not isinstance(controller, str):
-        raise InputTypeError(f"controller: {controller!r} is not a str (pc, sbc, bsmc or asmc)")
+        raise InputTypeError(f"controller: {controller!r} is not a str (one of {_KINDS})")
 
 
 # The most runs a batch takes (an i64 on the Rust side) and the largest seed (a u64).

@@ -15,7 +15,7 @@ import threading
 from contextlib import contextmanager
 from typing import Callable
 
-from . import _MAX_RUNS, _MAX_SEED, _bound, _quadsmc, _source, montecarlo
+from . import _KINDS, _MAX_RUNS, _MAX_SEED, _bound, _quadsmc, _source, montecarlo
 from . import distributed as campaigns
 from .distributed import MissingDependency, _check_options, _require
 from .errors import InputError, Interrupted, ScenarioError
@@ -72,7 +72,7 @@ def _parser() -> argparse.ArgumentParser:
                             "(the threads this machine runs at once)")
     parser.add_argument("scenario", help="a built-in scenario name or a scenario TOML file")
     parser.add_argument("--runs", type=_whole(1, _MAX_RUNS), default=100)
-    parser.add_argument("--controller", default=None, help="pc, sbc, bsmc or asmc (default: the scenario's)")
+    parser.add_argument("--controller", default=None, help=f"{_KINDS} (default: the scenario's)")
     parser.add_argument("--vary", default="", help="comma-separated variations, e.g. 'mass=±20%%,disturbance_scale=0..2'")
     parser.add_argument("--seed", type=_whole(0, _MAX_SEED), default=None)
     parser.add_argument("--duration", type=float, default=None, help="seconds per run (default: the scenario's)")
