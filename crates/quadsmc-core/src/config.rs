@@ -8,6 +8,8 @@
 
 use core::fmt;
 
+use nalgebra::SVector;
+
 use crate::real::Real;
 
 /// Which struct a bad field belongs to.
@@ -370,11 +372,15 @@ impl<'a, T> Field<'a, T> {
     }
 
     /// A vector field.
-    pub fn vector(name: &'static str, sign: Sign, numbers: &'a mut [T]) -> Self {
+    pub fn vector<const N: usize>(
+        name: &'static str,
+        sign: Sign,
+        v: &'a mut SVector<T, N>,
+    ) -> Self {
         Self {
             name,
             sign,
-            numbers,
+            numbers: v.as_mut_slice(),
             vector: true,
         }
     }

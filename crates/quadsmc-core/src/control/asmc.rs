@@ -70,22 +70,22 @@ impl<T: Real> Fields<T> for AsmcGains<T> {
         f(Field::vector(
             "gamma_att",
             Sign::NonNegative,
-            self.gamma_att.as_mut_slice(),
+            &mut self.gamma_att,
         ));
         f(Field::vector(
             "gamma_pos",
             Sign::NonNegative,
-            self.gamma_pos.as_mut_slice(),
+            &mut self.gamma_pos,
         ));
         f(Field::vector(
             "k_max_att",
             Sign::NonNegative,
-            self.k_max_att.as_mut_slice(),
+            &mut self.k_max_att,
         ));
         f(Field::vector(
             "k_max_pos",
             Sign::NonNegative,
-            self.k_max_pos.as_mut_slice(),
+            &mut self.k_max_pos,
         ));
     }
 }

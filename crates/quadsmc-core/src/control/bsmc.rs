@@ -65,12 +65,12 @@ impl<T: Real> Fields<T> for SwitchingGains<T> {
         f(Field::vector(
             "k_s_att",
             Sign::NonNegative,
-            self.k_s_att.as_mut_slice(),
+            &mut self.k_s_att,
         ));
         f(Field::vector(
             "k_s_pos",
             Sign::NonNegative,
-            self.k_s_pos.as_mut_slice(),
+            &mut self.k_s_pos,
         ));
     }
 }

@@ -64,21 +64,9 @@ impl<T: Real> Fields<T> for PcGains<T> {
     /// The surfaces' c and λ, then γ, β, η: every gain > 0.
     fn visit(&mut self, f: &mut dyn FnMut(Field<'_, T>)) {
         self.surfaces.visit(f);
-        f(Field::vector(
-            "gamma",
-            Sign::Positive,
-            self.gamma.as_mut_slice(),
-        ));
-        f(Field::vector(
-            "beta",
-            Sign::Positive,
-            self.beta.as_mut_slice(),
-        ));
-        f(Field::vector(
-            "eta",
-            Sign::Positive,
-            self.eta.as_mut_slice(),
-        ));
+        f(Field::vector("gamma", Sign::Positive, &mut self.gamma));
+        f(Field::vector("beta", Sign::Positive, &mut self.beta));
+        f(Field::vector("eta", Sign::Positive, &mut self.eta));
     }
 }
 
@@ -162,12 +150,12 @@ impl<T: Real> Fields<T> for PcBounds<T> {
         f(Field::vector(
             "d4_ratio",
             Sign::Positive,
-            self.d4_ratio.as_mut_slice(),
+            &mut self.d4_ratio,
         ));
         f(Field::vector(
             "delta_att_max",
             Sign::NonNegative,
-            self.delta_att_max.as_mut_slice(),
+            &mut self.delta_att_max,
         ));
         f(Field::scalar(
             "delta_pos_max",

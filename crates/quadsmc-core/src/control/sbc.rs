@@ -55,26 +55,10 @@ impl<T: Real> Fields<T> for SbcGains<T> {
 
     /// Every k1 and k2 > 0.
     fn visit(&mut self, f: &mut dyn FnMut(Field<'_, T>)) {
-        f(Field::vector(
-            "k1_att",
-            Sign::Positive,
-            self.k1_att.as_mut_slice(),
-        ));
-        f(Field::vector(
-            "k2_att",
-            Sign::Positive,
-            self.k2_att.as_mut_slice(),
-        ));
-        f(Field::vector(
-            "k1_pos",
-            Sign::Positive,
-            self.k1_pos.as_mut_slice(),
-        ));
-        f(Field::vector(
-            "k2_pos",
-            Sign::Positive,
-            self.k2_pos.as_mut_slice(),
-        ));
+        f(Field::vector("k1_att", Sign::Positive, &mut self.k1_att));
+        f(Field::vector("k2_att", Sign::Positive, &mut self.k2_att));
+        f(Field::vector("k1_pos", Sign::Positive, &mut self.k1_pos));
+        f(Field::vector("k2_pos", Sign::Positive, &mut self.k2_pos));
     }
 }
 

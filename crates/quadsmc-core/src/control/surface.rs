@@ -48,25 +48,17 @@ impl<T: Real> Fields<T> for SurfaceGains<T> {
 
     /// Every c and λ > 0.
     fn visit(&mut self, f: &mut dyn FnMut(Field<'_, T>)) {
-        f(Field::vector(
-            "c_att",
-            Sign::Positive,
-            self.c_att.as_mut_slice(),
-        ));
-        f(Field::vector(
-            "c_pos",
-            Sign::Positive,
-            self.c_pos.as_mut_slice(),
-        ));
+        f(Field::vector("c_att", Sign::Positive, &mut self.c_att));
+        f(Field::vector("c_pos", Sign::Positive, &mut self.c_pos));
         f(Field::vector(
             "lambda_att",
             Sign::Positive,
-            self.lambda_att.as_mut_slice(),
+            &mut self.lambda_att,
         ));
         f(Field::vector(
             "lambda_pos",
             Sign::Positive,
-            self.lambda_pos.as_mut_slice(),
+            &mut self.lambda_pos,
         ));
     }
 }
