@@ -61,6 +61,8 @@ pub fn paper_inputs<T: Real>(count: usize) -> Vec<StepInput<T>> {
                     pos: v3(r.pos),
                     vel: v3(r.vel),
                     acc: v3(r.acc),
+                    jerk: v3(r.jerk),
+                    snap: v3(r.snap),
                     yaw: c(r.yaw),
                     yaw_rate: c(r.yaw_rate),
                     yaw_acc: c(r.yaw_acc),

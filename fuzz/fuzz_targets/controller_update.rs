@@ -60,6 +60,8 @@ fn run<T: Real, C: Controller<T> + Copy + PartialEq + core::fmt::Debug>(
             pos: r(12),
             vel: r(15),
             acc: r(18),
+            jerk: Vector3::zeros(),
+            snap: Vector3::zeros(),
             yaw: c(v[21]),
             yaw_rate: c(v[22]),
             yaw_acc: c(v[23]),

@@ -65,9 +65,11 @@ impl<T: Real> State<T> {
     }
 }
 
-/// What a trajectory asks for at one instant: position and its first two
-/// derivatives, and yaw ψ_d with its first two derivatives (what the laws
-/// read).
+/// What a trajectory asks for at one instant: position and its first four
+/// derivatives, and yaw ψ_d with its first two. The sliding-mode laws read
+/// position to acceleration and the yaw terms; jerk and snap are the
+/// feedforward of a geometric controller's body rates and accelerations
+/// (zero where a trajectory does not give them).
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Reference<T: Real> {
@@ -77,6 +79,10 @@ pub struct Reference<T: Real> {
     pub vel: Vector3<T>,
     /// ξ̈_d (m/s²).
     pub acc: Vector3<T>,
+    /// ξ⃛_d, the jerk (m/s³).
+    pub jerk: Vector3<T>,
+    /// ξ⁗_d, the snap (m/s⁴).
+    pub snap: Vector3<T>,
     /// ψ_d (rad).
     pub yaw: T,
     /// ψ̇_d (rad/s).
@@ -86,9 +92,23 @@ pub struct Reference<T: Real> {
 }
 
 impl<T: Real> Reference<T> {
+    /// Hold `pos` at heading `yaw`: every derivative zero.
+    pub fn hold(pos: Vector3<T>, yaw: T) -> Self {
+        Self {
+            pos,
+            vel: Vector3::zeros(),
+            acc: Vector3::zeros(),
+            jerk: Vector3::zeros(),
+            snap: Vector3::zeros(),
+            yaw,
+            yaw_rate: T::zero(),
+            yaw_acc: T::zero(),
+        }
+    }
+
     /// True when every component is finite.
     pub fn is_finite(&self) -> bool {
-        let vectors = [self.pos, self.vel, self.acc];
+        let vectors = [self.pos, self.vel, self.acc, self.jerk, self.snap];
         vectors.iter().all(|v| v.iter().all(|c| c.is_finite()))
             && self.yaw.is_finite()
             && self.yaw_rate.is_finite()

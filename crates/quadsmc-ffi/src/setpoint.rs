@@ -54,6 +54,10 @@ impl qs_reference {
             pos: Vector3::from(self.pos),
             vel: Vector3::from(self.vel),
             acc: Vector3::from(self.acc),
+            // The C reference carries no jerk or snap: the four
+            // sliding-mode kinds do not read them.
+            jerk: Vector3::zeros(),
+            snap: Vector3::zeros(),
             yaw: self.yaw,
             yaw_rate: self.yaw_rate,
             yaw_acc: self.yaw_acc,

@@ -329,14 +329,7 @@ mod tests {
             [0.05, -0.02, 0.1].into(),
             [0.1, 0.2, -0.1].into(),
         );
-        let r = Reference {
-            pos: [1.0, 0.0, 1.0].into(),
-            vel: [0.0; 3].into(),
-            acc: [0.0; 3].into(),
-            yaw: 0.2,
-            yaw_rate: 0.0,
-            yaw_acc: 0.0,
-        };
+        let r = Reference::hold([1.0, 0.0, 1.0].into(), 0.2);
         // SAFETY: `c` was initialised above.
         let ours = unsafe { crate::storage::slot(&mut c) }
             .unwrap()

@@ -353,6 +353,14 @@ fn vec3(py: Python<'_>, d: &Bound<'_, PyDict>, key: &str) -> PyResult<Vector3<f6
     }
 }
 
+/// The reference's vector `key`, zero when left out.
+fn optional_vec3(py: Python<'_>, d: &Bound<'_, PyDict>, key: &str) -> PyResult<Vector3<f64>> {
+    match d.get_item(key)? {
+        Some(_) => vec3(py, d, key),
+        None => Ok(Vector3::zeros()),
+    }
+}
+
 /// The reference's number `key`, 0 when left out.
 fn scalar(py: Python<'_>, d: &Bound<'_, PyDict>, key: &str) -> PyResult<f64> {
     match d.get_item(key)? {
@@ -363,13 +371,18 @@ fn scalar(py: Python<'_>, d: &Bound<'_, PyDict>, key: &str) -> PyResult<f64> {
 
 /// A reference from a dict with keys pos, vel, acc (3 numbers each), and
 /// optional yaw, yaw_rate, yaw_acc.
+/// `jerk` and `snap` may be left out (zero: what the sliding-mode
+/// controllers read is all there without them).
 pub fn reference_from_dict(py: Python<'_>, d: &Bound<'_, PyAny>) -> PyResult<Reference<f64>> {
+    const KEYS: [&str; 8] = [
+        "pos", "vel", "acc", "jerk", "snap", "yaw", "yaw_rate", "yaw_acc",
+    ];
     let Some(d) = dict(py, "reference", Some(d))? else {
         return Err(type_error(py, "reference: None is not a dict"));
     };
     let d = &d;
     for (k, _) in entries(py, "reference", d)? {
-        if !["pos", "vel", "acc", "yaw", "yaw_rate", "yaw_acc"].contains(&k.as_str()) {
+        if !KEYS.contains(&k.as_str()) {
             return Err(input_error(py, format!("reference: unknown key {k:?}")));
         }
     }
@@ -377,6 +390,8 @@ pub fn reference_from_dict(py: Python<'_>, d: &Bound<'_, PyAny>) -> PyResult<Ref
         pos: vec3(py, d, "pos")?,
         vel: vec3(py, d, "vel")?,
         acc: vec3(py, d, "acc")?,
+        jerk: optional_vec3(py, d, "jerk")?,
+        snap: optional_vec3(py, d, "snap")?,
         yaw: scalar(py, d, "yaw")?,
         yaw_rate: scalar(py, d, "yaw_rate")?,
         yaw_acc: scalar(py, d, "yaw_acc")?,
@@ -390,6 +405,8 @@ pub fn reference_to_dict<'py>(py: Python<'py>, r: &Reference<f64>) -> PyResult<B
     d.set_item("pos", v(&r.pos))?;
     d.set_item("vel", v(&r.vel))?;
     d.set_item("acc", v(&r.acc))?;
+    d.set_item("jerk", v(&r.jerk))?;
+    d.set_item("snap", v(&r.snap))?;
     d.set_item("yaw", r.yaw)?;
     d.set_item("yaw_rate", r.yaw_rate)?;
     d.set_item("yaw_acc", r.yaw_acc)?;

@@ -624,14 +624,7 @@ mod tests {
             rate: Vector3::new(0.3, -0.2, 0.1),
             ..State::zero()
         });
-        let r = Reference {
-            pos: Vector3::new(1.0, -0.5, 0.3),
-            vel: Vector3::zeros(),
-            acc: Vector3::zeros(),
-            yaw: 0.2,
-            yaw_rate: 0.0,
-            yaw_acc: 0.0,
-        };
+        let r = Reference::hold(Vector3::new(1.0, -0.5, 0.3), 0.2);
         let mut on_x = on(Frame::X);
         let out = on_x.step(&m, &r, 1e-3);
         let speeds = InverseMixer::new(&Mixer::new(&p))

@@ -70,14 +70,16 @@ impl<T: Real> Trajectory<T> for Helix<T> {
             pos: Vector3::new(r * s, r * c, self.z0 + self.climb_rate * t),
             vel: Vector3::new(r * w * c, -r * w * s, self.climb_rate),
             acc: Vector3::new(-r * w * w * s, -r * w * w * c, T::zero()),
+            jerk: Vector3::new(-r * w * w * w * c, r * w * w * w * s, T::zero()),
+            snap: Vector3::new(r * w * w * w * w * s, r * w * w * w * w * c, T::zero()),
             yaw: a * sy,
             yaw_rate: a * wy * cy,
             yaw_acc: -a * wy * wy * sy,
         }
     }
 
-    /// The largest of |R| (x, y), |z₀| + |v_z|·t, |R·ω| and |R·ω²| (the
-    /// horizontal rates), |A|, |A·ω_ψ|, |A·ω_ψ²| (yaw and its rates).
+    /// The largest of |R| (x, y), |z₀| + |v_z|·t, |R·ω| … |R·ω⁴| (the
+    /// horizontal derivatives), |A|, |A·ω_ψ|, |A·ω_ψ²| (yaw and its rates).
     fn peak(&self, until: T) -> T {
         let (r, w) = (self.radius.abs(), self.omega.abs());
         let (a, wy) = (self.yaw_amplitude.abs(), self.yaw_omega.abs());
@@ -88,6 +90,8 @@ impl<T: Real> Trajectory<T> for Helix<T> {
             climb,
             r * w,
             r * w * w,
+            r * w * w * w,
+            r * w * w * w * w,
             a,
             a * wy,
             a * wy * wy,
@@ -107,14 +111,7 @@ pub struct Hover<T: Real> {
 
 impl<T: Real> Trajectory<T> for Hover<T> {
     fn reference(&self, _t: T) -> Reference<T> {
-        Reference {
-            pos: self.pos,
-            vel: Vector3::zeros(),
-            acc: Vector3::zeros(),
-            yaw: self.yaw,
-            yaw_rate: T::zero(),
-            yaw_acc: T::zero(),
-        }
+        Reference::hold(self.pos, self.yaw)
     }
 
     fn peak(&self, _until: T) -> T {
@@ -151,6 +148,8 @@ mod tests {
             let d = |x: f64, y: f64| (y - x) / (2.0 * h);
             assert!(((b.pos - a.pos) / (2.0 * h) - m.vel).norm() < 1e-8);
             assert!(((b.vel - a.vel) / (2.0 * h) - m.acc).norm() < 1e-8);
+            assert!(((b.acc - a.acc) / (2.0 * h) - m.jerk).norm() < 1e-8);
+            assert!(((b.jerk - a.jerk) / (2.0 * h) - m.snap).norm() < 1e-8);
             assert!((d(a.yaw, b.yaw) - m.yaw_rate).abs() < 1e-8);
             assert!((d(a.yaw_rate, b.yaw_rate) - m.yaw_acc).abs() < 1e-8);
         }
@@ -164,6 +163,8 @@ mod tests {
                     .iter()
                     .chain(&r.vel)
                     .chain(&r.acc)
+                    .chain(&r.jerk)
+                    .chain(&r.snap)
                     .chain(&yaw)
                     .fold(0.0, |m: f64, x| m.max(x.abs()))
             })

@@ -85,6 +85,8 @@ pub fn reference_of<T: Real>(x: &[f64; 12]) -> Reference<T> {
         pos: v(0),
         vel: v(3),
         acc: v(6),
+        jerk: Vector3::zeros(),
+        snap: Vector3::zeros(),
         yaw: c(9),
         yaw_rate: c(10),
         yaw_acc: c(11),

@@ -60,11 +60,15 @@ class Gains(TypedDict, total=False):
 
 class Reference(TypedDict, total=False):
     """A reference for ``step`` and ``position_step`` (``quadsmc.reference(t)``
-    gives one); ``pos``, ``vel`` and ``acc`` are required."""
+    gives one); ``pos``, ``vel`` and ``acc`` are required, ``jerk`` and
+    ``snap`` (a geometric controller's feedforward) and the yaw terms are
+    zero when left out."""
 
     pos: Sequence[float]
     vel: Sequence[float]
     acc: Sequence[float]
+    jerk: Sequence[float]
+    snap: Sequence[float]
     yaw: float
     yaw_rate: float
     yaw_acc: float
