@@ -69,6 +69,7 @@ pub use control::controller::{
 };
 pub use control::measurement::Measurement;
 pub use control::pc::{PcBounds, PcGains, PcLaws, ProposedController};
+pub use control::px4::{Normalization, Px4, Px4Gains};
 pub use control::sbc::{Sbc, SbcGains, SbcLaws};
 pub use control::surface::SurfaceGains;
 pub use control::tracking::AxisError;

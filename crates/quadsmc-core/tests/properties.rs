@@ -1,4 +1,4 @@
-//! Property tests of the four controllers and the plant, in f64 and f32:
+//! Property tests of the five controllers and the plant, in f64 and f32:
 //! finite input gives finite output; NaN or infinite input gives the
 //! documented safe output and leaves the controller unchanged; PC's
 //! estimates never leave their boxes; the plant's derivative is finite.
@@ -16,7 +16,7 @@ use common::{reference_of, state_of};
 use quadsmc_core::{
     AdaptationOptions, Asmc, AttitudeSetpoint, Bsmc, CascadeOptions, ControlOutput, Controller,
     Leakage, Limits, Lumped, Measurement, Mode, Params, PcBounds, PcGains, Plant,
-    ProposedController, Real, Reference, Sbc, State,
+    ProposedController, Px4, Px4Gains, Real, Reference, Sbc, State,
 };
 
 /// A finite value: mostly flight-sized, sometimes large.
@@ -67,7 +67,7 @@ fn output_finite<T: Real>(out: &ControlOutput<T>) -> bool {
     out.is_finite() && !out.limits.invalid_input
 }
 
-/// The four controllers of the crate, boxed behind one enum so that the
+/// The controllers of the crate (PX4's cascade with its defaults), boxed behind one enum so that the
 /// properties run over all of them.
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Any<T: Real> {
@@ -75,15 +75,17 @@ enum Any<T: Real> {
     Sbc(Sbc<T>),
     Bsmc(Bsmc<T>),
     Asmc(Asmc<T>),
+    Px4(Px4<T>),
 }
 
 impl<T: Real> Any<T> {
-    fn all(p: &Params<T>) -> [Self; 4] {
+    fn all(p: &Params<T>) -> [Self; 5] {
         [
             Self::Pc(ProposedController::paper(p, Mode::Robust).unwrap()),
             Self::Sbc(Sbc::paper(p).unwrap()),
             Self::Bsmc(Bsmc::paper(p).unwrap()),
             Self::Asmc(Asmc::paper(p).unwrap()),
+            Self::Px4(Px4::new(p, Px4Gains::default(), CascadeOptions::for_params(p)).unwrap()),
         ]
     }
 
@@ -95,6 +97,7 @@ impl<T: Real> Any<T> {
             Self::Sbc(x) => x.step(&m, r, dt),
             Self::Bsmc(x) => x.step(&m, r, dt),
             Self::Asmc(x) => x.step(&m, r, dt),
+            Self::Px4(x) => x.step(&m, r, dt),
         }
     }
 }
@@ -175,6 +178,7 @@ impl<T: Real> Any<T> {
             Self::Sbc(x) => x.position_step(m, r, dt),
             Self::Bsmc(x) => x.position_step(m, r, dt),
             Self::Asmc(x) => x.position_step(m, r, dt),
+            Self::Px4(x) => x.position_step(m, r, dt),
         }
     }
 
@@ -189,6 +193,7 @@ impl<T: Real> Any<T> {
             Self::Sbc(x) => x.attitude_step(m, sp, dt),
             Self::Bsmc(x) => x.attitude_step(m, sp, dt),
             Self::Asmc(x) => x.attitude_step(m, sp, dt),
+            Self::Px4(x) => x.attitude_step(m, sp, dt),
         }
     }
 }

@@ -2,7 +2,8 @@
 //! contract and its [`measurement::Measurement`], the shared
 //! [`cascade::Cascade`], the attitude command and its limits, the command
 //! filter, the adaptation options, the allocation to a rotor frame, and
-//! the four controllers (PC, SBC, BSMC, ASMC) as sets of per-axis laws.
+//! the four controllers (PC, SBC, BSMC, ASMC) as sets of per-axis laws,
+//! and PX4's multicopter cascade ([`px4`]) with its own loops.
 //! This is what firmware links; it depends on nothing in [`crate::model`].
 
 pub mod adaptation;
@@ -18,6 +19,7 @@ pub mod inputs;
 pub mod measurement;
 pub mod nominal;
 pub mod pc;
+pub mod px4;
 pub mod sbc;
 pub mod surface;
 pub mod tracking;
