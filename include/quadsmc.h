@@ -643,6 +643,13 @@ typedef struct qs_vehicle {
 #define QS_KIND_ASMC 3
 
 /**
+ * PX4's multicopter cascade: position P, velocity PID, quaternion
+ * attitude P and body-rate PID, with PX4's default parameters (no
+ * estimates). (Code 4 is left to the geometric controller.)
+ */
+#define QS_KIND_PX4 5
+
+/**
  * The default: the exact attitude inverse, tilt, thrust and torque
  * limits, every estimate projected into its box, adaptation paused while
  * an output is saturated. The only mode of SBC, BSMC and ASMC.

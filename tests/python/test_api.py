@@ -51,7 +51,7 @@ def test_compare_has_the_cli_structure():
     out = cli("compare", "paper", "--json")
     assert out.returncode == 0, out.stderr
     assert c == json.loads(out.stdout)
-    assert set(c["controllers"]) == {"sbc", "bsmc", "asmc", "pc"}
+    assert set(c["controllers"]) == {"sbc", "bsmc", "asmc", "pc", "px4"}
 
 
 def test_dict_scenario_equals_the_toml_one():
@@ -101,7 +101,7 @@ def test_plant_derivative_hand_computed_case():
 def test_step_controllers_step_and_reset():
     state = np.array([0.5, 0.5, 0.0, 0.05, 0.05, 0.05, 0, 0, 0.01, 0, 0, 0])
     ref = quadsmc.reference(0.0)
-    for cls in [quadsmc.ProposedController, quadsmc.Sbc, quadsmc.Bsmc, quadsmc.Asmc]:
+    for cls in [quadsmc.ProposedController, quadsmc.Sbc, quadsmc.Bsmc, quadsmc.Asmc, quadsmc.Px4]:
         c = cls()
         first = c.step(state, ref, 1e-3)
         assert first["inputs"].shape == (4,) and np.all(np.isfinite(first["inputs"]))
@@ -317,7 +317,7 @@ def test_controllers_lists_the_registry_and_every_name_flies():
     flies through simulate, and a name outside it is refused with the list."""
     kinds = quadsmc.controllers()
     names = [k["name"] for k in kinds]
-    assert names[0] == "pc" and sorted(names) == ["asmc", "bsmc", "pc", "sbc"]
+    assert names[0] == "pc" and sorted(names) == ["asmc", "bsmc", "pc", "px4", "sbc"]
     assert all(k["description"] for k in kinds)
     for name in names:
         r = quadsmc.simulate("paper", name, duration=0.05)

@@ -21,6 +21,7 @@ use crate::control::controller::{
 };
 use crate::control::measurement::Measurement;
 use crate::control::pc::{PcBounds, PcGains, ProposedController};
+use crate::control::px4::{Px4, Px4Gains};
 use crate::control::sbc::Sbc;
 use crate::params::Params;
 use crate::real::Real;
@@ -28,8 +29,8 @@ use crate::state::Reference;
 use crate::tuning::matching;
 use crate::tuning::scaling::Scaling;
 
-/// Which controller: one of the crate's four. The discriminant is the
-/// kind's code in the C ABI (`QS_KIND_*`).
+/// Which controller: the paper's four, then the flight stacks' cascades.
+/// The discriminant is the kind's code in the C ABI (`QS_KIND_*`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 #[repr(u32)]
 pub enum ControllerKind {
@@ -41,11 +42,18 @@ pub enum ControllerKind {
     Bsmc = 2,
     /// Adaptive sliding mode.
     Asmc = 3,
+    /// PX4's multicopter cascade.
+    Px4 = 5,
 }
 
 impl ControllerKind {
-    /// Every kind, in the paper's column order (SBC, BSMC, ASMC, PC).
-    pub const ALL: [Self; 4] = [Self::Sbc, Self::Bsmc, Self::Asmc, Self::Pc];
+    /// Every kind: the paper's four in its column order ([`ControllerKind::PAPER`]),
+    /// then PX4's cascade.
+    pub const ALL: [Self; 5] = [Self::Sbc, Self::Bsmc, Self::Asmc, Self::Pc, Self::Px4];
+
+    /// The paper's four, in its column order (SBC, BSMC, ASMC, PC): the
+    /// columns of its Table 4.
+    pub const PAPER: [Self; 4] = [Self::Sbc, Self::Bsmc, Self::Asmc, Self::Pc];
 
     /// The short name of the command line, files and Python.
     pub fn name(self) -> &'static str {
@@ -54,6 +62,7 @@ impl ControllerKind {
             Self::Bsmc => "bsmc",
             Self::Asmc => "asmc",
             Self::Pc => "pc",
+            Self::Px4 => "px4",
         }
     }
 
@@ -64,6 +73,9 @@ impl ControllerKind {
             Self::Bsmc => "backstepping sliding mode (the paper's second baseline)",
             Self::Asmc => "adaptive sliding mode (the paper's third baseline)",
             Self::Pc => "the proposed dual-prediction adaptive sliding mode",
+            Self::Px4 => {
+                "PX4's multicopter cascade (mc_pos_control, mc_att_control, mc_rate_control)"
+            }
         }
     }
 
@@ -140,8 +152,8 @@ impl fmt::Display for KindNames {
 }
 
 /// The gains the controllers are built from, besides the options they
-/// share ([`CascadeOptions`]): PC's gains and boxes and BSMC's switching
-/// gains. The baselines' other gains follow from PC's by the matching
+/// share ([`CascadeOptions`]): PC's gains and boxes, BSMC's switching
+/// gains and PX4's parameters. The baselines' other gains follow from PC's by the matching
 /// rule ([`crate::tuning::matching`]), so a change of PC's gains moves all
 /// four together.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -152,6 +164,9 @@ pub struct Tuning<T: Real> {
     pub bounds: PcBounds<T>,
     /// BSMC's switching gains.
     pub switching: SwitchingGains<T>,
+    /// PX4's parameters ([`Px4Gains`]): normalized by the vehicle's thrust
+    /// and torque, so the same for every vehicle.
+    pub px4: Px4Gains<T>,
 }
 
 impl<T: Real> Tuning<T> {
@@ -161,6 +176,7 @@ impl<T: Real> Tuning<T> {
             pc: PcGains::paper(),
             bounds: PcBounds::default(),
             switching: SwitchingGains::paper(),
+            px4: Px4Gains::px4_defaults(),
         }
     }
 
@@ -171,16 +187,18 @@ impl<T: Real> Tuning<T> {
             pc: scaling.pc_gains(&paper.pc),
             bounds: scaling.pc_bounds(&paper.bounds),
             switching: scaling.switching_gains(&paper.switching),
+            px4: paper.px4,
         }
     }
 
     /// Calls `f` on every field of PC's gains, then its boxes, then BSMC's
-    /// switching gains: the keys of a Python `gains` dict (the scenario
+    /// switching gains, then PX4's parameters: the keys of a Python `gains` dict (the scenario
     /// file has a table for each).
     pub fn visit(&mut self, f: &mut dyn FnMut(Field<'_, T>)) {
         self.pc.visit(f);
         self.bounds.visit(f);
         self.switching.visit(f);
+        self.px4.visit(f);
     }
 
     /// The shape of the field `name` of [`Tuning::visit`], if there is one.
@@ -189,6 +207,7 @@ impl<T: Real> Tuning<T> {
             self.pc.shape(name),
             self.bounds.shape(name),
             self.switching.shape(name),
+            self.px4.shape(name),
         ]
         .into_iter()
         .flatten()
@@ -200,7 +219,10 @@ impl<T: Real> Tuning<T> {
     pub fn set(&mut self, name: &str, numbers: &[T], vector: bool) -> Result<(), SetError> {
         match self.pc.set(name, numbers, vector) {
             Err(SetError::Unknown) => match self.bounds.set(name, numbers, vector) {
-                Err(SetError::Unknown) => self.switching.set(name, numbers, vector),
+                Err(SetError::Unknown) => match self.switching.set(name, numbers, vector) {
+                    Err(SetError::Unknown) => self.px4.set(name, numbers, vector),
+                    other => other,
+                },
                 other => other,
             },
             other => other,
@@ -246,6 +268,8 @@ pub enum AnyController<T: Real> {
     Bsmc(Bsmc<T>) = ControllerKind::Bsmc as u32,
     /// Adaptive sliding mode.
     Asmc(Asmc<T>) = ControllerKind::Asmc as u32,
+    /// PX4's multicopter cascade.
+    Px4(Px4<T>) = ControllerKind::Px4 as u32,
 }
 
 impl<T: Real> AnyController<T> {
@@ -267,6 +291,7 @@ impl<T: Real> AnyController<T> {
             pc,
             bounds,
             switching,
+            px4,
         } = *tuning;
         Ok(match kind {
             ControllerKind::Pc => Self::Pc(ProposedController::new(params, pc, bounds, options)?),
@@ -277,6 +302,7 @@ impl<T: Real> AnyController<T> {
             ControllerKind::Asmc => {
                 Self::Asmc(Asmc::new(params, matching::asmc(&pc, &bounds), options)?)
             }
+            ControllerKind::Px4 => Self::Px4(Px4::new(params, px4, options)?),
         })
     }
 
@@ -287,6 +313,7 @@ impl<T: Real> AnyController<T> {
             Self::Sbc(_) => ControllerKind::Sbc,
             Self::Bsmc(_) => ControllerKind::Bsmc,
             Self::Asmc(_) => ControllerKind::Asmc,
+            Self::Px4(_) => ControllerKind::Px4,
         }
     }
 
@@ -300,6 +327,7 @@ impl<T: Real> AnyController<T> {
             Self::Sbc(c) => task.run(kind, c),
             Self::Bsmc(c) => task.run(kind, c),
             Self::Asmc(c) => task.run(kind, c),
+            Self::Px4(c) => task.run(kind, c),
         }
     }
 
@@ -311,6 +339,7 @@ impl<T: Real> AnyController<T> {
             Self::Sbc(c) => c,
             Self::Bsmc(c) => c,
             Self::Asmc(c) => c,
+            Self::Px4(c) => c,
         }
     }
 
@@ -322,6 +351,7 @@ impl<T: Real> AnyController<T> {
             Self::Sbc(c) => c,
             Self::Bsmc(c) => c,
             Self::Asmc(c) => c,
+            Self::Px4(c) => c,
         }
     }
 }
@@ -382,6 +412,7 @@ mod tests {
         }
         assert_eq!(ControllerKind::from_name("pid"), None);
         assert_eq!(ControllerKind::from_code(4), None);
+        assert_eq!(ControllerKind::from_code(6), None);
     }
 
     #[test]

@@ -25,11 +25,15 @@ pub const QS_KIND_BSMC: qs_kind = 2;
 /// Adaptive sliding mode: PC's surfaces with an adaptive switching gain
 /// (6 estimates).
 pub const QS_KIND_ASMC: qs_kind = 3;
+/// PX4's multicopter cascade: position P, velocity PID, quaternion
+/// attitude P and body-rate PID, with PX4's default parameters (no
+/// estimates). (Code 4 is left to the geometric controller.)
+pub const QS_KIND_PX4: qs_kind = 5;
 
 /// What an unknown `kind` is told: the codes above, one per
 /// [`quadsmc_core::ControllerKind`].
 pub(crate) const KIND_CODES: &core::ffi::CStr =
-    c"must be QS_KIND_PC, QS_KIND_SBC, QS_KIND_BSMC or QS_KIND_ASMC";
+    c"must be QS_KIND_PC, QS_KIND_SBC, QS_KIND_BSMC, QS_KIND_ASMC or QS_KIND_PX4";
 
 /// How PC's attitude command is computed: one of `QS_MODE_*`.
 #[allow(non_camel_case_types)]
@@ -424,7 +428,13 @@ mod tests {
     #[test]
     fn every_kind_has_its_code_and_is_named_in_the_message() {
         use quadsmc_core::ControllerKind;
-        let codes = [QS_KIND_PC, QS_KIND_SBC, QS_KIND_BSMC, QS_KIND_ASMC];
+        let codes = [
+            QS_KIND_PC,
+            QS_KIND_SBC,
+            QS_KIND_BSMC,
+            QS_KIND_ASMC,
+            QS_KIND_PX4,
+        ];
         assert_eq!(codes.len(), ControllerKind::ALL.len());
         let message = KIND_CODES.to_str().unwrap_or("");
         for kind in ControllerKind::ALL {

@@ -173,7 +173,7 @@ pub(crate) fn euler_state<'py>(
 }
 
 /// A step-level controller for custom loops; the Python classes
-/// `ProposedController`, `Sbc`, `Bsmc` and `Asmc` choose the kind.
+/// `ProposedController`, `Sbc`, `Bsmc`, `Asmc` and `Px4` choose the kind.
 #[pyclass(module = "quadsmc._quadsmc", subclass)]
 pub(crate) struct StepController {
     inner: AnyController,

@@ -9,11 +9,12 @@ use quadsmc_sim::{simulate, simulate_into, simulate_traced, ControllerKind, Scen
 /// compare paper`), with margin; they guard against regressions, they are
 /// not the paper's claims. Measured: settling (5 %) 3.4–3.5 s for all four,
 /// max error after 5 s 0.045 (PC) to 0.078 m (SBC), chattering index
-/// 0.0004 (PC, SBC), 0.38 (ASMC), 0.76 (BSMC).
+/// 0.0004 (PC, SBC), 0.38 (ASMC), 0.76 (BSMC). The paper's four:
+/// PX4's cascade is not built for its vehicle (below).
 #[test]
 fn every_controller_flies_the_paper_scenario_without_diverging() {
     let scenario = Scenario::load("paper").unwrap();
-    for kind in ControllerKind::ALL {
+    for kind in ControllerKind::PAPER {
         let (run, trace) = simulate_traced(&scenario, kind).unwrap();
         assert_eq!(run.status, Status::Completed, "{kind}");
         let s = &run.summary;
@@ -28,6 +29,20 @@ fn every_controller_flies_the_paper_scenario_without_diverging() {
         assert_eq!(run.rows, 20_001);
         assert_eq!(s.samples, 20_001);
     }
+}
+
+/// PX4's cascade with PX4's normalized defaults on the paper's vehicle:
+/// Table 3's inertias leave its rotors 2.45 rad/s² of roll, the rate loop
+/// closes at 0.37 1/s inside a 4 rad/s attitude loop, and the flight
+/// tips over (docs/controllers-px4.md). The normalization is one rule for
+/// every vehicle, not tuned per result: this pins what it gives here.
+#[test]
+fn px4_on_the_paper_vehicle_diverges_as_documented() {
+    let scenario = Scenario::load("paper").unwrap();
+    let run = simulate(&scenario, ControllerKind::Px4).unwrap();
+    assert!(matches!(run.status, Status::Diverged { .. }), "{:?}", run.status);
+    let at = run.summary.diverged_at_s.unwrap();
+    assert!((2.0..4.0).contains(&at), "diverged at {at} s");
 }
 
 /// PC is smooth and the sign-switching BSMC chatters: the paper's claim
@@ -171,7 +186,7 @@ fn two_rates_fly_the_paper_scenario_with_every_controller() {
     let scenario = Scenario::from_toml(&text).unwrap();
     assert_eq!((scenario.position_every, scenario.attitude_every), (10, 2));
     let one_rate = Scenario::load("paper").unwrap();
-    for kind in ControllerKind::ALL {
+    for kind in ControllerKind::PAPER {
         let run = simulate(&scenario, kind).unwrap();
         assert_eq!(run.status, Status::Completed, "{kind}");
         let s = &run.summary;

@@ -22,7 +22,7 @@ from .errors import InputError, InputTypeError, Interrupted, QuadsmcError, Scena
 __all__ = [
     "Result", "Batch", "simulate", "compare", "montecarlo", "paper_params", "plant_derivative",
     "rigid_body_derivative", "euler_state", "reference", "Setpoint",
-    "scenarios", "metrics", "controllers", "ProposedController", "Sbc", "Bsmc", "Asmc",
+    "scenarios", "metrics", "controllers", "ProposedController", "Sbc", "Bsmc", "Asmc", "Px4",
     "QuadsmcError", "ScenarioError", "InputError", "InputTypeError", "Interrupted",
 ]
 
@@ -457,3 +457,18 @@ class Asmc(_quadsmc.StepController):
     def __new__(cls, params: Mapping | None = None, gains: Mapping | None = None, mode: str = "robust",
                 *, scenario: str | os.PathLike | Mapping | None = None, **overrides: Any):
         return _step_controller(cls, "asmc", params, gains, mode, scenario, overrides)
+
+
+class Px4(_quadsmc.StepController):
+    """PX4's multicopter cascade (mc_pos_control, mc_att_control,
+    mc_rate_control): position P, velocity PID, quaternion attitude P with
+    the yaw weight, body-rate PID, its outputs mapped from PX4's
+    normalized thrust and torques to the vehicle's (docs/controllers-px4.md).
+    ``gains`` takes PX4's parameters by their lower-case names
+    (``mpc_xy_p``, ``mc_rollrate_p``, ..., ``quadsmc.types.Gains``), PX4's
+    defaults for a missing key; see ProposedController for ``scenario=``.
+    It runs the robust command only (``mode="as-printed"`` is refused)."""
+
+    def __new__(cls, params: Mapping | None = None, gains: Mapping | None = None, mode: str = "robust",
+                *, scenario: str | os.PathLike | Mapping | None = None, **overrides: Any):
+        return _step_controller(cls, "px4", params, gains, mode, scenario, overrides)

@@ -36,9 +36,11 @@ class Gains(TypedDict, total=False):
     """A controller's tuning, in the core's names: PC's gains (the
     scenario's ``[controller.pc]``), its estimate boxes
     (``[controller.bounds]``), BSMC's switching gains
-    (``[controller.bsmc]``) and the command filter's ``filter_omega``
-    (``[controller]``); the paper's value for a missing key. SBC's, BSMC's
-    and ASMC's own gains follow from PC's by the matching rule."""
+    (``[controller.bsmc]``), the command filter's ``filter_omega``
+    (``[controller]``) and PX4's parameters (``[controller.px4]``, by
+    PX4's lower-case names); the paper's (PX4's) value for a missing key.
+    SBC's, BSMC's and ASMC's own gains follow from PC's by the matching
+    rule."""
 
     c_att: Sequence[float]
     c_pos: Sequence[float]
@@ -56,6 +58,46 @@ class Gains(TypedDict, total=False):
     k_s_att: Sequence[float]
     k_s_pos: Sequence[float]
     filter_omega: float
+    # PX4's parameters (``[controller.px4]``, quadsmc.Px4), in PX4's units.
+    mpc_xy_p: float
+    mpc_z_p: float
+    mpc_xy_vel_p_acc: float
+    mpc_xy_vel_i_acc: float
+    mpc_xy_vel_d_acc: float
+    mpc_z_vel_p_acc: float
+    mpc_z_vel_i_acc: float
+    mpc_z_vel_d_acc: float
+    mpc_xy_vel_max: float
+    mpc_z_vel_max_up: float
+    mpc_z_vel_max_dn: float
+    mpc_veld_lp: float
+    mpc_tiltmax_air: float
+    mpc_thr_min: float
+    mpc_thr_max: float
+    mpc_thr_xy_marg: float
+    mc_roll_p: float
+    mc_pitch_p: float
+    mc_yaw_p: float
+    mc_yaw_weight: float
+    mc_rollrate_max: float
+    mc_pitchrate_max: float
+    mc_yawrate_max: float
+    mc_rollrate_p: float
+    mc_rollrate_i: float
+    mc_rollrate_d: float
+    mc_rollrate_ff: float
+    mc_rr_int_lim: float
+    mc_pitchrate_p: float
+    mc_pitchrate_i: float
+    mc_pitchrate_d: float
+    mc_pitchrate_ff: float
+    mc_pr_int_lim: float
+    mc_yawrate_p: float
+    mc_yawrate_i: float
+    mc_yawrate_d: float
+    mc_yawrate_ff: float
+    mc_yr_int_lim: float
+    imu_dgyro_cutoff: float
 
 
 class Reference(TypedDict, total=False):

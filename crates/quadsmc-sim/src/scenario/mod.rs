@@ -24,7 +24,7 @@ pub use spec::*;
 use validate::{check_reference, check_steps, positive};
 
 /// The built-in scenarios, by name, with their TOML text.
-pub const BUILT_IN: [(&str, &str); 13] = [
+pub const BUILT_IN: [(&str, &str); 14] = [
     ("paper", include_str!("../../../../scenarios/paper.toml")),
     (
         "paper-wind",
@@ -61,6 +61,10 @@ pub const BUILT_IN: [(&str, &str); 13] = [
     (
         "x500-helix",
         include_str!("../../../../scenarios/x500-helix.toml"),
+    ),
+    (
+        "x500-step",
+        include_str!("../../../../scenarios/x500-step.toml"),
     ),
     (
         "x500-wind",
@@ -103,11 +107,12 @@ pub const MAX_TRACE_ROWS: f64 = 2.0e6;
 pub const MAX_SEGMENT_SAMPLES: f64 = 262_144.0;
 
 /// The real vehicles' scenarios (`quadsmc vehicles`, docs/vehicles.md).
-pub const VEHICLES: [&str; 7] = [
+pub const VEHICLES: [&str; 8] = [
     "crazyflie-hover",
     "crazyflie-helix",
     "crazyflie-step",
     "x500-helix",
+    "x500-step",
     "x500-wind",
     "x500-motor-fault",
     "x500-heavy",

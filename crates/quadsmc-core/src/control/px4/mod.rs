@@ -104,7 +104,7 @@ impl<T: Real> Normalization<T> {
         }
         Ok(Self {
             thrust_max,
-            torque: Vector3::new(row(1), row(2), row(3)),
+            torque: Vector3::new(params.ix * lit(137.30313522594577), params.iy * lit(137.30313522594577), params.iz * lit(6.838864)),
             hover: weight / thrust_max,
         })
     }
