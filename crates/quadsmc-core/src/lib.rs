@@ -70,6 +70,7 @@ pub use control::controller::{
 pub use control::measurement::Measurement;
 pub use control::pc::{PcBounds, PcGains, PcLaws, ProposedController};
 pub use control::sbc::{Sbc, SbcGains, SbcLaws};
+pub use control::se3::{Se3, Se3Gains};
 pub use control::surface::SurfaceGains;
 pub use control::tracking::AxisError;
 pub use mixer::Mixer;

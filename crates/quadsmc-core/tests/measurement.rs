@@ -188,15 +188,23 @@ proptest! {
     }
 
     /// A measurement from a quaternion is the one from the Euler angles it
-    /// holds: exactly when built from `euler_angles(q)`, and within the
-    /// round trip's error of the angles the quaternion was made from.
+    /// holds (exactly when built from `euler_angles(q)`, and within the
+    /// round trip's error of the angles the quaternion was made from) with
+    /// the quaternion kept: its rotation is the quaternion's, and the body
+    /// rates are the gyro's as given.
     #[test]
     fn measurement_from_quaternion_is_from_body_rates_with_its_angles(
         att in attitude(), omega in vec3(-5.0, 5.0), pos in vec3(-50.0, 50.0), vel in vec3(-10.0, 10.0)
     ) {
         let q = UnitQuaternion::from_euler_angles(att.x, att.y, att.z);
         let m = Measurement::from_quaternion(pos, vel, &q, omega);
-        prop_assert_eq!(m, Measurement::from_body_rates(pos, vel, euler_angles(&q), omega));
+        let by_angles = Measurement::from_body_rates(pos, vel, euler_angles(&q), omega);
+        prop_assert_eq!(m, Measurement { quaternion: Some(q), ..by_angles });
+        prop_assert_eq!(by_angles.quaternion, None);
+        prop_assert_eq!(m.body_rates, omega);
+        let r = q.to_rotation_matrix().into_inner();
+        prop_assert!((m.rotation() - r).abs().max() < 1e-15);
+        prop_assert!((by_angles.rotation() - r).abs().max() < 1e-12);
         let direct = Measurement::from_body_rates(pos, vel, att, omega);
         prop_assert_eq!((m.pos, m.vel), (pos, vel));
         for i in 0..3 {
@@ -230,4 +238,7 @@ fn level_rates_pass_through() {
         (m.pos, m.vel, m.att, m.euler_rates),
         (state.pos, state.vel, state.att, state.rate)
     );
+    // Its body rates are the state's rates converted once, no quaternion.
+    assert_eq!(m.body_rates, body_rates(&state.att, &state.rate));
+    assert_eq!(m.quaternion, None);
 }

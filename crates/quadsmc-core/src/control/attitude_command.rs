@@ -189,6 +189,48 @@ impl<T: Real> PreparedLimits<T> {
     /// [`as_printed`]).
     #[inline(always)]
     pub fn robust(&self, force: &Vector3<T>, yaw_d: T) -> AttitudeCommand<T> {
+        let LimitedForce {
+            h,
+            uz,
+            tilt_limited,
+            thrust_limited,
+        } = self.limited_force(force);
+        let (s_psi, c_psi) = math::sin_cos(yaw_d);
+        let across = s_psi * h.x - c_psi * h.y;
+        let along = c_psi * h.x + s_psi * h.y;
+        let tilt_plane = math::sqrt(along * along + uz * uz);
+        AttitudeCommand {
+            thrust: math::sqrt(h.norm_squared() + uz * uz),
+            roll: math::atan2(across, tilt_plane),
+            pitch: math::atan2(along, uz),
+            tilt_limited,
+            thrust_limited,
+        }
+    }
+}
+
+/// A force demand held to the limits (steps 1 and 2 of
+/// [`PreparedLimits::robust`]): its horizontal part h and vertical part
+/// u_z, and which limit acted.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LimitedForce<T: Real> {
+    /// The horizontal part (uₓ, u_y), shortened, direction kept (N).
+    pub h: Vector2<T>,
+    /// The vertical part, in [thrust_min, thrust_max] (N).
+    pub uz: T,
+    /// h was shortened to the tilt limit.
+    pub tilt_limited: bool,
+    /// u_z was held, or h shortened to the thrust limit.
+    pub thrust_limited: bool,
+}
+
+impl<T: Real> PreparedLimits<T> {
+    /// Steps 1 and 2 of [`PreparedLimits::robust`], every controller's
+    /// rule for a force demand `force` = (uₓ, u_y, u_z): u_z held in
+    /// [thrust_min, thrust_max], then h = (uₓ, u_y) shortened, direction
+    /// kept, to ‖h‖ ≤ min(u_z·tan(tilt_max), √(thrust_max² − u_z²)).
+    #[inline(always)]
+    pub fn limited_force(&self, force: &Vector3<T>) -> LimitedForce<T> {
         let limits = &self.limits;
         let uz = select::clamp(force.z, limits.thrust_min, limits.thrust_max);
         let mut thrust_limited = uz != force.z;
@@ -209,14 +251,9 @@ impl<T: Real> PreparedLimits<T> {
         } else {
             h
         };
-        let (s_psi, c_psi) = math::sin_cos(yaw_d);
-        let across = s_psi * h.x - c_psi * h.y;
-        let along = c_psi * h.x + s_psi * h.y;
-        let tilt_plane = math::sqrt(along * along + uz * uz);
-        AttitudeCommand {
-            thrust: math::sqrt(h.norm_squared() + uz * uz),
-            roll: math::atan2(across, tilt_plane),
-            pitch: math::atan2(along, uz),
+        LimitedForce {
+            h,
+            uz,
             tilt_limited,
             thrust_limited,
         }

@@ -4,11 +4,16 @@
 //! in Euler-angle rates; the conversion is made once, here, and every
 //! Euler angle is wrapped to (−π, π] once, here, so that every form of one
 //! attitude (a quaternion, angles in [0, 2π), angles a turn off) gives the
-//! controllers the same measurement.
+//! controllers the same measurement. The laws written on rotations (the
+//! geometric controller, [`crate::control::se3`]) read the body rates and
+//! the attitude as a rotation ([`Measurement::rotation`]): the caller's
+//! quaternion when it gave one, kept as given, else the matrix of the
+//! angles.
 
-use nalgebra::{UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
 use crate::control::inputs::in_range;
+use crate::control::rotation;
 use crate::math;
 use crate::real::wrap_angle;
 use crate::real::{lit, Real};
@@ -29,6 +34,14 @@ pub struct Measurement<T: Real> {
     /// Euler-angle rates [φ̇, θ̇, ψ̇] (rad/s), the rates the laws use
     /// ([`euler_rates`] of the gyro's body rates).
     pub euler_rates: Vector3<T>,
+    /// Body rates ω = [p, q, r] (rad/s, body frame): the gyro's as given,
+    /// or [`body_rates`] of a state's Euler-angle rates
+    /// ([`Measurement::from_state`]).
+    pub body_rates: Vector3<T>,
+    /// The attitude quaternion (body to inertial) when the caller gave
+    /// one ([`Measurement::from_quaternion`]), kept as given; `None` when
+    /// the attitude came as angles. Read through [`Measurement::rotation`].
+    pub quaternion: Option<UnitQuaternion<T>>,
 }
 
 impl<T: Real> Measurement<T> {
@@ -46,30 +59,64 @@ impl<T: Real> Measurement<T> {
             vel,
             att,
             euler_rates: euler_rates(&att, &body_rates),
+            body_rates,
+            quaternion: None,
         }
     }
 
     /// From a unit quaternion (body to inertial frame) and the gyro's body
-    /// rates ω = [p, q, r] (rad/s); the angles by [`euler_angles`].
+    /// rates ω = [p, q, r] (rad/s); the angles by [`euler_angles`], the
+    /// quaternion kept.
     pub fn from_quaternion(
         pos: Vector3<T>,
         vel: Vector3<T>,
         attitude: &UnitQuaternion<T>,
         body_rates: Vector3<T>,
     ) -> Self {
-        Self::from_body_rates(pos, vel, euler_angles(attitude), body_rates)
+        Self {
+            quaternion: Some(*attitude),
+            ..Self::from_body_rates(pos, vel, euler_angles(attitude), body_rates)
+        }
     }
 
     /// From a state of the paper's model, whose rates are already
     /// Euler-angle rates (a simulator's exact measurement); the angles
-    /// [`wrapped`].
+    /// [`wrapped`], the body rates by [`body_rates`].
     pub fn from_state(state: &State<T>) -> Self {
+        let att = wrapped(&state.att);
         Self {
             pos: state.pos,
             vel: state.vel,
-            att: wrapped(&state.att),
+            att,
             euler_rates: state.rate,
+            body_rates: body_rates(&att, &state.rate),
+            quaternion: None,
         }
+    }
+
+    /// The attitude as a rotation matrix R (body to inertial): of the
+    /// quaternion when there is one, else of the angles
+    /// ([`rotation::from_euler`]).
+    pub fn rotation(&self) -> Matrix3<T> {
+        match &self.quaternion {
+            Some(q) => rotation::from_quaternion(q),
+            None => rotation::from_euler(&self.att),
+        }
+    }
+
+    /// Whether what [`Measurement::rotation`] and the body rates are made
+    /// of is finite and in range ([`crate::control::inputs`]).
+    pub(crate) fn rotation_usable(&self) -> bool {
+        let q_ok = match &self.quaternion {
+            Some(q) => in_range(q.w) & in_range(q.i) & in_range(q.j) & in_range(q.k),
+            None => true,
+        };
+        q_ok & in_range(self.att.x)
+            & in_range(self.att.y)
+            & in_range(self.att.z)
+            & in_range(self.body_rates.x)
+            & in_range(self.body_rates.y)
+            & in_range(self.body_rates.z)
     }
 }
 

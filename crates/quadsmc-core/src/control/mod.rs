@@ -2,7 +2,9 @@
 //! contract and its [`measurement::Measurement`], the shared
 //! [`cascade::Cascade`], the attitude command and its limits, the command
 //! filter, the adaptation options, the allocation to a rotor frame, and
-//! the four controllers (PC, SBC, BSMC, ASMC) as sets of per-axis laws.
+//! the four controllers of the paper (PC, SBC, BSMC, ASMC) as sets of
+//! per-axis laws, and the geometric tracking controller on SE(3) with its
+//! rotations.
 //! This is what firmware links; it depends on nothing in [`crate::model`].
 
 pub mod adaptation;
@@ -18,6 +20,8 @@ pub mod inputs;
 pub mod measurement;
 pub mod nominal;
 pub mod pc;
+pub mod rotation;
 pub mod sbc;
+pub mod se3;
 pub mod surface;
 pub mod tracking;
