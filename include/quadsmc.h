@@ -643,6 +643,12 @@ typedef struct qs_vehicle {
 #define QS_KIND_ASMC 3
 
 /**
+ * Geometric tracking on SE(3) (Lee, Leok & McClamroch 2010, in the form
+ * of RotorPy's `SE3Control`), with its own gains (no estimates).
+ */
+#define QS_KIND_SE3 4
+
+/**
  * The default: the exact attitude inverse, tilt, thrust and torque
  * limits, every estimate projected into its box, adaptation paused while
  * an output is saturated. The only mode of SBC, BSMC and ASMC.

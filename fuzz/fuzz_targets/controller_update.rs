@@ -1,16 +1,18 @@
-//! Bytes → a controller (PC robust / SBC / BSMC / ASMC, f32 or f64, PC with
-//! or without leakage and a dead zone) and a sequence of steps
+//! Bytes → a controller (PC robust / SBC / BSMC / ASMC / SE3, f32 or f64, PC
+//! with or without leakage and a dead zone) and a sequence of steps
 //! (measurement, reference, dt), one-rate or as a position step and an
 //! attitude step. Asserts: no panic; usable input (every value within
 //! ±MAX_INPUT_MAGNITUDE, MIN_DT ≤ dt ≤ MAX_DT) gives finite output, unusable
 //! input gives `ControlOutput::safe` and leaves the controller unchanged;
 //! PC's estimates stay in their boxes.
 //!
-//! Layout: byte 0 picks the controller (bits 0–1), the precision (bit 2),
+//! Layout: byte 0 picks the controller (bits 0–1; bit 7: SE3), the precision (bit 2),
 //! the value decoding (bit 3: raw f32 bit patterns, else fixed point
 //! i32/2¹⁶, ±32768, and dt = (u32 mod 10⁵ + 1)·10⁻⁶ s ∈ (0, 0.1]), PC's
 //! options (bits 4–5), two loops instead of one step (bit 6); then 25
-//! values of 4 bytes per step (12 measurement, 12 reference, dt).
+//! values of 4 bytes per step (12 measurement, 12 reference, dt). SE3 reads
+//! the body rates the measurement converts from the state's Euler rates:
+//! for it the oracle's usable input asks them within the bound too.
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
@@ -18,7 +20,8 @@ use nalgebra::{SVector, Vector3};
 use quadsmc_core::control::inputs::{MAX_DT, MAX_INPUT_MAGNITUDE, MIN_DT};
 use quadsmc_core::{CascadeOptions, 
     AdaptationOptions, Asmc, Bsmc, ControlOutput, Controller, Leakage, Limits, Measurement,
-    Params, PcBounds, PcGains, Mode, ProposedController, Real, Reference, Sbc, State,
+    Params, PcBounds, PcGains, Mode, ProposedController, Real, Reference, Sbc, Se3, Se3Gains,
+    State,
 };
 
 const VALUES: usize = 25;
@@ -50,6 +53,7 @@ fn run<T: Real, C: Controller<T> + Copy + PartialEq + core::fmt::Debug>(
     weight: T,
     two_loops: bool,
     boxes: Option<[(T, T); 24]>,
+    reads_body_rates: bool,
     values: &[[f64; VALUES]],
 ) {
     for v in values {
@@ -77,7 +81,11 @@ fn run<T: Real, C: Controller<T> + Copy + PartialEq + core::fmt::Debug>(
         // The values as T: an f64 within the bound may round past it in f32.
         let as_t = v.map(|x| nalgebra::try_convert::<T, f64>(c(x)).unwrap_or(f64::NAN));
         let min_dt = nalgebra::try_convert::<T, f64>(c(MIN_DT)).unwrap_or(MIN_DT);
-        if usable(&as_t, min_dt) {
+        let body_rates_usable = !reads_body_rates
+            || m.body_rates.iter().all(|x| {
+                nalgebra::try_convert::<T, f64>(*x).is_some_and(|x| x.abs() <= MAX_INPUT_MAGNITUDE)
+            });
+        if usable(&as_t, min_dt) && body_rates_usable {
             assert!(out.is_finite(), "non-finite output {out:?} for {v:?}");
             assert!(!out.limits.invalid_input);
         } else if !two_loops {
@@ -101,6 +109,14 @@ fn fly<T: Real>(selector: u8, values: &[[f64; VALUES]]) {
     let p = Params::<T>::paper();
     let weight = p.mass * p.g;
     let two_loops = selector & 64 != 0;
+    if selector & 128 != 0 {
+        let se3 = Se3::new(&p, Se3Gains::rotorpy(), CascadeOptions::for_params(&p));
+        assert!(se3.is_ok(), "SE3 must build on the paper's vehicle");
+        if let Ok(c) = se3 {
+            run(c, weight, two_loops, None, true, values);
+        }
+        return;
+    }
     let built = match selector & 3 {
         0 => {
             let adaptation = AdaptationOptions {
@@ -116,11 +132,11 @@ fn fly<T: Real>(selector: u8, values: &[[f64; VALUES]]) {
                 },
             };
             ProposedController::new(&p, PcGains::paper(), PcBounds::default(), CascadeOptions { adaptation: adaptation, mode: Mode::Robust, ..CascadeOptions::new(Limits::for_params(&p)) })
-            .map(|pc| run(pc, weight, two_loops, Some(pc.estimate_bounds()), values))
+            .map(|pc| run(pc, weight, two_loops, Some(pc.estimate_bounds()), false, values))
         }
-        1 => Sbc::paper(&p).map(|c| run(c, weight, two_loops, None, values)),
-        2 => Bsmc::paper(&p).map(|c| run(c, weight, two_loops, None, values)),
-        _ => Asmc::paper(&p).map(|c| run(c, weight, two_loops, None, values)),
+        1 => Sbc::paper(&p).map(|c| run(c, weight, two_loops, None, false, values)),
+        2 => Bsmc::paper(&p).map(|c| run(c, weight, two_loops, None, false, values)),
+        _ => Asmc::paper(&p).map(|c| run(c, weight, two_loops, None, false, values)),
     };
     assert!(built.is_ok(), "the paper's controllers must build");
 }

@@ -322,7 +322,7 @@ def test_controllers_lists_the_registry_and_every_name_flies():
     for name in names:
         r = quadsmc.simulate("paper", name, duration=0.05)
         assert r.status == "completed", name
-    with pytest.raises(quadsmc.InputError, match="must be one of pc, sbc, bsmc, asmc"):
+    with pytest.raises(quadsmc.InputError, match="must be one of pc, sbc, bsmc, asmc, se3"):
         quadsmc.simulate("paper", "lqr", duration=0.05)
     with pytest.raises(quadsmc.InputTypeError, match="one of pc, sbc, bsmc, asmc"):
         quadsmc.simulate("paper", 3, duration=0.05)

@@ -33,12 +33,14 @@ pub struct CompareArgs {
 pub fn compare(args: CompareArgs) -> Result<(), Failure> {
     let scenario = args.scenario.load(None)?;
     let (out, force) = (&args.output.out, args.output.force);
-    // Every output is checked before the four runs.
+    // Every output is checked before the runs.
     let outputs = match out {
         Some(dir) => {
-            let [a, b, c, d] =
-                ControllerKind::ALL.map(|kind| output(&dir.join(format!("{kind}.csv")), force));
-            Some(([a?, b?, c?, d?], output(&dir.join("summary.json"), force)?))
+            let files = ControllerKind::ALL
+                .iter()
+                .map(|kind| output(&dir.join(format!("{kind}.csv")), force))
+                .collect::<Result<Vec<_>, _>>()?;
+            Some((files, output(&dir.join("summary.json"), force)?))
         }
         None => None,
     };
@@ -46,12 +48,12 @@ pub fn compare(args: CompareArgs) -> Result<(), Failure> {
         Some(_) => Stop::on_signals()?,
         None => Stop::never(),
     };
-    let traces = outputs.as_ref().map(|(files, _)| files);
+    let traces = outputs.as_ref().map(|(files, _)| files.as_slice());
     let (runs, staged) = run_all(&scenario, traces, stop.flag())
         .map_err(|e| stop.failed(e, "nothing was written"))?;
     let c = comparison(&scenario, &runs);
     let text = to_json(&c)?;
-    // All five files, or none: the traces are committed with the
+    // Every file, or none: the traces are committed with the
     // summary only once it too is written whole.
     if let Some((_, summary)) = &outputs {
         let ((), summary) = summary

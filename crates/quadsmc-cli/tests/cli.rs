@@ -63,7 +63,7 @@ fn bad_input_exits_2_with_the_field_and_value() {
     assert_eq!(code, 2);
     assert_eq!(
         err.trim(),
-        "quadsmc: --controller: unknown controller `pid`: must be one of pc, sbc, bsmc, asmc"
+        "quadsmc: --controller: unknown controller `pid`: must be one of pc, sbc, bsmc, asmc, se3"
     );
     let (code, _, err) = quadsmc(&["run", "paper", "--duration", "-3"]);
     assert_eq!(
@@ -226,5 +226,6 @@ fn empty_metric_windows_are_null_not_zero() {
         .lines()
         .find(|l| l.starts_with("RMS position error"))
         .unwrap();
-    assert_eq!(rms.matches('—').count(), 4, "{rms}");
+    let columns = quadsmc_sim::ControllerKind::ALL.len();
+    assert_eq!(rms.matches('—').count(), columns, "{rms}");
 }

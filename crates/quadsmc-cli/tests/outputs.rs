@@ -262,10 +262,10 @@ fn special_files_are_written_in_place_and_links_followed() {
     );
 }
 
-/// Issue 28, item 6: `compare --out` writes its five files or none: a run
+/// Issue 28, item 6: `compare --out` writes all its files or none: a run
 /// that fails (here a trace that cannot be written, a FIFO nobody reads
 /// being replaced by a directory is not possible, so a full device) leaves
-/// the other four unwritten.
+/// the others unwritten.
 #[cfg(target_os = "linux")]
 #[test]
 fn compare_writes_all_of_its_files_or_none() {
@@ -281,7 +281,14 @@ fn compare_writes_all_of_its_files_or_none() {
     assert_eq!(code, 0, "{err}");
     assert_eq!(
         files(&d),
-        ["asmc.csv", "bsmc.csv", "pc.csv", "sbc.csv", "summary.json"]
+        [
+            "asmc.csv",
+            "bsmc.csv",
+            "pc.csv",
+            "sbc.csv",
+            "se3.csv",
+            "summary.json"
+        ]
     );
 }
 

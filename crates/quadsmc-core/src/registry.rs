@@ -22,14 +22,15 @@ use crate::control::controller::{
 use crate::control::measurement::Measurement;
 use crate::control::pc::{PcBounds, PcGains, ProposedController};
 use crate::control::sbc::Sbc;
+use crate::control::se3::{Se3, Se3Gains};
 use crate::params::Params;
 use crate::real::Real;
 use crate::state::Reference;
 use crate::tuning::matching;
 use crate::tuning::scaling::Scaling;
 
-/// Which controller: one of the crate's four. The discriminant is the
-/// kind's code in the C ABI (`QS_KIND_*`).
+/// Which controller: the paper's four, then the field's baselines. The
+/// discriminant is the kind's code in the C ABI (`QS_KIND_*`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 #[repr(u32)]
 pub enum ControllerKind {
@@ -41,11 +42,18 @@ pub enum ControllerKind {
     Bsmc = 2,
     /// Adaptive sliding mode.
     Asmc = 3,
+    /// Geometric tracking on SE(3).
+    Se3 = 4,
 }
 
 impl ControllerKind {
-    /// Every kind, in the paper's column order (SBC, BSMC, ASMC, PC).
-    pub const ALL: [Self; 4] = [Self::Sbc, Self::Bsmc, Self::Asmc, Self::Pc];
+    /// The paper's four, in its column order (SBC, BSMC, ASMC, PC): the
+    /// columns of its Table 4.
+    pub const PAPER: [Self; 4] = [Self::Sbc, Self::Bsmc, Self::Asmc, Self::Pc];
+
+    /// Every kind: the paper's four in its column order ([`Self::PAPER`]),
+    /// then the field's baselines (SE3).
+    pub const ALL: [Self; 5] = [Self::Sbc, Self::Bsmc, Self::Asmc, Self::Pc, Self::Se3];
 
     /// The short name of the command line, files and Python.
     pub fn name(self) -> &'static str {
@@ -54,6 +62,7 @@ impl ControllerKind {
             Self::Bsmc => "bsmc",
             Self::Asmc => "asmc",
             Self::Pc => "pc",
+            Self::Se3 => "se3",
         }
     }
 
@@ -64,6 +73,7 @@ impl ControllerKind {
             Self::Bsmc => "backstepping sliding mode (the paper's second baseline)",
             Self::Asmc => "adaptive sliding mode (the paper's third baseline)",
             Self::Pc => "the proposed dual-prediction adaptive sliding mode",
+            Self::Se3 => "geometric tracking on SE(3) (Lee et al. 2010; RotorPy's SE3Control)",
         }
     }
 
@@ -79,7 +89,7 @@ impl ControllerKind {
 
     /// Whether the kind runs the paper's formulas as printed too
     /// ([`crate::Mode::AsPrinted`]): PC's only; the baselines run the
-    /// robust command.
+    /// robust command, SE3 its own law with the limits.
     pub fn has_as_printed_mode(self) -> bool {
         self == Self::Pc
     }
@@ -140,10 +150,10 @@ impl fmt::Display for KindNames {
 }
 
 /// The gains the controllers are built from, besides the options they
-/// share ([`CascadeOptions`]): PC's gains and boxes and BSMC's switching
-/// gains. The baselines' other gains follow from PC's by the matching
-/// rule ([`crate::tuning::matching`]), so a change of PC's gains moves all
-/// four together.
+/// share ([`CascadeOptions`]): PC's gains and boxes, BSMC's switching
+/// gains and SE3's gains. The paper's baselines' other gains follow from
+/// PC's by the matching rule ([`crate::tuning::matching`]), so a change of
+/// PC's gains moves the paper's four together; SE3's are its own.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Tuning<T: Real> {
     /// PC's gains.
@@ -152,35 +162,44 @@ pub struct Tuning<T: Real> {
     pub bounds: PcBounds<T>,
     /// BSMC's switching gains.
     pub switching: SwitchingGains<T>,
+    /// SE3's gains.
+    pub se3: Se3Gains<T>,
 }
 
 impl<T: Real> Tuning<T> {
-    /// Table 3's gains, the default boxes, k_s = 1.5.
+    /// Table 3's gains, the default boxes, k_s = 1.5; SE3's RotorPy gains
+    /// ([`Se3Gains::rotorpy`]).
     pub fn paper() -> Self {
         Self {
             pc: PcGains::paper(),
             bounds: PcBounds::default(),
             switching: SwitchingGains::paper(),
+            se3: Se3Gains::rotorpy(),
         }
     }
 
-    /// [`Tuning::paper`] by the scaling rule for a vehicle.
+    /// [`Tuning::paper`] by the scaling rule for a vehicle. SE3's gains
+    /// are accelerations per unit error (its law multiplies them by the
+    /// vehicle's m and J), so the same gains give every vehicle the same
+    /// natural frequencies and damping: they are kept (docs/vehicles.md).
     pub fn scaled(scaling: &Scaling<T>) -> Self {
         let paper = Self::paper();
         Self {
             pc: scaling.pc_gains(&paper.pc),
             bounds: scaling.pc_bounds(&paper.bounds),
             switching: scaling.switching_gains(&paper.switching),
+            se3: paper.se3,
         }
     }
 
     /// Calls `f` on every field of PC's gains, then its boxes, then BSMC's
-    /// switching gains: the keys of a Python `gains` dict (the scenario
-    /// file has a table for each).
+    /// switching gains, then SE3's gains: the keys of a Python `gains` dict
+    /// (the scenario file has a table for each).
     pub fn visit(&mut self, f: &mut dyn FnMut(Field<'_, T>)) {
         self.pc.visit(f);
         self.bounds.visit(f);
         self.switching.visit(f);
+        self.se3.visit(f);
     }
 
     /// The shape of the field `name` of [`Tuning::visit`], if there is one.
@@ -189,6 +208,7 @@ impl<T: Real> Tuning<T> {
             self.pc.shape(name),
             self.bounds.shape(name),
             self.switching.shape(name),
+            self.se3.shape(name),
         ]
         .into_iter()
         .flatten()
@@ -200,16 +220,20 @@ impl<T: Real> Tuning<T> {
     pub fn set(&mut self, name: &str, numbers: &[T], vector: bool) -> Result<(), SetError> {
         match self.pc.set(name, numbers, vector) {
             Err(SetError::Unknown) => match self.bounds.set(name, numbers, vector) {
-                Err(SetError::Unknown) => self.switching.set(name, numbers, vector),
+                Err(SetError::Unknown) => match self.switching.set(name, numbers, vector) {
+                    Err(SetError::Unknown) => self.se3.set(name, numbers, vector),
+                    other => other,
+                },
                 other => other,
             },
             other => other,
         }
     }
 
-    /// Checks PC's gains and boxes, which every controller's gains derive
-    /// from: a bad one is reported under PC's name, not under the baseline
-    /// gain it would become. (BSMC's k_s are checked by its constructor.)
+    /// Checks PC's gains and boxes, which the paper's controllers' gains
+    /// derive from: a bad one is reported under PC's name, not under the
+    /// baseline gain it would become. (BSMC's k_s and SE3's gains are
+    /// checked by their constructors.)
     pub fn validate(&self) -> Result<(), ConfigError<T>> {
         self.pc.validate()?;
         self.bounds.validate()
@@ -246,14 +270,18 @@ pub enum AnyController<T: Real> {
     Bsmc(Bsmc<T>) = ControllerKind::Bsmc as u32,
     /// Adaptive sliding mode.
     Asmc(Asmc<T>) = ControllerKind::Asmc as u32,
+    /// Geometric tracking on SE(3).
+    Se3(Se3<T>) = ControllerKind::Se3 as u32,
 }
 
 impl<T: Real> AnyController<T> {
     /// The controller `kind` for the model `params` with `tuning` and
     /// the shared `options` (limits, command filter, adaptation, mode,
-    /// rotor frame); the baselines' gains come from PC's by the matching
-    /// rule, and they run the robust command whatever `options.mode` (the
-    /// as-printed mode is PC's: [`ControllerKind::has_as_printed_mode`]).
+    /// rotor frame); the paper's baselines' gains come from PC's by the
+    /// matching rule, and they run the robust command whatever
+    /// `options.mode` (the as-printed mode is PC's:
+    /// [`ControllerKind::has_as_printed_mode`]); SE3 is built from
+    /// `tuning.se3` and the limits.
     /// Checks the tuning first (a bad gain is named as PC's), then the
     /// kind's own constructor checks every number.
     pub fn new(
@@ -267,6 +295,7 @@ impl<T: Real> AnyController<T> {
             pc,
             bounds,
             switching,
+            se3,
         } = *tuning;
         Ok(match kind {
             ControllerKind::Pc => Self::Pc(ProposedController::new(params, pc, bounds, options)?),
@@ -277,6 +306,7 @@ impl<T: Real> AnyController<T> {
             ControllerKind::Asmc => {
                 Self::Asmc(Asmc::new(params, matching::asmc(&pc, &bounds), options)?)
             }
+            ControllerKind::Se3 => Self::Se3(Se3::new(params, se3, options)?),
         })
     }
 
@@ -287,6 +317,7 @@ impl<T: Real> AnyController<T> {
             Self::Sbc(_) => ControllerKind::Sbc,
             Self::Bsmc(_) => ControllerKind::Bsmc,
             Self::Asmc(_) => ControllerKind::Asmc,
+            Self::Se3(_) => ControllerKind::Se3,
         }
     }
 
@@ -300,6 +331,7 @@ impl<T: Real> AnyController<T> {
             Self::Sbc(c) => task.run(kind, c),
             Self::Bsmc(c) => task.run(kind, c),
             Self::Asmc(c) => task.run(kind, c),
+            Self::Se3(c) => task.run(kind, c),
         }
     }
 
@@ -311,6 +343,7 @@ impl<T: Real> AnyController<T> {
             Self::Sbc(c) => c,
             Self::Bsmc(c) => c,
             Self::Asmc(c) => c,
+            Self::Se3(c) => c,
         }
     }
 
@@ -322,6 +355,7 @@ impl<T: Real> AnyController<T> {
             Self::Sbc(c) => c,
             Self::Bsmc(c) => c,
             Self::Asmc(c) => c,
+            Self::Se3(c) => c,
         }
     }
 }
@@ -381,7 +415,9 @@ mod tests {
             assert_eq!(ControllerKind::from_code(kind as u32), Some(kind));
         }
         assert_eq!(ControllerKind::from_name("pid"), None);
-        assert_eq!(ControllerKind::from_code(4), None);
+        assert_eq!(ControllerKind::from_code(1000), None);
+        // The paper's four lead ALL, in the paper's order.
+        assert_eq!(ControllerKind::ALL[..4], ControllerKind::PAPER);
     }
 
     #[test]

@@ -1,4 +1,4 @@
-//! Property tests of the four controllers and the plant, in f64 and f32:
+//! Property tests of the five controllers and the plant, in f64 and f32:
 //! finite input gives finite output; NaN or infinite input gives the
 //! documented safe output and leaves the controller unchanged; PC's
 //! estimates never leave their boxes; the plant's derivative is finite.
@@ -16,7 +16,7 @@ use common::{reference_of, state_of};
 use quadsmc_core::{
     AdaptationOptions, Asmc, AttitudeSetpoint, Bsmc, CascadeOptions, ControlOutput, Controller,
     Leakage, Limits, Lumped, Measurement, Mode, Params, PcBounds, PcGains, Plant,
-    ProposedController, Real, Reference, Sbc, State,
+    ProposedController, Real, Reference, Sbc, Se3, Se3Gains, State,
 };
 
 /// A finite value: mostly flight-sized, sometimes large.
@@ -67,7 +67,7 @@ fn output_finite<T: Real>(out: &ControlOutput<T>) -> bool {
     out.is_finite() && !out.limits.invalid_input
 }
 
-/// The four controllers of the crate, boxed behind one enum so that the
+/// The five controllers of the crate, boxed behind one enum so that the
 /// properties run over all of them.
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Any<T: Real> {
@@ -75,15 +75,17 @@ enum Any<T: Real> {
     Sbc(Sbc<T>),
     Bsmc(Bsmc<T>),
     Asmc(Asmc<T>),
+    Se3(Se3<T>),
 }
 
 impl<T: Real> Any<T> {
-    fn all(p: &Params<T>) -> [Self; 4] {
+    fn all(p: &Params<T>) -> [Self; 5] {
         [
             Self::Pc(ProposedController::paper(p, Mode::Robust).unwrap()),
             Self::Sbc(Sbc::paper(p).unwrap()),
             Self::Bsmc(Bsmc::paper(p).unwrap()),
             Self::Asmc(Asmc::paper(p).unwrap()),
+            Self::Se3(Se3::new(p, Se3Gains::rotorpy(), CascadeOptions::for_params(p)).unwrap()),
         ]
     }
 
@@ -95,6 +97,7 @@ impl<T: Real> Any<T> {
             Self::Sbc(x) => x.step(&m, r, dt),
             Self::Bsmc(x) => x.step(&m, r, dt),
             Self::Asmc(x) => x.step(&m, r, dt),
+            Self::Se3(x) => x.step(&m, r, dt),
         }
     }
 }
@@ -118,10 +121,33 @@ fn finite_in_finite_out<T: Real>(
     for mut ctrl in Any::all(&p) {
         for (s, r, dt) in steps {
             let out = ctrl.update(&state_of(s), &reference_of(r), c(*dt));
-            prop_assert!(output_finite(&out), "{ctrl:?} gave {out:?}");
+            match (matches!(ctrl, Any::Se3(_)), body_rates_in_range(s)) {
+                (true, Some(false)) => prop_assert!(out.limits.invalid_input),
+                (true, None) => {}
+                _ => prop_assert!(output_finite(&out), "{ctrl:?} gave {out:?}"),
+            }
         }
     }
     Ok(())
+}
+
+/// Whether the body rates of the state `s` (whose rates are Euler-angle
+/// rates) are within [`MAX_INPUT_MAGNITUDE`]: SE3 reads the body rates,
+/// which `Measurement::from_state` converts from the Euler rates, up to
+/// twice their size (p = φ̇ − sinθ·ψ̇); beyond the range it refuses them,
+/// as every controller refuses what it reads out of range. `None` within
+/// 0.1 % of the bound, where the f32 conversion may fall either side.
+fn body_rates_in_range(s: &[f64; 12]) -> Option<bool> {
+    let largest = Measurement::from_state(&state_of::<f64>(s))
+        .body_rates
+        .amax();
+    if largest <= MAX_INPUT_MAGNITUDE * 0.999 {
+        Some(true)
+    } else if largest > MAX_INPUT_MAGNITUDE * 1.001 {
+        Some(false)
+    } else {
+        None
+    }
 }
 
 /// Unusable input (one NaN/∞/huge component of the state, the reference
@@ -175,6 +201,7 @@ impl<T: Real> Any<T> {
             Self::Sbc(x) => x.position_step(m, r, dt),
             Self::Bsmc(x) => x.position_step(m, r, dt),
             Self::Asmc(x) => x.position_step(m, r, dt),
+            Self::Se3(x) => x.position_step(m, r, dt),
         }
     }
 
@@ -189,6 +216,7 @@ impl<T: Real> Any<T> {
             Self::Sbc(x) => x.attitude_step(m, sp, dt),
             Self::Bsmc(x) => x.attitude_step(m, sp, dt),
             Self::Asmc(x) => x.attitude_step(m, sp, dt),
+            Self::Se3(x) => x.attitude_step(m, sp, dt),
         }
     }
 }
@@ -412,5 +440,49 @@ proptest! {
     ) {
         prop_assert!(plant_finite::<f64>(&s, u, omega, d));
         prop_assert!(plant_finite::<f32>(&s, u, omega, d));
+    }
+}
+
+/// SE3 reads the reference's jerk (its desired body rates) as well: finite
+/// over the whole input range with a jerk too, one-rate and two-rate.
+fn se3_finite_with_jerk<T: Real>(
+    steps: &[([f64; 12], [f64; 12], f64)],
+    jerk: [f64; 3],
+) -> Result<(), TestCaseError> {
+    let p = Params::<T>::paper();
+    let mut se3 = Se3::new(&p, Se3Gains::rotorpy(), CascadeOptions::for_params(&p)).unwrap();
+    for (s, r, dt) in steps {
+        let mut r = reference_of::<T>(r);
+        r.jerk = nalgebra::Vector3::new(c(jerk[0]), c(jerk[1]), c(jerk[2]));
+        let m = Measurement::from_state(&state_of(s));
+        let out = se3.step(&m, &r, c(*dt));
+        match body_rates_in_range(s) {
+            Some(true) => {}
+            Some(false) => {
+                prop_assert!(out.limits.invalid_input);
+                continue;
+            }
+            None => continue,
+        }
+        prop_assert!(output_finite(&out), "{out:?}");
+        let sp = se3.position_step(&m, &r, c(*dt));
+        prop_assert!(sp.is_finite() && !sp.limits.invalid_input, "{sp:?}");
+        let out = se3.attitude_step(&m, &sp, c(*dt));
+        prop_assert!(output_finite(&out), "{out:?}");
+    }
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(128))]
+
+    #[test]
+    fn se3_is_finite_with_any_jerk_f64(s in steps(8), jerk in vec3(50.0)) {
+        se3_finite_with_jerk::<f64>(&s, jerk)?;
+    }
+
+    #[test]
+    fn se3_is_finite_with_any_jerk_f32(s in steps(8), jerk in vec3(50.0)) {
+        se3_finite_with_jerk::<f32>(&s, jerk)?;
     }
 }

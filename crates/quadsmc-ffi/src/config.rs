@@ -25,11 +25,14 @@ pub const QS_KIND_BSMC: qs_kind = 2;
 /// Adaptive sliding mode: PC's surfaces with an adaptive switching gain
 /// (6 estimates).
 pub const QS_KIND_ASMC: qs_kind = 3;
+/// Geometric tracking on SE(3) (Lee, Leok & McClamroch 2010, in the form
+/// of RotorPy's `SE3Control`), with its own gains (no estimates).
+pub const QS_KIND_SE3: qs_kind = 4;
 
 /// What an unknown `kind` is told: the codes above, one per
 /// [`quadsmc_core::ControllerKind`].
 pub(crate) const KIND_CODES: &core::ffi::CStr =
-    c"must be QS_KIND_PC, QS_KIND_SBC, QS_KIND_BSMC or QS_KIND_ASMC";
+    c"must be QS_KIND_PC, QS_KIND_SBC, QS_KIND_BSMC, QS_KIND_ASMC or QS_KIND_SE3";
 
 /// How PC's attitude command is computed: one of `QS_MODE_*`.
 #[allow(non_camel_case_types)]
@@ -424,7 +427,13 @@ mod tests {
     #[test]
     fn every_kind_has_its_code_and_is_named_in_the_message() {
         use quadsmc_core::ControllerKind;
-        let codes = [QS_KIND_PC, QS_KIND_SBC, QS_KIND_BSMC, QS_KIND_ASMC];
+        let codes = [
+            QS_KIND_PC,
+            QS_KIND_SBC,
+            QS_KIND_BSMC,
+            QS_KIND_ASMC,
+            QS_KIND_SE3,
+        ];
         assert_eq!(codes.len(), ControllerKind::ALL.len());
         let message = KIND_CODES.to_str().unwrap_or("");
         for kind in ControllerKind::ALL {

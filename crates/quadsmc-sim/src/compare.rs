@@ -1,5 +1,7 @@
-//! The paper's comparison: the four controllers on one scenario, measured
-//! the same way, printed next to the claims of the paper's Table 4.
+//! The paper's comparison: every controller on one scenario, measured the
+//! same way, printed next to the claims of the paper's Table 4 (the
+//! paper's four, [`ControllerKind::PAPER`], then the field's baselines,
+//! which the paper makes no claim about).
 
 use std::collections::BTreeMap;
 use std::fmt::Write;
@@ -17,7 +19,7 @@ use crate::summary::{
     METRICS, SETTLING_TIME,
 };
 
-/// The paper's Table 4, per controller in [`ControllerKind::ALL`] order
+/// The paper's Table 4, per controller in [`ControllerKind::PAPER`] order
 /// (SBC, BSMC, ASMC, PC), under the row it is a claim about: a metric's
 /// key, or `estimates` for the row of the estimates adapted.
 pub const PAPER_CLAIMS: [(&str, [&str; 4]); 5] = [
@@ -53,8 +55,8 @@ pub struct Comparison {
     pub controllers: BTreeMap<String, Summary>,
 }
 
-/// Flies all four controllers, each on a thread of its own; with `traces`
-/// (one file per controller, in [`ControllerKind::ALL`] order) each run's
+/// Flies every controller ([`ControllerKind::ALL`]), each on a thread of
+/// its own; with `traces` (one file per controller, in that order) each run's
 /// trace is streamed to its file and staged ([`simulate_staged`]): the
 /// caller commits the files once every run (and whatever else it writes)
 /// is complete, so that a failure writes none. Once `stop` is set the
@@ -62,7 +64,7 @@ pub struct Comparison {
 /// panic in a run is passed on.
 pub fn run_all(
     scenario: &Scenario,
-    traces: Option<&[Output; 4]>,
+    traces: Option<&[Output]>,
     stop: &AtomicBool,
 ) -> Result<(Vec<Run>, Vec<Staged>), SimError> {
     std::thread::scope(|scope| {
@@ -150,11 +152,11 @@ pub fn table(c: &Comparison) -> String {
         "Table 4, scenario `{}`: measured, with the paper's claim below (in parentheses)",
         c.scenario
     );
-    let _ = writeln!(
-        out,
-        "{:<30}{:>18}{:>18}{:>18}{:>18}",
-        "metric", "SBC", "BSMC", "ASMC", "PC"
-    );
+    let _ = write!(out, "{:<30}", "metric");
+    for kind in ControllerKind::ALL {
+        let _ = write!(out, "{:>18}", kind.name().to_uppercase());
+    }
+    let _ = writeln!(out);
     for (name, cells, key) in rows {
         let _ = write!(out, "{name:<30}");
         for v in &cells {
@@ -163,6 +165,8 @@ pub fn table(c: &Comparison) -> String {
         let _ = writeln!(out);
         if let Some((_, claims)) = PAPER_CLAIMS.iter().find(|(k, _)| *k == key) {
             let _ = write!(out, "{:<30}", "");
+            // The paper's claims stand under its four columns, which
+            // lead the table; the field's baselines have none.
             for v in claims {
                 let _ = write!(out, "{:>18}", format!("({v})"));
             }

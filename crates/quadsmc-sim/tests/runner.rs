@@ -7,13 +7,13 @@ use quadsmc_sim::{simulate, simulate_into, simulate_traced, ControllerKind, Scen
 
 /// Bounds measured on the paper scenario (robust settings, `quadsmc
 /// compare paper`), with margin; they guard against regressions, they are
-/// not the paper's claims. Measured: settling (5 %) 3.4–3.5 s for all four,
+/// not the paper's claims. Measured: settling (5 %) 3.4–3.5 s for the paper's four,
 /// max error after 5 s 0.045 (PC) to 0.078 m (SBC), chattering index
 /// 0.0004 (PC, SBC), 0.38 (ASMC), 0.76 (BSMC).
 #[test]
 fn every_controller_flies_the_paper_scenario_without_diverging() {
     let scenario = Scenario::load("paper").unwrap();
-    for kind in ControllerKind::ALL {
+    for kind in ControllerKind::PAPER {
         let (run, trace) = simulate_traced(&scenario, kind).unwrap();
         assert_eq!(run.status, Status::Completed, "{kind}");
         let s = &run.summary;
@@ -162,6 +162,7 @@ fn short_paper_run_matches_the_golden_trace() {
 /// slower loops), ASMC 0.0155 / 0.0149 m, PC 0.0307 / 0.0307 m; max error
 /// 0.045 to 0.078 m. The chattering index rises (SBC and PC 0.0004 →
 /// 0.93): the 100 Hz thrust steps put power above the 50 Hz cut-off.
+/// (The paper's four; SE3 has a test of its own below.)
 #[test]
 fn two_rates_fly_the_paper_scenario_with_every_controller() {
     let text = include_str!("../../../scenarios/paper.toml").replace(
@@ -171,7 +172,7 @@ fn two_rates_fly_the_paper_scenario_with_every_controller() {
     let scenario = Scenario::from_toml(&text).unwrap();
     assert_eq!((scenario.position_every, scenario.attitude_every), (10, 2));
     let one_rate = Scenario::load("paper").unwrap();
-    for kind in ControllerKind::ALL {
+    for kind in ControllerKind::PAPER {
         let run = simulate(&scenario, kind).unwrap();
         assert_eq!(run.status, Status::Completed, "{kind}");
         let s = &run.summary;
@@ -256,6 +257,36 @@ fn hover_on_the_rigid_body_plant_matches_the_paper_plant() {
         assert!(
             (x - y).abs() < 0.02 * x,
             "{kind}: paper {x}, rigid body {y}"
+        );
+    }
+}
+
+/// SE3 flies the paper scenario as a PD does: it has no integral and no
+/// estimate, so the paper's position disturbance Δ4..6 = sin(t + 0.1)
+/// (m/s², every axis) leaves its forced response, per axis
+/// 1/|k_p − ω² + i·k_d·ω| at ω = 1 rad/s: 0.147 m in x and y (k_p = 6.5,
+/// k_d = 4), 0.060 m in z (15, 9); the three in phase, the largest norm
+/// 0.217 m. Measured after 5 s: max 0.2244 m (the attitude loop's lag and
+/// the attitude disturbance add 3 %), at one rate and at 100/500 Hz.
+#[test]
+fn se3_flies_the_paper_scenario_with_the_forced_response_of_its_pd() {
+    let axis = |kp: f64, kd: f64| 1.0 / ((kp - 1.0).powi(2) + kd * kd).sqrt();
+    let (x, z) = (axis(6.5, 4.0), axis(15.0, 9.0));
+    let expected = (2.0 * x * x + z * z).sqrt();
+    let two_rates = include_str!("../../../scenarios/paper.toml").replace(
+        "control_rate = 1000.0",
+        "control_rate = 1000.0\nposition_rate = 100.0\nattitude_rate = 500.0",
+    );
+    for scenario in [
+        Scenario::load("paper").unwrap(),
+        Scenario::from_toml(&two_rates).unwrap(),
+    ] {
+        let run = simulate(&scenario, ControllerKind::Se3).unwrap();
+        assert_eq!(run.status, Status::Completed);
+        let max = run.summary.max_position_error_m.unwrap();
+        assert!(
+            (max - expected).abs() < 0.1 * expected,
+            "max error {max} m against the PD's forced response {expected} m"
         );
     }
 }

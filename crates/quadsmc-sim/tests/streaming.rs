@@ -112,7 +112,9 @@ fn online_metrics_equal_the_whole_record_ones_on_the_paper_scenario() {
                 "{kind}: {new_index}, {old_index}"
             );
         }
-        chattering.push((kind, old_index, new_index));
+        if ControllerKind::PAPER.contains(&kind) {
+            chattering.push((kind, old_index, new_index));
+        }
         // Everything else is the same number.
         old.chattering_index = new.chattering_index;
         assert_eq!(old, new, "{kind}");
@@ -122,8 +124,8 @@ fn online_metrics_equal_the_whole_record_ones_on_the_paper_scenario() {
         by.sort_by(|a, b| pick(a).total_cmp(&pick(b)));
         by.iter().map(|c| c.0).collect::<Vec<_>>()
     };
-    // SBC and PC, both below 10⁻³ (the old index could not tell them
-    // apart), may swap; ASMC and BSMC keep their places above them.
+    // Of the paper's four, SBC and PC, both below 10⁻³ (the old index
+    // could not tell them apart), may swap; ASMC and BSMC keep their places above them.
     let (old, new) = (order(|c| c.1), order(|c| c.2));
     assert_eq!(old[2..], new[2..]);
     assert_eq!(new[2..], [ControllerKind::Asmc, ControllerKind::Bsmc]);

@@ -1,7 +1,7 @@
 //! The scenario file as written: serde structs that refuse unknown
 //! fields, every value optional until [`super::validate`] checks it.
 
-use quadsmc_core::{PcBounds, PcGains, SwitchingGains};
+use quadsmc_core::{PcBounds, PcGains, Se3Gains, SwitchingGains};
 use serde::Deserialize;
 
 use super::overrides::Overrides;
@@ -121,6 +121,7 @@ pub(super) struct RawController {
     pub(super) bounds: Option<Overrides<PcBounds<f64>>>,
     pub(super) adaptation: Option<RawAdaptation>,
     pub(super) bsmc: Option<Overrides<SwitchingGains<f64>>>,
+    pub(super) se3: Option<Overrides<Se3Gains<f64>>>,
 }
 
 #[derive(Debug, Default, Deserialize)]

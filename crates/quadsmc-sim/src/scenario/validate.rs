@@ -3,8 +3,8 @@
 
 use nalgebra::Vector3;
 use quadsmc_core::{
-    CascadeOptions, ConfigError, Dryden, Fault, Faults, Gust, Helix, Hover, Leakage, Lumped, Mode,
-    PaperSinusoids, Params, Problem, Section, State, Trajectory,
+    CascadeOptions, ConfigError, Dryden, Fault, Faults, Fields, Gust, Helix, Hover, Leakage,
+    Lumped, Mode, PaperSinusoids, Params, Problem, Se3Gains, Section, State, Trajectory,
 };
 
 use quadsmc_core::control::inputs::{MAX_DT, MAX_INPUT_MAGNITUDE};
@@ -122,6 +122,7 @@ impl RawController {
                 .bsmc
                 .as_ref()
                 .map_or(rule.switching, |o| o.apply(rule.switching)),
+            se3: self.se3.as_ref().map_or(rule.se3, |o| o.apply(rule.se3)),
         }
     }
 
@@ -247,6 +248,9 @@ fn config_error(e: ConfigError<f64>, tilt_max_deg: Option<f64>) -> ScenarioError
         (Section::Params, _) => invalid(&format!("vehicle.{path}"), e.value, &reason),
         (Section::Gains, "k_s_att" | "k_s_pos") => {
             invalid(&format!("controller.bsmc.{path}"), e.value, &reason)
+        }
+        (Section::Gains, field) if Se3Gains::<f64>::default().shape(field).is_some() => {
+            invalid(&format!("controller.se3.{path}"), e.value, &reason)
         }
         // The command filter is every controller's (`[controller]`).
         (Section::Gains, "filter_omega") => {
