@@ -3,8 +3,8 @@
 
 use nalgebra::Vector3;
 use quadsmc_core::{
-    CascadeOptions, ConfigError, Dryden, Fault, Faults, Gust, Helix, Hover, Leakage, Lumped, Mode,
-    PaperSinusoids, Params, Problem, Section, State, Trajectory,
+    CascadeOptions, ConfigError, Dryden, Fault, Faults, Gust, Helix, Hover, Leakage, Limits,
+    Lumped, Mode, PaperSinusoids, Params, Problem, Section, State, Trajectory,
 };
 
 use quadsmc_core::control::inputs::{MAX_DT, MAX_INPUT_MAGNITUDE};
@@ -274,9 +274,258 @@ fn config_error(e: ConfigError<f64>, tilt_max_deg: Option<f64>) -> ScenarioError
     }
 }
 
+/// The loops' rates of a scenario, checked: the control rate, the plant's
+/// RK4 steps per control period, the position and attitude loops' periods
+/// in control ticks and the trace's thinning.
+pub(super) struct Rates {
+    /// Control steps per second (Hz).
+    pub(super) control_rate: f64,
+    /// RK4 plant steps per control period.
+    pub(super) substeps: usize,
+    /// The position loop runs every `position_every` ticks.
+    pub(super) position_every: usize,
+    /// The attitude loop runs every `attitude_every` ticks.
+    pub(super) attitude_every: usize,
+    /// Keep every n-th control step in the trace.
+    pub(super) log_every: usize,
+}
+
+/// The controller a scenario flies by default and what every controller is
+/// built from: the gains by the rule, with the file's in place, and the
+/// shared options (the limits still the rule's).
+struct Chosen {
+    kind: ControllerKind,
+    gain_rule: GainRule,
+    tuning: Tuning,
+    options: CascadeOptions<f64>,
+}
+
+impl RawController {
+    /// The `[controller]` table checked for `vehicle` flown at `rates`.
+    fn validate(&self, vehicle: &Vehicle<f64>, rates: &Rates) -> Result<Chosen, ScenarioError> {
+        let kind = match self.name.as_deref() {
+            None => ControllerKind::Pc,
+            Some(name) => name.parse().map_err(|_| {
+                invalid(
+                    "controller.name",
+                    format!("\"{name}\""),
+                    &format!("must be one of {KindNames}"),
+                )
+            })?,
+        };
+        let mode = match self.mode.as_deref() {
+            None => Mode::Robust,
+            Some(name) => Mode::from_name(name).ok_or_else(|| {
+                invalid(
+                    "controller.mode",
+                    format!("\"{name}\""),
+                    &format!("must be {}", one_of(&Mode::ALL.map(Mode::name))),
+                )
+            })?,
+        };
+        let gain_rule = match self.gain_rule.as_deref() {
+            None | Some("paper") => GainRule::Paper,
+            Some("scaled") => GainRule::Scaled,
+            Some(other) => {
+                return Err(invalid(
+                    "controller.gain_rule",
+                    format!("\"{other}\""),
+                    "must be \"paper\" or \"scaled\"",
+                ))
+            }
+        };
+        let paper_options = CascadeOptions::for_params(&vehicle.params);
+        let (rule, rule_options) = match (gain_rule, self.sigma) {
+            (GainRule::Paper, None) => (Tuning::paper(), paper_options),
+            (GainRule::Paper, Some(sigma)) => {
+                return Err(invalid(
+                    "controller.sigma",
+                    sigma,
+                    "needs gain_rule = \"scaled\"",
+                ))
+            }
+            (GainRule::Scaled, sigma) => {
+                let mut scaling = Scaling::new(
+                    vehicle,
+                    rates.control_rate / rates.position_every as f64,
+                    rates.control_rate / rates.attitude_every as f64,
+                )
+                .map_err(|e| config_error(e, None))?;
+                if let Some(sigma) = sigma {
+                    if !(sigma > 0.0 && sigma <= 1.0) {
+                        return Err(invalid("controller.sigma", sigma, "must be in (0, 1]"));
+                    }
+                    scaling.sigma = sigma;
+                }
+                (Tuning::scaled(&scaling), scaling.options(&paper_options))
+            }
+        };
+        Ok(Chosen {
+            kind,
+            gain_rule,
+            tuning: self.tuning(rule),
+            options: self.options(rule_options, mode),
+        })
+    }
+}
+
+/// The `[[disturbance]]` terms, each checked and named by its index.
+fn disturbances(raw: Vec<RawDisturbance>) -> Result<DisturbanceSum, ScenarioError> {
+    let mut terms = Vec::with_capacity(raw.len());
+    for (i, d) in raw.into_iter().enumerate() {
+        let field = |name: &str| format!("disturbance[{i}].{name}");
+        let lumped = |name: &str, v: [f64; 6]| -> Result<Lumped<f64>, ScenarioError> {
+            for x in v {
+                finite(&field(name), x)?;
+            }
+            Ok(Lumped::from_array(v))
+        };
+        terms.push(match d {
+            RawDisturbance::PaperSinusoids { scale } => {
+                DisturbanceSpec::PaperSinusoids(PaperSinusoids {
+                    scale: finite(&field("scale"), scale.unwrap_or(1.0))?,
+                })
+            }
+            RawDisturbance::Constant { values } => {
+                DisturbanceSpec::Constant(lumped("values", values)?)
+            }
+            RawDisturbance::Step { t, values } => DisturbanceSpec::Step(quadsmc_core::Step {
+                t_step: finite(&field("t"), t)?,
+                value: lumped("values", values)?,
+            }),
+        });
+    }
+    Ok(DisturbanceSum(terms))
+}
+
+impl RawInitial {
+    /// The initial state (at rest at the origin, level, where left out).
+    fn validate(self) -> Result<State<f64>, ScenarioError> {
+        let zero = [0.0; 3];
+        Ok(State {
+            pos: vector("initial.position", self.position.unwrap_or(zero))?,
+            att: vector("initial.attitude", self.attitude.unwrap_or(zero))?,
+            vel: vector("initial.velocity", self.velocity.unwrap_or(zero))?,
+            rate: vector("initial.rates", self.rates.unwrap_or(zero))?,
+        })
+    }
+}
+
+/// The `[actuator]` of the paper's plant (ideal when left out).
+fn actuator_kind(raw: Option<&RawActuator>) -> Result<ActuatorKind, ScenarioError> {
+    match raw.map(|a| a.kind.as_str()) {
+        None | Some("ideal") => Ok(ActuatorKind::Ideal),
+        Some("mixer") => Ok(ActuatorKind::Mixer),
+        Some(other) => Err(invalid(
+            "actuator.kind",
+            format!("\"{other}\""),
+            "must be \"ideal\" or \"mixer\"",
+        )),
+    }
+}
+
+impl RawLimits {
+    /// The `[limits]` given, in place of the rule's (checked when the
+    /// controllers are built from them).
+    fn apply(&self, limits: &mut Limits<f64>) {
+        if let Some(deg) = self.tilt_max_deg {
+            limits.tilt_max = deg.to_radians();
+        }
+        if let Some(v) = self.thrust_min {
+            limits.thrust_min = v;
+        }
+        if let Some(v) = self.thrust_max {
+            limits.thrust_max = v;
+        }
+        if let Some(v) = self.torque_max {
+            limits.torque_max = Vector3::from(v);
+        }
+    }
+}
+
+impl RawMetrics {
+    /// The metrics' windows and thresholds; the lost-flight bound defaults
+    /// to [`LOST_ARMS`] arm lengths of `params`.
+    fn validate(
+        self,
+        control_rate: f64,
+        params: &Params<f64>,
+    ) -> Result<MetricSettings, ScenarioError> {
+        Ok(MetricSettings {
+            transient_s: finite("metrics.transient_s", self.transient_s.unwrap_or(5.0))?,
+            steady_state_s: finite(
+                "metrics.steady_state_s",
+                self.steady_state_s.unwrap_or(10.0),
+            )?,
+            band_m: positive("metrics.band_m", self.band_m.unwrap_or(0.1))?,
+            chattering_cutoff_hz: positive(
+                "metrics.chattering_cutoff_hz",
+                self.chattering_cutoff_hz.unwrap_or(50.0),
+            )?,
+            chattering_segment_s: segment_length(
+                self.chattering_segment_s.unwrap_or(1.0),
+                control_rate,
+            )?,
+            lost_error_m: positive(
+                "metrics.lost_error_m",
+                self.lost_error_m.unwrap_or(LOST_ARMS * params.arm_length),
+            )?,
+            lost_after_s: positive("metrics.lost_after_s", self.lost_after_s.unwrap_or(1.0))?,
+        })
+    }
+}
+
+/// The plant (`plant = "paper" | "rigid-body"`); the rigid body allocates
+/// to its rotors (no `[actuator]`) and integrates the motors' lag, whose
+/// time constants must span a physics step.
+fn plant_model(
+    plant: Option<&str>,
+    actuator: Option<&RawActuator>,
+    vehicle: &Vehicle<f64>,
+    rates: &Rates,
+) -> Result<PlantModel, ScenarioError> {
+    match plant {
+        None | Some("paper") => Ok(PlantModel::Paper),
+        Some("rigid-body") => {
+            if let Some(a) = actuator {
+                return Err(invalid(
+                    "actuator.kind",
+                    format!("\"{}\"", a.kind),
+                    "must be left out with plant = \"rigid-body\", which allocates to its rotors",
+                ));
+            }
+            if let Some(lag) = &vehicle.motors {
+                // RK4 of Ω̇ = (Ω_cmd − Ω)/τ is stable for h/τ < 2.78;
+                // one step per time constant keeps it accurate too.
+                let h = 1.0 / (rates.control_rate * rates.substeps as f64);
+                for (field, tau) in [
+                    ("vehicle.tau_up", lag.tau_up),
+                    ("vehicle.tau_down", lag.tau_down),
+                ] {
+                    if tau < h {
+                        return Err(invalid(
+                            field,
+                            tau,
+                            "must be at least the physics step 1/physics_rate",
+                        ));
+                    }
+                }
+            }
+            Ok(PlantModel::RigidBody)
+        }
+        Some(other) => Err(invalid(
+            "plant",
+            format!("\"{other}\""),
+            "must be \"paper\" or \"rigid-body\"",
+        )),
+    }
+}
+
 impl RawScenario {
-    pub(super) fn validate(self) -> Result<Scenario, ScenarioError> {
-        let duration = positive("duration", self.duration)?;
+    /// The loops' rates: control within [100, 100000] Hz, the physics, position
+    /// and attitude rates whole ratios of it, a position step on an
+    /// attitude step.
+    fn rates(&self) -> Result<Rates, ScenarioError> {
         let control_rate = positive("control_rate", self.control_rate)?;
         if !(100.0..=100_000.0).contains(&control_rate) {
             return Err(invalid(
@@ -314,70 +563,31 @@ impl RawScenario {
         if log_every < 1 {
             return Err(invalid("log_every", log_every, "must be >= 1"));
         }
-        let log_every = usize::try_from(log_every).unwrap_or(usize::MAX);
+        Ok(Rates {
+            control_rate,
+            substeps,
+            position_every,
+            attitude_every,
+            log_every: usize::try_from(log_every).unwrap_or(usize::MAX),
+        })
+    }
+
+    pub(super) fn validate(self) -> Result<Scenario, ScenarioError> {
+        let duration = positive("duration", self.duration)?;
+        let rates = self.rates()?;
+        let control_rate = rates.control_rate;
         check_steps(duration, control_rate)?;
         let vehicle = self.vehicle.unwrap_or_default().validate()?;
         let params = vehicle.params;
-        let controller = self.controller.unwrap_or_default();
-        let kind = match controller.name.as_deref() {
-            None => ControllerKind::Pc,
-            Some(name) => name.parse().map_err(|_| {
-                invalid(
-                    "controller.name",
-                    format!("\"{name}\""),
-                    &format!("must be one of {KindNames}"),
-                )
-            })?,
-        };
-        let mode = match controller.mode.as_deref() {
-            None => Mode::Robust,
-            Some(name) => Mode::from_name(name).ok_or_else(|| {
-                invalid(
-                    "controller.mode",
-                    format!("\"{name}\""),
-                    &format!("must be {}", one_of(&Mode::ALL.map(Mode::name))),
-                )
-            })?,
-        };
-        let gain_rule = match controller.gain_rule.as_deref() {
-            None | Some("paper") => GainRule::Paper,
-            Some("scaled") => GainRule::Scaled,
-            Some(other) => {
-                return Err(invalid(
-                    "controller.gain_rule",
-                    format!("\"{other}\""),
-                    "must be \"paper\" or \"scaled\"",
-                ))
-            }
-        };
-        let paper_options = CascadeOptions::for_params(&params);
-        let (rule, rule_options) = match (gain_rule, controller.sigma) {
-            (GainRule::Paper, None) => (Tuning::paper(), paper_options),
-            (GainRule::Paper, Some(sigma)) => {
-                return Err(invalid(
-                    "controller.sigma",
-                    sigma,
-                    "needs gain_rule = \"scaled\"",
-                ))
-            }
-            (GainRule::Scaled, sigma) => {
-                let mut scaling = Scaling::new(
-                    &vehicle,
-                    control_rate / position_every as f64,
-                    control_rate / attitude_every as f64,
-                )
-                .map_err(|e| config_error(e, None))?;
-                if let Some(sigma) = sigma {
-                    if !(sigma > 0.0 && sigma <= 1.0) {
-                        return Err(invalid("controller.sigma", sigma, "must be in (0, 1]"));
-                    }
-                    scaling.sigma = sigma;
-                }
-                (Tuning::scaled(&scaling), scaling.options(&paper_options))
-            }
-        };
-        let mut options = controller.options(rule_options, mode);
-        let tuning = controller.tuning(rule);
+        let Chosen {
+            kind,
+            gain_rule,
+            tuning,
+            mut options,
+        } = self
+            .controller
+            .unwrap_or_default()
+            .validate(&vehicle, &rates)?;
         let trajectory = match self.trajectory {
             None => TrajectorySpec::Helix(Helix::paper()),
             Some(RawTrajectory::Helix {
@@ -411,88 +621,21 @@ impl RawScenario {
                 yaw: finite("trajectory.yaw", yaw.unwrap_or(0.0))?,
             }),
         };
-        let mut terms = Vec::with_capacity(self.disturbance.len());
-        for (i, d) in self.disturbance.into_iter().enumerate() {
-            let field = |name: &str| format!("disturbance[{i}].{name}");
-            let lumped = |name: &str, v: [f64; 6]| -> Result<Lumped<f64>, ScenarioError> {
-                for x in v {
-                    finite(&field(name), x)?;
-                }
-                Ok(Lumped::from_array(v))
-            };
-            terms.push(match d {
-                RawDisturbance::PaperSinusoids { scale } => {
-                    DisturbanceSpec::PaperSinusoids(PaperSinusoids {
-                        scale: finite(&field("scale"), scale.unwrap_or(1.0))?,
-                    })
-                }
-                RawDisturbance::Constant { values } => {
-                    DisturbanceSpec::Constant(lumped("values", values)?)
-                }
-                RawDisturbance::Step { t, values } => DisturbanceSpec::Step(quadsmc_core::Step {
-                    t_step: finite(&field("t"), t)?,
-                    value: lumped("values", values)?,
-                }),
-            });
-        }
-        let init = self.initial.unwrap_or_default();
-        let zero = [0.0; 3];
-        let initial = State {
-            pos: vector("initial.position", init.position.unwrap_or(zero))?,
-            att: vector("initial.attitude", init.attitude.unwrap_or(zero))?,
-            vel: vector("initial.velocity", init.velocity.unwrap_or(zero))?,
-            rate: vector("initial.rates", init.rates.unwrap_or(zero))?,
-        };
-        let actuator = match self.actuator.as_ref().map(|a| a.kind.as_str()) {
-            None | Some("ideal") => ActuatorKind::Ideal,
-            Some("mixer") => ActuatorKind::Mixer,
-            Some(other) => {
-                return Err(invalid(
-                    "actuator.kind",
-                    format!("\"{other}\""),
-                    "must be \"ideal\" or \"mixer\"",
-                ))
-            }
-        };
+        let disturbance = disturbances(self.disturbance)?;
+        let initial = self.initial.unwrap_or_default().validate()?;
+        let actuator = actuator_kind(self.actuator.as_ref())?;
         let raw_limits = self.limits.unwrap_or_default();
-        let limits = &mut options.limits;
-        if let Some(deg) = raw_limits.tilt_max_deg {
-            limits.tilt_max = deg.to_radians();
-        }
-        if let Some(v) = raw_limits.thrust_min {
-            limits.thrust_min = v;
-        }
-        if let Some(v) = raw_limits.thrust_max {
-            limits.thrust_max = v;
-        }
-        if let Some(v) = raw_limits.torque_max {
-            limits.torque_max = Vector3::from(v);
-        }
+        raw_limits.apply(&mut options.limits);
         // Every controller built once to check the numbers (the frame,
         // which only places the rotors of Ω, changes no check).
         for kind in ControllerKind::ALL {
             AnyController::new(kind, &params, &tuning, options)
                 .map_err(|e| config_error(e, raw_limits.tilt_max_deg))?;
         }
-        let m = self.metrics.unwrap_or_default();
-        let metrics = MetricSettings {
-            transient_s: finite("metrics.transient_s", m.transient_s.unwrap_or(5.0))?,
-            steady_state_s: finite("metrics.steady_state_s", m.steady_state_s.unwrap_or(10.0))?,
-            band_m: positive("metrics.band_m", m.band_m.unwrap_or(0.1))?,
-            chattering_cutoff_hz: positive(
-                "metrics.chattering_cutoff_hz",
-                m.chattering_cutoff_hz.unwrap_or(50.0),
-            )?,
-            chattering_segment_s: segment_length(
-                m.chattering_segment_s.unwrap_or(1.0),
-                control_rate,
-            )?,
-            lost_error_m: positive(
-                "metrics.lost_error_m",
-                m.lost_error_m.unwrap_or(LOST_ARMS * params.arm_length),
-            )?,
-            lost_after_s: positive("metrics.lost_after_s", m.lost_after_s.unwrap_or(1.0))?,
-        };
+        let metrics = self
+            .metrics
+            .unwrap_or_default()
+            .validate(control_rate, &params)?;
         let position_error_max = positive(
             "divergence.position_error_max",
             self.divergence
@@ -519,43 +662,12 @@ impl RawScenario {
             None => None,
             Some(s) => Some(s.validate()?),
         };
-        let plant = match self.plant.as_deref() {
-            None | Some("paper") => PlantModel::Paper,
-            Some("rigid-body") => {
-                if let Some(a) = &self.actuator {
-                    return Err(invalid(
-                        "actuator.kind",
-                        format!("\"{}\"", a.kind),
-                        "must be left out with plant = \"rigid-body\", which allocates to its rotors",
-                    ));
-                }
-                if let Some(lag) = &vehicle.motors {
-                    // RK4 of Ω̇ = (Ω_cmd − Ω)/τ is stable for h/τ < 2.78;
-                    // one step per time constant keeps it accurate too.
-                    let h = 1.0 / (control_rate * substeps as f64);
-                    for (field, tau) in [
-                        ("vehicle.tau_up", lag.tau_up),
-                        ("vehicle.tau_down", lag.tau_down),
-                    ] {
-                        if tau < h {
-                            return Err(invalid(
-                                field,
-                                tau,
-                                "must be at least the physics step 1/physics_rate",
-                            ));
-                        }
-                    }
-                }
-                PlantModel::RigidBody
-            }
-            Some(other) => {
-                return Err(invalid(
-                    "plant",
-                    format!("\"{other}\""),
-                    "must be \"paper\" or \"rigid-body\"",
-                ))
-            }
-        };
+        let plant = plant_model(
+            self.plant.as_deref(),
+            self.actuator.as_ref(),
+            &vehicle,
+            &rates,
+        )?;
         // The controllers' Ω from the rotors the plant flies: the vehicle's
         // on the rigid body; the paper's plant is the plus frame's.
         options.frame = match plant {
@@ -568,10 +680,10 @@ impl RawScenario {
             description: self.description.unwrap_or_default(),
             duration,
             control_rate,
-            position_every,
-            attitude_every,
-            substeps: substeps as u32,
-            log_every,
+            position_every: rates.position_every,
+            attitude_every: rates.attitude_every,
+            substeps: rates.substeps as u32,
+            log_every: rates.log_every,
             seed: self.seed.unwrap_or(0),
             vehicle,
             plant_params,
@@ -580,7 +692,7 @@ impl RawScenario {
             tuning,
             options,
             trajectory,
-            disturbance: DisturbanceSum(terms),
+            disturbance,
             initial,
             actuator,
             metrics,
