@@ -11,7 +11,7 @@ from .types import Gains, Params, Reference
 
 __all__ = [
     "_simulate", "_rust_run_seconds", "_compare", "_montecarlo", "_csv_rows", "_summary_table", "_builtin_scenario",
-    "_max_threads", "scenarios", "metrics",
+    "_max_threads", "scenarios", "metrics", "controllers",
     "paper_params", "plant_derivative", "rigid_body_derivative", "reference", "euler_state",
     "StepController", "Setpoint", "BatchStatistics", "MAX_ROWS_IN_MEMORY",
 ]
