@@ -35,6 +35,8 @@
 //! | ASMC: s, −c·s − k̂·sign(s), k̂̇ = γ_k·\|s\| | [`control::asmc::SwitchGain`] |
 //! | σ-modification θ̂̇ = ρ − σ(θ̂ − θ̂₀), dead zone \|s\| < δ (not in the paper) | [`control::adaptation`] |
 //! | helix x_d, y_d, z_d, ψ_d | [`model::trajectory::Helix`] |
+//! | circle x_d = c_x + R·cos(ωt + φ₀), …, ψ_d fixed or tangent | [`model::trajectory::Circle`] |
+//! | figure-eight x_d = c_x + A·sin θ, y_d = c_y + (A/2)·sin 2θ | [`model::trajectory::Lemniscate`] |
 //! | Δ1..3 = cos(0.5t+0.1), Δ4..6 = sin(t+0.1) | [`model::disturbance::PaperSinusoids`] |
 #![no_std]
 
@@ -78,7 +80,7 @@ pub use model::disturbance::{Constant, Disturbance, NoDisturbance, PaperSinusoid
 pub use model::faults::{Fault, Faults};
 pub use model::plant::Plant;
 pub use model::rng::Pcg32;
-pub use model::trajectory::{Helix, Hover, Trajectory};
+pub use model::trajectory::{Circle, CircleYaw, Helix, Hover, Lemniscate, Trajectory};
 pub use model::wind::{Dryden, Gust, Wind};
 pub use params::{Coeffs, Params};
 pub use real::Real;

@@ -1,4 +1,9 @@
-//! Reference trajectories, each with analytic derivatives.
+//! Reference trajectories, each with analytic derivatives: the trait, the
+//! paper's helix and a hover here, a circle and a figure-eight in their
+//! own modules.
+
+mod circle;
+mod lemniscate;
 
 use nalgebra::Vector3;
 
@@ -6,13 +11,18 @@ use crate::math;
 use crate::real::{lit, Real};
 use crate::state::Reference;
 
-/// A desired trajectory: position and yaw with two derivatives each.
+pub use circle::{Circle, CircleYaw};
+pub use lemniscate::Lemniscate;
+
+/// A desired trajectory: position with its first four derivatives (up to
+/// snap) and yaw with its first two.
 pub trait Trajectory<T: Real> {
     /// The reference at time `t` (s).
     fn reference(&self, t: T) -> Reference<T>;
 
     /// An upper bound of the magnitude of every component of the
-    /// reference (position, velocity, acceleration, yaw and its rates) over
+    /// reference (position, velocity, acceleration, jerk, snap, yaw and its
+    /// rates) over
     /// t ∈ [0, `until`]: what a simulator checks against the range a
     /// controller takes before it flies. Not finite when the reference is
     /// not.
@@ -134,6 +144,63 @@ fn largest<T: Real, const N: usize>(values: [T; N]) -> T {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Checks each derivative of `trajectory` against the central
+    /// difference of the one below it at `times`: pos → vel → acc → jerk
+    /// → snap, yaw → yaw rate → yaw acceleration.
+    pub(super) fn check_derivatives(trajectory: &impl Trajectory<f64>, times: &[f64]) {
+        let h = 1e-5;
+        for &t in times {
+            let (a, b, m) = (
+                trajectory.reference(t - h),
+                trajectory.reference(t + h),
+                trajectory.reference(t),
+            );
+            let pairs = [
+                ("vel", (b.pos - a.pos) / (2.0 * h), m.vel),
+                ("acc", (b.vel - a.vel) / (2.0 * h), m.acc),
+                ("jerk", (b.acc - a.acc) / (2.0 * h), m.jerk),
+                ("snap", (b.jerk - a.jerk) / (2.0 * h), m.snap),
+            ];
+            for (name, difference, analytic) in pairs {
+                let gap = (difference - analytic).norm();
+                assert!(
+                    gap < 1e-7 * (1.0 + analytic.norm()),
+                    "{name} at t = {t}: {analytic:?} vs {difference:?}"
+                );
+            }
+            let yaw = [
+                ("yaw_rate", (b.yaw - a.yaw) / (2.0 * h), m.yaw_rate),
+                ("yaw_acc", (b.yaw_rate - a.yaw_rate) / (2.0 * h), m.yaw_acc),
+            ];
+            for (name, difference, analytic) in yaw {
+                assert!(
+                    (difference - analytic).abs() < 1e-7 * (1.0 + analytic.abs()),
+                    "{name} at t = {t}: {analytic} vs {difference}"
+                );
+            }
+        }
+    }
+
+    /// The largest |component| of the reference sampled every 10 ms over
+    /// [0, `until`].
+    pub(super) fn largest_component(trajectory: &impl Trajectory<f64>, until: f64) -> f64 {
+        let steps = (until / 0.01).round() as usize;
+        (0..=steps)
+            .map(|k| trajectory.reference(k as f64 * 0.01))
+            .map(|r| {
+                let yaw = [r.yaw, r.yaw_rate, r.yaw_acc];
+                r.pos
+                    .iter()
+                    .chain(&r.vel)
+                    .chain(&r.acc)
+                    .chain(&r.jerk)
+                    .chain(&r.snap)
+                    .chain(&yaw)
+                    .fold(0.0, |m: f64, x| m.max(x.abs()))
+            })
+            .fold(0.0, f64::max)
+    }
 
     #[test]
     fn helix_derivatives_match_finite_differences() {
