@@ -26,6 +26,7 @@ pub mod sink;
 pub mod status;
 pub mod summary;
 pub mod trace;
+pub mod trajectory;
 
 pub use controllers::{AnyController, ControllerKind};
 pub use montecarlo::{Batch, Distribution, MonteCarlo, MonteCarloError, Variation};
