@@ -3,17 +3,20 @@
 //! [`Scenario`]; every error names the field path and the bad value.
 //!
 //! The module's parts: `schema` (the raw serde structs), `validate`
-//! (raw into checked, every error naming its field), [`spec`] (the checked
+//! (raw into checked, every error naming its field), `trajectories` (the
+//! `[trajectory]` table into its checked kind), [`spec`] (the checked
 //! parts of a scenario) and this file (the built-in scenarios, the limits,
 //! the errors, [`Scenario`] and its loading).
 
 mod overrides;
 mod schema;
 pub mod spec;
+mod trajectories;
 mod validate;
 
 use std::path::Path;
 
+use nalgebra::Vector3;
 use quadsmc_core::model::vehicle::Vehicle;
 use quadsmc_core::{CascadeOptions, ConfigError, Faults, Params, State};
 
@@ -21,7 +24,7 @@ use crate::controllers::{AnyController, ControllerKind, GainRule, Tuning};
 
 use schema::RawScenario;
 pub use spec::*;
-use validate::{check_reference, check_steps, positive};
+use validate::{check_reference, check_steps};
 
 /// The built-in scenarios, by name, with their TOML text.
 pub const BUILT_IN: [(&str, &str); 13] = [
@@ -153,6 +156,32 @@ fn invalid(field: &str, value: impl Shown, reason: &str) -> ScenarioError {
         value: value.shown(),
         reason: reason.to_string(),
     }
+}
+
+/// `x` when finite, else the error naming `field`.
+fn finite(field: &str, x: f64) -> Result<f64, ScenarioError> {
+    if x.is_finite() {
+        Ok(x)
+    } else {
+        Err(invalid(field, x, "must be finite"))
+    }
+}
+
+/// `x` when finite and > 0.
+fn positive(field: &str, x: f64) -> Result<f64, ScenarioError> {
+    if finite(field, x)? > 0.0 {
+        Ok(x)
+    } else {
+        Err(invalid(field, x, "must be > 0"))
+    }
+}
+
+/// The vector `v` when every component is finite.
+fn vector(field: &str, v: [f64; 3]) -> Result<Vector3<f64>, ScenarioError> {
+    for x in v {
+        finite(field, x)?;
+    }
+    Ok(Vector3::from(v))
 }
 
 /// The names a word must be one of, as a message lists them:
@@ -341,7 +370,7 @@ impl Scenario {
             path: name_or_path.to_string(),
             source,
         })?;
-        Self::from_toml(&text)
+        Self::from_toml_in(&text, path.parent())
     }
 
     /// Parses and validates a scenario written as JSON, with the same schema
@@ -360,11 +389,19 @@ impl Scenario {
                 field: e.path().to_string(),
                 message: e.into_inner().to_string(),
             })?;
-        raw.validate()
+        raw.validate(None)
     }
 
-    /// Parses and validates TOML text.
+    /// Parses and validates TOML text; a relative path in it (a CSV
+    /// trajectory's) is read from the current directory.
     pub fn from_toml(text: &str) -> Result<Self, ScenarioError> {
+        Self::from_toml_in(text, None)
+    }
+
+    /// Parses and validates the TOML text of a file in `dir`: a relative
+    /// path in it is read from `dir` (from the current directory when
+    /// `dir` is `None`).
+    pub fn from_toml_in(text: &str, dir: Option<&Path>) -> Result<Self, ScenarioError> {
         let de = toml::Deserializer::parse(text).map_err(|e| ScenarioError::Parse {
             field: ".".to_string(),
             message: e.message().to_string(),
@@ -376,6 +413,6 @@ impl Scenario {
                 message: e.into_inner().message().to_string(),
             }
         })?;
-        raw.validate()
+        raw.validate(dir)
     }
 }

@@ -146,6 +146,39 @@ pub(super) enum RawTrajectory {
         position: [f64; 3],
         yaw: Option<f64>,
     },
+    Circle {
+        center: Option<[f64; 2]>,
+        radius: f64,
+        omega: Option<f64>,
+        period: Option<f64>,
+        phase: Option<f64>,
+        height: f64,
+        heading: Option<String>,
+        yaw: Option<f64>,
+    },
+    Lemniscate {
+        center: Option<[f64; 2]>,
+        amplitude: f64,
+        omega: Option<f64>,
+        period: Option<f64>,
+        phase: Option<f64>,
+        height: f64,
+        yaw: Option<f64>,
+    },
+    MinSnap {
+        waypoints: Vec<RawWaypoint>,
+    },
+    Csv {
+        path: String,
+    },
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawWaypoint {
+    pub(super) t: f64,
+    pub(super) position: [f64; 3],
+    pub(super) yaw: Option<f64>,
 }
 
 #[derive(Debug, Deserialize)]

@@ -1,18 +1,32 @@
 //! The checked parts of a scenario: trajectory, disturbance, actuator,
 //! wind, sensors and metric settings.
 
+use std::sync::Arc;
+
 use nalgebra::Vector3;
 use quadsmc_core::{
-    Disturbance, Dryden, Gust, Helix, Hover, Lumped, PaperSinusoids, Reference, Trajectory,
+    Circle, Disturbance, Dryden, Gust, Helix, Hover, Lemniscate, Lumped, PaperSinusoids, Reference,
+    Trajectory,
 };
 
-/// The reference trajectory of a scenario.
-#[derive(Clone, Copy, Debug, PartialEq)]
+use crate::trajectory::Piecewise;
+
+/// The reference trajectory of a scenario (docs/trajectories.md).
+#[derive(Clone, Debug, PartialEq)]
 pub enum TrajectorySpec {
     /// The paper's helix family.
     Helix(Helix<f64>),
     /// Hold a point.
     Hover(Hover<f64>),
+    /// A horizontal circle.
+    Circle(Circle<f64>),
+    /// Gerono's figure-eight.
+    Lemniscate(Lemniscate<f64>),
+    /// Minimum-snap segments through timed waypoints (shared: a Monte
+    /// Carlo batch copies its scenario per run).
+    MinSnap(Arc<Piecewise>),
+    /// Samples read from a CSV file, interpolated.
+    Csv(Arc<Piecewise>),
 }
 
 impl Trajectory<f64> for TrajectorySpec {
@@ -20,6 +34,9 @@ impl Trajectory<f64> for TrajectorySpec {
         match self {
             TrajectorySpec::Helix(h) => h.reference(t),
             TrajectorySpec::Hover(h) => h.reference(t),
+            TrajectorySpec::Circle(c) => c.reference(t),
+            TrajectorySpec::Lemniscate(l) => l.reference(t),
+            TrajectorySpec::MinSnap(p) | TrajectorySpec::Csv(p) => p.reference(t),
         }
     }
 
@@ -27,6 +44,9 @@ impl Trajectory<f64> for TrajectorySpec {
         match self {
             TrajectorySpec::Helix(h) => h.peak(until),
             TrajectorySpec::Hover(h) => h.peak(until),
+            TrajectorySpec::Circle(c) => c.peak(until),
+            TrajectorySpec::Lemniscate(l) => l.peak(until),
+            TrajectorySpec::MinSnap(p) | TrajectorySpec::Csv(p) => p.peak(until),
         }
     }
 }

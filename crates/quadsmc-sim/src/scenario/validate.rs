@@ -3,7 +3,7 @@
 
 use nalgebra::Vector3;
 use quadsmc_core::{
-    CascadeOptions, ConfigError, Dryden, Fault, Faults, Gust, Helix, Hover, Leakage, Lumped, Mode,
+    CascadeOptions, ConfigError, Dryden, Fault, Faults, Gust, Helix, Leakage, Lumped, Mode,
     PaperSinusoids, Params, Problem, Section, State, Trajectory,
 };
 
@@ -18,29 +18,6 @@ use quadsmc_core::registry::KindNames;
 
 use super::schema::*;
 use super::*;
-
-fn finite(field: &str, x: f64) -> Result<f64, ScenarioError> {
-    if x.is_finite() {
-        Ok(x)
-    } else {
-        Err(invalid(field, x, "must be finite"))
-    }
-}
-
-pub(super) fn positive(field: &str, x: f64) -> Result<f64, ScenarioError> {
-    if finite(field, x)? > 0.0 {
-        Ok(x)
-    } else {
-        Err(invalid(field, x, "must be > 0"))
-    }
-}
-
-fn vector(field: &str, v: [f64; 3]) -> Result<Vector3<f64>, ScenarioError> {
-    for x in v {
-        finite(field, x)?;
-    }
-    Ok(Vector3::from(v))
-}
 
 fn positive_vector(field: &str, v: [f64; 3]) -> Result<Vector3<f64>, ScenarioError> {
     for x in v {
@@ -160,8 +137,8 @@ pub(super) fn check_reference(
             "trajectory",
             peak,
             &format!(
-                "is the largest position, velocity, acceleration or yaw (rate) component \
-                 the reference reaches over the {duration} s run: it must be finite and \
+                "is the largest position, velocity, acceleration, jerk, snap or yaw (rate) \
+                 component the reference reaches over the {duration} s run: it must be finite and \
                  within ±{MAX_INPUT_MAGNITUDE:e}, the range a controller takes"
             ),
         ))
@@ -275,7 +252,10 @@ fn config_error(e: ConfigError<f64>, tilt_max_deg: Option<f64>) -> ScenarioError
 }
 
 impl RawScenario {
-    pub(super) fn validate(self) -> Result<Scenario, ScenarioError> {
+    /// The checked scenario; a relative path in it (a CSV trajectory's)
+    /// is read from `base` (the scenario file's directory), or from the
+    /// current directory without one.
+    pub(super) fn validate(self, base: Option<&Path>) -> Result<Scenario, ScenarioError> {
         let duration = positive("duration", self.duration)?;
         let control_rate = positive("control_rate", self.control_rate)?;
         if !(100.0..=100_000.0).contains(&control_rate) {
@@ -380,36 +360,7 @@ impl RawScenario {
         let tuning = controller.tuning(rule);
         let trajectory = match self.trajectory {
             None => TrajectorySpec::Helix(Helix::paper()),
-            Some(RawTrajectory::Helix {
-                radius,
-                omega,
-                phase,
-                z0,
-                climb_rate,
-                yaw_amplitude,
-                yaw_omega,
-            }) => {
-                let p = Helix::paper();
-                let pick =
-                    |field: &str, v: Option<f64>, default: f64| finite(field, v.unwrap_or(default));
-                TrajectorySpec::Helix(Helix {
-                    radius: pick("trajectory.radius", radius, p.radius)?,
-                    omega: pick("trajectory.omega", omega, p.omega)?,
-                    phase: pick("trajectory.phase", phase, p.phase)?,
-                    z0: pick("trajectory.z0", z0, p.z0)?,
-                    climb_rate: pick("trajectory.climb_rate", climb_rate, p.climb_rate)?,
-                    yaw_amplitude: pick(
-                        "trajectory.yaw_amplitude",
-                        yaw_amplitude,
-                        p.yaw_amplitude,
-                    )?,
-                    yaw_omega: pick("trajectory.yaw_omega", yaw_omega, p.yaw_omega)?,
-                })
-            }
-            Some(RawTrajectory::Hover { position, yaw }) => TrajectorySpec::Hover(Hover {
-                pos: vector("trajectory.position", position)?,
-                yaw: finite("trajectory.yaw", yaw.unwrap_or(0.0))?,
-            }),
+            Some(raw) => raw.validate(base)?,
         };
         let mut terms = Vec::with_capacity(self.disturbance.len());
         for (i, d) in self.disturbance.into_iter().enumerate() {
