@@ -23,6 +23,7 @@ fn _quadsmc(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sim::_csv_rows, m)?)?;
     m.add_function(wrap_pyfunction!(sim::_summary_table, m)?)?;
     m.add_function(wrap_pyfunction!(sim::_builtin_scenario, m)?)?;
+    m.add_function(wrap_pyfunction!(sim::_trajectory_samples, m)?)?;
     m.add_function(wrap_pyfunction!(sim::_max_threads, m)?)?;
     m.add_function(wrap_pyfunction!(sim::scenarios, m)?)?;
     m.add_function(wrap_pyfunction!(sim::metrics, m)?)?;

@@ -9,11 +9,12 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use quadsmc_core::Trajectory;
 use quadsmc_sim::compare::{comparison, run_all};
 use quadsmc_sim::controllers::ControllerKind;
 use quadsmc_sim::montecarlo::{parse_list, table, Cell, MonteCarlo, MonteCarloError, Statistics};
 use quadsmc_sim::runner::fly_any;
-use quadsmc_sim::scenario::BUILT_IN;
+use quadsmc_sim::scenario::{BUILT_IN, MAX_TRACE_ROWS};
 use quadsmc_sim::simulate_traced;
 use quadsmc_sim::sink::Stopped;
 use quadsmc_sim::status::Outcome;
@@ -404,6 +405,57 @@ pub(crate) fn controllers(py: Python<'_>) -> PyResult<Vec<Bound<'_, PyDict>>> {
             Ok(d)
         })
         .collect()
+}
+
+/// The reference of a scenario's trajectory at each of `times` (s), as a
+/// dict of arrays: `pos`, `vel`, `acc`, `jerk`, `snap` of shape (n, 3),
+/// `yaw`, `yaw_rate`, `yaw_acc` of shape (n,). At most
+/// [`MAX_TRACE_ROWS`] times, each finite.
+#[pyfunction]
+pub(crate) fn _trajectory_samples<'py>(
+    py: Python<'py>,
+    source: &str,
+    is_json: bool,
+    times: Vec<f64>,
+) -> PyResult<Bound<'py, PyDict>> {
+    if times.len() as f64 > MAX_TRACE_ROWS {
+        return Err(input_error(
+            py,
+            format!("times: {} of them, at most {MAX_TRACE_ROWS:e}", times.len()),
+        ));
+    }
+    if let Some((i, t)) = times.iter().enumerate().find(|(_, t)| !t.is_finite()) {
+        return Err(input_error(py, format!("times[{i}] = {t}: must be finite")));
+    }
+    let scenario = load(py, source, is_json, None)?;
+    let n = times.len();
+    let (mut vectors, mut scalars) = (
+        [(); 5].map(|_| Vec::with_capacity(3 * n)),
+        [(); 3].map(|_| Vec::with_capacity(n)),
+    );
+    for &t in &times {
+        let r = scenario.trajectory.reference(t);
+        for (out, v) in vectors
+            .iter_mut()
+            .zip([r.pos, r.vel, r.acc, r.jerk, r.snap])
+        {
+            out.extend_from_slice(v.as_slice());
+        }
+        for (out, x) in scalars.iter_mut().zip([r.yaw, r.yaw_rate, r.yaw_acc]) {
+            out.push(x);
+        }
+    }
+    let d = PyDict::new(py);
+    for (name, values) in ["pos", "vel", "acc", "jerk", "snap"]
+        .into_iter()
+        .zip(vectors)
+    {
+        d.set_item(name, PyArray1::from_vec(py, values).reshape([n, 3])?)?;
+    }
+    for (name, values) in ["yaw", "yaw_rate", "yaw_acc"].into_iter().zip(scalars) {
+        d.set_item(name, PyArray1::from_vec(py, values))?;
+    }
+    Ok(d)
 }
 
 /// The TOML text of a built-in scenario, or None.

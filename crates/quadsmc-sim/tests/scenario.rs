@@ -304,6 +304,6 @@ fn unknown_names_and_missing_files_are_errors() {
     let e = Scenario::load("no-such-scenario").unwrap_err().to_string();
     assert_eq!(
         e,
-        "unknown scenario `no-such-scenario`: not a built-in (paper, paper-wind, paper-motor-fault, paper-heavy, paper-noisy, hover-gust, crazyflie-hover, crazyflie-helix, crazyflie-step, x500-helix, x500-wind, x500-motor-fault, x500-heavy) nor a file"
+        "unknown scenario `no-such-scenario`: not a built-in (paper, paper-wind, paper-motor-fault, paper-heavy, paper-noisy, hover-gust, crazyflie-hover, crazyflie-helix, crazyflie-step, crazyflie-lemniscate, x500-helix, x500-wind, x500-motor-fault, x500-heavy, x500-waypoints) nor a file"
     );
 }

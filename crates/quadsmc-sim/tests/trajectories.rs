@@ -1,7 +1,7 @@
 //! The `[trajectory]` kinds of a scenario: each read as docs/trajectories.md
 //! says, a CSV path read from the scenario file's directory, and every bad
 //! value refused naming its key and the value.
-#![allow(clippy::unwrap_used, clippy::expect_used)]
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use quadsmc_core::{CircleYaw, Trajectory};
 use quadsmc_sim::scenario::TrajectorySpec;

@@ -184,8 +184,22 @@ def _source(scenario: str | os.PathLike | Mapping, overrides: Mapping) -> tuple[
     elif not overrides:
         return os.fspath(scenario), False
     else:
-        base = _scenario_table(os.fspath(scenario))
+        base = _beside(_scenario_table(os.fspath(scenario)), os.fspath(scenario))
     return json.dumps(_merge(_plain(base, ""), _plain(overrides, ""))), True
+
+
+def _beside(table: dict, name: str) -> dict:
+    """A scenario file's table with its CSV trajectory's relative path
+    taken from the file's directory, as the Rust side reads the file
+    itself (JSON text has no directory of its own)."""
+    trajectory = table.get("trajectory")
+    if _quadsmc._builtin_scenario(name) is not None or not isinstance(trajectory, dict):
+        return table
+    path = trajectory.get("path")
+    if trajectory.get("kind") != "csv" or not isinstance(path, str) or os.path.isabs(path):
+        return table
+    beside = os.path.join(os.path.dirname(os.path.abspath(name)), path)
+    return {**table, "trajectory": {**trajectory, "path": beside}}
 
 
 def _scenario_table(name: str) -> dict:

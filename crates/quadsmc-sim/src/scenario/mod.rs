@@ -27,7 +27,7 @@ pub use spec::*;
 use validate::{check_reference, check_steps};
 
 /// The built-in scenarios, by name, with their TOML text.
-pub const BUILT_IN: [(&str, &str); 13] = [
+pub const BUILT_IN: [(&str, &str); 15] = [
     ("paper", include_str!("../../../../scenarios/paper.toml")),
     (
         "paper-wind",
@@ -62,6 +62,10 @@ pub const BUILT_IN: [(&str, &str); 13] = [
         include_str!("../../../../scenarios/crazyflie-step.toml"),
     ),
     (
+        "crazyflie-lemniscate",
+        include_str!("../../../../scenarios/crazyflie-lemniscate.toml"),
+    ),
+    (
         "x500-helix",
         include_str!("../../../../scenarios/x500-helix.toml"),
     ),
@@ -76,6 +80,10 @@ pub const BUILT_IN: [(&str, &str); 13] = [
     (
         "x500-heavy",
         include_str!("../../../../scenarios/x500-heavy.toml"),
+    ),
+    (
+        "x500-waypoints",
+        include_str!("../../../../scenarios/x500-waypoints.toml"),
     ),
 ];
 
@@ -106,14 +114,16 @@ pub const MAX_TRACE_ROWS: f64 = 2.0e6;
 pub const MAX_SEGMENT_SAMPLES: f64 = 262_144.0;
 
 /// The real vehicles' scenarios (`quadsmc vehicles`, docs/vehicles.md).
-pub const VEHICLES: [&str; 7] = [
+pub const VEHICLES: [&str; 9] = [
     "crazyflie-hover",
     "crazyflie-helix",
     "crazyflie-step",
+    "crazyflie-lemniscate",
     "x500-helix",
     "x500-wind",
     "x500-motor-fault",
     "x500-heavy",
+    "x500-waypoints",
 ];
 
 /// Why a scenario could not be used.

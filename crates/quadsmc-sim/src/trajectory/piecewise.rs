@@ -21,7 +21,8 @@ pub type Segment = [[f64; COEFFICIENTS]; 4];
 ///
 /// Outside [t₀, t_n] it holds the end point at rest: before t₀ the start
 /// of the first segment, after t_n the end of the last, every derivative
-/// zero.
+/// zero. At t₀ and t_n themselves it is the polynomial's (whose
+/// derivatives there are the end segment's).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Piecewise {
     knots: Vec<f64>,
@@ -102,9 +103,9 @@ impl Trajectory<f64> for Piecewise {
     fn reference(&self, t: f64) -> Reference<f64> {
         let n = self.segments.len();
         let (first, last) = (self.knots[0], self.knots[n]);
-        if !(t > first && t < last) {
+        if !(t >= first && t <= last) {
             // At rest on the start (before t₀, and for a NaN t) or the end.
-            let (segment, s) = if t >= last {
+            let (segment, s) = if t > last {
                 (&self.segments[n - 1], 1.0)
             } else {
                 (&self.segments[0], 0.0)
