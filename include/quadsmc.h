@@ -476,8 +476,11 @@ typedef struct qs_measurement {
 
 /**
  * The trajectory's setpoint at one instant (SI units, inertial frame with
- * z up): position with two derivatives, yaw with two derivatives. Every
- * number must be finite with magnitude ≤ `QS_MAX_INPUT_MAGNITUDE`.
+ * z up): position with four derivatives, yaw with two derivatives. Every
+ * number must be finite with magnitude ≤ `QS_MAX_INPUT_MAGNITUDE`. The
+ * sliding-mode kinds read position to acceleration; `QS_KIND_SE3` reads
+ * the jerk too (its desired body rates); leave what a kind does not read
+ * zero.
  */
 typedef struct qs_reference {
   /**
@@ -492,6 +495,14 @@ typedef struct qs_reference {
    * Desired acceleration (m/s²), the feed-forward.
    */
   float acc[3];
+  /**
+   * Desired jerk (m/s³): the geometric controller's rate feed-forward.
+   */
+  float jerk[3];
+  /**
+   * Desired snap (m/s⁴).
+   */
+  float snap[3];
   /**
    * Desired yaw ψd (rad), any angle (the yaw error is wrapped).
    */

@@ -314,9 +314,9 @@ static void unusable_numbers(void) {
         float dt;
         const char *argument, *field;
         int index;
-    } cases[12];
+    } cases[14];
     int n = 0;
-    for (int i = 0; i < 12; ++i) {
+    for (int i = 0; i < 14; ++i) {
         cases[i].m = measurement();
         cases[i].r = reference();
         cases[i].dt = 1e-3f;
@@ -334,6 +334,9 @@ static void unusable_numbers(void) {
     cases[n].argument = "measurement", cases[n++].field = "quaternion";
     cases[n].r.yaw = NAN, cases[n].argument = "reference", cases[n++].field = "yaw";
     cases[n].r.acc[1] = -INFINITY, cases[n].argument = "reference", cases[n].field = "acc", cases[n++].index = 1;
+    /* The jerk and the snap, which PC does not read, are checked alike. */
+    cases[n].r.jerk[0] = NAN, cases[n].argument = "reference", cases[n].field = "jerk", cases[n++].index = 0;
+    cases[n].r.snap[2] = 3e6f, cases[n].argument = "reference", cases[n].field = "snap", cases[n++].index = 2;
     cases[n].dt = 0.0f, cases[n].argument = "dt", cases[n++].field = "";
     cases[n].dt = -1e-3f, cases[n].argument = "dt", cases[n++].field = "";
     cases[n].dt = NAN, cases[n].argument = "dt", cases[n++].field = "";
@@ -541,7 +544,7 @@ static void vehicles(void) {
           QS_INVALID_ARGUMENT);
     CHECK(strcmp(e.field, "omega_max") == 0);
 
-    for (qs_kind kind = QS_KIND_PC; kind <= QS_KIND_ASMC; ++kind) {
+    for (qs_kind kind = QS_KIND_PC; kind <= QS_KIND_SE3; ++kind) {
         CHECK(qs_controller_init_for_vehicle(&c, kind, QS_MODE_ROBUST, &cf, 100.0f, 500.0f, &e) == QS_OK);
         qs_measurement m = measurement();
         qs_reference r = reference();

@@ -219,6 +219,7 @@ int main(int argc, char **argv) {
         {"sbc", "sbc", QS_KIND_SBC, QS_ATTITUDE_EULER, 0, &SMOOTH},
         {"bsmc", "bsmc", QS_KIND_BSMC, QS_ATTITUDE_EULER, 0, &SWITCHING},
         {"asmc", "asmc", QS_KIND_ASMC, QS_ATTITUDE_EULER, 0, &SWITCHING},
+        {"se3", "se3", QS_KIND_SE3, QS_ATTITUDE_EULER, 0, &SMOOTH},
         {"pc-two-rate", "pc-two-rate", QS_KIND_PC, QS_ATTITUDE_EULER, 1, &SMOOTH},
         {"pc-quaternion", "pc", QS_KIND_PC, QS_ATTITUDE_QUATERNION, 0, &SMOOTH},
     };

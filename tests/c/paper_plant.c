@@ -22,6 +22,8 @@ qs_reference paper_helix(float t) {
         .pos = {r * s, r * c, z0 + climb * t},
         .vel = {r * w * c, -r * w * s, climb},
         .acc = {-r * w * w * s, -r * w * w * c, 0.0f},
+        .jerk = {-r * w * w * w * c, r * w * w * w * s, 0.0f},
+        .snap = {r * w * w * w * w * s, r * w * w * w * w * c, 0.0f},
         .yaw = a * sy,
         .yaw_rate = a * wy * cy,
         .yaw_acc = -a * wy * wy * sy,

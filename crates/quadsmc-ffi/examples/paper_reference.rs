@@ -4,7 +4,8 @@
 //! core directly, as `crates/quadsmc-core/tests/firmware.rs` flies it, for
 //! each controller at one rate and for PC at two rates (position 100 Hz,
 //! attitude 500 Hz). The baselines' gains come from PC's by the core's
-//! matching rule, as the C ABI builds them.
+//! matching rule, as the C ABI builds them; SE3 flies RotorPy's gains
+//! ([`Se3Gains::rotorpy`]), the C ABI's default for it.
 //!
 //! Prints, for each flight, `<flight> e_pos t=<s> <m>` at 1, 2, 5, 10 and
 //! 20 s and `<flight> estimate <name> <value>` at 20 s. `make ffi` writes
@@ -18,7 +19,7 @@ use quadsmc_core::tuning::matching;
 use quadsmc_core::{
     Actuator, AdaptationOptions, Asmc, AttitudeSetpoint, Bsmc, BsmcGains, CascadeOptions,
     ConfigError, Controller, Helix, Limits, Measurement, Mixer, Mode, PaperSinusoids, Params,
-    PcBounds, PcGains, Plant, ProposedController, Sbc, State, Trajectory,
+    PcBounds, PcGains, Plant, ProposedController, Sbc, Se3, Se3Gains, State, Trajectory,
 };
 
 /// Reporting times (control steps at 1 kHz).
@@ -75,6 +76,11 @@ fn main() -> Result<(), ConfigError<f32>> {
                 ..CascadeOptions::new(limits)
             },
         )?,
+        Rates::One,
+    );
+    fly(
+        "se3",
+        &mut Se3::new(&params, Se3Gains::rotorpy(), CascadeOptions::new(limits))?,
         Rates::One,
     );
     fly("pc-two-rate", &mut new_pc()?, Rates::Two);

@@ -62,8 +62,8 @@ pub mod vehicle;
 
 pub use config::{
     qs_gains, qs_gains_paper, qs_kind, qs_limits, qs_limits_for_params, qs_mode, qs_params,
-    qs_params_paper, QS_KIND_ASMC, QS_KIND_BSMC, QS_KIND_PC, QS_KIND_SBC, QS_MODE_AS_PRINTED,
-    QS_MODE_ROBUST,
+    qs_params_paper, QS_KIND_ASMC, QS_KIND_BSMC, QS_KIND_PC, QS_KIND_SBC, QS_KIND_SE3,
+    QS_MODE_AS_PRINTED, QS_MODE_ROBUST,
 };
 pub use error::qs_error;
 pub use feedback::{

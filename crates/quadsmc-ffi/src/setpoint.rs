@@ -12,8 +12,11 @@ use crate::status::qs_status;
 use crate::usable;
 
 /// The trajectory's setpoint at one instant (SI units, inertial frame with
-/// z up): position with two derivatives, yaw with two derivatives. Every
-/// number must be finite with magnitude ≤ `QS_MAX_INPUT_MAGNITUDE`.
+/// z up): position with four derivatives, yaw with two derivatives. Every
+/// number must be finite with magnitude ≤ `QS_MAX_INPUT_MAGNITUDE`. The
+/// sliding-mode kinds read position to acceleration; `QS_KIND_SE3` reads
+/// the jerk too (its desired body rates); leave what a kind does not read
+/// zero.
 #[allow(non_camel_case_types)]
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -24,6 +27,10 @@ pub struct qs_reference {
     pub vel: [f32; 3],
     /// Desired acceleration (m/s²), the feed-forward.
     pub acc: [f32; 3],
+    /// Desired jerk (m/s³): the geometric controller's rate feed-forward.
+    pub jerk: [f32; 3],
+    /// Desired snap (m/s⁴).
+    pub snap: [f32; 3],
     /// Desired yaw ψd (rad), any angle (the yaw error is wrapped).
     pub yaw: f32,
     /// ψ̇d (rad/s).
@@ -40,6 +47,8 @@ impl qs_reference {
         usable::array(arg, c"pos", &self.pos)?;
         usable::array(arg, c"vel", &self.vel)?;
         usable::array(arg, c"acc", &self.acc)?;
+        usable::array(arg, c"jerk", &self.jerk)?;
+        usable::array(arg, c"snap", &self.snap)?;
         usable::scalar(arg, c"yaw", self.yaw)?;
         usable::scalar(arg, c"yaw_rate", self.yaw_rate)?;
         usable::scalar(arg, c"yaw_acc", self.yaw_acc)?;
@@ -54,10 +63,8 @@ impl qs_reference {
             pos: Vector3::from(self.pos),
             vel: Vector3::from(self.vel),
             acc: Vector3::from(self.acc),
-            // The C reference carries no jerk or snap: the four
-            // sliding-mode kinds do not read them.
-            jerk: Vector3::zeros(),
-            snap: Vector3::zeros(),
+            jerk: Vector3::from(self.jerk),
+            snap: Vector3::from(self.snap),
             yaw: self.yaw,
             yaw_rate: self.yaw_rate,
             yaw_acc: self.yaw_acc,

@@ -133,9 +133,10 @@ impl Loop for OneRate {
     type Target = qs_reference;
     type CoreOut = ControlOutput<f32>;
     type Out = qs_output;
-    // The core's step reads every number of both.
-    fn unread_usable(_m: &Measurement<f32>, _r: &qs_reference) -> bool {
-        true
+    // The core's step reads every number of both, but for the jerk and
+    // the snap, which only some kinds read.
+    fn unread_usable(_m: &Measurement<f32>, r: &qs_reference) -> bool {
+        usable::all(&r.jerk) & usable::all(&r.snap)
     }
     fn step(
         c: &mut dyn Controller<f32>,
@@ -152,9 +153,12 @@ impl Loop for Position {
     type CoreOut = AttitudeSetpoint<f32>;
     type Out = qs_attitude_setpoint;
     // The core's position loop reads no rates, nor (in the robust mode)
-    // the attitude.
-    fn unread_usable(m: &Measurement<f32>, _r: &qs_reference) -> bool {
-        usable::all(m.att.as_slice()) & usable::all(m.euler_rates.as_slice())
+    // the attitude; the jerk and the snap only some kinds read.
+    fn unread_usable(m: &Measurement<f32>, r: &qs_reference) -> bool {
+        usable::all(m.att.as_slice())
+            & usable::all(m.euler_rates.as_slice())
+            & usable::all(&r.jerk)
+            & usable::all(&r.snap)
     }
     fn step(
         c: &mut dyn Controller<f32>,
@@ -528,16 +532,22 @@ mod tests {
     }
 
     fn reference() -> impl Strategy<Value = qs_reference> {
-        (three(), three(), three(), number(), number(), number()).prop_map(
-            |(pos, vel, acc, yaw, yaw_rate, yaw_acc)| qs_reference {
-                pos,
-                vel,
-                acc,
-                yaw,
-                yaw_rate,
-                yaw_acc,
-            },
+        (
+            (three(), three(), three(), three(), three()),
+            (number(), number(), number()),
         )
+            .prop_map(|((pos, vel, acc, jerk, snap), (yaw, yaw_rate, yaw_acc))| {
+                qs_reference {
+                    pos,
+                    vel,
+                    acc,
+                    jerk,
+                    snap,
+                    yaw,
+                    yaw_rate,
+                    yaw_acc,
+                }
+            })
     }
 
     fn setpoint() -> impl Strategy<Value = qs_attitude_setpoint> {
@@ -736,8 +746,8 @@ mod tests {
                 pos, vel, attitude: QS_ATTITUDE_EULER, quaternion: [1.0, 0.0, 0.0, 0.0],
                 euler, body_rates: rates,
             };
-            let r = qs_reference { pos: r_pos, vel: r_vel, acc: r_acc, yaw: yaw[0], yaw_rate: yaw[1], yaw_acc: yaw[2] };
-            let mut all: Vec<(qs_controller, bool)> = [QS_KIND_PC, QS_KIND_ASMC, crate::config::QS_KIND_SBC, crate::config::QS_KIND_BSMC]
+            let r = qs_reference { pos: r_pos, vel: r_vel, acc: r_acc, jerk: [0.0; 3], snap: [0.0; 3], yaw: yaw[0], yaw_rate: yaw[1], yaw_acc: yaw[2] };
+            let mut all: Vec<(qs_controller, bool)> = [QS_KIND_PC, QS_KIND_ASMC, crate::config::QS_KIND_SBC, crate::config::QS_KIND_BSMC, crate::config::QS_KIND_SE3]
                 .iter()
                 .flat_map(|&kind| [
                     (controller(kind, QS_MODE_ROBUST), true),
