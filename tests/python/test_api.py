@@ -51,7 +51,8 @@ def test_compare_has_the_cli_structure():
     out = cli("compare", "paper", "--json")
     assert out.returncode == 0, out.stderr
     assert c == json.loads(out.stdout)
-    assert set(c["controllers"]) == {"sbc", "bsmc", "asmc", "pc"}
+    assert set(c["controllers"]) == {k["name"] for k in quadsmc.controllers()}
+    assert {"sbc", "bsmc", "asmc", "pc", "se3"} <= set(c["controllers"])
 
 
 def test_dict_scenario_equals_the_toml_one():
@@ -141,7 +142,7 @@ def test_errors_are_typed_and_name_the_field():
     with pytest.raises(quadsmc.InputError, match=r"gains.c_att\[1\] = -2: must be > 0"):
         quadsmc.Sbc(gains={"c_att": [1.0, -2.0, 3.0]})
     with pytest.raises(quadsmc.InputError, match=r'gains: unknown key "k1_att": must be one of c_att, c_pos, .*, '
-                                                 r'mu_max, k_s_att, k_s_pos, filter_omega'):
+                                                 r'mu_max, k_s_att, k_s_pos, kp_pos, kd_pos, k_r, k_omega, k_ff, filter_omega'):
         quadsmc.Sbc(gains={"k1_att": [1.0, 1.0, 1.0]})
     with pytest.raises(quadsmc.InputError, match=r"gains.mu_max: \[0.5\] is not a number"):
         quadsmc.ProposedController(gains={"mu_max": [0.5]})
@@ -317,12 +318,12 @@ def test_controllers_lists_the_registry_and_every_name_flies():
     flies through simulate, and a name outside it is refused with the list."""
     kinds = quadsmc.controllers()
     names = [k["name"] for k in kinds]
-    assert names[0] == "pc" and sorted(names) == ["asmc", "bsmc", "pc", "sbc"]
+    assert names[0] == "pc" and sorted(names) == ["asmc", "bsmc", "pc", "sbc", "se3"]
     assert all(k["description"] for k in kinds)
     for name in names:
         r = quadsmc.simulate("paper", name, duration=0.05)
         assert r.status == "completed", name
     with pytest.raises(quadsmc.InputError, match="must be one of pc, sbc, bsmc, asmc, se3"):
         quadsmc.simulate("paper", "lqr", duration=0.05)
-    with pytest.raises(quadsmc.InputTypeError, match="one of pc, sbc, bsmc, asmc"):
+    with pytest.raises(quadsmc.InputTypeError, match="one of pc, sbc, bsmc, asmc, se3"):
         quadsmc.simulate("paper", 3, duration=0.05)

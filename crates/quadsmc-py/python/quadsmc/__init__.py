@@ -22,7 +22,7 @@ from .errors import InputError, InputTypeError, Interrupted, QuadsmcError, Scena
 __all__ = [
     "Result", "Batch", "simulate", "compare", "montecarlo", "paper_params", "plant_derivative",
     "rigid_body_derivative", "euler_state", "reference", "Setpoint",
-    "scenarios", "metrics", "controllers", "ProposedController", "Sbc", "Bsmc", "Asmc",
+    "scenarios", "metrics", "controllers", "ProposedController", "Sbc", "Bsmc", "Asmc", "Se3",
     "QuadsmcError", "ScenarioError", "InputError", "InputTypeError", "Interrupted",
 ]
 
@@ -471,3 +471,16 @@ class Asmc(_quadsmc.StepController):
     def __new__(cls, params: Mapping | None = None, gains: Mapping | None = None, mode: str = "robust",
                 *, scenario: str | os.PathLike | Mapping | None = None, **overrides: Any):
         return _step_controller(cls, "asmc", params, gains, mode, scenario, overrides)
+
+
+class Se3(_quadsmc.StepController):
+    """Geometric tracking on SE(3) (Lee, Leok and McClamroch 2010, in the form
+    of RotorPy's ``SE3Control``; docs/controllers.md). ``gains`` takes its
+    own keys ``kp_pos``, ``kd_pos``, ``k_r``, ``k_omega`` and ``k_ff``
+    (``quadsmc.types.Gains``), RotorPy's Crazyflie values for a missing
+    key; see ProposedController for ``scenario=``. It runs its own law with
+    the limits (``mode="as-printed"`` is refused)."""
+
+    def __new__(cls, params: Mapping | None = None, gains: Mapping | None = None, mode: str = "robust",
+                *, scenario: str | os.PathLike | Mapping | None = None, **overrides: Any):
+        return _step_controller(cls, "se3", params, gains, mode, scenario, overrides)

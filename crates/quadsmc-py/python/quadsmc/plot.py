@@ -52,8 +52,8 @@ _ATT = (3, 4, 5)
 _VEL = (6, 7, 8)
 
 # One colour per controller, stable across figures; unknown names cycle on.
-_COLOURS = {"sbc": "C0", "bsmc": "C1", "asmc": "C2", "pc": "C3"}
-_OTHER_COLOURS = ["C4", "C5", "C6", "C7", "C8", "C9"]
+_COLOURS = {"sbc": "C0", "bsmc": "C1", "asmc": "C2", "pc": "C3", "se3": "C4", "px4": "C5"}
+_OTHER_COLOURS = ["C6", "C7", "C8", "C9"]
 
 _PAPER = "paper, Results"
 

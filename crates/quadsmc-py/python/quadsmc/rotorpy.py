@@ -9,6 +9,9 @@ position loop and the attitude loop run at the scenario's rates, and the
 inputs go to RotorPy as collective thrust and body moments
 (``cmd_ctbm``: T = u1, M = (l·u2, l·u3, u4)), which RotorPy allocates to
 its rotors itself, clips to their limits and passes through its motor lag.
+A controller of RotorPy's own (``SE3Control`` or any object with its
+``update(t, state, flat_output)``) flies through the same loop, called
+every tick, so the two can be compared on one schedule.
 
     >>> import quadsmc, quadsmc.rotorpy
     >>> pc = quadsmc.ProposedController(scenario="crazyflie-hover")
@@ -84,16 +87,31 @@ def _every(rate: float, control_rate: float, field: str) -> int:
     return n
 
 
+def _flat_output(r: Mapping[str, Any]) -> dict[str, Any]:
+    """A quadsmc reference as RotorPy's flat output."""
+    return {
+        "x": np.asarray(r["pos"]), "x_dot": np.asarray(r["vel"]), "x_ddot": np.asarray(r["acc"]),
+        "x_dddot": np.asarray(r["jerk"]), "x_ddddot": np.asarray(r["snap"]),
+        "yaw": r["yaw"], "yaw_dot": r["yaw_rate"], "yaw_ddot": r["yaw_acc"],
+    }
+
+
 def fly(controller, scenario: str, quad_params: Mapping[str, Any] | None = None,
         duration: float | None = None, integrator_kwargs: Mapping[str, Any] | None = None) -> RotorPyRun:
-    """Fly ``controller`` (a quadsmc step controller) on RotorPy through the
-    scenario ``scenario`` (a built-in name or a TOML path): its trajectory,
+    """Fly ``controller`` (a quadsmc step controller, or a RotorPy controller
+    such as ``rotorpy.controllers.quadrotor_control.SE3Control``) on RotorPy
+    through the scenario ``scenario`` (a built-in name or a TOML path): its trajectory,
     initial position and velocity (attitude level, rates zero, rotors at
     hover), duration and loop rates. ``quad_params`` is RotorPy's vehicle
     (default: its Crazyflie, :func:`crazyflie_params`); the controller must
     model the same vehicle (``ProposedController(scenario=...)`` of a
     ``crazyflie`` scenario does). ``integrator_kwargs`` go to RotorPy's
     ``solve_ivp`` (default RotorPy's own, RK45).
+
+    A RotorPy controller (an object with ``update`` and no ``position_step``)
+    gets RotorPy's state and the reference as its flat output every tick, at
+    one rate whatever the scenario's loop rates; its moments are recorded
+    as inputs in quadsmc's form, [T, M_x/l, M_y/l, M_z].
     """
     raw = _scenario_table(scenario)
     control_rate = float(raw["control_rate"])
@@ -127,16 +145,21 @@ def fly(controller, scenario: str, quad_params: Mapping[str, Any] | None = None,
     refs = np.empty((n, 3))
     inputs = np.empty((n, 4))
     rotors = np.empty((n, 4))
+    theirs = hasattr(controller, "update") and not hasattr(controller, "position_step")
     setpoint = None
-    out = None
+    u = np.zeros(4)
     for k in range(n):
         r = reference(float(t[k]), scenario)
         x = euler_state(np.concatenate([s["x"], s["v"], s["q"], s["w"]]))
-        if k % position_every == 0:
-            setpoint = controller.position_step(x, r, dt * position_every)
-        if k % attitude_every == 0:
-            out = controller.attitude_step(x, setpoint, dt * attitude_every)
-        u = out["inputs"]
+        if theirs:
+            c = controller.update(float(t[k]), s, _flat_output(r))
+            u = np.array([c["cmd_thrust"], c["cmd_moment"][0] / arm, c["cmd_moment"][1] / arm,
+                          c["cmd_moment"][2]])
+        else:
+            if k % position_every == 0:
+                setpoint = controller.position_step(x, r, dt * position_every)
+            if k % attitude_every == 0:
+                u = controller.attitude_step(x, setpoint, dt * attitude_every)["inputs"]
         states[k], refs[k], inputs[k], rotors[k] = x, r["pos"], u, s["rotor_speeds"]
         if k == steps:
             break

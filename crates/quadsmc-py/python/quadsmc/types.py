@@ -36,9 +36,10 @@ class Gains(TypedDict, total=False):
     """A controller's tuning, in the core's names: PC's gains (the
     scenario's ``[controller.pc]``), its estimate boxes
     (``[controller.bounds]``), BSMC's switching gains
-    (``[controller.bsmc]``) and the command filter's ``filter_omega``
-    (``[controller]``); the paper's value for a missing key. SBC's, BSMC's
-    and ASMC's own gains follow from PC's by the matching rule."""
+    (``[controller.bsmc]``), SE3's gains (``[controller.se3]``) and the
+    command filter's ``filter_omega`` (``[controller]``); the paper's (for
+    SE3, RotorPy's) value for a missing key. SBC's, BSMC's and ASMC's own
+    gains follow from PC's by the matching rule."""
 
     c_att: Sequence[float]
     c_pos: Sequence[float]
@@ -55,6 +56,11 @@ class Gains(TypedDict, total=False):
     mu_max: float
     k_s_att: Sequence[float]
     k_s_pos: Sequence[float]
+    kp_pos: Sequence[float]
+    kd_pos: Sequence[float]
+    k_r: Sequence[float]
+    k_omega: Sequence[float]
+    k_ff: float
     filter_omega: float
 
 
