@@ -7,7 +7,10 @@ use std::time::Instant;
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use quadsmc_benches::{cycle, paper_inputs, StepInput};
-use quadsmc_core::{Asmc, Bsmc, Controller, Mode, Params, ProposedController, Real, Sbc};
+use quadsmc_core::{
+    Asmc, Bsmc, CascadeOptions, Controller, Mode, Params, ProposedController, Real, Sbc, Se3,
+    Se3Gains,
+};
 
 /// Times steps in a loop of our own (`iter_custom`): each step's output is
 /// kept (`black_box(&out)`), and neither criterion's per-iteration closure
@@ -67,6 +70,12 @@ fn in_precision<T: Real>(c: &mut Criterion, suffix: &str) {
         c,
         &format!("control_step/asmc/{suffix}"),
         Asmc::paper(&p),
+        &inputs,
+    );
+    bench_controller(
+        c,
+        &format!("control_step/se3/{suffix}"),
+        Se3::new(&p, Se3Gains::rotorpy(), CascadeOptions::for_params(&p)),
         &inputs,
     );
 }

@@ -126,7 +126,7 @@ quadsmc=$(arm-none-eabi-nm -S "$elf" | awk '
   NF == 4 && $3 ~ /^[tTrR]$/ && ($4 ~ /quadsmc/ || $4 ~ /^qs_/) { s += hex($2) }
   END { print s + 0 }')
 echo "controller: the quadsmc symbols (qs_* and quadsmc_ffi/quadsmc_core functions, everything the core's"
-echo "  generics inlined into them; all four controllers, the ABI dispatches on the kind): $quadsmc bytes," \
+echo "  generics inlined into them; every controller kind, the ABI dispatches on the kind): $quadsmc bytes," \
   "$(awk -v a="$quadsmc" -v b="$flash" 'BEGIN{printf "%.1f", 100 * a / b}') % of the flash"
 echo "== RAM"
 echo ".data + .bss = $data + $bss bytes (the qs_controller, 1024 B, is in .bss); stack: below"

@@ -43,8 +43,10 @@ flash_of() {
 paper_flash=$(flash_of 'cortex_m4::(pc_step|pc_new)::')
 x500_flash=$(flash_of 'cortex_m4::(pc_position_step|pc_attitude_step|x500_pc_new|allocate_x500)::')
 echo "controller, paper flight (PC's step and constructor, the core's control/math/sqrt functions they call): $paper_flash bytes"
+se3_flash=$(flash_of 'cortex_m4::(se3_position_step|se3_attitude_step|x500_se3_new|allocate_x500)::')
 echo "controller, x500 flight (PC's two loops, its construction by the gain rule, the allocation, and what they call): $x500_flash bytes"
-for flash in "$paper_flash" "$x500_flash"; do
+echo "controller, x500 SE3 flight (SE3's two loops, its construction, the allocation, and what they call): $se3_flash bytes"
+for flash in "$paper_flash" "$x500_flash" "$se3_flash"; do
   if (( flash >= 32 * 1024 )); then
     echo "FAIL: controller flash $flash >= 32 KiB" >&2
     exit 1
@@ -66,12 +68,14 @@ if [[ -z "$mean" ]] || (( mean > 2500 )); then
   echo "FAIL: PC step mean ${mean:-?} instructions > 2500" >&2
   exit 1
 fi
-for loop in position_step attitude_step; do
-  mean=$(sed -n "s/^x500 pc.$loop ([0-9]* Hz): mean \([0-9]*\) .*/\1/p" "$log")
-  if [[ -z "$mean" ]] || (( mean > 2500 )); then
-    echo "FAIL: x500 PC $loop mean ${mean:-?} instructions > 2500" >&2
-    exit 1
-  fi
+for kind in pc se3; do
+  for loop in position_step attitude_step; do
+    mean=$(sed -n "s/^x500 $kind.$loop ([0-9]* Hz): mean \([0-9]*\) .*/\1/p" "$log")
+    if [[ -z "$mean" ]] || (( mean > 2500 )); then
+      echo "FAIL: x500 $kind $loop mean ${mean:-?} instructions > 2500" >&2
+      exit 1
+    fi
+  done
 done
 
 echo "== firmware vs host f32"

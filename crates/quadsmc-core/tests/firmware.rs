@@ -1,5 +1,6 @@
-//! The host's f32 runs of the paper scenario and of the x500 helix, the
-//! references for the Cortex-M4F firmware (`examples/firmware-cortex-m4`).
+//! The host's f32 runs of the paper scenario and of the x500 helix (with
+//! PC and with SE3), the references for the Cortex-M4F firmware
+//! (`examples/firmware-cortex-m4`).
 //!
 //! Same scenario, same code as the firmware's `fly`: Table 3 initial state,
 //! `PaperSinusoids`, helix, PC robust, 20 s at 1 kHz, one RK4 sub-step, f32.
@@ -21,8 +22,9 @@ use quadsmc_core::model::rigid_body::RigidBodyState;
 use quadsmc_core::model::vehicle::Vehicle;
 use quadsmc_core::tuning::scaling::Scaling;
 use quadsmc_core::{
-    Actuator, AttitudeSetpoint, ConfigError, Controller, Helix, Measurement, Mixer, Mode,
-    NoDisturbance, PaperSinusoids, Params, Plant, ProposedController, State, Trajectory,
+    Actuator, AttitudeSetpoint, CascadeOptions, ConfigError, Controller, Helix, Measurement, Mixer,
+    Mode, NoDisturbance, PaperSinusoids, Params, Plant, ProposedController, Se3, Se3Gains, State,
+    Trajectory,
 };
 
 /// Absolute part of the agreement tolerance (m).
@@ -61,19 +63,35 @@ fn host_f32_errors() -> Result<Vec<(u32, f32)>, ConfigError<f32>> {
     Ok(out)
 }
 
+/// PC for the x500 by the gain rule at 100/500 Hz, as the firmware's
+/// `x500_pc_new` builds it.
+fn x500_pc() -> Result<ProposedController<f32>, ConfigError<f32>> {
+    let vehicle = Vehicle::<f32>::x500();
+    Scaling::new(&vehicle, 100.0, 500.0)?.proposed_controller(&vehicle.params, Mode::Robust)
+}
+
+/// SE3 for the x500, RotorPy's gains with the rule's options, as the
+/// firmware's `x500_se3_new` builds it.
+fn x500_se3() -> Result<Se3<f32>, ConfigError<f32>> {
+    let vehicle = Vehicle::<f32>::x500();
+    let options =
+        Scaling::new(&vehicle, 100.0, 500.0)?.options(&CascadeOptions::for_params(&vehicle.params));
+    Se3::new(&vehicle.params, Se3Gains::rotorpy(), options)
+}
+
 /// |e_pos| at [`REPORT_AT`] of the x500 on the paper's helix, flown as
 /// the firmware's `fly_x500` flies it: the rigid body in f32 (one RK4 step
-/// per 1 ms tick), PC with the gains of the rule, the position loop at
-/// 100 Hz and the attitude loop at 500 Hz fed from the quaternion and the
-/// body rates, the inputs allocated to the rotors and what they could not
-/// deliver fed back to PC's anti-windup. The simulator's
-/// `x500-helix` scenario in f32.
-fn host_f32_x500_errors() -> Result<Vec<(u32, f32)>, ConfigError<f32>> {
+/// per 1 ms tick), `controller` (PC or SE3 as the rule builds them), the
+/// position loop at 100 Hz and the attitude loop at 500 Hz fed from the
+/// quaternion and the body rates, the inputs allocated to the rotors and
+/// what they could not deliver fed back to the anti-windup. The
+/// simulator's `x500-helix` scenario in f32.
+fn host_f32_x500_errors(
+    mut controller: impl Controller<f32>,
+) -> Result<Vec<(u32, f32)>, ConfigError<f32>> {
     let vehicle = Vehicle::<f32>::x500();
     let body = vehicle.rigid_body()?;
     let allocation = Allocation::new(&vehicle.params, vehicle.frame).expect("x500 allocates");
-    let scaling = Scaling::new(&vehicle, 100.0, 500.0)?;
-    let mut pc = scaling.proposed_controller(&vehicle.params, Mode::Robust)?;
     let trajectory = Helix::paper();
     let hover = vehicle.params.hover_speed();
     let mut state = RigidBodyState::at_rest(trajectory.reference(0.0).pos, Vector4::repeat(hover));
@@ -94,12 +112,12 @@ fn host_f32_x500_errors() -> Result<Vec<(u32, f32)>, ConfigError<f32>> {
         }
         let m = Measurement::from_quaternion(state.pos, state.vel, &state.att, state.rate);
         if k % 10 == 0 {
-            setpoint = pc.position_step(&m, &reference, 10.0 * dt);
+            setpoint = controller.position_step(&m, &reference, 10.0 * dt);
         }
         if k % 2 == 0 {
-            let u = pc.attitude_step(&m, &setpoint, 2.0 * dt);
+            let u = controller.attitude_step(&m, &setpoint, 2.0 * dt);
             let allocated = allocation.allocate(&u.inputs);
-            pc.set_actuator_saturation(allocated.saturation());
+            controller.set_actuator_saturation(allocated.saturation());
             speeds = allocated.speeds;
         }
         state = body.step(&NoDisturbance, &speeds, t, &state, dt, 1);
@@ -142,7 +160,8 @@ fn compare(name: &str, host: &[(u32, f32)], firmware: &[(u32, f32)]) {
 fn firmware_agrees_with_host_f32() -> Result<(), ConfigError<f32>> {
     let flights = [
         ("paper", "", host_f32_errors()?),
-        ("x500", "x500 ", host_f32_x500_errors()?),
+        ("x500", "x500 ", host_f32_x500_errors(x500_pc()?)?),
+        ("x500-se3", "x500-se3 ", host_f32_x500_errors(x500_se3()?)?),
     ];
     for (name, prefix, host) in &flights {
         for (t, e) in host {

@@ -33,6 +33,21 @@ fn every_controller_completes_both_helices() {
     }
 }
 
+/// Issue 30's numbers that must hold: through this simulator the
+/// geometric controller tracks the Crazyflie helix within 10 mm RMS and
+/// the x500 helix within 25 mm (measured: 0.085 mm and 0.52 mm), and
+/// completes every vehicle scenario.
+#[test]
+fn se3_tracks_both_helices_and_completes_every_vehicle_scenario() {
+    for (name, bound) in [("crazyflie-helix", 0.010), ("x500-helix", 0.025)] {
+        let rms = fly(name, ControllerKind::Se3).rms_position_error_m.unwrap();
+        assert!(rms <= bound, "{name}: {rms} m");
+    }
+    for name in VEHICLES {
+        assert_eq!(fly(name, ControllerKind::Se3).status, "completed", "{name}");
+    }
+}
+
 /// Every vehicle scenario loads, flies the rigid body with the scaled
 /// gains at 100/500 Hz, and PC completes it.
 #[test]

@@ -36,14 +36,14 @@ use nalgebra::{Vector3, Vector4};
 use panic_semihosting as _;
 use quadsmc_core::control::allocation::{Allocated, Allocation};
 use quadsmc_core::control::measurement::body_rates;
-use quadsmc_core::tuning::scaling::Scaling;
 use quadsmc_core::model::integrator::step_plant;
 use quadsmc_core::model::rigid_body::RigidBodyState;
 use quadsmc_core::model::vehicle::Vehicle;
+use quadsmc_core::tuning::scaling::Scaling;
 use quadsmc_core::{
-    Actuator, Asmc32, AttitudeSetpoint, Bsmc32, ControlOutput, Controller, Helix, Measurement,
-    Mixer, NoDisturbance, PaperSinusoids, Params, Mode, Plant, ProposedController,
-    ProposedController32, Reference, Sbc32, State, Trajectory,
+    Actuator, ActuatorSaturation, Asmc32, AttitudeSetpoint, Bsmc32, CascadeOptions, ControlOutput,
+    Controller, Helix, Measurement, Mixer, Mode, NoDisturbance, PaperSinusoids, Params, Plant,
+    ProposedController, ProposedController32, Reference, Sbc32, Se3, Se3Gains, State, Trajectory,
 };
 
 /// Final position error that counts as converged (m).
@@ -206,7 +206,10 @@ fn main() -> ! {
         clock.milli_overhead % 1000
     );
 
-    let ok = fly(&clock) & fly_x500(&clock);
+    let vehicle = Vehicle::<f32>::x500();
+    let ok = fly(&clock)
+        & x500_pc_new(&vehicle).is_some_and(|mut pc| fly_x500(&clock, &mut pc))
+        & x500_se3_new(&vehicle).is_some_and(|mut se3| fly_x500(&clock, &mut se3));
 
     let used = stack_high_water(lo, hi);
     hprintln!(
@@ -221,6 +224,7 @@ fn main() -> ! {
     hprintln!("size_of::<Sbc32>() = {}", size_of::<Sbc32>());
     hprintln!("size_of::<Bsmc32>() = {}", size_of::<Bsmc32>());
     hprintln!("size_of::<Asmc32>() = {}", size_of::<Asmc32>());
+    hprintln!("size_of::<Se3<f32>>() = {}", size_of::<Se3<f32>>());
     hprintln!("result: {}", if ok { "converged" } else { "FAILED" });
     debug::exit(if ok {
         debug::EXIT_SUCCESS
@@ -317,19 +321,99 @@ impl Cost {
     }
 }
 
-/// The x500 on the paper's helix, two loop rates, rigid body, in f32 (the
-/// host's twin: `host_f32_x500_errors` in `tests/firmware.rs`). Returns
-/// whether it converged.
-fn fly_x500(clock: &Clock) -> bool {
+/// A controller's two loops as the x500 flight calls them: each kind's
+/// out of line in its own functions, for `check.sh`'s flash attribution.
+trait X500Loops {
+    /// The prefix of the flight's printed errors.
+    const FLIGHT: &'static str;
+    /// The names of its timed calls: position loop, attitude loop,
+    /// allocation.
+    const TIMED: [&'static str; 3];
+    fn position(
+        &mut self,
+        m: &Measurement<f32>,
+        r: &Reference<f32>,
+        dt: f32,
+    ) -> AttitudeSetpoint<f32>;
+    fn attitude(
+        &mut self,
+        m: &Measurement<f32>,
+        sp: &AttitudeSetpoint<f32>,
+        dt: f32,
+    ) -> ControlOutput<f32>;
+    fn saturation(&mut self, s: ActuatorSaturation);
+}
+
+impl X500Loops for ProposedController32 {
+    const FLIGHT: &'static str = "x500";
+    const TIMED: [&'static str; 3] = [
+        "x500 pc.position_step (100 Hz)",
+        "x500 pc.attitude_step (500 Hz)",
+        "x500 allocation (500 Hz)",
+    ];
+    fn position(
+        &mut self,
+        m: &Measurement<f32>,
+        r: &Reference<f32>,
+        dt: f32,
+    ) -> AttitudeSetpoint<f32> {
+        pc_position_step(self, m, r, dt)
+    }
+    fn attitude(
+        &mut self,
+        m: &Measurement<f32>,
+        sp: &AttitudeSetpoint<f32>,
+        dt: f32,
+    ) -> ControlOutput<f32> {
+        pc_attitude_step(self, m, sp, dt)
+    }
+    fn saturation(&mut self, s: ActuatorSaturation) {
+        self.set_actuator_saturation(s);
+    }
+}
+
+impl X500Loops for Se3<f32> {
+    const FLIGHT: &'static str = "x500-se3";
+    const TIMED: [&'static str; 3] = [
+        "x500 se3.position_step (100 Hz)",
+        "x500 se3.attitude_step (500 Hz)",
+        "x500-se3 allocation (500 Hz)",
+    ];
+    fn position(
+        &mut self,
+        m: &Measurement<f32>,
+        r: &Reference<f32>,
+        dt: f32,
+    ) -> AttitudeSetpoint<f32> {
+        se3_position_step(self, m, r, dt)
+    }
+    fn attitude(
+        &mut self,
+        m: &Measurement<f32>,
+        sp: &AttitudeSetpoint<f32>,
+        dt: f32,
+    ) -> ControlOutput<f32> {
+        se3_attitude_step(self, m, sp, dt)
+    }
+    fn saturation(&mut self, s: ActuatorSaturation) {
+        self.set_actuator_saturation(s);
+    }
+}
+
+/// The x500 on the paper's helix, two loop rates, rigid body, in f32, with
+/// `controller`, its lines named by [`X500Loops::FLIGHT`] and
+/// [`X500Loops::TIMED`] (the host's twin: `host_f32_x500_errors` in
+/// `tests/firmware.rs`). Returns whether it converged.
+fn fly_x500<C: X500Loops>(clock: &Clock, controller: &mut C) -> bool {
     let vehicle = Vehicle::<f32>::x500();
-    let (Ok(body), Some(allocation), Some(mut pc)) = (
+    let (Ok(body), Some(allocation)) = (
         vehicle.rigid_body(),
         Allocation::new(&vehicle.params, vehicle.frame),
-        x500_pc_new(&vehicle),
     ) else {
         hprintln!("the x500 preset was refused");
         return false;
     };
+    let flight = C::FLIGHT;
     let trajectory = Helix::paper();
     let hover = vehicle.params.hover_speed();
     let mut state = RigidBodyState::at_rest(trajectory.reference(0.0).pos, Vector4::repeat(hover));
@@ -347,10 +431,10 @@ fn fly_x500(clock: &Clock) -> bool {
         if report_at.contains(&k) {
             e = (state.pos - reference.pos).norm();
             let (whole, frac) = split(e);
-            hprintln!("x500 e_pos t={} {}.{:06}", k / 1000, whole, frac);
+            hprintln!("{} e_pos t={} {}.{:06}", flight, k / 1000, whole, frac);
         }
         if !state.is_finite() {
-            hprintln!("x500 diverged at step {}", k);
+            hprintln!("{} diverged at step {}", flight, k);
             return false;
         }
         if k == steps {
@@ -358,19 +442,20 @@ fn fly_x500(clock: &Clock) -> bool {
         }
         let m = Measurement::from_quaternion(state.pos, state.vel, &state.att, state.rate);
         if k % 10 == 0 {
-            setpoint = position.time(|| pc_position_step(&mut pc, &m, &reference, 10.0 * dt));
+            setpoint = position.time(|| controller.position(&m, &reference, 10.0 * dt));
         }
         if k % 2 == 0 {
-            let out = attitude.time(|| pc_attitude_step(&mut pc, &m, &setpoint, 2.0 * dt));
+            let out = attitude.time(|| controller.attitude(&m, &setpoint, 2.0 * dt));
             let allocated = allocate.time(|| allocate_x500(&allocation, &out.inputs));
-            pc.set_actuator_saturation(allocated.saturation());
+            controller.saturation(allocated.saturation());
             speeds = allocated.speeds;
         }
         state = body.step(&NoDisturbance, &speeds, t, &state, dt, 1);
     }
-    position.print("x500 pc.position_step (100 Hz)", clock);
-    attitude.print("x500 pc.attitude_step (500 Hz)", clock);
-    allocate.print("x500 allocation (500 Hz)", clock);
+    let [p, a, l] = C::TIMED;
+    position.print(p, clock);
+    attitude.print(a, clock);
+    allocate.print(l, clock);
     e.is_finite() && e < CONVERGED_BOUND
 }
 
@@ -382,6 +467,38 @@ fn x500_pc_new(vehicle: &Vehicle<f32>) -> Option<ProposedController32> {
     scaling
         .proposed_controller(&vehicle.params, Mode::Robust)
         .ok()
+}
+
+/// SE3 for the x500 with RotorPy's gains (which the gain rule keeps) and
+/// the rule's options (the rotors' limits, the frame), out of line for
+/// `check.sh`'s flash attribution.
+#[inline(never)]
+fn x500_se3_new(vehicle: &Vehicle<f32>) -> Option<Se3<f32>> {
+    let scaling = Scaling::new(vehicle, 100.0, 500.0).ok()?;
+    let options = scaling.options(&CascadeOptions::for_params(&vehicle.params));
+    Se3::new(&vehicle.params, Se3Gains::rotorpy(), options).ok()
+}
+
+/// SE3's position loop, out of line.
+#[inline(never)]
+fn se3_position_step(
+    se3: &mut Se3<f32>,
+    m: &Measurement<f32>,
+    reference: &Reference<f32>,
+    dt: f32,
+) -> AttitudeSetpoint<f32> {
+    se3.position_step(m, reference, dt)
+}
+
+/// SE3's attitude loop, out of line.
+#[inline(never)]
+fn se3_attitude_step(
+    se3: &mut Se3<f32>,
+    m: &Measurement<f32>,
+    setpoint: &AttitudeSetpoint<f32>,
+    dt: f32,
+) -> ControlOutput<f32> {
+    se3.attitude_step(m, setpoint, dt)
 }
 
 /// PC's position loop, out of line (flash attribution, one call timed).
