@@ -11,8 +11,11 @@ PY := $(VENV)/bin/python
 
 ## Build, fly the paper's scenario with all four controllers, print the
 ## measured Table 4, write CSV traces and PNG figures to out/paper/.
+## PX4's cascade with PX4's default gains diverges on the paper's vehicle
+## (docs/controllers.md): compare exits 1 naming it, having written every
+## file; any other failure stops here.
 paper: python
-	$(CARGO) run --release -p quadsmc-cli -- compare paper --out out/paper --force
+	$(CARGO) run --release -q -p quadsmc-cli -- compare paper --out out/paper --force || [ $$? -eq 1 ]
 	MPLBACKEND=Agg $(PY) -m quadsmc.paper out/paper
 
 ## Everything CI checks, set-up included.

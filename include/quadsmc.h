@@ -476,8 +476,11 @@ typedef struct qs_measurement {
 
 /**
  * The trajectory's setpoint at one instant (SI units, inertial frame with
- * z up): position with two derivatives, yaw with two derivatives. Every
- * number must be finite with magnitude ≤ `QS_MAX_INPUT_MAGNITUDE`.
+ * z up): position with four derivatives, yaw with two derivatives. Every
+ * number must be finite with magnitude ≤ `QS_MAX_INPUT_MAGNITUDE`. The
+ * sliding-mode kinds read position to acceleration; `QS_KIND_SE3` reads
+ * the jerk too (its desired body rates); leave what a kind does not read
+ * zero.
  */
 typedef struct qs_reference {
   /**
@@ -492,6 +495,14 @@ typedef struct qs_reference {
    * Desired acceleration (m/s²), the feed-forward.
    */
   float acc[3];
+  /**
+   * Desired jerk (m/s³): the geometric controller's rate feed-forward.
+   */
+  float jerk[3];
+  /**
+   * Desired snap (m/s⁴).
+   */
+  float snap[3];
   /**
    * Desired yaw ψd (rad), any angle (the yaw error is wrapped).
    */
@@ -643,9 +654,15 @@ typedef struct qs_vehicle {
 #define QS_KIND_ASMC 3
 
 /**
+ * Geometric tracking on SE(3) (Lee, Leok & McClamroch 2010, in the form
+ * of RotorPy's `SE3Control`), with its own gains (no estimates).
+ */
+#define QS_KIND_SE3 4
+
+/**
  * PX4's multicopter cascade: position P, velocity PID, quaternion
  * attitude P and body-rate PID, with PX4's default parameters (no
- * estimates). (Code 4 is left to the geometric controller.)
+ * estimates).
  */
 #define QS_KIND_PX4 5
 

@@ -36,11 +36,11 @@ pub fn compare(args: CompareArgs) -> Result<(), Failure> {
     // Every output is checked before the runs.
     let outputs = match out {
         Some(dir) => {
-            let traces = ControllerKind::ALL
+            let files = ControllerKind::ALL
                 .iter()
                 .map(|kind| output(&dir.join(format!("{kind}.csv")), force))
                 .collect::<Result<Vec<_>, _>>()?;
-            Some((traces, output(&dir.join("summary.json"), force)?))
+            Some((files, output(&dir.join("summary.json"), force)?))
         }
         None => None,
     };

@@ -34,12 +34,16 @@ fn run_prints_json_metrics_and_writes_the_trace() {
 }
 
 #[test]
-fn compare_json_has_the_four_controllers_and_the_contract_keys() {
-    let (code, out, _) = quadsmc(&["compare", "paper", "--json"]);
-    assert_eq!(code, 0);
+fn compare_json_has_every_controller_and_the_contract_keys() {
+    // PX4's cascade with PX4's defaults diverges on the paper's vehicle
+    // (docs/controllers.md): the comparison is written whole and exits 1,
+    // naming it alone.
+    let (code, out, err) = quadsmc(&["compare", "paper", "--json"]);
+    assert_eq!((code, err.trim()), (1, "quadsmc: px4 diverged"));
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(v["scenario"], "paper");
-    for name in ["sbc", "bsmc", "asmc", "pc"] {
+    assert_eq!(v["controllers"]["px4"]["status"], "diverged");
+    for name in ["sbc", "bsmc", "asmc", "pc", "se3", "px4"] {
         let c = &v["controllers"][name];
         for key in [
             "status",
@@ -63,7 +67,7 @@ fn bad_input_exits_2_with_the_field_and_value() {
     assert_eq!(code, 2);
     assert_eq!(
         err.trim(),
-        "quadsmc: --controller: unknown controller `pid`: must be one of pc, sbc, bsmc, asmc"
+        "quadsmc: --controller: unknown controller `pid`: must be one of pc, sbc, bsmc, asmc, se3, px4"
     );
     let (code, _, err) = quadsmc(&["run", "paper", "--duration", "-3"]);
     assert_eq!(
@@ -214,8 +218,12 @@ fn empty_metric_windows_are_null_not_zero() {
         .unwrap()
         .starts_with("the run ends at 4 s"));
     let (code, out, _) = quadsmc(&["compare", "hover-gust"]);
-    assert_eq!(code, 0);
-    assert!(!out.contains('—'), "a 20 s run fills every window");
+    assert_eq!(code, 1, "PX4 diverges on the paper's vehicle");
+    let rms = out
+        .lines()
+        .find(|l| l.starts_with("RMS position error"))
+        .unwrap();
+    assert!(!rms.contains('—'), "a 20 s run fills every window: {rms}");
     let short = std::env::temp_dir().join(format!("quadsmc-short-{}.toml", std::process::id()));
     let text = include_str!("../../../scenarios/hover-gust.toml")
         .replace("duration = 20.0", "duration = 0.5");
@@ -226,5 +234,6 @@ fn empty_metric_windows_are_null_not_zero() {
         .lines()
         .find(|l| l.starts_with("RMS position error"))
         .unwrap();
-    assert_eq!(rms.matches('—').count(), 4, "{rms}");
+    let columns = quadsmc_sim::ControllerKind::ALL.len();
+    assert_eq!(rms.matches('—').count(), columns, "{rms}");
 }

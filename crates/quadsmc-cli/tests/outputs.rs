@@ -262,10 +262,10 @@ fn special_files_are_written_in_place_and_links_followed() {
     );
 }
 
-/// Issue 28, item 6: `compare --out` writes its five files or none: a run
+/// Issue 28, item 6: `compare --out` writes all its files or none: a run
 /// that fails (here a trace that cannot be written, a FIFO nobody reads
 /// being replaced by a directory is not possible, so a full device) leaves
-/// the other four unwritten.
+/// the others unwritten.
 #[cfg(target_os = "linux")]
 #[test]
 fn compare_writes_all_of_its_files_or_none() {
@@ -277,11 +277,20 @@ fn compare_writes_all_of_its_files_or_none() {
     assert!(err.contains("pc.csv"), "{err}");
     assert_eq!(files(&d), ["pc.csv"], "no other trace, no summary.json");
     std::fs::remove_file(d.join("pc.csv")).unwrap();
+    // Every file is written, PX4's diverged flight's too (exit 1 names it).
     let (code, _, err) = quadsmc(&["compare", "paper", "--out", d.to_str().unwrap()]);
-    assert_eq!(code, 0, "{err}");
+    assert_eq!((code, err.trim()), (1, "quadsmc: px4 diverged"));
     assert_eq!(
         files(&d),
-        ["asmc.csv", "bsmc.csv", "pc.csv", "sbc.csv", "summary.json"]
+        [
+            "asmc.csv",
+            "bsmc.csv",
+            "pc.csv",
+            "px4.csv",
+            "sbc.csv",
+            "se3.csv",
+            "summary.json"
+        ]
     );
 }
 

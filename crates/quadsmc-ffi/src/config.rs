@@ -25,15 +25,18 @@ pub const QS_KIND_BSMC: qs_kind = 2;
 /// Adaptive sliding mode: PC's surfaces with an adaptive switching gain
 /// (6 estimates).
 pub const QS_KIND_ASMC: qs_kind = 3;
+/// Geometric tracking on SE(3) (Lee, Leok & McClamroch 2010, in the form
+/// of RotorPy's `SE3Control`), with its own gains (no estimates).
+pub const QS_KIND_SE3: qs_kind = 4;
 /// PX4's multicopter cascade: position P, velocity PID, quaternion
 /// attitude P and body-rate PID, with PX4's default parameters (no
-/// estimates). (Code 4 is left to the geometric controller.)
+/// estimates).
 pub const QS_KIND_PX4: qs_kind = 5;
 
 /// What an unknown `kind` is told: the codes above, one per
 /// [`quadsmc_core::ControllerKind`].
 pub(crate) const KIND_CODES: &core::ffi::CStr =
-    c"must be QS_KIND_PC, QS_KIND_SBC, QS_KIND_BSMC, QS_KIND_ASMC or QS_KIND_PX4";
+    c"must be QS_KIND_PC, QS_KIND_SBC, QS_KIND_BSMC, QS_KIND_ASMC, QS_KIND_SE3 or QS_KIND_PX4";
 
 /// How PC's attitude command is computed: one of `QS_MODE_*`.
 #[allow(non_camel_case_types)]
@@ -433,6 +436,7 @@ mod tests {
             QS_KIND_SBC,
             QS_KIND_BSMC,
             QS_KIND_ASMC,
+            QS_KIND_SE3,
             QS_KIND_PX4,
         ];
         assert_eq!(codes.len(), ControllerKind::ALL.len());

@@ -1,6 +1,7 @@
-//! The paper's comparison: every controller on one scenario, measured
-//! the same way, printed next to the claims of the paper's Table 4 (the
-//! paper's four first, with their claims; the others after them).
+//! The paper's comparison: every controller on one scenario, measured the
+//! same way, printed next to the claims of the paper's Table 4 (the
+//! paper's four, [`ControllerKind::PAPER`], then the field's baselines,
+//! which the paper makes no claim about).
 
 use std::collections::BTreeMap;
 use std::fmt::Write;
@@ -54,7 +55,7 @@ pub struct Comparison {
     pub controllers: BTreeMap<String, Summary>,
 }
 
-/// Flies every controller of [`ControllerKind::ALL`], each on a thread of
+/// Flies every controller ([`ControllerKind::ALL`]), each on a thread of
 /// its own; with `traces` (one file per controller, in that order) each run's
 /// trace is streamed to its file and staged ([`simulate_staged`]): the
 /// caller commits the files once every run (and whatever else it writes)
@@ -164,6 +165,8 @@ pub fn table(c: &Comparison) -> String {
         let _ = writeln!(out);
         if let Some((_, claims)) = PAPER_CLAIMS.iter().find(|(k, _)| *k == key) {
             let _ = write!(out, "{:<30}", "");
+            // The paper's claims stand under its four columns, which
+            // lead the table; the field's baselines have none.
             for v in claims {
                 let _ = write!(out, "{:>18}", format!("({v})"));
             }

@@ -188,7 +188,7 @@ fn malformed_scenarios_name_the_field_and_the_value() {
         ),
         (
             edited("name = \"pc\"", "name = \"pid\""),
-            "field `controller.name` = \"pid\": must be one of pc, sbc, bsmc, asmc",
+            "field `controller.name` = \"pid\": must be one of pc, sbc, bsmc, asmc, se3",
         ),
         (
             edited("mode = \"robust\"", "mode = \"fast\""),
@@ -304,6 +304,6 @@ fn unknown_names_and_missing_files_are_errors() {
     let e = Scenario::load("no-such-scenario").unwrap_err().to_string();
     assert_eq!(
         e,
-        "unknown scenario `no-such-scenario`: not a built-in (paper, paper-wind, paper-motor-fault, paper-heavy, paper-noisy, hover-gust, crazyflie-hover, crazyflie-helix, crazyflie-step, x500-helix, x500-step, x500-wind, x500-motor-fault, x500-heavy) nor a file"
+        "unknown scenario `no-such-scenario`: not a built-in (paper, paper-wind, paper-motor-fault, paper-heavy, paper-noisy, hover-gust, crazyflie-hover, crazyflie-helix, crazyflie-step, crazyflie-lemniscate, x500-helix, x500-step, x500-wind, x500-motor-fault, x500-heavy, x500-waypoints) nor a file"
     );
 }

@@ -22,7 +22,7 @@ from .errors import InputError, InputTypeError, Interrupted, QuadsmcError, Scena
 __all__ = [
     "Result", "Batch", "simulate", "compare", "montecarlo", "paper_params", "plant_derivative",
     "rigid_body_derivative", "euler_state", "reference", "Setpoint",
-    "scenarios", "metrics", "controllers", "ProposedController", "Sbc", "Bsmc", "Asmc", "Px4",
+    "scenarios", "metrics", "controllers", "ProposedController", "Sbc", "Bsmc", "Asmc", "Se3", "Px4",
     "QuadsmcError", "ScenarioError", "InputError", "InputTypeError", "Interrupted",
 ]
 
@@ -184,8 +184,22 @@ def _source(scenario: str | os.PathLike | Mapping, overrides: Mapping) -> tuple[
     elif not overrides:
         return os.fspath(scenario), False
     else:
-        base = _scenario_table(os.fspath(scenario))
+        base = _beside(_scenario_table(os.fspath(scenario)), os.fspath(scenario))
     return json.dumps(_merge(_plain(base, ""), _plain(overrides, ""))), True
+
+
+def _beside(table: dict, name: str) -> dict:
+    """A scenario file's table with its CSV trajectory's relative path
+    taken from the file's directory, as the Rust side reads the file
+    itself (JSON text has no directory of its own)."""
+    trajectory = table.get("trajectory")
+    if _quadsmc._builtin_scenario(name) is not None or not isinstance(trajectory, dict):
+        return table
+    path = trajectory.get("path")
+    if trajectory.get("kind") != "csv" or not isinstance(path, str) or os.path.isabs(path):
+        return table
+    beside = os.path.join(os.path.dirname(os.path.abspath(name)), path)
+    return {**table, "trajectory": {**trajectory, "path": beside}}
 
 
 def _scenario_table(name: str) -> dict:
@@ -459,11 +473,24 @@ class Asmc(_quadsmc.StepController):
         return _step_controller(cls, "asmc", params, gains, mode, scenario, overrides)
 
 
+class Se3(_quadsmc.StepController):
+    """Geometric tracking on SE(3) (Lee, Leok and McClamroch 2010, in the form
+    of RotorPy's ``SE3Control``; docs/controllers.md). ``gains`` takes its
+    own keys ``kp_pos``, ``kd_pos``, ``k_r``, ``k_omega`` and ``k_ff``
+    (``quadsmc.types.Gains``), RotorPy's Crazyflie values for a missing
+    key; see ProposedController for ``scenario=``. It runs its own law with
+    the limits (``mode="as-printed"`` is refused)."""
+
+    def __new__(cls, params: Mapping | None = None, gains: Mapping | None = None, mode: str = "robust",
+                *, scenario: str | os.PathLike | Mapping | None = None, **overrides: Any):
+        return _step_controller(cls, "se3", params, gains, mode, scenario, overrides)
+
+
 class Px4(_quadsmc.StepController):
     """PX4's multicopter cascade (mc_pos_control, mc_att_control,
     mc_rate_control): position P, velocity PID, quaternion attitude P with
     the yaw weight, body-rate PID, its outputs mapped from PX4's
-    normalized thrust and torques to the vehicle's (docs/controllers-px4.md).
+    normalized thrust and torques to the vehicle's (docs/controllers.md).
     ``gains`` takes PX4's parameters by their lower-case names
     (``mpc_xy_p``, ``mc_rollrate_p``, ..., ``quadsmc.types.Gains``), PX4's
     defaults for a missing key; see ProposedController for ``scenario=``.

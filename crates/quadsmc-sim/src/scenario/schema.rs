@@ -1,7 +1,7 @@
 //! The scenario file as written: serde structs that refuse unknown
 //! fields, every value optional until [`super::validate`] checks it.
 
-use quadsmc_core::{PcBounds, PcGains, Px4Gains, SwitchingGains};
+use quadsmc_core::{PcBounds, PcGains, Px4Gains, Se3Gains, SwitchingGains};
 use serde::Deserialize;
 
 use super::overrides::Overrides;
@@ -121,6 +121,7 @@ pub(super) struct RawController {
     pub(super) bounds: Option<Overrides<PcBounds<f64>>>,
     pub(super) adaptation: Option<RawAdaptation>,
     pub(super) bsmc: Option<Overrides<SwitchingGains<f64>>>,
+    pub(super) se3: Option<Overrides<Se3Gains<f64>>>,
     pub(super) px4: Option<Overrides<Px4Gains<f64>>>,
 }
 
@@ -147,6 +148,39 @@ pub(super) enum RawTrajectory {
         position: [f64; 3],
         yaw: Option<f64>,
     },
+    Circle {
+        center: Option<[f64; 2]>,
+        radius: f64,
+        omega: Option<f64>,
+        period: Option<f64>,
+        phase: Option<f64>,
+        height: f64,
+        heading: Option<String>,
+        yaw: Option<f64>,
+    },
+    Lemniscate {
+        center: Option<[f64; 2]>,
+        amplitude: f64,
+        omega: Option<f64>,
+        period: Option<f64>,
+        phase: Option<f64>,
+        height: f64,
+        yaw: Option<f64>,
+    },
+    MinSnap {
+        waypoints: Vec<RawWaypoint>,
+    },
+    Csv {
+        path: String,
+    },
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawWaypoint {
+    pub(super) t: f64,
+    pub(super) position: [f64; 3],
+    pub(super) yaw: Option<f64>,
 }
 
 #[derive(Debug, Deserialize)]
