@@ -125,7 +125,10 @@ fn finite_in_finite_out<T: Real>(
     for mut ctrl in Any::all(&p) {
         for (s, r, dt) in steps {
             let out = ctrl.update(&state_of(s), &reference_of(r), c(*dt));
-            match (matches!(ctrl, Any::Se3(_)), body_rates_in_range(s)) {
+            match (
+                matches!(ctrl, Any::Se3(_) | Any::Px4(_)),
+                body_rates_in_range(s),
+            ) {
                 (true, Some(false)) => prop_assert!(out.limits.invalid_input),
                 (true, None) => {}
                 _ => prop_assert!(output_finite(&out), "{ctrl:?} gave {out:?}"),
@@ -136,7 +139,7 @@ fn finite_in_finite_out<T: Real>(
 }
 
 /// Whether the body rates of the state `s` (whose rates are Euler-angle
-/// rates) are within [`MAX_INPUT_MAGNITUDE`]: SE3 reads the body rates,
+/// rates) are within [`MAX_INPUT_MAGNITUDE`]: SE3 and PX4 read the body rates,
 /// which `Measurement::from_state` converts from the Euler rates, up to
 /// twice their size (p = φ̇ − sinθ·ψ̇); beyond the range it refuses them,
 /// as every controller refuses what it reads out of range. `None` within
@@ -152,6 +155,13 @@ fn body_rates_in_range(s: &[f64; 12]) -> Option<bool> {
     } else {
         None
     }
+}
+
+/// Whether `ctrl` reads the body rates (SE3, PX4) and those of the state
+/// `s` are not surely in range: such a loop refuses them, as every loop
+/// refuses what it reads out of range.
+fn reads_out_of_range_body_rates<T: Real>(ctrl: &Any<T>, s: &[f64; 12]) -> bool {
+    matches!(ctrl, Any::Se3(_) | Any::Px4(_)) && body_rates_in_range(s) != Some(true)
 }
 
 /// Unusable input (one NaN/∞/huge component of the state, the reference
@@ -313,7 +323,7 @@ fn two_loop_bad_input_is_safe<T: Real>(
                 after_position,
                 "the attitude loop changed on bad input"
             );
-        } else if sp_in_range {
+        } else if sp_in_range && !reads_out_of_range_body_rates(&ctrl, &s_bad) {
             prop_assert!(!out.limits.invalid_input, "{which}: {out:?}");
         }
     }

@@ -36,10 +36,9 @@
 //!
 //! PX4's own tilt and thrust limits (`MPC_TILTMAX_AIR`, `MPC_THR_MIN/MAX`)
 //! apply, not the shared ones of [`CascadeOptions::limits`]: they are part
-//! of what PX4 is. Measurement: the attitude as Euler angles, turned into
-//! the quaternion q = q_z(ψ)·q_y(θ)·q_x(φ) (ZYX, the plant's convention),
-//! and the body rates ω from the measurement's Euler rates
-//! ([`measurement::body_rates`]).
+//! of what PX4 is. Measurement: the caller's quaternion where it gave one,
+//! else q = q_z(ψ)·q_y(θ)·q_x(φ) of the Euler angles (ZYX, the plant's
+//! convention), and the gyro's body rates ω ([`Measurement::body_rates`]).
 
 pub mod attitude;
 pub mod derivative;
@@ -48,7 +47,7 @@ pub mod position;
 pub mod rate;
 pub mod thrust_attitude;
 
-use nalgebra::{UnitQuaternion, Vector3, Vector4};
+use nalgebra::{Quaternion, UnitQuaternion, Vector3, Vector4};
 
 use crate::config::{ConfigError, Problem, Section};
 use crate::control::cascade::CascadeOptions;
@@ -58,6 +57,7 @@ use crate::control::controller::{
 use crate::control::inputs::{in_range, usable};
 use crate::control::measurement::{self, euler_angles, Measurement};
 use crate::frame::Frame;
+use crate::math;
 use crate::params::Params;
 use crate::real::{lit, Real};
 use crate::select;
@@ -220,9 +220,9 @@ impl<T: Real> Px4<T> {
         sp: &AttitudeSetpoint<T>,
         dt: T,
     ) -> ControlOutput<T> {
-        let q = attitude_quaternion(&m.att);
+        let q = m.quaternion.unwrap_or_else(|| attitude_quaternion(&m.att));
         let q_d = attitude_quaternion(&sp.attitude);
-        let omega = measurement::body_rates(&m.att, &m.euler_rates);
+        let omega = m.body_rates;
         let rates = rate_setpoint(&self.attitude_gains, &q, &q_d, sp.yaw_rate);
         let saturation = self.saturation();
         let u = self
@@ -282,9 +282,23 @@ impl<T: Real> Px4<T> {
     }
 }
 
-/// q = q_z(ψ)·q_y(θ)·q_x(φ) of Euler angles [φ, θ, ψ] (ZYX).
+/// q = q_z(ψ)·q_y(θ)·q_x(φ) of Euler angles [φ, θ, ψ] (ZYX), from the
+/// half angles by the crate's own sine and cosine (nalgebra's
+/// `from_euler_angles` would reach libm's `sincosf`, which computes in
+/// f64 on a Cortex-M4F):
+/// w = c_φc_θc_ψ + s_φs_θs_ψ, x = s_φc_θc_ψ − c_φs_θs_ψ,
+/// y = c_φs_θc_ψ + s_φc_θs_ψ, z = c_φc_θs_ψ − s_φs_θc_ψ (of the half angles).
 fn attitude_quaternion<T: Real>(att: &Vector3<T>) -> UnitQuaternion<T> {
-    UnitQuaternion::from_euler_angles(att.x, att.y, att.z)
+    let half = lit::<T>(0.5);
+    let (sr, cr) = math::sin_cos(att.x * half);
+    let (sp, cp) = math::sin_cos(att.y * half);
+    let (sy, cy) = math::sin_cos(att.z * half);
+    UnitQuaternion::new_unchecked(Quaternion::new(
+        cr * cp * cy + sr * sp * sy,
+        sr * cp * cy - cr * sp * sy,
+        cr * sp * cy + sr * cp * sy,
+        cr * cp * sy - sr * sp * cy,
+    ))
 }
 
 impl<T: Real> Controller<T> for Px4<T> {
@@ -323,13 +337,15 @@ impl<T: Real> Controller<T> for Px4<T> {
         sp: &AttitudeSetpoint<T>,
         dt: T,
     ) -> ControlOutput<T> {
-        // As the cascade: what the loop reads in range, a thrust > 0 (a
-        // setpoint never set is refused), s_pos finite.
+        // As the cascade: what the loop reads in range (the quaternion and
+        // the body rates too), a thrust > 0 (a setpoint never set is
+        // refused), s_pos finite.
         let ok = usable(
             &[&m.att, &m.euler_rates, &sp.attitude],
             &[sp.thrust, sp.yaw_rate, sp.yaw_acc],
             dt,
-        ) && sp.thrust > T::zero()
+        ) && m.rotation_usable()
+            && sp.thrust > T::zero()
             && sp.s_pos.sum().is_finite();
         if !ok {
             return ControlOutput::safe(self.weight);
@@ -356,7 +372,7 @@ impl<T: Real> Controller<T> for Px4<T> {
             ],
             &[r.yaw, r.yaw_rate, r.yaw_acc],
             dt,
-        );
+        ) && m.rotation_usable();
         if !ok {
             return ControlOutput::safe(self.weight);
         }
@@ -389,5 +405,27 @@ impl<T: Real> Controller<T> for Px4<T> {
 
     fn estimate_names(&self) -> &'static [&'static str] {
         &[]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The half-angle quaternion is nalgebra's ZYX one (which the firmware
+    /// cannot call without f64 code), to rounding, at any angles.
+    #[test]
+    fn attitude_quaternion_is_the_zyx_rotation() {
+        for att in [
+            Vector3::new(0.0, 0.0, 0.0),
+            Vector3::new(0.3, -0.7, 2.9),
+            Vector3::new(-1.2, 1.4, -3.1),
+        ] {
+            let ours = attitude_quaternion::<f64>(&att);
+            let theirs = UnitQuaternion::from_euler_angles(att.x, att.y, att.z);
+            let (a, b) = (ours.coords, theirs.coords);
+            assert!((a - b).norm().min((a + b).norm()) < 1e-15, "{att:?}");
+            assert!((ours.norm() - 1.0).abs() < 1e-15);
+        }
     }
 }
