@@ -8,8 +8,8 @@ use std::time::Instant;
 use criterion::{criterion_group, criterion_main, Criterion};
 use quadsmc_benches::{cycle, paper_inputs, StepInput};
 use quadsmc_core::{
-    Asmc, Bsmc, CascadeOptions, Controller, Mode, Params, ProposedController, Real, Sbc, Se3,
-    Se3Gains,
+    Asmc, Bsmc, CascadeOptions, Controller, Mode, Params, ProposedController, Px4, Px4Gains, Real,
+    Sbc, Se3, Se3Gains,
 };
 
 /// Times steps in a loop of our own (`iter_custom`): each step's output is
@@ -76,6 +76,12 @@ fn in_precision<T: Real>(c: &mut Criterion, suffix: &str) {
         c,
         &format!("control_step/se3/{suffix}"),
         Se3::new(&p, Se3Gains::rotorpy(), CascadeOptions::for_params(&p)),
+        &inputs,
+    );
+    bench_controller(
+        c,
+        &format!("control_step/px4/{suffix}"),
+        Px4::new(&p, Px4Gains::default(), CascadeOptions::for_params(&p)),
         &inputs,
     );
 }

@@ -168,18 +168,30 @@ fn compare(name: &str, host: &[(u32, f32)], firmware: &[(u32, f32)]) {
 #[test]
 fn firmware_agrees_with_host_f32() -> Result<(), ConfigError<f32>> {
     let flights = [
-        ("paper", "", host_f32_errors()?),
-        ("x500", "x500 ", host_f32_x500_errors(x500_pc()?)?),
-        ("x500-se3", "x500-se3 ", host_f32_x500_errors(x500_se3()?)?),
-        ("x500-px4", "x500-px4 ", host_f32_x500_errors(x500_px4()?)?),
+        ("paper", "", host_f32_errors()?, 0.1),
+        ("x500", "x500 ", host_f32_x500_errors(x500_pc()?)?, 0.1),
+        (
+            "x500-se3",
+            "x500-se3 ",
+            host_f32_x500_errors(x500_se3()?)?,
+            0.1,
+        ),
+        // PX4's cascade tracks the helix 0.15-0.2 m behind (0.154 m RMS
+        // in the simulator, docs/controllers.md).
+        (
+            "x500-px4",
+            "x500-px4 ",
+            host_f32_x500_errors(x500_px4()?)?,
+            0.3,
+        ),
     ];
-    for (name, prefix, host) in &flights {
+    for (name, prefix, host, bound) in &flights {
         for (t, e) in host {
             println!("host f32: {prefix}e_pos t={t} {e:.6}");
         }
         let final_error = host.last().map_or(f32::NAN, |&(_, e)| e);
         assert!(
-            final_error < 0.1,
+            final_error < *bound,
             "{name}: host f32 run did not converge: {final_error}"
         );
     }
@@ -188,7 +200,7 @@ fn firmware_agrees_with_host_f32() -> Result<(), ConfigError<f32>> {
         return Ok(());
     };
     let text = std::fs::read_to_string(&path).unwrap_or_default();
-    for (name, prefix, host) in &flights {
+    for (name, prefix, host, _) in &flights {
         compare(name, host, &parse_log(&text, prefix));
     }
     Ok(())

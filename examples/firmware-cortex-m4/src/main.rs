@@ -49,6 +49,9 @@ use quadsmc_core::{
 
 /// Final position error that counts as converged (m).
 const CONVERGED_BOUND: f32 = 0.1;
+/// PX4's cascade tracks the x500's helix 0.15–0.2 m behind (its
+/// simulator twin: 0.154 m RMS, docs/controllers.md): its bound.
+const PX4_TRACKING_BOUND: f32 = 0.3;
 /// Stack paint pattern.
 const PAINT: u32 = 0xDEAD_BEEF;
 
@@ -332,6 +335,8 @@ trait X500Loops {
     /// The names of its timed calls: position loop, attitude loop,
     /// allocation.
     const TIMED: [&'static str; 3];
+    /// The final error within which the flight counts as converged (m).
+    const BOUND: f32 = CONVERGED_BOUND;
     fn position(
         &mut self,
         m: &Measurement<f32>,
@@ -410,6 +415,7 @@ impl X500Loops for Px4<f32> {
         "x500 px4.attitude_step (500 Hz)",
         "x500-px4 allocation (500 Hz)",
     ];
+    const BOUND: f32 = PX4_TRACKING_BOUND;
     fn position(
         &mut self,
         m: &Measurement<f32>,
@@ -487,7 +493,7 @@ fn fly_x500<C: X500Loops>(clock: &Clock, controller: &mut C) -> bool {
     position.print(p, clock);
     attitude.print(a, clock);
     allocate.print(l, clock);
-    e.is_finite() && e < CONVERGED_BOUND
+    e.is_finite() && e < C::BOUND
 }
 
 /// PC for the x500 by the gain rule at 100/500 Hz, out of line for
