@@ -49,7 +49,8 @@ def test_simulate_metrics_equal_the_cli_json(paper_pc):
 def test_compare_has_the_cli_structure():
     c = quadsmc.compare("paper")
     out = cli("compare", "paper", "--json")
-    assert out.returncode == 0, out.stderr
+    # PX4's defaults diverge on the paper's vehicle: exit 1, the JSON whole.
+    assert (out.returncode, out.stderr) == (1, "quadsmc: px4 diverged\n")
     assert c == json.loads(out.stdout)
     assert set(c["controllers"]) == {k["name"] for k in quadsmc.controllers()}
     assert {"sbc", "bsmc", "asmc", "pc", "se3", "px4"} <= set(c["controllers"])
@@ -142,7 +143,7 @@ def test_errors_are_typed_and_name_the_field():
     with pytest.raises(quadsmc.InputError, match=r"gains.c_att\[1\] = -2: must be > 0"):
         quadsmc.Sbc(gains={"c_att": [1.0, -2.0, 3.0]})
     with pytest.raises(quadsmc.InputError, match=r'gains: unknown key "k1_att": must be one of c_att, c_pos, .*, '
-                                                 r'mu_max, k_s_att, k_s_pos, kp_pos, kd_pos, k_r, k_omega, k_ff, filter_omega'):
+                                                 r'mu_max, k_s_att, k_s_pos, kp_pos, kd_pos, k_r, k_omega, k_ff, mpc_xy_p, .*, imu_dgyro_cutoff, filter_omega'):
         quadsmc.Sbc(gains={"k1_att": [1.0, 1.0, 1.0]})
     with pytest.raises(quadsmc.InputError, match=r"gains.mu_max: \[0.5\] is not a number"):
         quadsmc.ProposedController(gains={"mu_max": [0.5]})

@@ -188,7 +188,7 @@ fn malformed_scenarios_name_the_field_and_the_value() {
         ),
         (
             edited("name = \"pc\"", "name = \"pid\""),
-            "field `controller.name` = \"pid\": must be one of pc, sbc, bsmc, asmc, se3",
+            "field `controller.name` = \"pid\": must be one of pc, sbc, bsmc, asmc, se3, px4",
         ),
         (
             edited("mode = \"robust\"", "mode = \"fast\""),

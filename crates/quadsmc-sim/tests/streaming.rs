@@ -97,6 +97,12 @@ fn online_metrics_equal_the_whole_record_ones_on_the_paper_scenario() {
     let mut chattering = Vec::new();
     for kind in ControllerKind::ALL {
         let (run, trace) = simulate_traced(&scenario, kind).unwrap();
+        if kind == ControllerKind::Px4 {
+            // PX4's defaults diverge on the paper's vehicle
+            // (docs/controllers.md): no window to compare.
+            assert!(run.summary.diverged);
+            continue;
+        }
         let new = run.summary;
         let mut old = from_the_record(&trace, &scenario, &new);
         let (old_index, new_index) = (old.chattering_index.unwrap(), new.chattering_index.unwrap());

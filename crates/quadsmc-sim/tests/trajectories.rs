@@ -189,13 +189,20 @@ fn bad_trajectories_name_the_key_and_the_value() {
 }
 
 #[test]
-fn the_four_controllers_fly_a_figure_eight_and_waypoints() {
+fn the_controllers_fly_a_figure_eight_and_waypoints() {
     let eight = with("kind = \"lemniscate\"\namplitude = 1.5\nperiod = 10.0\nheight = 1.0");
     for text in [eight, with(WAYPOINTS)] {
         let mut s = Scenario::from_toml(&text).unwrap();
         s.initial.pos = s.trajectory.reference(0.0).pos;
+        // On the paper's vehicle, these scenarios' default, PX4's defaults
+        // diverge (docs/controllers.md); it flies both kinds of trajectory
+        // on the real vehicles (crazyflie-lemniscate, x500-waypoints).
         for kind in ControllerKind::ALL {
             let run = simulate(&s, kind).unwrap();
+            if kind == ControllerKind::Px4 {
+                assert!(run.summary.diverged, "{kind:?}");
+                continue;
+            }
             assert_eq!(run.status, quadsmc_sim::Status::Completed, "{kind:?}");
             let rms = run.summary.rms_position_error_m.unwrap();
             assert!(rms < 0.1, "{kind:?}: {rms}");

@@ -1,6 +1,6 @@
 //! The trajectories that need the heap or a solve at load, flown as
 //! piecewise polynomials: minimum-snap segments through timed waypoints
-//! ([`min_snap`]) and a trajectory read from a CSV file ([`recorded`]),
+//! ([`min_snap`](mod@min_snap)) and a trajectory read from a CSV file ([`recorded`]),
 //! both evaluated by [`piecewise`]. The analytic ones (helix, hover,
 //! circle, figure-eight) are the core's (`quadsmc_core::model::trajectory`).
 //! docs/trajectories.md gives every kind's equations and keys.
