@@ -813,6 +813,35 @@ enum qs_status qs_controller_init(struct qs_controller *controller,
                                   struct qs_error *error);
 
 /**
+ * Sets the gain `name` of a `QS_KIND_SE3` or `QS_KIND_PX4` controller to
+ * `values[0..count]`: `count` = 3 for a gain per axis (SE3's `kp_pos`,
+ * `kd_pos`, `k_r`, `k_omega`), 1 for a scalar (SE3's `k_ff`, each of
+ * PX4's parameters, by its name in lower case: `mc_rollrate_p`,
+ * `mpc_xy_p`, …; docs/scenarios.md lists them with their units and
+ * ranges). The controller is rebuilt on the same vehicle and limits and
+ * starts again, as after `qs_reset`.
+ *
+ * Returns `QS_OK`; `QS_NULL_POINTER` / `QS_MISALIGNED` for `controller`,
+ * `name` or `values`; `QS_NOT_INITIALISED`; `QS_INVALID_ARGUMENT` for a
+ * controller of the paper's four (argument "controller": they take their
+ * gains from `qs_gains` at init), a name that is not one of the kind's
+ * gains ("name"), a `count` that is not the gain's ("count"), or a value
+ * out of the gain's range ("gains", the field and index named). On any
+ * failure the controller is unchanged.
+ *
+ * # Safety
+ * `controller` must be NULL or point to a readable and writable
+ * `qs_controller`; `name` NULL or a NUL-terminated string; `values` NULL
+ * or readable as `count` floats (at most 3 are read); `error` NULL or
+ * writable as a `qs_error`.
+ */
+enum qs_status qs_controller_set_gain(struct qs_controller *controller,
+                                      const char *name,
+                                      const float *values,
+                                      uint32_t count,
+                                      struct qs_error *error);
+
+/**
  * The name of a status code ("QS_OK", "QS_NULL_POINTER", ...), a static
  * string, or "QS_UNKNOWN_STATUS" for a code that is not one. Takes the
  * code as an int so that any value is safe to pass.

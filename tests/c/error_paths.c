@@ -661,6 +661,54 @@ static void issue_28(void) {
     CHECK(e.index == 2 && e.value > 1.4e6f);
 }
 
+/* SE3's and PX4's own gains, set by name on a built controller; every
+ * refusal names what was refused and leaves the controller as it was. */
+static void own_gains(void) {
+    qs_controller se3, pc, px4, before;
+    qs_error e;
+    CHECK(init(&se3, QS_KIND_SE3) == QS_OK);
+    CHECK(init(&pc, QS_KIND_PC) == QS_OK);
+    CHECK(init(&px4, QS_KIND_PX4) == QS_OK);
+    const qs_measurement m = measurement();
+    qs_reference r = reference();
+    r.jerk[0] = 2.0f; /* SE3's rate feed-forward reads it unless k_ff = 0 */
+    qs_output stock, soft;
+    qs_controller fresh = se3;
+    CHECK(qs_step(&fresh, &m, &r, 1e-3f, &stock, &e) == QS_OK);
+    const float kp[3] = {1.0f, 1.0f, 1.0f}, zero = 0.0f;
+    CHECK(qs_controller_set_gain(&se3, "kp_pos", kp, 3, &e) == QS_OK);
+    CHECK(qs_controller_set_gain(&se3, "k_ff", &zero, 1, &e) == QS_OK);
+    fresh = se3;
+    CHECK(qs_step(&fresh, &m, &r, 1e-3f, &soft, &e) == QS_OK);
+    /* A softer position loop asks for less tilt toward the setpoint. */
+    CHECK(fabsf(soft.attitude_ref[0]) < fabsf(stock.attitude_ref[0]) ||
+          fabsf(soft.attitude_ref[1]) < fabsf(stock.attitude_ref[1]));
+    const float rate_p = 0.2f;
+    CHECK(qs_controller_set_gain(&px4, "mc_rollrate_p", &rate_p, 1, &e) == QS_OK);
+
+    before = se3;
+    const float two = 2.0f, one[3] = {1.0f, -1.0f, 1.0f};
+    CHECK_ERROR(qs_controller_set_gain(&se3, "mc_rollrate_p", &rate_p, 1, &e), QS_INVALID_ARGUMENT, e,
+                "name", "");
+    CHECK_ERROR(qs_controller_set_gain(&se3, "kp_pos", kp, 1, &e), QS_INVALID_ARGUMENT, e, "count", "");
+    CHECK(e.value == 1.0f);
+    CHECK_ERROR(qs_controller_set_gain(&se3, "k_ff", kp, 2, &e), QS_INVALID_ARGUMENT, e, "count", "");
+    CHECK_ERROR(qs_controller_set_gain(&se3, "k_ff", &two, 1, &e), QS_INVALID_ARGUMENT, e, "gains", "k_ff");
+    CHECK(e.value == 2.0f);
+    CHECK_ERROR(qs_controller_set_gain(&se3, "kp_pos", one, 3, &e), QS_INVALID_ARGUMENT, e, "gains", "kp_pos");
+    CHECK(e.index == 1 && e.value == -1.0f);
+    CHECK_ERROR(qs_controller_set_gain(&se3, NULL, kp, 3, &e), QS_NULL_POINTER, e, "name", "");
+    CHECK_ERROR(qs_controller_set_gain(&se3, "kp_pos", NULL, 3, &e), QS_NULL_POINTER, e, "values", "");
+    CHECK(memcmp(&before, &se3, sizeof se3) == 0);
+    before = pc;
+    CHECK_ERROR(qs_controller_set_gain(&pc, "kp_pos", kp, 3, &e), QS_INVALID_ARGUMENT, e, "controller", "");
+    CHECK(e.value == (float)QS_KIND_PC);
+    CHECK(memcmp(&before, &pc, sizeof pc) == 0);
+    qs_controller never;
+    memset(&never, 0, sizeof never);
+    CHECK(qs_controller_set_gain(&never, "k_ff", &zero, 1, &e) == QS_NOT_INITIALISED);
+}
+
 int main(void) {
     CHECK(alignof(qs_controller) == QS_CONTROLLER_ALIGN);
     paper_values();
@@ -672,6 +720,7 @@ int main(void) {
     copies_and_reset();
     vehicles();
     issue_28();
+    own_gains();
     printf("error_paths: %d passed, %d failed\n", passed, failed);
     return failed == 0 ? 0 : 1;
 }

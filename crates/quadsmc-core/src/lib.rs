@@ -86,7 +86,7 @@ pub use model::trajectory::{Circle, CircleYaw, Helix, Hover, Lemniscate, Traject
 pub use model::wind::{Dryden, Gust, Wind};
 pub use params::{Coeffs, Params};
 pub use real::Real;
-pub use registry::{AnyController, ControllerKind, ControllerTask, Tuning};
+pub use registry::{AnyController, ControllerKind, ControllerTask, OwnGainError, Tuning};
 pub use state::{Lumped, Reference, State};
 
 /// The README's Rust quick start, compiled and run as a doctest so that it

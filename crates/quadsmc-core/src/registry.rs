@@ -395,6 +395,52 @@ impl<T: Real> AnyController<T> {
             Self::Px4(c) => c,
         }
     }
+
+    /// This controller with the field `name` of its own gains set to
+    /// `numbers` (as [`Fields::set`]: a vector field takes all its
+    /// components), checked and started again on the same vehicle: SE3's
+    /// gains and PX4's parameters, by the names of their scenario tables.
+    /// The paper's four take their gains from PC's when they are built
+    /// ([`OwnGainError::NotOwn`]).
+    pub fn with_own_gain(
+        &self,
+        name: &str,
+        numbers: &[T],
+        vector: bool,
+    ) -> Result<Self, OwnGainError<T>> {
+        match self {
+            Self::Se3(c) => {
+                let mut gains = *c.gains();
+                gains
+                    .set(name, numbers, vector)
+                    .map_err(OwnGainError::Set)?;
+                Ok(Self::Se3(
+                    c.with_gains(gains).map_err(OwnGainError::Config)?,
+                ))
+            }
+            Self::Px4(c) => {
+                let mut gains = *c.gains();
+                gains
+                    .set(name, numbers, vector)
+                    .map_err(OwnGainError::Set)?;
+                Ok(Self::Px4(
+                    c.with_gains(gains).map_err(OwnGainError::Config)?,
+                ))
+            }
+            _ => Err(OwnGainError::NotOwn),
+        }
+    }
+}
+
+/// Why [`AnyController::with_own_gain`] refused.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum OwnGainError<T: Real> {
+    /// The kind has no gains of its own (the paper's four).
+    NotOwn,
+    /// No such field, or not of that shape.
+    Set(SetError),
+    /// The value is out of the field's range.
+    Config(ConfigError<T>),
 }
 
 impl<T: Real> Controller<T> for AnyController<T> {
@@ -444,6 +490,42 @@ impl<T: Real> Controller<T> for AnyController<T> {
 #[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
+
+    /// SE3's and PX4's own gains are set by name on a built controller,
+    /// checked as their constructors check them; the paper's four refuse.
+    #[test]
+    fn own_gains_are_set_by_name_and_checked() {
+        let p = Params::<f64>::paper();
+        let options = CascadeOptions::for_params(&p);
+        let build = |kind| AnyController::new(kind, &p, &Tuning::paper(), options).unwrap();
+        let se3 = build(ControllerKind::Se3);
+        let soft = se3.with_own_gain("kp_pos", &[1.0, 2.0, 3.0], true);
+        assert!(
+            matches!(soft, Ok(AnyController::Se3(c)) if c.gains().kp_pos == nalgebra::Vector3::new(1.0, 2.0, 3.0)),
+            "{soft:?}"
+        );
+        let px4 = build(ControllerKind::Px4).with_own_gain("mc_rollrate_p", &[0.2], false);
+        assert!(
+            matches!(px4, Ok(AnyController::Px4(c)) if c.gains().mc_rollrate_p == 0.2),
+            "{px4:?}"
+        );
+        assert_eq!(
+            se3.with_own_gain("mc_rollrate_p", &[0.2], false),
+            Err(OwnGainError::Set(SetError::Unknown))
+        );
+        assert!(matches!(
+            se3.with_own_gain("kp_pos", &[1.0], false),
+            Err(OwnGainError::Set(SetError::Shape(_)))
+        ));
+        assert!(matches!(
+            se3.with_own_gain("k_ff", &[2.0], false),
+            Err(OwnGainError::Config(ConfigError { field: "k_ff", .. }))
+        ));
+        assert_eq!(
+            build(ControllerKind::Pc).with_own_gain("kp_pos", &[1.0, 1.0, 1.0], true),
+            Err(OwnGainError::NotOwn)
+        );
+    }
 
     #[test]
     fn kinds_round_trip_by_name_and_code() {

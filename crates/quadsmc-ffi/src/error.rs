@@ -48,8 +48,9 @@ pub struct qs_error {
 
 c_names!(
     /// The fields a configuration error can name: every field of
-    /// `qs_params`, `qs_gains` (PC's and BSMC's) and `qs_limits`, and
-    /// those of the baselines' gains that the matching rule derives.
+    /// `qs_params`, `qs_gains` (PC's and BSMC's) and `qs_limits`, those of
+    /// the baselines' gains that the matching rule derives, and SE3's and
+    /// PX4's own gains (`qs_controller_set_gain`).
     FIELD_NAMES = [
         "mass",
         "arm_length",
@@ -93,6 +94,50 @@ c_names!(
         "tau_up",
         "tau_down",
         "hover_speed",
+        "kp_pos",
+        "kd_pos",
+        "k_r",
+        "k_omega",
+        "k_ff",
+        "mpc_xy_p",
+        "mpc_z_p",
+        "mpc_xy_vel_p_acc",
+        "mpc_xy_vel_i_acc",
+        "mpc_xy_vel_d_acc",
+        "mpc_z_vel_p_acc",
+        "mpc_z_vel_i_acc",
+        "mpc_z_vel_d_acc",
+        "mpc_xy_vel_max",
+        "mpc_z_vel_max_up",
+        "mpc_z_vel_max_dn",
+        "mpc_veld_lp",
+        "mpc_tiltmax_air",
+        "mpc_thr_min",
+        "mpc_thr_max",
+        "mpc_thr_xy_marg",
+        "mc_roll_p",
+        "mc_pitch_p",
+        "mc_yaw_p",
+        "mc_yaw_weight",
+        "mc_rollrate_max",
+        "mc_pitchrate_max",
+        "mc_yawrate_max",
+        "mc_rollrate_p",
+        "mc_rollrate_i",
+        "mc_rollrate_d",
+        "mc_rollrate_ff",
+        "mc_rr_int_lim",
+        "mc_pitchrate_p",
+        "mc_pitchrate_i",
+        "mc_pitchrate_d",
+        "mc_pitchrate_ff",
+        "mc_pr_int_lim",
+        "mc_yawrate_p",
+        "mc_yawrate_i",
+        "mc_yawrate_d",
+        "mc_yawrate_ff",
+        "mc_yr_int_lim",
+        "imu_dgyro_cutoff",
     ]
 );
 
@@ -235,7 +280,9 @@ impl Failure {
 #[allow(clippy::expect_used)]
 mod tests {
     use super::*;
-    use quadsmc_core::{AsmcGains, Fields, Limits, Params, PcGains, SbcGains, SwitchingGains};
+    use quadsmc_core::{
+        AsmcGains, Fields, Limits, Params, PcGains, Px4Gains, SbcGains, Se3Gains, SwitchingGains,
+    };
 
     fn text(p: *const c_char) -> &'static str {
         // SAFETY: every pointer of a Failure is a static C string.
@@ -271,7 +318,9 @@ mod tests {
         SwitchingGains::<f32>::paper().visit(&mut collect);
         SbcGains::<f32>::paper().visit(&mut collect);
         AsmcGains::<f32>::paper().visit(&mut collect);
-        assert!(names.len() > 15, "{names:?}");
+        Se3Gains::<f32>::rotorpy().visit(&mut collect);
+        Px4Gains::<f32>::default().visit(&mut collect);
+        assert!(names.len() > 60, "{names:?}");
         for name in names {
             assert!(FIELD_NAMES.find(name).is_some(), "{name} has no C name");
         }

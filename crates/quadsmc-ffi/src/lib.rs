@@ -52,6 +52,7 @@ pub mod init;
 pub mod measurement;
 pub mod names;
 pub mod output;
+pub mod own_gains;
 pub mod setpoint;
 pub mod status;
 pub mod step;
@@ -62,7 +63,7 @@ pub mod vehicle;
 
 pub use config::{
     qs_gains, qs_gains_paper, qs_kind, qs_limits, qs_limits_for_params, qs_mode, qs_params,
-    qs_params_paper, QS_KIND_ASMC, QS_KIND_BSMC, QS_KIND_PC, QS_KIND_SBC, QS_KIND_SE3,
+    qs_params_paper, QS_KIND_ASMC, QS_KIND_BSMC, QS_KIND_PC, QS_KIND_PX4, QS_KIND_SBC, QS_KIND_SE3,
     QS_MODE_AS_PRINTED, QS_MODE_ROBUST,
 };
 pub use error::qs_error;
@@ -78,6 +79,7 @@ pub use output::{
     qs_output, QS_LIMIT_ADAPTATION_FROZEN, QS_LIMIT_INVALID_INPUT, QS_LIMIT_THRUST, QS_LIMIT_TILT,
     QS_LIMIT_TORQUE_PITCH, QS_LIMIT_TORQUE_ROLL, QS_LIMIT_TORQUE_YAW,
 };
+pub use own_gains::qs_controller_set_gain;
 pub use setpoint::{qs_attitude_setpoint, qs_reference};
 pub use status::{qs_status, qs_status_name};
 pub use step::{qs_attitude_step, qs_position_step, qs_step};

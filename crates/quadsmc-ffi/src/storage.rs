@@ -92,6 +92,17 @@ impl Slot {
     pub fn kind(&self) -> ControllerKind {
         self.controller.kind()
     }
+
+    /// The controller as the registry holds it.
+    pub fn any(&self) -> &AnyController<f32> {
+        &self.controller
+    }
+
+    /// Puts `controller` in place of the slot's, which must be of the same
+    /// vehicle (its arm length and weight are kept).
+    pub fn replace(&mut self, controller: AnyController<f32>) {
+        self.controller = controller;
+    }
 }
 
 /// The slot of an initialised storage, after the pointer checks and the

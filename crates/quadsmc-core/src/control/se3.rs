@@ -222,6 +222,18 @@ impl<T: Real> Se3<T> {
         &self.gains
     }
 
+    /// This controller with `gains` in place of its own, checked
+    /// ([`Se3Gains::validate`]): the same vehicle and limits, started
+    /// again (no rates kept from an earlier position step).
+    pub fn with_gains(&self, gains: Se3Gains<T>) -> Result<Self, ConfigError<T>> {
+        gains.validate()?;
+        Ok(Self {
+            gains,
+            feedforward: Feedforward::none(),
+            ..*self
+        })
+    }
+
     /// The weight m·g (N), the thrust of the safe outputs.
     pub fn weight(&self) -> T {
         self.mass * self.g

@@ -181,6 +181,29 @@ impl<T: Real> Px4<T> {
         &self.gains
     }
 
+    /// This cascade with `gains` in place of its own, checked
+    /// ([`Px4Gains::validate`]): the same vehicle, normalization and torque
+    /// limits, its integrators and filters started again.
+    pub fn with_gains(&self, gains: Px4Gains<T>) -> Result<Self, ConfigError<T>> {
+        gains.validate()?;
+        Ok(Self {
+            gains,
+            position_gains: PositionGains::new(
+                &gains,
+                self.normalization.hover,
+                self.position_gains.g,
+            ),
+            attitude_gains: AttitudeGains::new(&gains),
+            rate_gains: RateGains::new(&gains),
+            position: PositionControl::new(gains.mpc_veld_lp),
+            rate: RateControl::new(gains.imu_dgyro_cutoff),
+            actuator: ActuatorSaturation::default(),
+            last_torque: Vector3::zeros(),
+            held: [false; 3],
+            ..*self
+        })
+    }
+
     /// The normalization of the vehicle.
     pub fn normalization(&self) -> &Normalization<T> {
         &self.normalization
