@@ -8,10 +8,10 @@
 //! coordinates, R = R_z(ψ)·R_y(θ)·R_x(φ), its columns the body axes
 //! b1, b2, b3 in the inertial frame (z up).
 
-use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
 
 use crate::math;
-use crate::real::Real;
+use crate::real::{lit, Real};
 
 /// R = R_z(ψ)·R_y(θ)·R_x(φ) of `att` = [φ, θ, ψ]:
 ///
@@ -92,6 +92,25 @@ pub fn vee_antisymmetric<T: Real>(m: &Matrix3<T>) -> Vector3<T> {
     ) * half
 }
 
+/// q = q_z(ψ)·q_y(θ)·q_x(φ) of Euler angles [φ, θ, ψ] (ZYX), from the
+/// half angles by the crate's own sine and cosine (nalgebra's
+/// `from_euler_angles` would reach libm's `sincosf`, which computes in
+/// f64 on a Cortex-M4F); the inverse of [`crate::control::measurement::euler_angles`]:
+/// w = c_φc_θc_ψ + s_φs_θs_ψ, x = s_φc_θc_ψ − c_φs_θs_ψ,
+/// y = c_φs_θc_ψ + s_φc_θs_ψ, z = c_φc_θs_ψ − s_φs_θc_ψ (of the half angles).
+pub fn quaternion_from_euler<T: Real>(att: &Vector3<T>) -> UnitQuaternion<T> {
+    let half = lit::<T>(0.5);
+    let (sr, cr) = math::sin_cos(att.x * half);
+    let (sp, cp) = math::sin_cos(att.y * half);
+    let (sy, cy) = math::sin_cos(att.z * half);
+    UnitQuaternion::new_unchecked(Quaternion::new(
+        cr * cp * cy + sr * sp * sy,
+        sr * cp * cy - cr * sp * sy,
+        cr * sp * cy + sr * cp * sy,
+        cr * cp * sy - sr * sp * cy,
+    ))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -104,6 +123,23 @@ mod tests {
         assert!((r - theirs.to_rotation_matrix().into_inner()).norm() < 1e-15);
         assert!((r - from_quaternion(&theirs)).norm() < 1e-15);
         assert!((to_euler(&r) - att).norm() < 1e-14);
+    }
+
+    /// The half-angle quaternion is nalgebra's ZYX one (which the firmware
+    /// cannot call without f64 code), to rounding.
+    #[test]
+    fn quaternion_from_euler_is_the_zyx_rotation() {
+        for att in [
+            Vector3::new(0.0, 0.0, 0.0),
+            Vector3::new(0.3, -0.7, 2.9),
+            Vector3::new(-1.2, 1.4, -3.1),
+        ] {
+            let (a, b) = (
+                quaternion_from_euler::<f64>(&att).coords,
+                UnitQuaternion::from_euler_angles(att.x, att.y, att.z).coords,
+            );
+            assert!((a - b).norm().min((a + b).norm()) < 1e-15, "{att:?}");
+        }
     }
 
     #[test]

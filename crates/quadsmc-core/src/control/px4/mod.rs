@@ -47,7 +47,7 @@ pub mod position;
 pub mod rate;
 pub mod thrust_attitude;
 
-use nalgebra::{Quaternion, UnitQuaternion, Vector3, Vector4};
+use nalgebra::{Vector3, Vector4};
 
 use crate::config::{ConfigError, Problem, Section};
 use crate::control::cascade::CascadeOptions;
@@ -56,8 +56,8 @@ use crate::control::controller::{
 };
 use crate::control::inputs::{in_range, usable};
 use crate::control::measurement::{self, euler_angles, Measurement};
+use crate::control::rotation;
 use crate::frame::Frame;
-use crate::math;
 use crate::params::Params;
 use crate::real::{lit, Real};
 use crate::select;
@@ -159,21 +159,41 @@ impl<T: Real> Px4<T> {
         options.validate()?;
         gains.validate()?;
         let normalization = Normalization::new(params, options.frame)?;
-        Ok(Self {
+        Ok(Self::assemble(
             gains,
-            position_gains: PositionGains::new(&gains, normalization.hover, params.g),
+            normalization,
+            params.g,
+            params.arm_length,
+            params.weight(),
+            options.limits.torque_max,
+        ))
+    }
+
+    /// The cascade of checked `gains` on a vehicle (its normalization, g,
+    /// arm length, weight and torque limits), in its started state.
+    fn assemble(
+        gains: Px4Gains<T>,
+        normalization: Normalization<T>,
+        g: T,
+        arm_length: T,
+        weight: T,
+        torque_max: Vector3<T>,
+    ) -> Self {
+        Self {
+            gains,
+            position_gains: PositionGains::new(&gains, normalization.hover, g),
             attitude_gains: AttitudeGains::new(&gains),
             rate_gains: RateGains::new(&gains),
             position: PositionControl::new(gains.mpc_veld_lp),
             rate: RateControl::new(gains.imu_dgyro_cutoff),
             normalization,
-            arm_length: params.arm_length,
-            weight: params.weight(),
-            torque_max: options.limits.torque_max,
+            arm_length,
+            weight,
+            torque_max,
             actuator: ActuatorSaturation::default(),
             last_torque: Vector3::zeros(),
             held: [false; 3],
-        })
+        }
     }
 
     /// The gains.
@@ -186,22 +206,14 @@ impl<T: Real> Px4<T> {
     /// limits, its integrators and filters started again.
     pub fn with_gains(&self, gains: Px4Gains<T>) -> Result<Self, ConfigError<T>> {
         gains.validate()?;
-        Ok(Self {
+        Ok(Self::assemble(
             gains,
-            position_gains: PositionGains::new(
-                &gains,
-                self.normalization.hover,
-                self.position_gains.g,
-            ),
-            attitude_gains: AttitudeGains::new(&gains),
-            rate_gains: RateGains::new(&gains),
-            position: PositionControl::new(gains.mpc_veld_lp),
-            rate: RateControl::new(gains.imu_dgyro_cutoff),
-            actuator: ActuatorSaturation::default(),
-            last_torque: Vector3::zeros(),
-            held: [false; 3],
-            ..*self
-        })
+            self.normalization,
+            self.position_gains.g,
+            self.arm_length,
+            self.weight,
+            self.torque_max,
+        ))
     }
 
     /// The normalization of the vehicle.
@@ -243,8 +255,10 @@ impl<T: Real> Px4<T> {
         sp: &AttitudeSetpoint<T>,
         dt: T,
     ) -> ControlOutput<T> {
-        let q = m.quaternion.unwrap_or_else(|| attitude_quaternion(&m.att));
-        let q_d = attitude_quaternion(&sp.attitude);
+        let q = m
+            .quaternion
+            .unwrap_or_else(|| rotation::quaternion_from_euler(&m.att));
+        let q_d = rotation::quaternion_from_euler(&sp.attitude);
         let omega = m.body_rates;
         let rates = rate_setpoint(&self.attitude_gains, &q, &q_d, sp.yaw_rate);
         let saturation = self.saturation();
@@ -303,25 +317,6 @@ impl<T: Real> Px4<T> {
         self.reset();
         ControlOutput::safe(self.weight)
     }
-}
-
-/// q = q_z(ψ)·q_y(θ)·q_x(φ) of Euler angles [φ, θ, ψ] (ZYX), from the
-/// half angles by the crate's own sine and cosine (nalgebra's
-/// `from_euler_angles` would reach libm's `sincosf`, which computes in
-/// f64 on a Cortex-M4F):
-/// w = c_φc_θc_ψ + s_φs_θs_ψ, x = s_φc_θc_ψ − c_φs_θs_ψ,
-/// y = c_φs_θc_ψ + s_φc_θs_ψ, z = c_φc_θs_ψ − s_φs_θc_ψ (of the half angles).
-fn attitude_quaternion<T: Real>(att: &Vector3<T>) -> UnitQuaternion<T> {
-    let half = lit::<T>(0.5);
-    let (sr, cr) = math::sin_cos(att.x * half);
-    let (sp, cp) = math::sin_cos(att.y * half);
-    let (sy, cy) = math::sin_cos(att.z * half);
-    UnitQuaternion::new_unchecked(Quaternion::new(
-        cr * cp * cy + sr * sp * sy,
-        sr * cp * cy - cr * sp * sy,
-        cr * sp * cy + sr * cp * sy,
-        cr * cp * sy - sr * sp * cy,
-    ))
 }
 
 impl<T: Real> Controller<T> for Px4<T> {
@@ -428,27 +423,5 @@ impl<T: Real> Controller<T> for Px4<T> {
 
     fn estimate_names(&self) -> &'static [&'static str] {
         &[]
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// The half-angle quaternion is nalgebra's ZYX one (which the firmware
-    /// cannot call without f64 code), to rounding, at any angles.
-    #[test]
-    fn attitude_quaternion_is_the_zyx_rotation() {
-        for att in [
-            Vector3::new(0.0, 0.0, 0.0),
-            Vector3::new(0.3, -0.7, 2.9),
-            Vector3::new(-1.2, 1.4, -3.1),
-        ] {
-            let ours = attitude_quaternion::<f64>(&att);
-            let theirs = UnitQuaternion::from_euler_angles(att.x, att.y, att.z);
-            let (a, b) = (ours.coords, theirs.coords);
-            assert!((a - b).norm().min((a + b).norm()) < 1e-15, "{att:?}");
-            assert!((ours.norm() - 1.0).abs() < 1e-15);
-        }
     }
 }
