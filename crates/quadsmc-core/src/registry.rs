@@ -410,26 +410,28 @@ impl<T: Real> AnyController<T> {
     ) -> Result<Self, OwnGainError<T>> {
         match self {
             Self::Se3(c) => {
-                let mut gains = *c.gains();
-                gains
-                    .set(name, numbers, vector)
-                    .map_err(OwnGainError::Set)?;
-                Ok(Self::Se3(
-                    c.with_gains(gains).map_err(OwnGainError::Config)?,
-                ))
+                own_gain_set(*c.gains(), name, numbers, vector, |g| c.with_gains(g)).map(Self::Se3)
             }
             Self::Px4(c) => {
-                let mut gains = *c.gains();
-                gains
-                    .set(name, numbers, vector)
-                    .map_err(OwnGainError::Set)?;
-                Ok(Self::Px4(
-                    c.with_gains(gains).map_err(OwnGainError::Config)?,
-                ))
+                own_gain_set(*c.gains(), name, numbers, vector, |g| c.with_gains(g)).map(Self::Px4)
             }
             _ => Err(OwnGainError::NotOwn),
         }
     }
+}
+
+/// `gains` with the field `name` set to `numbers`, then `rebuild` of them.
+fn own_gain_set<T: Real, G: Fields<T>, C>(
+    mut gains: G,
+    name: &str,
+    numbers: &[T],
+    vector: bool,
+    rebuild: impl FnOnce(G) -> Result<C, ConfigError<T>>,
+) -> Result<C, OwnGainError<T>> {
+    gains
+        .set(name, numbers, vector)
+        .map_err(OwnGainError::Set)?;
+    rebuild(gains).map_err(OwnGainError::Config)
 }
 
 /// Why [`AnyController::with_own_gain`] refused.
