@@ -68,7 +68,7 @@ use crate::control::command_filter::CommandFilter;
 use crate::control::controller::{
     ActuatorSaturation, AttitudeSetpoint, ControlOutput, Controller, Estimates, LimitFlags,
 };
-use crate::control::inputs::{in_range, usable};
+use crate::control::inputs::usable;
 use crate::control::measurement::Measurement;
 use crate::control::tracking::{attitude_errors, attitude_regressors, position_errors, AxisError};
 use crate::frame::Frame;
@@ -489,13 +489,8 @@ impl<T: Real, L: Laws<T>> Controller<T> for Cascade<T, L> {
         reference: &Reference<T>,
         dt: T,
     ) -> AttitudeSetpoint<T> {
-        let yaw = if in_range(m.att.z) {
-            m.att.z
-        } else {
-            T::zero()
-        };
         if !self.position_usable(m, reference, dt) {
-            return AttitudeSetpoint::safe(self.weight(), yaw);
+            return AttitudeSetpoint::safe_holding(self.weight(), m.att.z);
         }
         let sp = match Prepared::new(&self.adaptation, dt) {
             Prepared::Plain(step) => self.position(m, reference, &step),
@@ -505,7 +500,7 @@ impl<T: Real, L: Laws<T>> Controller<T> for Cascade<T, L> {
             sp
         } else {
             self.start_again();
-            AttitudeSetpoint::safe(self.weight(), yaw)
+            AttitudeSetpoint::safe_holding(self.weight(), m.att.z)
         }
     }
 

@@ -4,6 +4,7 @@
 
 use nalgebra::{Vector3, Vector4};
 
+use crate::control::inputs::in_range;
 use crate::control::measurement::Measurement;
 use crate::real::Real;
 use crate::state::Reference;
@@ -92,6 +93,13 @@ impl<T: Real> AttitudeSetpoint<T> {
                 ..LimitFlags::default()
             },
         }
+    }
+
+    /// [`AttitudeSetpoint::safe`] holding the measured yaw `yaw` when it is
+    /// in the input range, else 0: what a position loop gives for input it
+    /// cannot use.
+    pub fn safe_holding(weight: T, yaw: T) -> Self {
+        Self::safe(weight, if in_range(yaw) { yaw } else { T::zero() })
     }
 }
 

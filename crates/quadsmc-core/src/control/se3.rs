@@ -65,7 +65,7 @@ use crate::control::cascade::CascadeOptions;
 use crate::control::controller::{
     ActuatorSaturation, AttitudeSetpoint, ControlOutput, Controller, Estimates, LimitFlags,
 };
-use crate::control::inputs::{in_range, usable};
+use crate::control::inputs::usable;
 use crate::control::measurement::{euler_rates, Measurement};
 use crate::control::rotation;
 use crate::math;
@@ -401,13 +401,8 @@ impl<T: Real> Controller<T> for Se3<T> {
         reference: &Reference<T>,
         dt: T,
     ) -> AttitudeSetpoint<T> {
-        let yaw = if in_range(m.att.z) {
-            m.att.z
-        } else {
-            T::zero()
-        };
         if !Self::position_usable(m, reference, dt) {
-            return AttitudeSetpoint::safe(self.weight(), yaw);
+            return AttitudeSetpoint::safe_holding(self.weight(), m.att.z);
         }
         let d = self.desired(m, reference);
         let sp = AttitudeSetpoint {
@@ -425,7 +420,7 @@ impl<T: Real> Controller<T> for Se3<T> {
         let finite = sp.is_finite() && (d.omega_d.sum()).is_finite();
         if !finite {
             self.reset();
-            return AttitudeSetpoint::safe(self.weight(), yaw);
+            return AttitudeSetpoint::safe_holding(self.weight(), m.att.z);
         }
         self.feedforward = Feedforward {
             attitude: sp.attitude,

@@ -54,7 +54,7 @@ use crate::control::cascade::CascadeOptions;
 use crate::control::controller::{
     ActuatorSaturation, AttitudeSetpoint, ControlOutput, Controller, Estimates, LimitFlags,
 };
-use crate::control::inputs::{in_range, usable};
+use crate::control::inputs::usable;
 use crate::control::measurement::{self, euler_angles, Measurement};
 use crate::control::rotation;
 use crate::frame::Frame;
@@ -326,11 +326,6 @@ impl<T: Real> Controller<T> for Px4<T> {
         reference: &Reference<T>,
         dt: T,
     ) -> AttitudeSetpoint<T> {
-        let yaw = if in_range(m.att.z) {
-            m.att.z
-        } else {
-            T::zero()
-        };
         let r = reference;
         let ok = usable(
             &[&m.pos, &m.vel, &r.pos, &r.vel, &r.acc],
@@ -338,14 +333,14 @@ impl<T: Real> Controller<T> for Px4<T> {
             dt,
         );
         if !ok {
-            return AttitudeSetpoint::safe(self.weight, yaw);
+            return AttitudeSetpoint::safe_holding(self.weight, m.att.z);
         }
         let sp = self.position(m, r, dt);
         if sp.is_finite() {
             sp
         } else {
             self.start_again();
-            AttitudeSetpoint::safe(self.weight, yaw)
+            AttitudeSetpoint::safe_holding(self.weight, m.att.z)
         }
     }
 
