@@ -1,12 +1,13 @@
 //! One control step of each controller, f32 and f64, on inputs recorded
 //! from the paper scenario (built outside the timed region), cycled
-//! through in order.
+//! through in order; PC, SE3 and PX4 again on the same states measured
+//! with the quaternion too (`control_step/quaternion/…`).
 
 use std::hint::black_box;
 use std::time::Instant;
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use quadsmc_benches::{cycle, paper_inputs, StepInput};
+use quadsmc_benches::{cycle, paper_inputs, with_quaternion, StepInput};
 use quadsmc_core::{
     Asmc, Bsmc, CascadeOptions, Controller, Mode, Params, ProposedController, Px4, Px4Gains, Real,
     Sbc, Se3, Se3Gains,
@@ -83,6 +84,27 @@ fn in_precision<T: Real>(c: &mut Criterion, suffix: &str) {
         &format!("control_step/px4/{suffix}"),
         Px4::new(&p, Px4Gains::default(), CascadeOptions::for_params(&p)),
         &inputs,
+    );
+    // The same states measured with the quaternion too, as firmware has
+    // them: the geometric and PX4 controllers then skip the conversion.
+    let measured = with_quaternion(&inputs);
+    bench_controller(
+        c,
+        &format!("control_step/quaternion/pc/{suffix}"),
+        ProposedController::paper(&p, Mode::Robust),
+        &measured,
+    );
+    bench_controller(
+        c,
+        &format!("control_step/quaternion/se3/{suffix}"),
+        Se3::new(&p, Se3Gains::rotorpy(), CascadeOptions::for_params(&p)),
+        &measured,
+    );
+    bench_controller(
+        c,
+        &format!("control_step/quaternion/px4/{suffix}"),
+        Px4::new(&p, Px4Gains::default(), CascadeOptions::for_params(&p)),
+        &measured,
     );
 }
 

@@ -72,6 +72,24 @@ pub fn paper_inputs<T: Real>(count: usize) -> Vec<StepInput<T>> {
         .collect()
 }
 
+/// `inputs` measured as a flight stack's estimator gives them: the
+/// attitude's quaternion with its angles and the body rates
+/// ([`Measurement::from_quaternion`]), so that each controller reads the
+/// form it works in.
+pub fn with_quaternion<T: Real>(inputs: &[StepInput<T>]) -> Vec<StepInput<T>> {
+    inputs
+        .iter()
+        .map(|x| {
+            let m = &x.measurement;
+            let q = quadsmc_core::control::rotation::quaternion_from_euler(&m.att);
+            StepInput {
+                measurement: Measurement::from_quaternion(m.pos, m.vel, &q, m.body_rates),
+                ..*x
+            }
+        })
+        .collect()
+}
+
 /// A function that returns the items of `items` in turn, round and round,
 /// without a division per call: a `k % len` per iteration cost more than a
 /// third of the PC step it was timing. `None` only for an empty slice.

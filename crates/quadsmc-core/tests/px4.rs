@@ -4,11 +4,12 @@
 //! normalization, two rates against one, bad input.
 #![allow(clippy::unwrap_used, clippy::indexing_slicing)]
 
-use nalgebra::{UnitQuaternion, Vector3};
+use nalgebra::{Quaternion, UnitQuaternion, Vector2, Vector3};
+use proptest::prelude::*;
 use quadsmc_core::control::px4::attitude::{rate_setpoint, AttitudeGains};
 use quadsmc_core::control::px4::position::{constrain_xy, PositionControl, PositionGains};
 use quadsmc_core::control::px4::rate::{RateControl, RateGains, Saturation};
-use quadsmc_core::control::px4::thrust_attitude::bodyz_to_attitude;
+use quadsmc_core::control::px4::thrust_attitude::thrust_to_roll_pitch;
 use quadsmc_core::model::vehicle::Vehicle;
 use quadsmc_core::{
     ActuatorSaturation, CascadeOptions, Controller, Measurement, Normalization, Px4, Px4Gains,
@@ -226,20 +227,108 @@ fn velocity_integrator_stops_when_the_thrust_saturates() {
     );
 }
 
-/// `bodyzToAttitude`: body z along the thrust, the heading kept.
+/// PX4's `bodyzToAttitude`, column by column as PX4 writes it (z up
+/// here): the reference the closed form of `thrust_to_roll_pitch` is
+/// checked against.
+fn bodyz_to_attitude(t: &Vector3<f64>, yaw: f64) -> UnitQuaternion<f64> {
+    let body_z = if t.norm_squared() < f64::EPSILON {
+        Vector3::z()
+    } else {
+        t.normalize()
+    };
+    let y_c = Vector3::new(-yaw.sin(), yaw.cos(), 0.0);
+    let mut body_x = y_c.cross(&body_z);
+    if body_z.z < 0.0 {
+        body_x = -body_x;
+    }
+    if body_z.z.abs() < 1e-6 {
+        body_x = Vector3::z();
+    }
+    let body_x = body_x.normalize();
+    let body_y = body_z.cross(&body_x);
+    let r = nalgebra::Matrix3::from_columns(&[body_x, body_y, body_z]);
+    UnitQuaternion::from_rotation_matrix(&nalgebra::Rotation3::from_matrix_unchecked(r))
+}
+
+proptest! {
+    /// `thrustToAttitude`: the roll and pitch of the closed form are those
+    /// of PX4's construction (whose yaw is the heading itself) for thrust
+    /// vectors anywhere above the horizon and any heading, and the body z
+    /// is along t.
+    #[test]
+    fn thrust_to_attitude_is_pxs_construction(
+        tx in -2.0..2.0f64, ty in -2.0..2.0f64, tz in 1e-3..2.0f64, yaw in -3.1..3.1f64,
+    ) {
+        let t = Vector3::new(tx, ty, tz);
+        let (roll, pitch, psi) = bodyz_to_attitude(&t, yaw).euler_angles();
+        let ours = thrust_to_roll_pitch(&t, yaw);
+        prop_assert!((ours.x - roll).abs() < 1e-12 && (ours.y - pitch).abs() < 1e-12);
+        prop_assert!((psi - yaw).abs() < 1e-12);
+        let q = UnitQuaternion::from_euler_angles(ours.x, ours.y, yaw);
+        prop_assert!((q * Vector3::z() - t.normalize()).norm() < 1e-12);
+    }
+}
+
+/// A zero thrust vector is level, PX4's "up".
 #[test]
-fn thrust_to_attitude_keeps_the_heading() {
-    let t = Vector3::<f64>::new(0.3, -0.2, 1.0);
-    let q = bodyz_to_attitude(&t, 0.7);
-    assert!((q * Vector3::z() - t.normalize()).norm() < 1e-12);
-    let x = q * Vector3::x();
-    assert!((x.y.atan2(x.x) - 0.7).abs() < 0.3, "nose near the yaw: {x}");
-    let y_c = Vector3::new(-(0.7f64).sin(), 0.7f64.cos(), 0.0);
-    assert!(x.dot(&y_c).abs() < 1e-12, "b_x ⟂ y_C");
+fn zero_thrust_is_level() {
+    assert_eq!(
+        thrust_to_roll_pitch(&Vector3::zeros(), 0.4),
+        Vector2::zeros()
+    );
     assert_eq!(
         bodyz_to_attitude(&Vector3::zeros(), 0.0),
         UnitQuaternion::identity()
     );
+}
+
+/// PX4's `AttitudeControl::update` in its own order, in the world frame
+/// (z up here): the reference the body-frame form of `rate_setpoint` is
+/// checked against.
+fn pxs_attitude_error(q: &UnitQuaternion<f64>, q_d: &UnitQuaternion<f64>, w: f64) -> Vector3<f64> {
+    let canonical = |q: Quaternion<f64>| if q.w < 0.0 { -q } else { q };
+    let e_z = q * Vector3::z();
+    let e_z_d = q_d * Vector3::z();
+    let dot = 1.0 + e_z.dot(&e_z_d);
+    let q_red = if dot < 4e-5 {
+        *q_d
+    } else {
+        let axis = e_z.cross(&e_z_d);
+        UnitQuaternion::new_normalize(Quaternion::new(dot, axis.x, axis.y, axis.z)) * q
+    };
+    let mix = canonical((q_red.inverse() * q_d).into_inner());
+    let yaw = Quaternion::new(
+        (w * mix.w.clamp(-1.0, 1.0).acos()).cos(),
+        0.0,
+        0.0,
+        (w * mix.k.clamp(-1.0, 1.0).asin()).sin(),
+    );
+    let q_weighted = q_red * UnitQuaternion::new_normalize(yaw);
+    canonical((q.inverse() * q_weighted).into_inner()).imag() * 2.0
+}
+
+proptest! {
+    /// The attitude error equals PX4's sequence on random attitudes and
+    /// setpoints, for yaw weights 0, 0.4 and 1, with the setpoint's thrust
+    /// axis anywhere, near the opposite of the measured one too.
+    #[test]
+    fn attitude_error_is_pxs_sequence(
+        att in prop::array::uniform3(-3.1..3.1f64),
+        att_d in prop::array::uniform3(-3.1..3.1f64),
+        opposite in prop::bool::weighted(0.2),
+        weight in prop::sample::select(vec![0.0, 0.4, 1.0]),
+    ) {
+        let q = UnitQuaternion::from_euler_angles(att[0], att[1] / 2.0, att[2]);
+        let q_d = if opposite {
+            let near_pi = std::f64::consts::PI - att_d[0].abs() / 300.0;
+            q * UnitQuaternion::from_euler_angles(near_pi, 0.0, att_d[2])
+        } else {
+            UnitQuaternion::from_euler_angles(att_d[0], att_d[1] / 2.0, att_d[2])
+        };
+        let ours = rate_setpoint(&att_gains(weight), &q, &q_d, 0.0).error;
+        let theirs = pxs_attitude_error(&q, &q_d, weight);
+        prop_assert!((ours - theirs).norm() < 1e-9, "{} vs {}", ours, theirs);
+    }
 }
 
 fn att_gains(weight: f64) -> AttitudeGains<f64> {

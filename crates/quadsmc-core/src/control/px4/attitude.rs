@@ -68,32 +68,41 @@ pub struct RateSetpoint<T: Real> {
 
 /// The rate setpoint that turns the attitude `q` toward `q_d`, with the
 /// yaw-rate feedforward `yaw_rate` (rad/s, about the world's z).
+///
+/// PX4's steps, written in the body frame where they are cheaper (the same
+/// quaternions, exactly; `tests/px4.rs` checks it against PX4's order):
+///
+/// ```text
+/// q_rel = q⁻¹·q_d,   b = R(q_rel)·ẑ           the desired thrust axis, in body axes
+/// q_tilt = q⁻¹·q(e_z → e_z,d)·q = (1 + b_z, −b_y, b_x, 0)/‖·‖      (so q_red = q·q_tilt;
+///          q_tilt = q_rel, q_mix = 1 when the axes are opposite)
+/// q_mix = q_tilt⁻¹·q_rel = (cos ψ_e/2, 0, 0, sin ψ_e/2),  ψ_e/2 = atan2(q_mix,z, q_mix,w)
+///          (canonical, so cos(w·acos q_mix,w) = cos(w·ψ_e/2) and sin(w·asin q_mix,z) = sin(w·ψ_e/2))
+/// q_e = q⁻¹·q_red·(cos w·ψ_e/2, 0, 0, sin w·ψ_e/2) = q_tilt·(cos w·ψ_e/2, 0, 0, sin w·ψ_e/2)
+/// ```
 pub fn rate_setpoint<T: Real>(
     k: &AttitudeGains<T>,
     q: &UnitQuaternion<T>,
     q_d: &UnitQuaternion<T>,
     yaw_rate: T,
 ) -> RateSetpoint<T> {
-    let e_z = q * Vector3::z();
-    let e_z_d = q_d * Vector3::z();
-    let q_red = match shortest_turn(&e_z, &e_z_d) {
-        Some(turn) => turn * q,
-        None => *q_d,
-    };
-    let mix = canonical(&(q_red.inverse() * q_d).into_inner());
-    let w = select::clamp(mix.w, -T::one(), T::one());
-    let z = select::clamp(mix.k, -T::one(), T::one());
-    let acos_w = math::atan2(math::sqrt(select::max(T::one() - w * w, T::zero())), w);
-    let yaw_part = Quaternion::new(
-        math::cos(k.yaw_weight * acos_w),
-        T::zero(),
-        T::zero(),
-        math::sin(k.yaw_weight * math::asin(z)),
+    let two = lit::<T>(2.0);
+    let rel = (q.inverse() * q_d).into_inner();
+    let (w, x, y, z) = (rel.w, rel.i, rel.j, rel.k);
+    let b = Vector3::new(
+        two * (x * z + w * y),
+        two * (y * z - w * x),
+        T::one() - two * (x * x + y * y),
     );
-    let q_weighted = q_red * UnitQuaternion::new_normalize(yaw_part);
-    let q_e = canonical(&(q.inverse() * q_weighted).into_inner());
-    let error = q_e.imag() * lit::<T>(2.0);
-    let world_z_in_body = q.inverse() * Vector3::z();
+    let (tilt, mix) = match shortest_turn_about_body_z(&b) {
+        Some(tilt) => (tilt, canonical(&(tilt.conjugate() * rel))),
+        None => (rel, Quaternion::identity()),
+    };
+    let half_yaw = math::atan2(mix.k, mix.w);
+    let (s, c) = math::sin_cos(k.yaw_weight * half_yaw);
+    let q_e = canonical(&(tilt * Quaternion::new(c, T::zero(), T::zero(), s)));
+    let error = q_e.imag() * two;
+    let world_z_in_body = world_z_in_body(q);
     let raw = error.component_mul(&k.p) + world_z_in_body * yaw_rate;
     let rate = Vector3::new(
         select::clamp(raw.x, -k.rate_max.x, k.rate_max.x),
@@ -107,19 +116,28 @@ pub fn rate_setpoint<T: Real>(
     }
 }
 
-/// The shortest rotation taking the unit vector `a` to `b`, `None` when
-/// they are opposite (1 + a·b < 4·10⁻⁵: the turn's half-angle cosine below
-/// 0.0045, PX4's test |q_x| or |q_y| > 1 − 10⁻⁵) and its axis is undefined
-/// (PX4's corner case).
-fn shortest_turn<T: Real>(a: &Vector3<T>, b: &Vector3<T>) -> Option<UnitQuaternion<T>> {
-    let w = T::one() + a.dot(b);
+/// The shortest rotation taking ẑ to the unit vector `b`,
+/// (1 + b_z, −b_y, b_x, 0)/‖·‖; `None` when they are opposite (1 + b_z <
+/// 4·10⁻⁵: the turn's half-angle cosine below 0.0045, PX4's test |q_x| or
+/// |q_y| > 1 − 10⁻⁵) and its axis is undefined (PX4's corner case).
+fn shortest_turn_about_body_z<T: Real>(b: &Vector3<T>) -> Option<Quaternion<T>> {
+    let w = T::one() + b.z;
     if w < lit(4e-5) {
         return None;
     }
-    let axis = a.cross(b);
-    Some(UnitQuaternion::new_normalize(Quaternion::new(
-        w, axis.x, axis.y, axis.z,
-    )))
+    let turn = Quaternion::new(w, -b.y, b.x, T::zero());
+    Some(turn * (T::one() / turn.norm()))
+}
+
+/// R(q)ᵀ·ẑ, the world's up axis in body axes: the third row of R(q).
+fn world_z_in_body<T: Real>(q: &UnitQuaternion<T>) -> Vector3<T> {
+    let two = lit::<T>(2.0);
+    let (w, x, y, z) = (q.w, q.i, q.j, q.k);
+    Vector3::new(
+        two * (x * z - w * y),
+        two * (y * z + w * x),
+        T::one() - two * (x * x + y * y),
+    )
 }
 
 /// q with w ≥ 0 (q and −q are one attitude).

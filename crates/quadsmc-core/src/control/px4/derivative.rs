@@ -18,10 +18,15 @@ use crate::real::{lit, Real};
 /// ```
 ///
 /// (f_c = 0 leaves the difference unfiltered, as PX4's "0 disables the
-/// filter"). The first sample after construction or a reset gives 0.
+/// filter"). The first sample after construction or a reset gives 0; α
+/// and 1/dt are computed again only when dt changes.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Derivative<T: Real> {
     cutoff_hz: T,
+    /// The dt that `alpha` and `inv_dt` are of (0: none yet).
+    dt: T,
+    alpha: T,
+    inv_dt: T,
     last: Vector3<T>,
     value: Vector3<T>,
     started: bool,
@@ -32,6 +37,9 @@ impl<T: Real> Derivative<T> {
     pub fn new(cutoff_hz: T) -> Self {
         Self {
             cutoff_hz,
+            dt: T::zero(),
+            alpha: T::one(),
+            inv_dt: T::zero(),
             last: Vector3::zeros(),
             value: Vector3::zeros(),
             started: false,
@@ -41,14 +49,18 @@ impl<T: Real> Derivative<T> {
     /// The derivative after the sample `y` taken `dt` (s, > 0) after the
     /// last one.
     pub fn update(&mut self, y: &Vector3<T>, dt: T) -> Vector3<T> {
-        if self.started {
-            let raw = (y - self.last) / dt;
-            let alpha = if self.cutoff_hz > T::zero() {
+        if dt != self.dt {
+            self.dt = dt;
+            self.inv_dt = T::one() / dt;
+            self.alpha = if self.cutoff_hz > T::zero() {
                 T::one() - math::exp(-(lit::<T>(core::f64::consts::TAU) * self.cutoff_hz * dt))
             } else {
                 T::one()
             };
-            self.value += (raw - self.value) * alpha;
+        }
+        if self.started {
+            let raw = (y - self.last) * self.inv_dt;
+            self.value += (raw - self.value) * self.alpha;
         }
         self.last = *y;
         self.started = true;

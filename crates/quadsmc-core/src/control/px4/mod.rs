@@ -8,7 +8,7 @@
 //!
 //! ```text
 //! position_step:  p, v → v_sp (P) → a_sp (PID, feedforward) → thrust vector t (tilt, thrust limits)
-//!                 → q_d(t, ψ_d) → AttitudeSetpoint { thrust = ‖t‖·T_max, [φd, θd, ψd] of q_d, ψ̇_d }
+//!                 → AttitudeSetpoint { thrust = ‖t‖·T_max, [φd, θd] of the attitude along t heading ψd, ψd, ψ̇_d }
 //! attitude_step:  q(φ, θ, ψ), q_d(φd, θd, ψd) → ω_sp (attitude P, yaw weight, ψ̇_d feedforward, rate limits)
 //!                 → normalized torque u (rate PID) → u2, u3, u4
 //! ```
@@ -55,7 +55,7 @@ use crate::control::controller::{
     ActuatorSaturation, AttitudeSetpoint, ControlOutput, Controller, Estimates, LimitFlags,
 };
 use crate::control::inputs::usable;
-use crate::control::measurement::{self, euler_angles, Measurement};
+use crate::control::measurement::{self, Measurement};
 use crate::control::rotation;
 use crate::frame::Frame;
 use crate::params::Params;
@@ -67,7 +67,7 @@ use attitude::{rate_setpoint, AttitudeGains};
 pub use gains::Px4Gains;
 use position::{PositionControl, PositionGains};
 use rate::{RateControl, RateGains, Saturation};
-use thrust_attitude::bodyz_to_attitude;
+use thrust_attitude::thrust_to_roll_pitch;
 
 /// How PX4's normalized thrust and torques map to the vehicle's (see the
 /// module documentation).
@@ -134,6 +134,9 @@ pub struct Px4<T: Real> {
     rate: RateControl<T>,
     normalization: Normalization<T>,
     arm_length: T,
+    /// u2, u3 (N) and u4 (N·m) per unit of normalized torque:
+    /// (τ_max,x/l, τ_max,y/l, τ_max,z).
+    input_per_torque: Vector3<T>,
     weight: T,
     /// The shared limits of u2, u3 (N) and u4 (N·m).
     torque_max: Vector3<T>,
@@ -188,6 +191,11 @@ impl<T: Real> Px4<T> {
             rate: RateControl::new(gains.imu_dgyro_cutoff),
             normalization,
             arm_length,
+            input_per_torque: Vector3::new(
+                normalization.torque.x / arm_length,
+                normalization.torque.y / arm_length,
+                normalization.torque.z,
+            ),
             weight,
             torque_max,
             actuator: ActuatorSaturation::default(),
@@ -232,11 +240,10 @@ impl<T: Real> Px4<T> {
         let sp = self
             .position
             .update(&self.position_gains, &m.pos, &m.vel, r, dt);
-        let q_d = bodyz_to_attitude(&sp.thrust, r.yaw);
-        let angles = euler_angles(&q_d);
+        let tilt = thrust_to_roll_pitch(&sp.thrust, r.yaw);
         AttitudeSetpoint {
             thrust: sp.thrust.norm() * self.normalization.thrust_max,
-            attitude: Vector3::new(angles.x, angles.y, r.yaw),
+            attitude: Vector3::new(tilt.x, tilt.y, r.yaw),
             yaw_rate: r.yaw_rate,
             yaw_acc: r.yaw_acc,
             s_pos: sp.pos_error,
@@ -265,9 +272,7 @@ impl<T: Real> Px4<T> {
         let u = self
             .rate
             .update(&self.rate_gains, &omega, &rates.rate, dt, &saturation);
-        let tau = u.component_mul(&self.normalization.torque);
-        let inv_l = T::one() / self.arm_length;
-        let raw = Vector3::new(tau.x * inv_l, tau.y * inv_l, tau.z);
+        let raw = u.component_mul(&self.input_per_torque);
         let tm = &self.torque_max;
         let held = Vector3::new(
             select::clamp(raw.x, -tm.x, tm.x),

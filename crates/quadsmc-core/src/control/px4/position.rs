@@ -45,8 +45,10 @@ pub struct PositionGains<T: Real> {
     pub vel_max_up: T,
     /// MPC_Z_VEL_MAX_DN (m/s).
     pub vel_max_down: T,
-    /// MPC_TILTMAX_AIR (rad).
-    pub tilt_max: T,
+    /// sin(MPC_TILTMAX_AIR).
+    pub tilt_max_sin: T,
+    /// cos(MPC_TILTMAX_AIR).
+    pub tilt_max_cos: T,
     /// MPC_THR_MIN (normalized).
     pub thr_min: T,
     /// MPC_THR_MAX (normalized).
@@ -57,11 +59,19 @@ pub struct PositionGains<T: Real> {
     pub hover: T,
     /// g (m/s²).
     pub g: T,
+    /// h/g: acceleration (m/s²) to normalized thrust.
+    pub hover_per_g: T,
+    /// g/h: normalized thrust to acceleration (m/s²).
+    pub g_per_hover: T,
+    /// 2/K_vp,xy, the tracking anti-windup's gain.
+    pub arw_gain: T,
 }
 
 impl<T: Real> PositionGains<T> {
     /// From PX4's parameters, the hover thrust `hover` and gravity `g`.
     pub fn new(p: &Px4Gains<T>, hover: T, g: T) -> Self {
+        let (tilt_max_sin, tilt_max_cos) =
+            math::sin_cos(p.mpc_tiltmax_air * lit(core::f64::consts::PI / 180.0));
         Self {
             pos_p: Vector3::new(p.mpc_xy_p, p.mpc_xy_p, p.mpc_z_p),
             vel_p: Vector3::new(p.mpc_xy_vel_p_acc, p.mpc_xy_vel_p_acc, p.mpc_z_vel_p_acc),
@@ -70,12 +80,16 @@ impl<T: Real> PositionGains<T> {
             vel_max_xy: p.mpc_xy_vel_max,
             vel_max_up: p.mpc_z_vel_max_up,
             vel_max_down: p.mpc_z_vel_max_dn,
-            tilt_max: p.mpc_tiltmax_air * lit(core::f64::consts::PI / 180.0),
+            tilt_max_sin,
+            tilt_max_cos,
             thr_min: p.mpc_thr_min,
             thr_max: p.mpc_thr_max,
             thr_xy_marg: p.mpc_thr_xy_marg,
             hover,
             g,
+            hover_per_g: hover / g,
+            g_per_hover: g / hover,
+            arw_gain: lit::<T>(2.0) / p.mpc_xy_vel_p_acc,
         }
     }
 }
@@ -148,11 +162,13 @@ impl<T: Real> PositionControl<T> {
         // Acceleration to thrust: the thrust axis from the horizontal
         // demand and g (tilt decoupled from the vertical demand), tilted
         // back to the limit, the collective from the vertical demand.
+        let axis = Vector3::new(acc_sp.x, acc_sp.y, k.g);
         let (body_z, tilt_limited) = limit_tilt(
-            &Vector3::new(acc_sp.x, acc_sp.y, k.g).normalize(),
-            k.tilt_max,
+            &(axis * (T::one() / axis.norm())),
+            k.tilt_max_sin,
+            k.tilt_max_cos,
         );
-        let raw = (acc_sp.z * k.hover / k.g + k.hover) / body_z.z;
+        let raw = (acc_sp.z * k.hover_per_g + k.hover) / body_z.z;
         let collective = select::max(raw, k.thr_min);
         let mut thrust = body_z * collective;
         let mut limited = collective != raw;
@@ -164,28 +180,29 @@ impl<T: Real> PositionControl<T> {
             e_v.z = T::zero();
         }
 
-        // The vertical demand first, keeping a horizontal margin.
-        let xy_norm = thrust.xy().norm();
+        // The vertical demand first, keeping a horizontal margin (compared
+        // in squares, t_z > 0: a root only where a limit cuts).
+        let xy_sq = thrust.xy().norm_squared();
         let max_sq = k.thr_max * k.thr_max;
-        let kept = select::min(xy_norm, k.thr_xy_marg);
-        let z_max = math::sqrt(select::max(max_sq - kept * kept, T::zero()));
-        if thrust.z > z_max {
-            thrust.z = z_max;
+        let kept_sq = select::min(xy_sq, k.thr_xy_marg * k.thr_xy_marg);
+        let z_max_sq = select::max(max_sq - kept_sq, T::zero());
+        if thrust.z * thrust.z > z_max_sq {
+            thrust.z = math::sqrt(z_max_sq);
             limited = true;
         }
-        let xy_max = math::sqrt(select::max(max_sq - thrust.z * thrust.z, T::zero()));
-        if xy_norm > xy_max {
-            let scale = xy_max / xy_norm;
+        let xy_max_sq = select::max(max_sq - thrust.z * thrust.z, T::zero());
+        if xy_sq > xy_max_sq {
+            let scale = math::sqrt(xy_max_sq / xy_sq);
             thrust.x *= scale;
             thrust.y *= scale;
             limited = true;
         }
 
         // Horizontal tracking anti-windup, only while saturated.
-        let produced = thrust.xy() * (k.g / k.hover);
+        let produced = thrust.xy() * k.g_per_hover;
         let demanded = acc_sp.xy();
         if demanded.norm_squared() > produced.norm_squared() {
-            let arw = (demanded - produced) * (lit::<T>(2.0) / k.vel_p.x);
+            let arw = (demanded - produced) * k.arw_gain;
             e_v.x -= arw.x;
             e_v.y -= arw.y;
         }
@@ -224,11 +241,11 @@ pub fn constrain_xy<T: Real>(v0: &Vector2<T>, v1: &Vector2<T>, max: T) -> Vector
 }
 
 /// `ControlMath::limitTilt` about the world's up axis: the unit vector
-/// `b` turned toward up, in its vertical plane, to `max` (rad) from up when
-/// it is tilted further; and whether it was. A vector with no horizontal
-/// part leans toward +x, as PX4's corner case.
-pub fn limit_tilt<T: Real>(b: &Vector3<T>, max: T) -> (Vector3<T>, bool) {
-    let (s_max, c_max) = math::sin_cos(max);
+/// `b` turned toward up, in its vertical plane, to the tilt whose sine and
+/// cosine are `s_max`, `c_max` when it is tilted further; and whether it
+/// was. A vector with no horizontal part leans toward +x, as PX4's corner
+/// case.
+pub fn limit_tilt<T: Real>(b: &Vector3<T>, s_max: T, c_max: T) -> (Vector3<T>, bool) {
     if b.z >= c_max {
         return (*b, false);
     }
