@@ -136,3 +136,24 @@ def test_euler_state_is_the_cores_conversion():
         quadsmc.euler_state(np.concatenate([np.zeros(6), [0, 0, 0, 2], np.zeros(3)]))
     with pytest.raises(quadsmc.InputError, match=r"shape \(12,\) given, \(13,\) expected"):
         quadsmc.euler_state(np.zeros(12))
+
+
+def test_x500_params_fly_the_preset_and_a_lost_flight_stops():
+    """RotorPy's x500 of ``quadsmc.rotorpy.x500_params`` is the preset the
+    library's controllers model: SE3 built from ``x500-step`` holds its
+    altitude on it (a mass or thrust factor off would leave a steady
+    error); and ``lost_error`` ends a flight at its first tick past it."""
+    import quadsmc.rotorpy as qr
+
+    params = qr.x500_params()
+    assert (params["mass"], params["tau_m"], params["rotor_speed_max"]) == (2.0, 0.0125, 1000.0)
+    run = qr.fly(quadsmc.Se3(scenario="x500-step"), "x500-step", quad_params=params,
+                 duration=1.0, lost_error=5.0)
+    assert run.lost_at is None and run.t.shape == (1001,)
+    assert np.max(np.abs(run.state[:, 2] - 1.0)) < 0.02, np.max(np.abs(run.state[:, 2] - 1.0))
+    assert run.position_error[-1] < 0.5 * run.position_error[0]
+    lost = qr.fly(quadsmc.Se3(scenario="x500-step"), "x500-step", quad_params=params,
+                  duration=1.0, lost_error=0.5)
+    assert lost.lost_at == 0.0 and lost.state.shape == (1, 12)
+    with pytest.raises(quadsmc.InputError, match="lost_error: -1.0, must be a finite number > 0"):
+        qr.fly(quadsmc.Se3(scenario="x500-step"), "x500-step", quad_params=params, lost_error=-1.0)

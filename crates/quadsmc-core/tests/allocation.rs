@@ -121,3 +121,55 @@ fn thrust_past_the_rotors_is_cut_to_their_total() {
         assert_eq!((a.roll_pitch, a.yaw), (0.0, 0.0));
     }
 }
+
+/// The clipping mixer: where the rotors reach, the allocation's speeds and
+/// full shares; past them each rotor is clipped on its own (RotorPy's
+/// `cmd_ctbm`: Ωᵢ = clip(√(A·(T, τ))ᵢ, Ω_min, Ω_max)), so a roll demand
+/// past one rotor's range also costs thrust and yaw, and the shares and
+/// the thrust change say what the clipped rotors delivered.
+#[test]
+fn the_clipping_mixer_clips_each_rotor_on_its_own() {
+    let v = Vehicle::<f64>::x500();
+    let alloc = Allocation::new(&v.params, v.frame).unwrap();
+    let w = v.params.weight();
+    let small = Vector4::new(w, 0.5, -0.3, 0.05);
+    let a = alloc.clip(&small);
+    assert_eq!((a.roll_pitch, a.yaw, a.thrust_shift), (1.0, 1.0, 0.0));
+    assert!((a.speeds - alloc.allocate(&small).speeds).amax() < 1e-9);
+
+    let hard_roll = Vector4::new(w, 40.0, 0.0, 0.0);
+    let clipped = alloc.clip(&hard_roll);
+    let back = alloc.inputs(&clipped.speeds);
+    let (lo, hi) = (v.params.omega_min, v.params.omega_max);
+    let l = v.params.arm_length;
+    let b = v
+        .frame
+        .effectiveness(l, v.params.thrust_factor, v.params.drag_factor);
+    let raw = b.try_inverse().unwrap() * Vector4::new(w, l * 40.0, 0.0, 0.0);
+    for (speed, wi) in clipped.speeds.iter().zip(raw.iter()) {
+        let theirs = wi.max(0.0).sqrt().clamp(lo, hi);
+        assert!((speed - theirs).abs() < 1e-9, "{speed} vs {theirs}");
+    }
+    assert!(
+        clipped.speeds.iter().any(|&s| s == hi || s == lo),
+        "{clipped:?}"
+    );
+    assert!(
+        clipped.roll_pitch < 1.0 && clipped.roll_pitch > 0.0,
+        "{clipped:?}"
+    );
+    assert!(
+        (back.x - (w + clipped.thrust_shift)).abs() < 1e-9,
+        "{back:?}"
+    );
+    assert!(
+        (back.y - clipped.roll_pitch * 40.0).abs() < 1e-9,
+        "{back:?}"
+    );
+    // The priority allocation keeps the thrust and delivers more roll.
+    let priority = alloc.allocate(&hard_roll);
+    assert!(
+        priority.roll_pitch >= clipped.roll_pitch,
+        "{priority:?} {clipped:?}"
+    );
+}

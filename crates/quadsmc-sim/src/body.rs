@@ -54,6 +54,10 @@ pub enum Body {
         body: RigidBody<f64>,
         /// From the controller's inputs to rotor commands.
         allocation: Allocation<f64>,
+        /// Each rotor clipped on its own, nothing reported
+        /// ([`Allocation::clip`]), rather than the priority allocation
+        /// ([`Allocation::allocate`]).
+        clip: bool,
         /// The state.
         state: RigidBodyState<f64>,
         /// The allocation of the held command, with the rotor command.
@@ -73,8 +77,8 @@ impl Body {
             PlantModel::Paper => {
                 let mixer = Mixer::new(p);
                 let actuator = match scenario.actuator {
-                    ActuatorKind::Ideal => Actuator::Ideal(mixer),
                     ActuatorKind::Mixer => Actuator::Limited(mixer),
+                    ActuatorKind::Ideal | ActuatorKind::Allocation => Actuator::Ideal(mixer),
                 };
                 Body::Paper {
                     plant: Plant::new(p),
@@ -85,7 +89,7 @@ impl Body {
                 }
             }
             PlantModel::RigidBody => {
-                let (frame, motors) = (scenario.vehicle.frame, scenario.vehicle.motors);
+                let (frame, motors) = (scenario.vehicle.frame, scenario.plant_motors());
                 let body = RigidBody::new(p, frame, motors).ok()?;
                 let hover = p.hover_speed();
                 let state = RigidBodyState {
@@ -98,6 +102,7 @@ impl Body {
                 Body::Rigid {
                     body,
                     allocation: Allocation::new(p, frame)?,
+                    clip: scenario.actuator == ActuatorKind::Mixer,
                     state,
                     allocated: Allocated {
                         speeds: Vector4::repeat(hover),
@@ -144,21 +149,27 @@ impl Body {
             Body::Rigid {
                 body,
                 allocation,
+                clip,
                 allocated,
                 ..
             } => {
                 body.set_faults(faults.rotor_faults(t));
-                *allocated = allocation.allocate(u);
+                *allocated = if *clip {
+                    allocation.clip(u)
+                } else {
+                    allocation.allocate(u)
+                };
             }
         }
     }
 
     /// What the allocation could not deliver of the held inputs, for the
-    /// controller's anti-windup; `None` on the paper's plant, whose
-    /// actuators (ideal, or rotors clipped one by one) say nothing per axis.
+    /// controller's anti-windup; `None` on the paper's plant and behind
+    /// the clipping mixer, whose rotors clipped one by one say nothing per
+    /// axis.
     pub fn saturation(&self) -> Option<ActuatorSaturation> {
         match self {
-            Body::Paper { .. } => None,
+            Body::Paper { .. } | Body::Rigid { clip: true, .. } => None,
             Body::Rigid { allocated, .. } => Some(allocated.saturation()),
         }
     }

@@ -184,7 +184,7 @@ fn malformed_scenarios_name_the_field_and_the_value() {
         ),
         (
             edited("seed = 0", "seed = 0\nplant = \"rigid-body\""),
-            "field `actuator.kind` = \"ideal\": must be left out with plant = \"rigid-body\", which allocates to its rotors",
+            "field `actuator.kind` = \"ideal\": must be \"allocation\" or \"mixer\" with plant = \"rigid-body\"",
         ),
         (
             edited("name = \"pc\"", "name = \"pid\""),
@@ -196,7 +196,7 @@ fn malformed_scenarios_name_the_field_and_the_value() {
         ),
         (
             edited("kind = \"ideal\"", "kind = \"perfect\""),
-            "field `actuator.kind` = \"perfect\": must be \"ideal\" or \"mixer\"",
+            "field `actuator.kind` = \"perfect\": must be \"ideal\" or \"mixer\" on the paper's plant",
         ),
         (
             edited("scale = 1.0", "scale = inf"),
@@ -304,6 +304,54 @@ fn unknown_names_and_missing_files_are_errors() {
     let e = Scenario::load("no-such-scenario").unwrap_err().to_string();
     assert_eq!(
         e,
-        "unknown scenario `no-such-scenario`: not a built-in (paper, paper-wind, paper-motor-fault, paper-heavy, paper-noisy, hover-gust, crazyflie-hover, crazyflie-helix, crazyflie-step, crazyflie-lemniscate, x500-helix, x500-step, x500-wind, x500-motor-fault, x500-heavy, x500-waypoints) nor a file"
+        "unknown scenario `no-such-scenario`: not a built-in (paper, paper-wind, paper-motor-fault, paper-heavy, paper-noisy, hover-gust, crazyflie-hover, crazyflie-helix, crazyflie-step, crazyflie-lemniscate, x500-helix, x500-step, x500-wind, x500-motor-fault, x500-heavy, x500-waypoints, crazyflie-slow-motors, crazyflie-slow-motors-mixer, x500-slow-motors, x500-slow-motors-mixer) nor a file"
     );
+}
+
+const X500_HELIX: &str = include_str!("../../../scenarios/x500-helix.toml");
+
+/// The rigid body's mixer and its motors' mismatch: each refusal names
+/// the field and the value.
+#[test]
+fn the_rigid_bodys_mixer_and_motor_lag_are_checked() {
+    let with = |extra: &str| format!("{X500_HELIX}\n{extra}\n");
+    let cases = [
+        (
+            with("[actuator]\nkind = \"ideal\""),
+            "field `actuator.kind` = \"ideal\": must be \"allocation\" or \"mixer\" with plant = \"rigid-body\"",
+        ),
+        (
+            with("[model_mismatch]\nmotor_lag = 0.0"),
+            "field `model_mismatch.motor_lag` = 0: must be > 0",
+        ),
+        (
+            with("[model_mismatch]\nmotor_lag = 0.01"),
+            "field `model_mismatch.motor_lag` = 0.01: must keep the motors' time constants (0.000125 s) at least the physics step 1/physics_rate",
+        ),
+        (
+            with("[model_mismatch]\nmotor_lag = 2.0").replace("plant = \"rigid-body\"", ""),
+            "field `model_mismatch.motor_lag` = 2: must be left out with the paper's plant, which has no motors",
+        ),
+        (
+            edited("", "[model_mismatch]\nmotor_lag = 2.0"),
+            "field `model_mismatch.motor_lag` = 2: needs motors with a lag (a preset's, or vehicle.tau_up/tau_down)",
+        ),
+    ];
+    for (text, expected) in cases {
+        assert_eq!(error_of(&text), expected);
+    }
+    let s = Scenario::from_toml(&with(
+        "[actuator]\nkind = \"mixer\"\n[model_mismatch]\nmotor_lag = 2.0",
+    ))
+    .unwrap();
+    assert_eq!(s.actuator, ActuatorKind::Mixer);
+    let lag = s.plant_motors().unwrap();
+    let model = s.vehicle.motors.unwrap();
+    assert_eq!(
+        (lag.tau_up, lag.tau_down),
+        (2.0 * model.tau_up, 2.0 * model.tau_down)
+    );
+    let default = Scenario::from_toml(X500_HELIX).unwrap();
+    assert_eq!(default.actuator, ActuatorKind::Allocation);
+    assert_eq!(default.plant_motors(), default.vehicle.motors);
 }

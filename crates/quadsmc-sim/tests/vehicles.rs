@@ -109,3 +109,31 @@ fn the_x500_motor_fault_separates_the_controllers() {
         sbc.rms_position_error_m.unwrap()
     );
 }
+
+/// Issue 31's scenarios, the plant's motors twice as slow as the model:
+/// the geometric controller tracks all four within 2 mm (measured: 0.1
+/// and 0.5 mm); the clipping mixer holds PC's rotors at a limit more of
+/// the flight than the priority allocation does on the x500 (measured:
+/// 71 % against 50 %); on the Crazyflie no rotor reaches a limit, so what
+/// PC does there is the lag's alone (docs/vehicles.md, "Slower motors").
+#[test]
+fn slower_motors_separate_the_mixers_and_the_lag() {
+    for name in [
+        "crazyflie-slow-motors",
+        "crazyflie-slow-motors-mixer",
+        "x500-slow-motors",
+        "x500-slow-motors-mixer",
+    ] {
+        let se3 = fly(name, ControllerKind::Se3);
+        assert_eq!(se3.status, "completed", "{name}");
+        assert!(se3.rms_position_error_m.unwrap() < 0.002, "{name}: {se3:?}");
+    }
+    let share = |name: &str| fly(name, ControllerKind::Pc).rotor_limit_share;
+    assert!(
+        share("x500-slow-motors-mixer") > share("x500-slow-motors"),
+        "{} {}",
+        share("x500-slow-motors-mixer"),
+        share("x500-slow-motors")
+    );
+    assert_eq!(share("crazyflie-slow-motors"), 0.0);
+}

@@ -148,6 +148,55 @@ impl<T: Real> Allocation<T> {
         }
     }
 
+    /// The rotor speeds for the inputs `u` by clipping each rotor on its
+    /// own, the mixer of RotorPy's `cmd_ctbm` and of many flight stacks:
+    ///
+    /// ```text
+    /// w = A·(T, τ),   wᵢ ← clamp(wᵢ, lo, hi),   Ωᵢ = √wᵢ
+    /// ```
+    ///
+    /// A clipped rotor changes every axis at once (the thrust, and the
+    /// torques the other rotors balanced), which nothing here reports to
+    /// the controller. The shares say what the clipped rotors delivered of
+    /// the asked roll and pitch torque (its projection on the asked one,
+    /// held to [0, 1]) and of the yaw torque, and the thrust's change;
+    /// exactly 1, 1 and 0 when no rotor clipped. Non-finite inputs as
+    /// [`Allocation::allocate`].
+    pub fn clip(&self, u: &Vector4<T>) -> Allocated<T> {
+        let (lo, hi) = (self.w_min, self.w_max);
+        if !u.iter().all(|x| x.is_finite()) {
+            return self.allocate(u);
+        }
+        let l = self.arm_length;
+        let asked = Vector4::new(u.x, l * u.y, l * u.z, u.w);
+        let w = self.inverse * asked;
+        let held = w.map(|wi| select::clamp(wi, lo, hi));
+        let speeds = held.map(math::sqrt);
+        if held == w {
+            return Allocated {
+                speeds,
+                roll_pitch: T::one(),
+                thrust_shift: T::zero(),
+                yaw: T::one(),
+            };
+        }
+        let got = self.effectiveness * held;
+        let asked_xy = asked.y * asked.y + asked.z * asked.z;
+        let share = |num: T, den: T| {
+            if den > T::zero() {
+                select::clamp(num / den, T::zero(), T::one())
+            } else {
+                T::one()
+            }
+        };
+        Allocated {
+            speeds,
+            roll_pitch: share(got.y * asked.y + got.z * asked.z, asked_xy),
+            thrust_shift: got.x - asked.x,
+            yaw: share(got.w * asked.w, asked.w * asked.w),
+        }
+    }
+
     /// The inputs [u1, u2, u3, u4] rotor speeds `speeds` produce (the
     /// forward map B, with u2, u3 the roll and pitch torques over l).
     pub fn inputs(&self, speeds: &Vector4<T>) -> Vector4<T> {

@@ -31,7 +31,7 @@ import numpy as np
 from . import _scenario_table, euler_state, reference
 from .errors import InputError, ScenarioError
 
-__all__ = ["RotorPyRun", "fly", "crazyflie_params"]
+__all__ = ["RotorPyRun", "fly", "crazyflie_params", "x500_params"]
 
 
 def _multirotor():
@@ -52,6 +52,28 @@ def crazyflie_params() -> dict[str, Any]:
     return params
 
 
+def x500_params(tau_m: float = 0.0125, rotor_speed_max: float = 1000.0) -> dict[str, Any]:
+    """The ``x500`` preset as a RotorPy vehicle: PX4's x500 (2 kg, X frame,
+    0.174 m rotor offsets, thrust 8.54858e-6 N/(rad/s)², yaw moment 0.016 m
+    of it, rotors 0 to 1000 rad/s: PX4's Gazebo model, the preset's source,
+    ``quadsmc_core::model::vehicle::Vehicle::x500``), on RotorPy's
+    Crazyflie layout and spin directions, drag and rotor aerodynamics off.
+    RotorPy's motors have one time constant ``tau_m`` both ways (default
+    the preset's spin-up, 12.5 ms; its spin-down is 25 ms);
+    ``rotor_speed_max`` is where RotorPy's mixer clips each rotor."""
+    d = 0.174 * math.sqrt(2.0)
+    params = crazyflie_params()
+    k_eta = 8.54858e-6
+    layout = {name: d * pos / np.linalg.norm(pos) for name, pos in params["rotor_pos"].items()}
+    params.update({
+        "mass": 2.0, "Ixx": 0.02166666666666667, "Iyy": 0.02166666666666667, "Izz": 0.04,
+        "rotor_pos": layout, "k_eta": k_eta, "k_m": 0.016 * k_eta,
+        "k_d": 0.0, "k_z": 0.0, "k_h": 0.0, "k_flap": 0.0,
+        "tau_m": float(tau_m), "rotor_speed_min": 0.0, "rotor_speed_max": float(rotor_speed_max),
+    })
+    return params
+
+
 @dataclass
 class RotorPyRun:
     """One flight on RotorPy: samples at every control tick."""
@@ -66,6 +88,9 @@ class RotorPyRun:
     """The controller's [u1, u2, u3, u4], (n, 4)."""
     rotor_speeds: np.ndarray
     """RotorPy's rotor speeds at each tick (rad/s), (n, 4)."""
+    lost_at: float | None = None
+    """When the flight was lost (``fly``'s ``lost_error``) and stopped; the
+    arrays end there. ``None``: flown to the end."""
 
     @property
     def position_error(self) -> np.ndarray:
@@ -77,6 +102,15 @@ class RotorPyRun:
         simulator's ``rms_position_error_m`` after its transient."""
         e = self.position_error[self.t >= after]
         return float(np.sqrt(np.mean(e**2))) if e.size else math.nan
+
+
+def _lost(x: np.ndarray, position_ref: np.ndarray, lost_error: float) -> bool:
+    """Position error above ``lost_error``, tilt past 90° (cosφ·cosθ < 0),
+    or a state that is not finite."""
+    if not np.all(np.isfinite(x)):
+        return True
+    tilted = math.cos(x[3]) * math.cos(x[4]) < 0.0
+    return bool(np.linalg.norm(x[0:3] - position_ref) > lost_error or tilted)
 
 
 def _every(rate: float, control_rate: float, field: str) -> int:
@@ -97,7 +131,8 @@ def _flat_output(r: Mapping[str, Any]) -> dict[str, Any]:
 
 
 def fly(controller, scenario: str, quad_params: Mapping[str, Any] | None = None,
-        duration: float | None = None, integrator_kwargs: Mapping[str, Any] | None = None) -> RotorPyRun:
+        duration: float | None = None, integrator_kwargs: Mapping[str, Any] | None = None,
+        lost_error: float | None = None) -> RotorPyRun:
     """Fly ``controller`` (a quadsmc step controller, or a RotorPy controller
     such as ``rotorpy.controllers.quadrotor_control.SE3Control``) on RotorPy
     through the scenario ``scenario`` (a built-in name or a TOML path): its trajectory,
@@ -112,7 +147,13 @@ def fly(controller, scenario: str, quad_params: Mapping[str, Any] | None = None,
     gets RotorPy's state and the reference as its flat output every tick, at
     one rate whatever the scenario's loop rates; its moments are recorded
     as inputs in quadsmc's form, [T, M_x/l, M_y/l, M_z].
+
+    ``lost_error`` (m) stops the flight at the first tick whose position
+    error is above it or whose tilt passes 90° (or whose state is not
+    finite), and records when in ``lost_at``.
     """
+    if lost_error is not None and not (math.isfinite(lost_error) and lost_error > 0):
+        raise InputError(f"lost_error: {lost_error}, must be a finite number > 0")
     raw = _scenario_table(scenario)
     control_rate = float(raw["control_rate"])
     position_every = _every(float(raw.get("position_rate", control_rate)), control_rate, "position_rate")
@@ -161,6 +202,9 @@ def fly(controller, scenario: str, quad_params: Mapping[str, Any] | None = None,
             if k % attitude_every == 0:
                 u = controller.attitude_step(x, setpoint, dt * attitude_every)["inputs"]
         states[k], refs[k], inputs[k], rotors[k] = x, r["pos"], u, s["rotor_speeds"]
+        if lost_error is not None and _lost(x, r["pos"], lost_error):
+            return RotorPyRun(t=t[:k + 1], state=states[:k + 1], position_ref=refs[:k + 1],
+                              inputs=inputs[:k + 1], rotor_speeds=rotors[:k + 1], lost_at=float(t[k]))
         if k == steps:
             break
         control = {"cmd_thrust": u[0], "cmd_moment": np.array([arm * u[1], arm * u[2], u[3]])}

@@ -17,6 +17,7 @@ mod validate;
 use std::path::Path;
 
 use nalgebra::Vector3;
+use quadsmc_core::model::rigid_body::MotorLag;
 use quadsmc_core::model::vehicle::Vehicle;
 use quadsmc_core::{CascadeOptions, ConfigError, Faults, Params, State};
 
@@ -27,7 +28,7 @@ pub use spec::*;
 use validate::{check_reference, check_steps};
 
 /// The built-in scenarios, by name, with their TOML text.
-pub const BUILT_IN: [(&str, &str); 16] = [
+pub const BUILT_IN: [(&str, &str); 20] = [
     ("paper", include_str!("../../../../scenarios/paper.toml")),
     (
         "paper-wind",
@@ -88,6 +89,22 @@ pub const BUILT_IN: [(&str, &str); 16] = [
     (
         "x500-waypoints",
         include_str!("../../../../scenarios/x500-waypoints.toml"),
+    ),
+    (
+        "crazyflie-slow-motors",
+        include_str!("../../../../scenarios/crazyflie-slow-motors.toml"),
+    ),
+    (
+        "crazyflie-slow-motors-mixer",
+        include_str!("../../../../scenarios/crazyflie-slow-motors-mixer.toml"),
+    ),
+    (
+        "x500-slow-motors",
+        include_str!("../../../../scenarios/x500-slow-motors.toml"),
+    ),
+    (
+        "x500-slow-motors-mixer",
+        include_str!("../../../../scenarios/x500-slow-motors-mixer.toml"),
     ),
 ];
 
@@ -280,6 +297,10 @@ pub struct Scenario {
     /// batches); `None` in every scenario read from a file. See
     /// [`Scenario::plant`].
     pub plant_params: Option<Params<f64>>,
+    /// The motors the rigid-body plant flies, when they differ from the
+    /// vehicle's (`[model_mismatch] motor_lag`; the gain rule and the
+    /// controllers keep the vehicle's). See [`Scenario::plant_motors`].
+    pub plant_motors: Option<MotorLag<f64>>,
     /// The controller `run` flies by default.
     pub controller: ControllerKind,
     /// Which rule gave the gains (before the file's own values).
@@ -366,6 +387,12 @@ impl Scenario {
     /// weight): `plant_params` when set, else the model `params`.
     pub fn plant(&self) -> &Params<f64> {
         self.plant_params.as_ref().unwrap_or(&self.vehicle.params)
+    }
+
+    /// The motors the rigid-body plant flies: `plant_motors` when set,
+    /// else the vehicle's.
+    pub fn plant_motors(&self) -> Option<MotorLag<f64>> {
+        self.plant_motors.or(self.vehicle.motors)
     }
 
     /// A built-in scenario by name, or else a TOML file by path.

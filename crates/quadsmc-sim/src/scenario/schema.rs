@@ -71,6 +71,7 @@ pub(super) struct RawMismatch {
     pub(super) mass: Option<f64>,
     pub(super) inertia: Option<f64>,
     pub(super) drag: Option<f64>,
+    pub(super) motor_lag: Option<f64>,
 }
 
 #[derive(Debug, Default, Deserialize)]

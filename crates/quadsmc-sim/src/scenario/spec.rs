@@ -82,13 +82,21 @@ impl Disturbance<f64> for DisturbanceSum {
     }
 }
 
-/// The actuator model between controller and plant.
+/// The actuator model between controller and plant (`[actuator] kind`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ActuatorKind {
-    /// Inputs pass unchanged (the paper's assumption).
+    /// Inputs pass unchanged (the paper's assumption; paper plant only).
     Ideal,
-    /// Rotor speeds within the vehicle's limits.
+    /// Rotor speeds within the vehicle's limits, each rotor clipped on its
+    /// own, nothing reported to the controller (on the rigid body:
+    /// [`quadsmc_core::control::allocation::Allocation::clip`], RotorPy's
+    /// mixer).
     Mixer,
+    /// The rigid body's priority allocation, which desaturates yaw first
+    /// and reports its cut to the controller
+    /// ([`quadsmc_core::control::allocation::Allocation::allocate`]; the
+    /// rigid body's default).
+    Allocation,
 }
 
 /// The wind of a scenario (`[wind]`); see [`quadsmc_core::model::wind`].

@@ -396,15 +396,27 @@ impl RawInitial {
     }
 }
 
-/// The `[actuator]` of the paper's plant (ideal when left out).
-fn actuator_kind(raw: Option<&RawActuator>) -> Result<ActuatorKind, ScenarioError> {
-    match raw.map(|a| a.kind.as_str()) {
-        None | Some("ideal") => Ok(ActuatorKind::Ideal),
-        Some("mixer") => Ok(ActuatorKind::Mixer),
-        Some(other) => Err(invalid(
+/// The `[actuator]`: on the paper's plant \"ideal\" (when left out) or
+/// \"mixer\"; on the rigid body \"allocation\" (when left out) or
+/// \"mixer\".
+fn actuator_kind(
+    raw: Option<&RawActuator>,
+    plant: PlantModel,
+) -> Result<ActuatorKind, ScenarioError> {
+    let kind = raw.map(|a| a.kind.as_str());
+    match (plant, kind) {
+        (PlantModel::Paper, None | Some("ideal")) => Ok(ActuatorKind::Ideal),
+        (PlantModel::RigidBody, None | Some("allocation")) => Ok(ActuatorKind::Allocation),
+        (_, Some("mixer")) => Ok(ActuatorKind::Mixer),
+        (PlantModel::Paper, Some(other)) => Err(invalid(
             "actuator.kind",
             format!("\"{other}\""),
-            "must be \"ideal\" or \"mixer\"",
+            "must be \"ideal\" or \"mixer\" on the paper's plant",
+        )),
+        (PlantModel::RigidBody, Some(other)) => Err(invalid(
+            "actuator.kind",
+            format!("\"{other}\""),
+            "must be \"allocation\" or \"mixer\" with plant = \"rigid-body\"",
         )),
     }
 }
@@ -460,29 +472,43 @@ impl RawMetrics {
     }
 }
 
-/// The plant (`plant = "paper" | "rigid-body"`); the rigid body allocates
-/// to its rotors (no `[actuator]`) and integrates the motors' lag, whose
+/// The plant (`plant = "paper" | "rigid-body"`); the rigid body integrates
+/// the lag of its motors, the vehicle's (`vehicle.tau_up`, `tau_down`) and
+/// the plant's own when `[model_mismatch] motor_lag` scales them, whose
 /// time constants must span a physics step.
 fn plant_model(
     plant: Option<&str>,
-    actuator: Option<&RawActuator>,
     vehicle: &Vehicle<f64>,
+    plant_motors: Option<(&MotorLag<f64>, f64)>,
     rates: &Rates,
 ) -> Result<PlantModel, ScenarioError> {
     match plant {
-        None | Some("paper") => Ok(PlantModel::Paper),
+        None | Some("paper") => match plant_motors {
+            Some((_, factor)) => Err(invalid(
+                "model_mismatch.motor_lag",
+                factor,
+                "must be left out with the paper's plant, which has no motors",
+            )),
+            None => Ok(PlantModel::Paper),
+        },
         Some("rigid-body") => {
-            if let Some(a) = actuator {
-                return Err(invalid(
-                    "actuator.kind",
-                    format!("\"{}\"", a.kind),
-                    "must be left out with plant = \"rigid-body\", which allocates to its rotors",
-                ));
-            }
+            // RK4 of Ω̇ = (Ω_cmd − Ω)/τ is stable for h/τ < 2.78; one step
+            // per time constant keeps it accurate too.
+            let h = 1.0 / (rates.control_rate * rates.substeps as f64);
+            let step = |field: &str, value: f64, tau: f64| {
+                if tau < h {
+                    Err(invalid(
+                        field,
+                        value,
+                        &format!(
+                            "must keep the motors' time constants ({tau} s) at least the physics step 1/physics_rate"
+                        ),
+                    ))
+                } else {
+                    Ok(())
+                }
+            };
             if let Some(lag) = &vehicle.motors {
-                // RK4 of Ω̇ = (Ω_cmd − Ω)/τ is stable for h/τ < 2.78;
-                // one step per time constant keeps it accurate too.
-                let h = 1.0 / (rates.control_rate * rates.substeps as f64);
                 for (field, tau) in [
                     ("vehicle.tau_up", lag.tau_up),
                     ("vehicle.tau_down", lag.tau_down),
@@ -495,6 +521,13 @@ fn plant_model(
                         ));
                     }
                 }
+            }
+            if let Some((lag, factor)) = plant_motors {
+                step(
+                    "model_mismatch.motor_lag",
+                    factor,
+                    lag.tau_up.min(lag.tau_down),
+                )?;
             }
             Ok(PlantModel::RigidBody)
         }
@@ -582,7 +615,6 @@ impl RawScenario {
         };
         let disturbance = disturbances(self.disturbance)?;
         let initial = self.initial.unwrap_or_default().validate()?;
-        let actuator = actuator_kind(self.actuator.as_ref())?;
         let raw_limits = self.limits.unwrap_or_default();
         raw_limits.apply(&mut options.limits);
         // Every controller built once to check the numbers (the frame,
@@ -613,20 +645,25 @@ impl RawScenario {
                 .push(fault)
                 .map_err(|e| invalid("fault", i + 1, &format!("{e}")))?;
         }
-        let plant_params = match self.model_mismatch {
-            None => None,
-            Some(m) => Some(m.validate(&params)?),
+        let (plant_params, plant_motors) = match &self.model_mismatch {
+            None => (None, None),
+            Some(m) => {
+                let plant = m.validate(&params, vehicle.motors)?;
+                (Some(plant.params), plant.motors)
+            }
         };
         let sensors = match self.sensors {
             None => None,
             Some(s) => Some(s.validate()?),
         };
+        let motor_lag = self.model_mismatch.as_ref().and_then(|m| m.motor_lag);
         let plant = plant_model(
             self.plant.as_deref(),
-            self.actuator.as_ref(),
             &vehicle,
+            plant_motors.as_ref().zip(motor_lag),
             &rates,
         )?;
+        let actuator = actuator_kind(self.actuator.as_ref(), plant)?;
         // The controllers' Ω from the rotors the plant flies: the vehicle's
         // on the rigid body; the paper's plant is the plus frame's.
         options.frame = match plant {
@@ -646,6 +683,7 @@ impl RawScenario {
             seed: self.seed.unwrap_or(0),
             vehicle,
             plant_params,
+            plant_motors,
             controller: kind,
             gain_rule,
             tuning,
@@ -801,8 +839,46 @@ impl RawFault {
     }
 }
 
+/// What the plant flies of `[model_mismatch]`.
+struct PlantMismatch {
+    params: Params<f64>,
+    /// Set when `motor_lag` is given.
+    motors: Option<MotorLag<f64>>,
+}
+
 impl RawMismatch {
-    fn validate(self, nominal: &Params<f64>) -> Result<Params<f64>, ScenarioError> {
+    /// The plant's parameters, and its motors when `motor_lag` is given
+    /// (the factor on the vehicle's time constants `motors`).
+    fn validate(
+        &self,
+        nominal: &Params<f64>,
+        motors: Option<MotorLag<f64>>,
+    ) -> Result<PlantMismatch, ScenarioError> {
+        let plant_motors = match self.motor_lag {
+            None => None,
+            Some(f) => {
+                let f = positive("model_mismatch.motor_lag", f)?;
+                let Some(lag) = motors else {
+                    return Err(invalid(
+                        "model_mismatch.motor_lag",
+                        f,
+                        "needs motors with a lag (a preset's, or vehicle.tau_up/tau_down)",
+                    ));
+                };
+                let lag = MotorLag {
+                    tau_up: lag.tau_up * f,
+                    tau_down: lag.tau_down * f,
+                };
+                lag.validate().map_err(|e| {
+                    invalid(
+                        &format!("model_mismatch.motor_lag (plant {})", e.path()),
+                        e.value,
+                        &e.problem.to_string(),
+                    )
+                })?;
+                Some(lag)
+            }
+        };
         let mass = positive("model_mismatch.mass", self.mass.unwrap_or(1.0))?;
         let inertia = positive("model_mismatch.inertia", self.inertia.unwrap_or(1.0))?;
         let drag = positive("model_mismatch.drag", self.drag.unwrap_or(1.0))?;
@@ -828,7 +904,10 @@ impl RawMismatch {
                 &e.problem.to_string(),
             )
         })?;
-        Ok(p)
+        Ok(PlantMismatch {
+            params: p,
+            motors: plant_motors,
+        })
     }
 }
 

@@ -1,0 +1,80 @@
+"""The sliding-mode family and the geometric controller on RotorPy's x500
+with slower motors and RotorPy's own mixer (each rotor clipped on its own,
+nothing reported), the table of issue 31 and docs/vehicles.md:
+
+    .venv/bin/python benches/scripts/rotorpy_lag.py [--duration 20] [--markdown]
+
+Each controller is built from the scenario ``x500-helix`` as the library
+builds it (its gain rule, the preset's motors in the rule); RotorPy's SE3Control
+keeps its own default gains. A flight is lost when its position error
+passes 5 m or its tilt 90°. RMS is the position error's after 5 s.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import quadsmc
+import quadsmc.rotorpy as qr
+
+CONTROLLERS = {
+    "SE3 (RotorPy)": None,
+    "PC": quadsmc.ProposedController,
+    "SBC": quadsmc.Sbc,
+    "ASMC": quadsmc.Asmc,
+    "BSMC": quadsmc.Bsmc,
+    "SE3 (quadsmc)": quadsmc.Se3,
+    "PX4": quadsmc.Px4,
+}
+
+CASES = {
+    "motors 12.5 ms (the preset's spin-up)": {"tau_m": 0.0125},
+    "motors 25 ms (the preset's spin-down, both ways)": {"tau_m": 0.025},
+    "motors 25 ms, rotors to 1500 rad/s": {"tau_m": 0.025, "rotor_speed_max": 1500.0},
+}
+
+
+def build(name: str, params: dict):
+    cls = CONTROLLERS[name]
+    if cls is None:
+        from rotorpy.controllers.quadrotor_control import SE3Control
+
+        return SE3Control(params)
+    return cls(scenario="x500-helix")
+
+
+def cell(run: qr.RotorPyRun) -> str:
+    if run.lost_at is not None:
+        return f"lost at {run.lost_at:.1f} s"
+    return f"{run.rms_error(after=5.0) * 1e3:.1f} mm"
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--duration", type=float, default=20.0)
+    parser.add_argument("--markdown", action="store_true")
+    parser.add_argument("--only", nargs="*", default=None, help="controller names to fly")
+    args = parser.parse_args()
+    names = [n for n in CONTROLLERS if args.only is None or n in args.only]
+    rows = []
+    start = time.perf_counter()
+    for case, kwargs in CASES.items():
+        params = qr.x500_params(**kwargs)
+        cells = []
+        for name in names:
+            run = qr.fly(build(name, params), "x500-helix", quad_params=params,
+                         duration=args.duration, lost_error=5.0)
+            cells.append(cell(run))
+            print(f"{case:52} {name:14} {cells[-1]}", flush=True)
+        rows.append((case, cells))
+    print(f"wall time {time.perf_counter() - start:.0f} s")
+    if args.markdown:
+        print("| RotorPy flight, x500-helix | " + " | ".join(names) + " |")
+        print("|---|" + "---|" * len(names))
+        for case, cells in rows:
+            print(f"| {case} | " + " | ".join(cells) + " |")
+
+
+if __name__ == "__main__":
+    main()
