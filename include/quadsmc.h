@@ -92,8 +92,8 @@
 #define QS_LIMIT_INVALID_INPUT (1u << 6)
 
 /**
- * Bytes of a `qs_controller`. What it holds takes 788 with PC, the
- * largest controller (PC 772, SBC 320, BSMC 344, ASMC 416, and a 16-byte
+ * Bytes of a `qs_controller`. What it holds takes 940 with PC, the
+ * largest controller (PC 924, SBC 472, BSMC 496, ASMC 568, and a 16-byte
  * header: the marker, l, m·g and the kind's tag), on x86-64 and on a
  * Cortex-M4F alike; the rest is room for the core to grow without a
  * change of this ABI.

@@ -2,12 +2,15 @@
 with slower motors and RotorPy's own mixer (each rotor clipped on its own,
 nothing reported), the table of issue 31 and docs/vehicles.md:
 
-    .venv/bin/python benches/scripts/rotorpy_lag.py [--duration 20] [--markdown]
+    .venv/bin/python benches/scripts/rotorpy_lag.py [--duration 20] [--markdown] [--desaturate]
 
 Each controller is built from the scenario ``x500-helix`` as the library
 builds it (its gain rule, the preset's motors in the rule); RotorPy's SE3Control
 keeps its own default gains. A flight is lost when its position error
 passes 5 m or its tilt 90°. RMS is the position error's after 5 s.
+``--desaturate`` builds the library's controllers with their own
+desaturation (``[controller] desaturate = true``), which SE3 and PX4
+ignore.
 """
 
 from __future__ import annotations
@@ -35,13 +38,13 @@ CASES = {
 }
 
 
-def build(name: str, params: dict):
+def build(name: str, params: dict, desaturate: bool):
     cls = CONTROLLERS[name]
     if cls is None:
         from rotorpy.controllers.quadrotor_control import SE3Control
 
         return SE3Control(params)
-    return cls(scenario="x500-helix")
+    return cls(scenario="x500-helix", controller={"desaturate": desaturate})
 
 
 def cell(run: qr.RotorPyRun) -> str:
@@ -55,15 +58,20 @@ def main() -> None:
     parser.add_argument("--duration", type=float, default=20.0)
     parser.add_argument("--markdown", action="store_true")
     parser.add_argument("--only", nargs="*", default=None, help="controller names to fly")
+    parser.add_argument("--case", nargs="*", default=None, help="case names to fly")
+    parser.add_argument("--desaturate", action="store_true",
+                        help="the library's controllers with their own desaturation")
     args = parser.parse_args()
     names = [n for n in CONTROLLERS if args.only is None or n in args.only]
     rows = []
     start = time.perf_counter()
     for case, kwargs in CASES.items():
+        if args.case is not None and case not in args.case:
+            continue
         params = qr.x500_params(**kwargs)
         cells = []
         for name in names:
-            run = qr.fly(build(name, params), "x500-helix", quad_params=params,
+            run = qr.fly(build(name, params, args.desaturate), "x500-helix", quad_params=params,
                          duration=args.duration, lost_error=5.0)
             cells.append(cell(run))
             print(f"{case:52} {name:14} {cells[-1]}", flush=True)

@@ -15,8 +15,8 @@ use crate::boundary::{self, check, Out};
 use crate::error::Failure;
 use crate::status::qs_status;
 
-/// Bytes of a `qs_controller`. What it holds takes 788 with PC, the
-/// largest controller (PC 772, SBC 320, BSMC 344, ASMC 416, and a 16-byte
+/// Bytes of a `qs_controller`. What it holds takes 940 with PC, the
+/// largest controller (PC 924, SBC 472, BSMC 496, ASMC 568, and a 16-byte
 /// header: the marker, l, m·g and the kind's tag), on x86-64 and on a
 /// Cortex-M4F alike; the rest is room for the core to grow without a
 /// change of this ABI.
@@ -237,7 +237,7 @@ mod tests {
             size_of::<quadsmc_core::Bsmc32>(),
             size_of::<quadsmc_core::Asmc32>(),
         ];
-        assert_eq!(sizes, [788, 772, 320, 344, 416]);
+        assert_eq!(sizes, [940, 924, 472, 496, 568]);
         assert!(size_of::<Slot>() <= QS_CONTROLLER_SIZE);
     }
 

@@ -351,6 +351,12 @@ fn the_rigid_bodys_mixer_and_motor_lag_are_checked() {
         (lag.tau_up, lag.tau_down),
         (2.0 * model.tau_up, 2.0 * model.tau_down)
     );
+    assert!(!s.options.desaturate);
+    let own = X500_HELIX.replace(
+        "gain_rule = \"scaled\"",
+        "gain_rule = \"scaled\"\ndesaturate = true",
+    );
+    assert!(Scenario::from_toml(&own).unwrap().options.desaturate);
     let default = Scenario::from_toml(X500_HELIX).unwrap();
     assert_eq!(default.actuator, ActuatorKind::Allocation);
     assert_eq!(default.plant_motors(), default.vehicle.motors);

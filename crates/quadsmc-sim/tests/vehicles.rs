@@ -137,3 +137,21 @@ fn slower_motors_separate_the_mixers_and_the_lag() {
     );
     assert_eq!(share("crazyflie-slow-motors"), 0.0);
 }
+
+/// The controllers' own desaturation: through the clipping mixer with the
+/// x500's motors twice as slow, every controller completes and PC tracks
+/// as through the allocation (measured: 0.096 m, against 0.931 m without),
+/// which the mixer then never has to cut.
+#[test]
+fn own_desaturation_flies_the_clipping_mixer() {
+    let mut s = Scenario::load("x500-slow-motors-mixer").unwrap();
+    s.options.desaturate = true;
+    for kind in ControllerKind::ALL {
+        let run = simulate(&s, kind).unwrap().summary;
+        assert_eq!(run.status, "completed", "{kind}");
+        if kind == ControllerKind::Pc {
+            assert!(run.rms_position_error_m.unwrap() < 0.15, "{run:?}");
+            assert!(run.rotor_limit_share < 0.10, "{run:?}");
+        }
+    }
+}

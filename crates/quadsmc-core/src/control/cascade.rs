@@ -63,6 +63,7 @@ use nalgebra::{Vector3, Vector4};
 
 use crate::config::{Check, ConfigError, Section};
 use crate::control::adaptation::{AdaptStep, AdaptationOptions, Prepared};
+use crate::control::allocation::Allocation;
 use crate::control::attitude_command::{self, Limits, PreparedLimits};
 use crate::control::command_filter::CommandFilter;
 use crate::control::controller::{
@@ -216,6 +217,16 @@ pub struct CascadeOptions<T: Real> {
     /// gyroscopic terms comes from the speeds that frame's rotors run at
     /// for the commands ([`InverseMixer::on_frame`]).
     pub frame: Frame,
+    /// The controller's own desaturation, an extension beside the paper's
+    /// laws (off by default, and in the paper's scenarios): the inputs
+    /// go out through the priority allocation of the model's rotors on
+    /// `frame` ([`Allocation::allocate`]: yaw given up first, roll and
+    /// pitch scaled together, thrust never raised), so that no mixer
+    /// downstream has anything to clip, and what it cut pauses the
+    /// adaptation and the anti-windup as an actuator's report does
+    /// ([`Controller::set_actuator_saturation`]). docs/vehicles.md
+    /// ("Slower motors") measures why.
+    pub desaturate: bool,
 }
 
 impl<T: Real> CascadeOptions<T> {
@@ -231,6 +242,7 @@ impl<T: Real> CascadeOptions<T> {
             adaptation: AdaptationOptions::default(),
             mode: Mode::Robust,
             frame: Frame::Plus,
+            desaturate: false,
         }
     }
 
@@ -275,6 +287,13 @@ pub struct Cascade<T: Real, L: Laws<T>> {
     omega_r: T,
     /// What the actuators last reported they could not deliver.
     actuator: ActuatorSaturation,
+    /// The model's allocation when the controller desaturates its own
+    /// inputs ([`CascadeOptions::desaturate`]), and what it cut last.
+    allocation: Option<Allocation<T>>,
+    desaturated: ActuatorSaturation,
+    /// What was cut last, the report's and the desaturation's together
+    /// (kept up to date by both, so that a step reads one field).
+    cut: ActuatorSaturation,
 }
 
 impl<T: Real, L: Laws<T>> Cascade<T, L> {
@@ -305,6 +324,13 @@ impl<T: Real, L: Laws<T>> Cascade<T, L> {
             pitch_filter: CommandFilter::new(options.filter_omega),
             omega_r: T::zero(),
             actuator: ActuatorSaturation::default(),
+            allocation: if options.desaturate {
+                Allocation::new(params, options.frame)
+            } else {
+                None
+            },
+            desaturated: ActuatorSaturation::default(),
+            cut: ActuatorSaturation::default(),
         })
     }
 
@@ -359,7 +385,7 @@ impl<T: Real, L: Laws<T>> Cascade<T, L> {
         } else {
             attitude_command::as_printed(&force, reference.yaw, m.att.x, m.att.y)
         };
-        let thrust_held = cmd.thrust_limited || self.actuator.thrust;
+        let thrust_held = cmd.thrust_limited || self.cut.thrust;
         let lateral = cmd.tilt_limited || thrust_held;
         px.adapt(&ex, dx.s, lateral, step);
         py.adapt(&ey, dy.s, lateral, step);
@@ -406,18 +432,37 @@ impl<T: Real, L: Laws<T>> Cascade<T, L> {
         let [r_phi, r_theta, r_psi] = attitude_regressors(&m.euler_rates, self.omega_r);
         let tm = self.limits.limits().torque_max;
         let robust = self.robust;
-        let [c_phi, c_theta, c_psi] = self.actuator.torque;
+        let cut = self.cut;
+        let [c_phi, c_theta, c_psi] = cut.torque;
         let [a_phi, a_theta, a_psi] = &mut self.att;
         let (u2, s_phi, sat_phi) = attitude_axis(a_phi, &e_phi, &r_phi, tm.x, robust, c_phi, step);
         let (u3, s_theta, sat_theta) =
             attitude_axis(a_theta, &e_theta, &r_theta, tm.y, robust, c_theta, step);
         let (u4, s_psi, sat_psi) = attitude_axis(a_psi, &e_psi, &r_psi, tm.z, robust, c_psi, step);
 
-        let inputs = Vector4::new(thrust, u2, u3, u4);
-        self.omega_r = self.mixer.residual(&self.mixer.commanded_speeds(&inputs));
+        let mut inputs = Vector4::new(thrust, u2, u3, u4);
         limits.torque = [sat_phi, sat_theta, sat_psi];
-        let cut = c_phi || c_theta || c_psi || self.actuator.thrust;
-        limits.adaptation_frozen |= L::ADAPTS && (sat_phi || sat_theta || sat_psi || cut);
+        if let Some(allocation) = &self.allocation {
+            // What the allocated rotors deliver, (T + δ, k·τx, k·τy, s·τz):
+            // the inputs themselves, exactly, where nothing was cut.
+            let allocated = allocation.allocate(&inputs);
+            let k = allocated.roll_pitch;
+            inputs = Vector4::new(
+                thrust + allocated.thrust_shift,
+                u2 * k,
+                u3 * k,
+                u4 * allocated.yaw,
+            );
+            self.desaturated = allocated.saturation();
+            self.cut = self.actuator.or(self.desaturated);
+            let [d_phi, d_theta, d_psi] = self.desaturated.torque;
+            limits.torque = [sat_phi || d_phi, sat_theta || d_theta, sat_psi || d_psi];
+            limits.thrust |= self.desaturated.thrust;
+        }
+        self.omega_r = self.mixer.residual(&self.mixer.commanded_speeds(&inputs));
+        let [c_phi, c_theta, c_psi] = cut.torque;
+        let was_cut = c_phi || c_theta || c_psi || cut.thrust;
+        limits.adaptation_frozen |= L::ADAPTS && (sat_phi || sat_theta || sat_psi || was_cut);
         ControlOutput {
             inputs,
             attitude_ref: Vector3::new(phi_d.value, theta_d.value, sp.attitude.z),
@@ -573,10 +618,13 @@ impl<T: Real, L: Laws<T>> Controller<T> for Cascade<T, L> {
 
     fn set_actuator_saturation(&mut self, saturation: ActuatorSaturation) {
         self.actuator = saturation;
+        self.cut = saturation.or(self.desaturated);
     }
 
     fn reset(&mut self) {
         self.actuator = ActuatorSaturation::default();
+        self.desaturated = ActuatorSaturation::default();
+        self.cut = ActuatorSaturation::default();
         self.pos.iter_mut().for_each(PositionLaw::reset);
         self.att.iter_mut().for_each(AttitudeLaw::reset);
         self.roll_filter.reset();

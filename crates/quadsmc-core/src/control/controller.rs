@@ -51,6 +51,18 @@ pub struct ActuatorSaturation {
     pub thrust: bool,
 }
 
+impl ActuatorSaturation {
+    /// What either `self` or `other` cut.
+    pub fn or(self, other: Self) -> Self {
+        let [a, b, c] = self.torque;
+        let [x, y, z] = other.torque;
+        Self {
+            torque: [a || x, b || y, c || z],
+            thrust: self.thrust || other.thrust,
+        }
+    }
+}
+
 /// What the position loop hands the attitude loop: the thrust and the
 /// attitude to hold, with the yaw reference's derivatives.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -118,6 +118,7 @@ pub(super) struct RawController {
     pub(super) gain_rule: Option<String>,
     pub(super) sigma: Option<f64>,
     pub(super) filter_omega: Option<f64>,
+    pub(super) desaturate: Option<bool>,
     pub(super) pc: Option<Overrides<PcGains<f64>>>,
     pub(super) bounds: Option<Overrides<PcBounds<f64>>>,
     pub(super) adaptation: Option<RawAdaptation>,

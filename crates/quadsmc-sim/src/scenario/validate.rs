@@ -105,9 +105,12 @@ impl RawController {
     }
 
     /// The options of the rule with the given command filter, adaptation
-    /// options and `mode` in place of its own.
+    /// options, desaturation and `mode` in place of its own.
     fn options(&self, rule: CascadeOptions<f64>, mode: Mode) -> CascadeOptions<f64> {
         let mut o = CascadeOptions { mode, ..rule };
+        if let Some(d) = self.desaturate {
+            o.desaturate = d;
+        }
         if let Some(w) = self.filter_omega {
             o.filter_omega = w;
         }
