@@ -328,3 +328,22 @@ def test_controllers_lists_the_registry_and_every_name_flies():
         quadsmc.simulate("paper", "lqr", duration=0.05)
     with pytest.raises(quadsmc.InputTypeError, match="one of pc, sbc, bsmc, asmc, se3"):
         quadsmc.simulate("paper", 3, duration=0.05)
+
+
+def test_a_scenario_as_a_dict_flies_as_its_file_bit_for_bit():
+    """A scenario handed over as the dict of its TOML flies exactly as the
+    file: the JSON between Python and Rust keeps every float's last bit
+    (serde_json parsed ``-3.7840124765396412``, the x500 helix's start, one
+    ulp off before it was built with ``float_roundtrip``)."""
+    import tomllib
+
+    root = Path(__file__).resolve().parents[2] / "scenarios"
+    for name in quadsmc.scenarios():
+        path = root / f"{name}.toml"
+        table = tomllib.loads(path.read_text())
+        if "path" in table.get("trajectory", {}):
+            continue  # a CSV trajectory's path is relative to the file
+        a = quadsmc.simulate(name, duration=0.2)
+        b = quadsmc.simulate(table, duration=0.2)
+        assert np.array_equal(a.state, b.state), name
+        assert np.array_equal(a.inputs, b.inputs), name
