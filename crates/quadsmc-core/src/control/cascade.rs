@@ -460,7 +460,6 @@ impl<T: Real, L: Laws<T>> Cascade<T, L> {
             limits.thrust |= self.desaturated.thrust;
         }
         self.omega_r = self.mixer.residual(&self.mixer.commanded_speeds(&inputs));
-        let [c_phi, c_theta, c_psi] = cut.torque;
         let was_cut = c_phi || c_theta || c_psi || cut.thrust;
         limits.adaptation_frozen |= L::ADAPTS && (sat_phi || sat_theta || sat_psi || was_cut);
         ControlOutput {
