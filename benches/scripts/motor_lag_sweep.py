@@ -1,7 +1,7 @@
 """The largest motor lag each controller survives, per vehicle and mixer
 (issue 31, docs/vehicles.md "Slower motors"):
 
-    .venv/bin/python benches/scripts/motor_lag_sweep.py [--markdown] [--desaturate]
+    .venv/bin/python benches/scripts/motor_lag_sweep.py [--markdown] [--no-desaturate]
 
 The helix of each vehicle (``crazyflie-helix``, ``x500-helix``) flown with
 the plant's motor time constants scaled by a factor f (``[model_mismatch]
@@ -54,8 +54,9 @@ def flies(table: dict, controller: str, mixer: str, factor: float, desaturate: b
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--markdown", action="store_true")
-    parser.add_argument("--desaturate", action="store_true",
-                        help="the sliding-mode controllers with their own desaturation")
+    parser.add_argument("--no-desaturate", action="store_true",
+                        help="the sliding-mode controllers without their own desaturation "
+                             "(the vehicle rule turns it on)")
     args = parser.parse_args()
     start = time.perf_counter()
     rows = []
@@ -67,7 +68,7 @@ def main() -> None:
             for controller in CONTROLLERS:
                 survived, at_two = None, None
                 for f in grid:
-                    ok, rms = flies(table, controller, mixer, f, args.desaturate)
+                    ok, rms = flies(table, controller, mixer, f, not args.no_desaturate)
                     if f == 2.0:
                         at_two = rms if ok else None
                     if not ok:

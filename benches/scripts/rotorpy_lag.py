@@ -2,15 +2,15 @@
 with slower motors and RotorPy's own mixer (each rotor clipped on its own,
 nothing reported), the table of issue 31 and docs/vehicles.md:
 
-    .venv/bin/python benches/scripts/rotorpy_lag.py [--duration 20] [--markdown] [--desaturate]
+    .venv/bin/python benches/scripts/rotorpy_lag.py [--duration 20] [--markdown] [--no-desaturate]
 
 Each controller is built from the scenario ``x500-helix`` as the library
 builds it (its gain rule, the preset's motors in the rule); RotorPy's SE3Control
 keeps its own default gains. A flight is lost when its position error
 passes 5 m or its tilt 90°. RMS is the position error's after 5 s.
-``--desaturate`` builds the library's controllers with their own
-desaturation (``[controller] desaturate = true``), which SE3 and PX4
-ignore.
+``--no-desaturate`` builds the library's controllers without their own
+desaturation (``[controller] desaturate = false``; the vehicle rule turns
+it on), as they flew before issue 31; SE3 and PX4 ignore it.
 """
 
 from __future__ import annotations
@@ -38,13 +38,15 @@ CASES = {
 }
 
 
-def build(name: str, params: dict, desaturate: bool):
+def build(name: str, params: dict, no_desaturate: bool):
     cls = CONTROLLERS[name]
     if cls is None:
         from rotorpy.controllers.quadrotor_control import SE3Control
 
         return SE3Control(params)
-    return cls(scenario="x500-helix", controller={"desaturate": desaturate})
+    if no_desaturate:
+        return cls(scenario="x500-helix", controller={"desaturate": False})
+    return cls(scenario="x500-helix")
 
 
 def cell(run: qr.RotorPyRun) -> str:
@@ -59,8 +61,8 @@ def main() -> None:
     parser.add_argument("--markdown", action="store_true")
     parser.add_argument("--only", nargs="*", default=None, help="controller names to fly")
     parser.add_argument("--case", nargs="*", default=None, help="case names to fly")
-    parser.add_argument("--desaturate", action="store_true",
-                        help="the library's controllers with their own desaturation")
+    parser.add_argument("--no-desaturate", action="store_true",
+                        help="the library's controllers without their own desaturation")
     args = parser.parse_args()
     names = [n for n in CONTROLLERS if args.only is None or n in args.only]
     rows = []
@@ -71,7 +73,7 @@ def main() -> None:
         params = qr.x500_params(**kwargs)
         cells = []
         for name in names:
-            run = qr.fly(build(name, params, args.desaturate), "x500-helix", quad_params=params,
+            run = qr.fly(build(name, params, args.no_desaturate), "x500-helix", quad_params=params,
                          duration=args.duration, lost_error=5.0)
             cells.append(cell(run))
             print(f"{case:52} {name:14} {cells[-1]}", flush=True)

@@ -283,16 +283,22 @@ def test_the_same_attitude_in_any_turn_gives_the_same_inputs():
 
 def test_a_setpoint_is_held_to_the_attitude_loops_limits():
     """Issue 28, item 2: the attitude loop holds a setpoint (here an x500's,
-    about 20 N) to its own thrust limit and flags it."""
+    about 20 N) to its own thrust limit and flags it; the vehicle rule's
+    own desaturation (issue 31) then lowers the thrust as far as the
+    torques need room, never raises it."""
     x500 = quadsmc.ProposedController(scenario="x500-helix")
-    cf = quadsmc.ProposedController(scenario="crazyflie-hover")
+    cf = quadsmc.ProposedController(scenario="crazyflie-hover", controller={"desaturate": False})
     state = np.zeros(12)
     setpoint = x500.position_step(state, quadsmc.reference(0.0, "x500-helix"), 0.01)
     assert setpoint.thrust > 10.0
     out = cf.attitude_step(state, setpoint, 0.002)
     assert out["limits"]["thrust"] and not out["limits"]["invalid_input"]
     # The Crazyflie's rotors give 4 b Ω_max² = 0.575 N; the rule holds 2 m g.
-    assert out["inputs"][0] == pytest.approx(min(2 * 0.03 * 9.81, 4 * 2.3e-8 * 2500**2))
+    held = min(2 * 0.03 * 9.81, 4 * 2.3e-8 * 2500**2)
+    assert out["inputs"][0] == pytest.approx(held)
+    desaturated = quadsmc.ProposedController(scenario="crazyflie-hover")
+    out = desaturated.attitude_step(state, setpoint, 0.002)
+    assert out["limits"]["thrust"] and 0.9 * held < out["inputs"][0] < held
 
 
 def test_gains_take_every_key_of_the_scenario_tables():

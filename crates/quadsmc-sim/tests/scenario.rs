@@ -351,12 +351,15 @@ fn the_rigid_bodys_mixer_and_motor_lag_are_checked() {
         (lag.tau_up, lag.tau_down),
         (2.0 * model.tau_up, 2.0 * model.tau_down)
     );
-    assert!(!s.options.desaturate);
-    let own = X500_HELIX.replace(
+    // The vehicle rule desaturates; the file can say otherwise; the
+    // paper's rule does not.
+    assert!(s.options.desaturate);
+    let off = X500_HELIX.replace(
         "gain_rule = \"scaled\"",
-        "gain_rule = \"scaled\"\ndesaturate = true",
+        "gain_rule = \"scaled\"\ndesaturate = false",
     );
-    assert!(Scenario::from_toml(&own).unwrap().options.desaturate);
+    assert!(!Scenario::from_toml(&off).unwrap().options.desaturate);
+    assert!(!Scenario::from_toml(PAPER).unwrap().options.desaturate);
     let default = Scenario::from_toml(X500_HELIX).unwrap();
     assert_eq!(default.actuator, ActuatorKind::Allocation);
     assert_eq!(default.plant_motors(), default.vehicle.motors);

@@ -70,12 +70,22 @@ fn pc_completes_every_vehicle_scenario() {
 /// BSMC's switching gains are the paper's share of the rotors' authority,
 /// and the paper's k_s = 1.5 N·m is twice its vehicle's yaw authority:
 /// scaled, BSMC's yaw switch asks for more than the rotors have at every
-/// step, and the allocation gives up yaw (measured: 100 % of the steps on
-/// the x500 helix; the other three at most 1 %).
+/// step, and without its own desaturation the allocation gives up yaw
+/// (measured: 100 % of the steps on the x500 helix); with it (the rule's
+/// default) BSMC gives it up itself and its rotors sit at a limit 33 % of
+/// the steps; the other three at most 1 %.
 #[test]
 fn bsmc_switches_beyond_the_rotors_and_the_others_do_not() {
+    let mut s = Scenario::load("x500-helix").unwrap();
+    s.options.desaturate = false;
+    let undesaturated = simulate(&s, ControllerKind::Bsmc).unwrap().summary;
+    assert!(undesaturated.rotor_limit_share > 0.95, "{undesaturated:?}");
     let bsmc = fly("x500-helix", ControllerKind::Bsmc);
-    assert!(bsmc.rotor_limit_share > 0.95, "{}", bsmc.rotor_limit_share);
+    assert!(
+        bsmc.rotor_limit_share > 0.2 && bsmc.rotor_limit_share < 0.5,
+        "{}",
+        bsmc.rotor_limit_share
+    );
     for kind in [
         ControllerKind::Sbc,
         ControllerKind::Asmc,
@@ -83,7 +93,7 @@ fn bsmc_switches_beyond_the_rotors_and_the_others_do_not() {
     ] {
         let s = fly("x500-helix", kind);
         assert!(
-            s.rotor_limit_share < 0.05,
+            s.rotor_limit_share < 0.01,
             "{kind}: {}",
             s.rotor_limit_share
         );
@@ -112,10 +122,11 @@ fn the_x500_motor_fault_separates_the_controllers() {
 
 /// Issue 31's scenarios, the plant's motors twice as slow as the model:
 /// the geometric controller tracks all four within 2 mm (measured: 0.1
-/// and 0.5 mm); the clipping mixer holds PC's rotors at a limit more of
-/// the flight than the priority allocation does on the x500 (measured:
-/// 71 % against 50 %); on the Crazyflie no rotor reaches a limit, so what
-/// PC does there is the lag's alone (docs/vehicles.md, "Slower motors").
+/// and 0.5 mm); without their own desaturation the clipping mixer holds
+/// PC's rotors at a limit more of the flight than the priority
+/// allocation does on the x500 (measured: 71 % against 50 %); on the
+/// Crazyflie no rotor reaches a limit, so what PC does there is the lag's
+/// alone (docs/vehicles.md, "Slower motors").
 #[test]
 fn slower_motors_separate_the_mixers_and_the_lag() {
     for name in [
@@ -128,7 +139,14 @@ fn slower_motors_separate_the_mixers_and_the_lag() {
         assert_eq!(se3.status, "completed", "{name}");
         assert!(se3.rms_position_error_m.unwrap() < 0.002, "{name}: {se3:?}");
     }
-    let share = |name: &str| fly(name, ControllerKind::Pc).rotor_limit_share;
+    let share = |name: &str| {
+        let mut s = Scenario::load(name).unwrap();
+        s.options.desaturate = false;
+        simulate(&s, ControllerKind::Pc)
+            .unwrap()
+            .summary
+            .rotor_limit_share
+    };
     assert!(
         share("x500-slow-motors-mixer") > share("x500-slow-motors"),
         "{} {}",
@@ -138,14 +156,15 @@ fn slower_motors_separate_the_mixers_and_the_lag() {
     assert_eq!(share("crazyflie-slow-motors"), 0.0);
 }
 
-/// The controllers' own desaturation: through the clipping mixer with the
-/// x500's motors twice as slow, every controller completes and PC tracks
-/// as through the allocation (measured: 0.096 m, against 0.931 m without),
-/// which the mixer then never has to cut.
+/// The controllers' own desaturation, the vehicle rule's default: through
+/// the clipping mixer with the x500's motors twice as slow, every
+/// controller completes and PC tracks as through the allocation
+/// (measured: 0.096 m, against 0.931 m without), which the mixer then
+/// never has to cut.
 #[test]
 fn own_desaturation_flies_the_clipping_mixer() {
-    let mut s = Scenario::load("x500-slow-motors-mixer").unwrap();
-    s.options.desaturate = true;
+    let s = Scenario::load("x500-slow-motors-mixer").unwrap();
+    assert!(s.options.desaturate);
     for kind in ControllerKind::ALL {
         let run = simulate(&s, kind).unwrap().summary;
         assert_eq!(run.status, "completed", "{kind}");

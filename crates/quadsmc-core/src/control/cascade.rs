@@ -218,7 +218,9 @@ pub struct CascadeOptions<T: Real> {
     /// for the commands ([`InverseMixer::on_frame`]).
     pub frame: Frame,
     /// The controller's own desaturation, an extension beside the paper's
-    /// laws (off by default, and in the paper's scenarios): the inputs
+    /// laws (off in [`CascadeOptions::new`] and so in the paper's
+    /// scenarios; on in the vehicle rule's options,
+    /// [`crate::tuning::scaling::Scaling::options`]): the inputs
     /// go out through the priority allocation of the model's rotors on
     /// `frame` ([`Allocation::allocate`]: yaw given up first, roll and
     /// pitch scaled together, thrust never raised), so that no mixer

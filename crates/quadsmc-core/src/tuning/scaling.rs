@@ -235,12 +235,15 @@ impl<T: Real> Scaling<T> {
 
     /// The options every controller shares, by the rule: the command
     /// filter's ω × σ, the rotors' limits and the vehicle's frame, the
-    /// rest of `paper` as it is.
+    /// sliding-mode controllers' own desaturation on (a real vehicle's
+    /// mixer may clip each rotor and report nothing: docs/vehicles.md,
+    /// "Slower motors"), the rest of `paper` as it is.
     pub fn options(&self, paper: &CascadeOptions<T>) -> CascadeOptions<T> {
         CascadeOptions {
             limits: self.limits,
             filter_omega: paper.filter_omega * self.sigma,
             frame: self.frame,
+            desaturate: true,
             ..*paper
         }
     }
