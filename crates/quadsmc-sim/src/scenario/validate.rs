@@ -399,9 +399,9 @@ impl RawInitial {
     }
 }
 
-/// The `[actuator]`: on the paper's plant \"ideal\" (when left out) or
-/// \"mixer\"; on the rigid body \"allocation\" (when left out) or
-/// \"mixer\".
+/// The `[actuator]`: on the paper's plant `"ideal"` (when left out) or
+/// `"mixer"`; on the rigid body `"allocation"` (when left out) or
+/// `"mixer"`.
 fn actuator_kind(
     raw: Option<&RawActuator>,
     plant: PlantModel,
@@ -498,19 +498,6 @@ fn plant_model(
             // RK4 of Ω̇ = (Ω_cmd − Ω)/τ is stable for h/τ < 2.78; one step
             // per time constant keeps it accurate too.
             let h = 1.0 / (rates.control_rate * rates.substeps as f64);
-            let step = |field: &str, value: f64, tau: f64| {
-                if tau < h {
-                    Err(invalid(
-                        field,
-                        value,
-                        &format!(
-                            "must keep the motors' time constants ({tau} s) at least the physics step 1/physics_rate"
-                        ),
-                    ))
-                } else {
-                    Ok(())
-                }
-            };
             if let Some(lag) = &vehicle.motors {
                 for (field, tau) in [
                     ("vehicle.tau_up", lag.tau_up),
@@ -526,11 +513,16 @@ fn plant_model(
                 }
             }
             if let Some((lag, factor)) = plant_motors {
-                step(
-                    "model_mismatch.motor_lag",
-                    factor,
-                    lag.tau_up.min(lag.tau_down),
-                )?;
+                let tau = lag.tau_up.min(lag.tau_down);
+                if tau < h {
+                    return Err(invalid(
+                        "model_mismatch.motor_lag",
+                        factor,
+                        &format!(
+                            "must keep the motors' time constants ({tau} s) at least the physics step 1/physics_rate"
+                        ),
+                    ));
+                }
             }
             Ok(PlantModel::RigidBody)
         }
