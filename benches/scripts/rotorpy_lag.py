@@ -1,12 +1,13 @@
 """The sliding-mode family and the geometric controller on RotorPy's x500
-with slower motors and RotorPy's own mixer (each rotor clipped on its own,
-nothing reported), the table of issue 31 and docs/vehicles.md:
+with slower motors and on RotorPy's own Crazyflie (72 ms motors), through
+RotorPy's own mixer (each rotor clipped on its own, nothing reported), the
+table of issue 31 and docs/vehicles.md:
 
     .venv/bin/python benches/scripts/rotorpy_lag.py [--duration 20] [--markdown] [--no-desaturate]
 
-Each controller is built from the scenario ``x500-helix`` as the library
-builds it (its gain rule, the preset's motors in the rule); RotorPy's SE3Control
-keeps its own default gains. A flight is lost when its position error
+Each controller is built from the case's scenario (``x500-helix``,
+``crazyflie-helix``) as the library builds it (its gain rule, the preset's
+motors in the rule); RotorPy's SE3Control keeps its own default gains. A flight is lost when its position error
 passes 5 m or its tilt 90°. RMS is the position error's after 5 s.
 ``--no-desaturate`` builds the library's controllers without their own
 desaturation (``[controller] desaturate = false``; the vehicle rule turns
@@ -32,21 +33,26 @@ CONTROLLERS = {
 }
 
 CASES = {
-    "motors 12.5 ms (the preset's spin-up)": {"tau_m": 0.0125},
-    "motors 25 ms (the preset's spin-down, both ways)": {"tau_m": 0.025},
-    "motors 25 ms, rotors to 1500 rad/s": {"tau_m": 0.025, "rotor_speed_max": 1500.0},
+    "x500-helix, motors 12.5 ms (the preset's spin-up)":
+        ("x500-helix", lambda: qr.x500_params(tau_m=0.0125)),
+    "x500-helix, motors 25 ms (the preset's spin-down, both ways)":
+        ("x500-helix", lambda: qr.x500_params(tau_m=0.025)),
+    "x500-helix, motors 25 ms, rotors to 1500 rad/s":
+        ("x500-helix", lambda: qr.x500_params(tau_m=0.025, rotor_speed_max=1500.0)),
+    "crazyflie-helix, RotorPy's Crazyflie (72 ms motors)":
+        ("crazyflie-helix", qr.crazyflie_params),
 }
 
 
-def build(name: str, params: dict, no_desaturate: bool):
+def build(name: str, scenario: str, params: dict, no_desaturate: bool):
     cls = CONTROLLERS[name]
     if cls is None:
         from rotorpy.controllers.quadrotor_control import SE3Control
 
         return SE3Control(params)
     if no_desaturate:
-        return cls(scenario="x500-helix", controller={"desaturate": False})
-    return cls(scenario="x500-helix")
+        return cls(scenario=scenario, controller={"desaturate": False})
+    return cls(scenario=scenario)
 
 
 def cell(run: qr.RotorPyRun) -> str:
@@ -67,20 +73,21 @@ def main() -> None:
     names = [n for n in CONTROLLERS if args.only is None or n in args.only]
     rows = []
     start = time.perf_counter()
-    for case, kwargs in CASES.items():
+    for case, (scenario, make_params) in CASES.items():
         if args.case is not None and case not in args.case:
             continue
-        params = qr.x500_params(**kwargs)
+        params = make_params()
         cells = []
         for name in names:
-            run = qr.fly(build(name, params, args.no_desaturate), "x500-helix", quad_params=params,
+            controller = build(name, scenario, params, args.no_desaturate)
+            run = qr.fly(controller, scenario, quad_params=params,
                          duration=args.duration, lost_error=5.0)
             cells.append(cell(run))
-            print(f"{case:52} {name:14} {cells[-1]}", flush=True)
+            print(f"{case:64} {name:14} {cells[-1]}", flush=True)
         rows.append((case, cells))
     print(f"wall time {time.perf_counter() - start:.0f} s")
     if args.markdown:
-        print("| RotorPy flight, x500-helix | " + " | ".join(names) + " |")
+        print("| RotorPy flight | " + " | ".join(names) + " |")
         print("|---|" + "---|" * len(names))
         for case, cells in rows:
             print(f"| {case} | " + " | ".join(cells) + " |")

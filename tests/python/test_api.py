@@ -296,8 +296,13 @@ def test_a_setpoint_is_held_to_the_attitude_loops_limits():
     # The Crazyflie's rotors give 4 b Ω_max² = 0.575 N; the rule holds 2 m g.
     held = min(2 * 0.03 * 9.81, 4 * 2.3e-8 * 2500**2)
     assert out["inputs"][0] == pytest.approx(held)
+    # Rolled 0.3 rad at full thrust, the roll torque needs room the rotors
+    # only have below their limit: the desaturation lowers the thrust.
+    rolled = state.copy()
+    rolled[3] = 0.3
     desaturated = quadsmc.ProposedController(scenario="crazyflie-hover")
-    out = desaturated.attitude_step(state, setpoint, 0.002)
+    out = desaturated.attitude_step(rolled, setpoint, 0.002)
+    assert out["inputs"][1] < 0.0
     assert out["limits"]["thrust"] and 0.9 * held < out["inputs"][0] < held
 
 

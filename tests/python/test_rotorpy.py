@@ -157,3 +157,20 @@ def test_x500_params_fly_the_preset_and_a_lost_flight_stops():
     assert lost.lost_at == 0.0 and lost.state.shape == (1, 12)
     with pytest.raises(quadsmc.InputError, match="lost_error: -1.0, must be a finite number > 0"):
         qr.fly(quadsmc.Se3(scenario="x500-step"), "x500-step", quad_params=params, lost_error=-1.0)
+
+
+def test_pc_flies_rotorpys_clipping_mixer_with_slower_motors():
+    """Issue 31's number that must hold on RotorPy: its x500 with 25 ms
+    motors both ways, through RotorPy's own mixer (each rotor clipped on
+    its own, nothing reported to the controller), PC built from
+    ``x500-helix`` as the library builds it completes and tracks within
+    RotorPy's ``SE3Control``'s 17.5 mm (RMS after 5 s; the 20 s flights of
+    ``benches/scripts/rotorpy_lag.py``: PC 3.1 mm). Before the controllers'
+    own desaturation and the per-loop bandwidths PC was lost at 4.3 s."""
+    import quadsmc.rotorpy as qr
+
+    params = qr.x500_params(tau_m=0.025)
+    run = qr.fly(quadsmc.ProposedController(scenario="x500-helix"), "x500-helix",
+                 quad_params=params, duration=10.0, lost_error=5.0)
+    assert run.lost_at is None
+    assert run.rms_error(after=5.0) <= 0.0175, run.rms_error(after=5.0)

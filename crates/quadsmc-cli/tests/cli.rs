@@ -139,14 +139,23 @@ fn an_unusable_reference_is_refused() {
 
 /// Issue 28, item 5: a flight that loses the reference is `lost`, not
 /// completed (exit 1), and the ideal actuator reports the rotors at their
-/// limits.
+/// limits. The lost flight: PC on the Crazyflie's helix with the paper's
+/// loop speeds (σ_att = σ_pos = 1, no bandwidth clipped), which its 72 ms
+/// motors cannot carry.
 #[test]
 fn a_lost_flight_is_lost_and_the_ideal_rotors_report_their_limits() {
-    let (code, out, err) = quadsmc(&["run", "x500-motor-fault", "--controller", "asmc", "--json"]);
+    let unclipped = scratch(
+        "crazyflie-unclipped.toml",
+        &include_str!("../../../scenarios/crazyflie-helix.toml").replace(
+            "gain_rule = \"scaled\"",
+            "gain_rule = \"scaled\"\nsigma_att = 1.0\nsigma_pos = 1.0",
+        ),
+    );
+    let (code, out, err) = quadsmc(&["run", unclipped.to_str().unwrap(), "--json"]);
     assert_eq!(code, 1, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(v["status"], "lost");
-    assert!(v["lost_at_s"].as_f64().unwrap() > 10.0, "{v}");
+    assert!(v["lost_at_s"].as_f64().unwrap() > 2.0, "{v}");
     assert!(err.contains("the flight was lost at t = "), "{err}");
     let (code, out, _) = quadsmc(&["run", "paper", "--duration", "2", "--json"]);
     assert_eq!(code, 0);

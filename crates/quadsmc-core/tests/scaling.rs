@@ -14,7 +14,7 @@ use quadsmc_core::{
 #[test]
 fn on_the_papers_vehicle_at_1_khz_the_rule_gives_the_papers_values() {
     let s = Scaling::<f64>::new(&Vehicle::paper(), 1000.0, 1000.0).unwrap();
-    assert_eq!(s.sigma, 1.0);
+    assert_eq!((s.bandwidths.attitude, s.bandwidths.position), (1.0, 1.0));
     assert_eq!(s.input_gain_ratio, Vector3::repeat(1.0));
     assert_eq!(s.authority_ratio, Vector3::repeat(1.0));
     assert_eq!(s.climb_ratio, 1.0);
@@ -49,43 +49,70 @@ fn authority_is_half_the_span_of_each_input() {
 }
 
 #[test]
-fn the_slowest_margin_sets_sigma() {
-    // Crazyflie: 72 ms motors, σ = 1/(2·0.072·50) = 0.139 whatever the rates.
+fn the_motors_and_the_loop_rates_set_each_loops_bandwidth() {
+    // Crazyflie: 72 ms motors. The attitude loop is clipped where its
+    // motor lag and hold cost 30° at its crossover: c = λ = ω_att on every
+    // axis (ω_att < λ* = 10), crossover ω_att·√(2 + √5).
     let cf = Scaling::<f64>::new(&Vehicle::crazyflie(), 100.0, 500.0).unwrap();
-    assert_relative_eq!(cf.sigma, 1.0 / (2.0 * 0.072 * 50.0), max_relative = 1e-12);
-    // x500: the 25 ms spin-down, 1/(2·0.025·50) = 0.4.
+    let w_att = cf.bandwidths.attitude_limit();
+    let crossover = w_att * (2.0 + 5f64.sqrt()).sqrt();
+    let lag = (crossover * 0.072).atan() + crossover / 1000.0;
+    assert_relative_eq!(lag, std::f64::consts::FRAC_PI_6, max_relative = 1e-9);
+    assert_relative_eq!(w_att, 18.0 * cf.bandwidths.attitude, max_relative = 1e-12);
+    // Both loops slower than the paper's, the position loop's more (its
+    // command filter slows with the attitude loop), neither to nothing.
     let x500 = Scaling::<f64>::new(&Vehicle::x500(), 100.0, 500.0).unwrap();
-    assert_relative_eq!(x500.sigma, 0.4, max_relative = 1e-12);
-    // Ideal motors: the attitude rate (ω_f·h ≤ 0.1, 250 Hz → 0.5) or the
-    // position rate (c_pos·h ≤ 0.5, 40 Hz → 0.5).
+    for s in [&cf, &x500] {
+        let b = s.bandwidths;
+        assert!(b.position < b.attitude && b.attitude < 1.0, "{b:?}");
+    }
+    // The x500's 25 ms spin-down leaves it faster loops than the
+    // Crazyflie's 72 ms.
+    assert!(x500.bandwidths.attitude > 2.0 * cf.bandwidths.attitude);
+    assert!(x500.bandwidths.position > 2.0 * cf.bandwidths.position);
+    // Ideal motors: a slow position loop clips the position loop alone; a
+    // slow attitude loop (its hold) clips both.
     let paper = Vehicle::<f64>::paper();
-    let slow_attitude = Scaling::new(&paper, 250.0, 250.0).unwrap();
-    assert_relative_eq!(slow_attitude.sigma, 0.5, max_relative = 1e-12);
-    let slow_position = Scaling::new(&paper, 40.0, 1000.0).unwrap();
-    assert_relative_eq!(slow_position.sigma, 0.5, max_relative = 1e-12);
+    let slow_position = Scaling::new(&paper, 20.0, 1000.0).unwrap().bandwidths;
+    assert_eq!(slow_position.attitude, 1.0);
+    assert!(slow_position.position < 1.0);
+    let slow_attitude = Scaling::new(&paper, 1000.0, 20.0).unwrap().bandwidths;
+    assert!(slow_attitude.attitude < 1.0 && slow_attitude.position < 1.0);
 }
 
 #[test]
 fn each_gain_moves_by_its_own_factor() {
     let s = Scaling::<f64>::new(&Vehicle::crazyflie(), 100.0, 500.0).unwrap();
     let cf = Vehicle::<f64>::crazyflie().params;
-    let (sigma, s2) = (s.sigma, s.sigma * s.sigma);
+    let (a, p) = (s.bandwidths.attitude, s.bandwidths.position);
+    let (a2, p2) = (a * a, p * p);
     // r_b = b*/b with b = l/Ix: 0.16 against 0.043/1.43e-5.
     let r = 0.2 / 1.25 / (cf.arm_length / cf.ix);
     assert_relative_eq!(s.input_gain_ratio.x, r, max_relative = 1e-12);
-    let p = PcGains::paper();
-    let g = s.pc_gains(&p);
-    assert_relative_eq!(g.surfaces.c_att.y, 18.0 * sigma, max_relative = 1e-12);
-    assert_relative_eq!(g.surfaces.lambda_pos.x, sigma, max_relative = 1e-12);
+    let paper = PcGains::paper();
+    let g = s.pc_gains(&paper);
+    // Each loop's rates clipped at its level: the fast ones moved, the
+    // slow ones kept (λ_pos = 1 is below the position loop's level).
+    let (w_att, w_pos) = (18.0 * a, 40.0 * p);
+    assert!(w_pos > 1.0 && w_att < 10.0);
+    assert_eq!(g.surfaces.c_att, Vector3::repeat(w_att));
+    assert_eq!(g.surfaces.lambda_att, Vector3::repeat(w_att));
+    assert_eq!(g.surfaces.c_pos, Vector3::repeat(w_pos));
+    assert_eq!(g.surfaces.lambda_pos, paper.surfaces.lambda_pos);
     let o = s.options(&CascadeOptions::for_params(&cf));
-    assert_relative_eq!(o.filter_omega, 50.0 * sigma, max_relative = 1e-12);
+    assert_relative_eq!(o.filter_omega, 50.0 * a, max_relative = 1e-12);
     assert_eq!(o.limits, s.limits);
-    assert_relative_eq!(g.beta.x, 10.0 * r * s2, max_relative = 1e-12);
-    assert_relative_eq!(g.gamma.x, 2.0 * r / s2, max_relative = 1e-12);
-    assert_relative_eq!(g.gamma.y, 2.0 * r / sigma, max_relative = 1e-12);
-    assert_relative_eq!(g.eta.y, 3.0 / sigma, max_relative = 1e-12);
-    assert_relative_eq!(g.eta.z, 3.0 * s2, max_relative = 1e-12);
+    assert_relative_eq!(g.beta.x, 10.0 * r * a2, max_relative = 1e-12);
+    assert_relative_eq!(g.gamma.x, 2.0 * r / a2, max_relative = 1e-12);
+    assert_relative_eq!(g.gamma.y, 2.0 * r / a, max_relative = 1e-12);
+    assert_relative_eq!(g.eta.y, 3.0 / p, max_relative = 1e-12);
+    assert_relative_eq!(g.eta.z, 3.0 * p2, max_relative = 1e-12);
     let b = s.pc_bounds(&PcBounds::default());
+    assert_relative_eq!(
+        b.mu_max,
+        PcBounds::<f64>::default().mu_max * p,
+        max_relative = 1e-12
+    );
     assert_relative_eq!(
         b.delta_att_max.z,
         5.0 * s.authority_ratio.z,

@@ -73,7 +73,7 @@ fn the_scaled_gain_rule_and_its_overrides() {
     assert_eq!(s.gain_rule, GainRule::Scaled);
     assert_eq!(s.tuning, Tuning::scaled(&scaling));
     assert_eq!(s.options.limits, scaling.limits);
-    assert_eq!(s.options.filter_omega, 50.0 * scaling.sigma);
+    assert_eq!(s.options.filter_omega, 50.0 * scaling.bandwidths.attitude);
     let overridden = format!(
         "{text}\n[controller.pc]\nbeta = [1.0, 2.0, 3.0]\n[controller.bounds]\nmu_max = 0.5\n\
          [controller.adaptation]\ndead_zone = 0.01\n[controller.bsmc]\nk_s_att = [0.1, 0.2, 0.3]\n\
@@ -88,6 +88,19 @@ fn the_scaled_gain_rule_and_its_overrides() {
     assert_eq!(o.options.adaptation.dead_zone, 0.01);
     assert_eq!(o.options.limits.thrust_max, 30.0);
     assert_eq!(o.options.limits.torque_max, scaling.limits.torque_max);
+    // Each loop's σ set by hand: the rule's gains for those bandwidths.
+    let by_hand = text.replace(
+        "gain_rule = \"scaled\"",
+        "gain_rule = \"scaled\"\nsigma_att = 0.5\nsigma_pos = 0.25",
+    );
+    let h = Scenario::from_toml(&by_hand).unwrap();
+    let mut slower = scaling;
+    slower.bandwidths.attitude = 0.5;
+    slower.bandwidths.position = 0.25;
+    assert_eq!(h.tuning, Tuning::scaled(&slower));
+    assert_eq!(h.options.filter_omega, 25.0);
+    assert_eq!(h.tuning.pc.surfaces.c_att.y, 9.0);
+    assert_eq!(h.tuning.pc.surfaces.c_pos.y, 10.0);
 }
 
 /// The command filter is every controller's, so its ω is a key of
@@ -235,12 +248,20 @@ fn malformed_scenarios_name_the_field_and_the_value() {
             "field `controller.bsmc.k_s_pos[1]` = NaN: must be finite",
         ),
         (
-            edited("mode = \"robust\"", "mode = \"robust\"\ngain_rule = \"scaled\"\nsigma = 1.5"),
-            "field `controller.sigma` = 1.5: must be in (0, 1]",
+            edited("mode = \"robust\"", "mode = \"robust\"\ngain_rule = \"scaled\"\nsigma_att = 1.5"),
+            "field `controller.sigma_att` = 1.5: must be in (0, 1]",
         ),
         (
-            edited("mode = \"robust\"", "mode = \"robust\"\nsigma = 0.5"),
-            "field `controller.sigma` = 0.5: needs gain_rule = \"scaled\"",
+            edited("mode = \"robust\"", "mode = \"robust\"\ngain_rule = \"scaled\"\nsigma_pos = 0.0"),
+            "field `controller.sigma_pos` = 0: must be in (0, 1]",
+        ),
+        (
+            edited("mode = \"robust\"", "mode = \"robust\"\nsigma_pos = 0.5"),
+            "field `controller.sigma_pos` = 0.5: needs gain_rule = \"scaled\"",
+        ),
+        (
+            edited("mode = \"robust\"", "mode = \"robust\"\ngain_rule = \"scaled\"\nsigma = 0.5"),
+            "field `controller.sigma` = 0.5: the rule has one time scale per loop since issue 31: give controller.sigma_att and controller.sigma_pos",
         ),
         (
             edited("duration = 20.0", "duration = 1e9"),

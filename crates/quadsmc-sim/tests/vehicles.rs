@@ -15,7 +15,7 @@ fn fly(name: &str, kind: ControllerKind) -> Summary {
 /// Issue 16's numbers that must hold: on both helices every controller
 /// completes, inside the tilt limit (35°, the allocation keeps the
 /// attitude the controller asks for), and PC tracks within 0.15 m RMS
-/// (measured: 0.097 m on the Crazyflie's, 0.025 m on the x500's).
+/// (measured: 9.1 mm on the Crazyflie's, 3.2 mm on the x500's).
 #[test]
 fn every_controller_completes_both_helices() {
     for name in ["crazyflie-helix", "x500-helix"] {
@@ -100,31 +100,29 @@ fn bsmc_switches_beyond_the_rotors_and_the_others_do_not() {
     }
 }
 
-/// A rotor losing 30 % on the rigid body: PC keeps the helix (measured
-/// 0.27 m RMS), SBC, without integral action, holds a 0.7 rad attitude
-/// error against the fault's torque and flies off.
+/// A rotor losing 30 % on the rigid body: PC's Δ̂ takes up the fault's
+/// torque (measured 0.069 m RMS); SBC, without integral action, keeps the
+/// helix since issue 31's per-loop bandwidths (before: 0.7 rad of attitude
+/// error and off the path) but holds an error the fault's torque over its
+/// stiffness (measured 0.124 m, 1.8 times PC's).
 #[test]
 fn the_x500_motor_fault_separates_the_controllers() {
     let pc = fly("x500-motor-fault", ControllerKind::Pc);
     assert_eq!(pc.status, "completed");
-    assert!(
-        pc.rms_position_error_m.unwrap() < 0.5,
-        "{}",
-        pc.rms_position_error_m.unwrap()
-    );
+    let pc_rms = pc.rms_position_error_m.unwrap();
+    assert!(pc_rms < 0.1, "{pc_rms}");
     let sbc = fly("x500-motor-fault", ControllerKind::Sbc);
-    assert!(
-        sbc.rms_position_error_m.unwrap() > 5.0,
-        "{}",
-        sbc.rms_position_error_m.unwrap()
-    );
+    assert_eq!(sbc.status, "completed");
+    let sbc_rms = sbc.rms_position_error_m.unwrap();
+    assert!(sbc_rms > 1.5 * pc_rms, "{sbc_rms} against PC's {pc_rms}");
 }
 
 /// Issue 31's scenarios, the plant's motors twice as slow as the model:
 /// the geometric controller tracks all four within 2 mm (measured: 0.1
 /// and 0.5 mm); without their own desaturation the clipping mixer holds
 /// PC's rotors at a limit more of the flight than the priority
-/// allocation does on the x500 (measured: 71 % against 50 %); on the
+/// allocation does on the x500 (measured: 88 % against 4.6 %, and PC
+/// passes 90° of tilt at 4.7 s through the mixer); on the
 /// Crazyflie no rotor reaches a limit, so what PC does there is the lag's
 /// alone (docs/vehicles.md, "Slower motors").
 #[test]
@@ -159,8 +157,8 @@ fn slower_motors_separate_the_mixers_and_the_lag() {
 /// The controllers' own desaturation, the vehicle rule's default: through
 /// the clipping mixer with the x500's motors twice as slow, every
 /// controller completes and PC tracks as through the allocation
-/// (measured: 0.096 m, against 0.931 m without), which the mixer then
-/// never has to cut.
+/// (measured: 3.2 mm; without it PC passes 90° of tilt at 4.7 s), which
+/// the mixer then never has to cut.
 #[test]
 fn own_desaturation_flies_the_clipping_mixer() {
     let s = Scenario::load("x500-slow-motors-mixer").unwrap();
@@ -169,8 +167,38 @@ fn own_desaturation_flies_the_clipping_mixer() {
         let run = simulate(&s, kind).unwrap().summary;
         assert_eq!(run.status, "completed", "{kind}");
         if kind == ControllerKind::Pc {
-            assert!(run.rms_position_error_m.unwrap() < 0.15, "{run:?}");
+            assert!(run.rms_position_error_m.unwrap() < 0.01, "{run:?}");
             assert!(run.rotor_limit_share < 0.10, "{run:?}");
+        }
+    }
+}
+
+/// Issue 31's numbers that must hold in this simulator: with each loop
+/// clipped to the bandwidth its motors carry, PC tracks the Crazyflie
+/// helix, 72 ms motors, within 10 mm RMS after 5 s (measured 9.1 mm; the
+/// one-σ rule before: 97 mm), and every sliding-mode controller completes
+/// both helices with the plant's motors twice as slow as the model,
+/// through either mixer (the sweep's 2× point, docs/vehicles.md). (With
+/// the paper's loop speeds PC loses the Crazyflie: the CLI's lost-flight
+/// test.)
+#[test]
+fn per_loop_bandwidths_fly_the_crazyflie_helix_within_10_mm() {
+    let pc = fly("crazyflie-helix", ControllerKind::Pc);
+    let rms = pc.rms_position_error_m.unwrap();
+    assert!(rms <= 0.010, "{rms}");
+    for name in [
+        "crazyflie-slow-motors",
+        "crazyflie-slow-motors-mixer",
+        "x500-slow-motors",
+        "x500-slow-motors-mixer",
+    ] {
+        for kind in [
+            ControllerKind::Pc,
+            ControllerKind::Sbc,
+            ControllerKind::Bsmc,
+            ControllerKind::Asmc,
+        ] {
+            assert_eq!(fly(name, kind).status, "completed", "{name} {kind}");
         }
     }
 }

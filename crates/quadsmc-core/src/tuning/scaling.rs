@@ -3,38 +3,38 @@
 //! our documented choices) by dynamic similarity with the paper's vehicle.
 //!
 //! The paper's gains are one closed loop on one vehicle (ideal rotors, a
-//! 1 kHz loop). The rule gives every other vehicle the same closed loop,
-//! slowed by σ ≤ 1 where its motors or its loop rates cannot carry the
-//! paper's speed, with every quantity in the vehicle's own input units:
+//! 1 kHz loop). The rule gives every other vehicle the same loops, each
+//! clipped to the bandwidth its motors and its loop rate carry
+//! ([`crate::tuning::bandwidth`]: at each loop's crossover the motor lag,
+//! the holds and the slower command filter cost at most 30° of phase),
+//! with every quantity in the vehicle's own input units:
 //!
 //! ```text
-//! σ = min(1, 1/(2·τ·ω_f*),  f_att/(10·ω_f*),  f_pos/(2·c_pos*))
-//! rates (1/s)                         c, λ, ω_f, μ_max      × σ
-//! disturbance estimates' rates        β × r_b·σ²,  η3 × σ²,  η1 × σ²
-//! parameter estimates' rates          γ1, γ4 × r_b/σ²,  γ2, γ3 × r_b/σ,  η2 × 1/σ
-//! disturbance boxes, switching gains  Δ_att,max, k_s,att × ρ_u;  Δ_pos,max, k_s,pos × ρ_a
-//! limits                              the rotors': thrust in [max(0.1mg, 4bΩ_min²), min(2mg, 4bΩ_max²)],
-//!                                     |u2|, |u3|, |u4| ≤ the axis' authority
+//! σ_att, σ_pos ∈ (0, 1]                 each loop's clip level over its fastest paper rate (18, 40 1/s)
+//! attitude rates c_att, λ_att           min(r*, 18·σ_att);  command filter ω_f × σ_att
+//! position rates c_pos, λ_pos           min(r*, 40·σ_pos);  μ_max × σ_pos
+//! disturbance estimates' rates          β × r_b·σ_att²,  η3 × σ_pos²,  η1 × σ_pos²
+//! parameter estimates' rates            γ1, γ4 × r_b/σ_att²,  γ2, γ3 × r_b/σ_att,  η2 × 1/σ_pos
+//! disturbance boxes, switching gains    Δ_att,max, k_s,att × ρ_u;  Δ_pos,max, k_s,pos × ρ_a
+//! limits                                the rotors': thrust in [max(0.1mg, 4bΩ_min²), min(2mg, 4bΩ_max²)],
+//!                                       |u2|, |u3|, |u4| ≤ the axis' authority
 //! ```
 //!
-//! - σ keeps three margins: the fastest rate the cascade asks the
-//!   attitude to follow, the command filter's ω_f* = 50 rad/s, at most half
-//!   the motor bandwidth 1/τ (τ the slower of the two time constants; a
-//!   lag of 1/(2ω_f) costs 27° of phase at ω_f); the same ω_f* at most a
-//!   tenth of the attitude rate in rad per step; the position loop's
-//!   fastest c_pos* = 40 1/s at most half its rate in 1/step. On the
-//!   paper's vehicle (ideal motors) at 1 kHz, σ = 1. (A first version
-//!   held only the attitude loop's own fastest rate, c_θ = 18, to the
-//!   motors: the loops then limit-cycled at the tilt limit on both real
-//!   presets, docs/vehicles.md.)
-//! - Slowing a loop by σ scales each signal by σ to the power of its time
-//!   dimension: surfaces s ∝ σ, accelerations and the disturbance
+//! - Clipping a loop's rates at a level, rather than scaling them all by
+//!   one factor, keeps the slow rates that already fit: on a Crazyflie
+//!   (72 ms motors) λ_pos stays 1 1/s where the former rule (one σ for
+//!   every rate of both loops, σ = min(1, 1/(2τω_f*), f_att/(10ω_f*),
+//!   f_pos/(2c_pos*))) made it 0.14 1/s and PC tracked its helix at
+//!   97 mm (docs/vehicles.md). On the paper's vehicle at 1 kHz nothing is
+//!   clipped and σ_att = σ_pos = 1.
+//! - Each loop's estimates keep the time dimension of its signals with
+//!   the loop's σ: surfaces s ∝ σ, accelerations and the disturbance
 //!   estimates Δ̂ ∝ σ², slopes μ̂ ∝ σ. A disturbance estimate's rate is set
 //!   so it keeps up (Δ̂̇ = β·s ∝ σ³ needs β ∝ σ²). A parameter estimate
 //!   (d̂, â) keeps its physical value and adapts σ times as fast, so its
-//!   rate divides by what its regressor loses: γ1, γ4 by σ² (regressors
-//!   θ̇ψ̇ and the acceleration demand, ∝ σ², times s ∝ σ), γ2, γ3 and η2 by
-//!   σ (regressors θ̇·Ω, φ̇ and ẋ).
+//!   rate divides by what its regressor loses: γ1, γ4 by σ_att² (regressors
+//!   θ̇ψ̇ and the acceleration demand, ∝ σ², times s ∝ σ), γ2, γ3 by σ_att
+//!   and η2 by σ_pos (regressors θ̇·Ω, φ̇ and ẋ).
 //! - r_b = b*/b, the paper's input gain over the vehicle's (b = l/Ix,
 //!   l/Iy, 1/Iz): attitude estimates and their rates are in input units
 //!   (N, N·m), where an acceleration costs 1/b. The three γ are shared by
@@ -66,14 +66,11 @@ use crate::model::vehicle::Vehicle;
 use crate::params::Params;
 use crate::real::{lit, Real};
 use crate::select;
+use crate::tuning::bandwidth::Bandwidths;
 
-/// ω_f*: the paper's command filter (50 rad/s).
-const FILTER_PAPER: f64 = 50.0;
-/// c_pos*: the paper's fastest position rate (c_y = 40 1/s).
-const C_POS_PAPER: f64 = 40.0;
 /// The slowest loop the rule scales for (Hz): with it and motors of at
-/// most [`crate::model::rigid_body::MotorLag::TAU_MAX`], σ ≥ 1/500 (an
-/// attitude loop at 1 Hz), so that the rule's σ⁻² stays finite.
+/// most [`crate::model::rigid_body::MotorLag::TAU_MAX`] each loop's σ
+/// stays well above zero, so that the rule's σ⁻² stays finite.
 pub const RATE_MIN: f64 = 1.0;
 
 /// What the rotors of a vehicle can do, in the controllers' input units.
@@ -126,8 +123,9 @@ impl<T: Real> Authority<T> {
 /// documentation for what each multiplies.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Scaling<T: Real> {
-    /// σ ∈ (0, 1], the time scale of the closed loop against the paper's.
-    pub sigma: T,
+    /// σ_att and σ_pos ∈ (0, 1]: each loop's clip level over its fastest
+    /// paper rate ([`crate::tuning::bandwidth`]).
+    pub bandwidths: Bandwidths<T>,
     /// r_b = b*/b per attitude axis (φ, θ, ψ).
     pub input_gain_ratio: Vector3<T>,
     /// ρ_u per attitude axis: the rotors' authority over the paper's.
@@ -156,7 +154,8 @@ impl<T: Real> Scaling<T> {
     /// let paper = Scaling::<f64>::new(&Vehicle::paper(), 1000.0, 1000.0).unwrap();
     /// assert_eq!(paper.pc_gains(&PcGains::paper()), PcGains::paper());
     /// let cf = Scaling::<f64>::new(&Vehicle::crazyflie(), 100.0, 500.0).unwrap();
-    /// assert!((cf.sigma - 1.0 / (2.0 * 0.072 * 50.0)).abs() < 1e-12); // its 72 ms motors
+    /// let gains = cf.pc_gains(&PcGains::paper()); // its 72 ms motors
+    /// assert!(gains.surfaces.c_att.y < 4.0 && gains.surfaces.lambda_pos.y == 1.0);
     /// ```
     pub fn new(
         vehicle: &Vehicle<T>,
@@ -173,17 +172,10 @@ impl<T: Real> Scaling<T> {
         let own = Authority::new(params, vehicle.frame)?;
         let paper_vehicle = Vehicle::<T>::paper();
         let paper = Authority::new(&paper_vehicle.params, paper_vehicle.frame)?;
-        let mut sigma = select::min(
-            T::one(),
-            select::min(
-                attitude_rate / lit(10.0 * FILTER_PAPER),
-                position_rate / lit(2.0 * C_POS_PAPER),
-            ),
-        );
-        if let Some(lag) = vehicle.motors {
-            let tau = select::max(lag.tau_up, lag.tau_down);
-            sigma = select::min(sigma, T::one() / (tau * lit(2.0 * FILTER_PAPER)));
-        }
+        let tau = vehicle
+            .motors
+            .map_or(T::zero(), |lag| select::max(lag.tau_up, lag.tau_down));
+        let bandwidths = Bandwidths::new(tau, attitude_rate, position_rate);
         let gain = |p: &Params<T>| {
             let c = p.coeffs();
             Vector3::new(c.b1, c.b2, c.b3)
@@ -198,7 +190,7 @@ impl<T: Real> Scaling<T> {
         };
         limits.validate()?;
         Ok(Self {
-            sigma,
+            bandwidths,
             input_gain_ratio: b_paper.component_div(&b),
             authority_ratio: own.torque.component_div(&paper.torque),
             climb_ratio: own.climb / paper.climb,
@@ -207,41 +199,50 @@ impl<T: Real> Scaling<T> {
         })
     }
 
-    /// c and λ by the rule: rates × σ.
+    /// The attitude rates clipped at the attitude loop's level.
+    fn attitude_rates(&self, paper: &Vector3<T>) -> Vector3<T> {
+        clip(paper, self.bandwidths.attitude_limit())
+    }
+
+    /// The position rates clipped at the position loop's level.
+    fn position_rates(&self, paper: &Vector3<T>) -> Vector3<T> {
+        clip(paper, self.bandwidths.position_limit())
+    }
+
+    /// c and λ by the rule: each loop's rates clipped at its level.
     pub fn surface_gains(&self, paper: &SurfaceGains<T>) -> SurfaceGains<T> {
-        let s = self.sigma;
         SurfaceGains {
-            c_att: paper.c_att * s,
-            c_pos: paper.c_pos * s,
-            lambda_att: paper.lambda_att * s,
-            lambda_pos: paper.lambda_pos * s,
+            c_att: self.attitude_rates(&paper.c_att),
+            c_pos: self.position_rates(&paper.c_pos),
+            lambda_att: self.attitude_rates(&paper.lambda_att),
+            lambda_pos: self.position_rates(&paper.lambda_pos),
         }
     }
 
     /// PC's gains by the rule.
     pub fn pc_gains(&self, paper: &PcGains<T>) -> PcGains<T> {
-        let s = self.sigma;
-        let s2 = s * s;
+        let (a, p) = (self.bandwidths.attitude, self.bandwidths.position);
+        let (a2, p2) = (a * a, p * p);
         let r = self.input_gain_ratio.x;
         PcGains {
             surfaces: self.surface_gains(&paper.surfaces),
             gamma: paper
                 .gamma
-                .component_mul(&Vector4::new(r / s2, r / s, r / s, r / s2)),
-            beta: paper.beta.component_mul(&self.input_gain_ratio) * s2,
-            eta: paper.eta.component_mul(&Vector3::new(s2, T::one() / s, s2)),
+                .component_mul(&Vector4::new(r / a2, r / a, r / a, r / a2)),
+            beta: paper.beta.component_mul(&self.input_gain_ratio) * a2,
+            eta: paper.eta.component_mul(&Vector3::new(p2, T::one() / p, p2)),
         }
     }
 
     /// The options every controller shares, by the rule: the command
-    /// filter's ω × σ, the rotors' limits and the vehicle's frame, the
+    /// filter's ω × σ_att, the rotors' limits and the vehicle's frame, the
     /// sliding-mode controllers' own desaturation on (a real vehicle's
     /// mixer may clip each rotor and report nothing: docs/vehicles.md,
     /// "Slower motors"), the rest of `paper` as it is.
     pub fn options(&self, paper: &CascadeOptions<T>) -> CascadeOptions<T> {
         CascadeOptions {
             limits: self.limits,
-            filter_omega: paper.filter_omega * self.sigma,
+            filter_omega: paper.filter_omega * self.bandwidths.attitude,
             frame: self.frame,
             desaturate: true,
             ..*paper
@@ -274,19 +275,18 @@ impl<T: Real> Scaling<T> {
         PcBounds {
             delta_att_max: paper.delta_att_max.component_mul(&self.authority_ratio),
             delta_pos_max: paper.delta_pos_max * self.climb_ratio,
-            mu_max: paper.mu_max * self.sigma,
+            mu_max: paper.mu_max * self.bandwidths.position,
             ..*paper
         }
     }
 
-    /// SBC's gains by the rule: rates × σ.
+    /// SBC's gains by the rule: each loop's rates clipped at its level.
     pub fn sbc_gains(&self, paper: &SbcGains<T>) -> SbcGains<T> {
-        let s = self.sigma;
         SbcGains {
-            k1_att: paper.k1_att * s,
-            k2_att: paper.k2_att * s,
-            k1_pos: paper.k1_pos * s,
-            k2_pos: paper.k2_pos * s,
+            k1_att: self.attitude_rates(&paper.k1_att),
+            k2_att: self.attitude_rates(&paper.k2_att),
+            k1_pos: self.position_rates(&paper.k1_pos),
+            k2_pos: self.position_rates(&paper.k2_pos),
         }
     }
 
@@ -306,16 +306,21 @@ impl<T: Real> Scaling<T> {
         }
     }
 
-    /// ASMC's gains by the rule: rates × σ, k̂'s rates as PC's Δ̂'s, its
-    /// ceilings as PC's boxes.
+    /// ASMC's gains by the rule: the surfaces as PC's, k̂'s rates as PC's
+    /// Δ̂'s, its ceilings as PC's boxes.
     pub fn asmc_gains(&self, paper: &AsmcGains<T>) -> AsmcGains<T> {
-        let s2 = self.sigma * self.sigma;
+        let (a, p) = (self.bandwidths.attitude, self.bandwidths.position);
         AsmcGains {
             surfaces: self.surface_gains(&paper.surfaces),
-            gamma_att: paper.gamma_att.component_mul(&self.input_gain_ratio) * s2,
-            gamma_pos: paper.gamma_pos * s2,
+            gamma_att: paper.gamma_att.component_mul(&self.input_gain_ratio) * (a * a),
+            gamma_pos: paper.gamma_pos * (p * p),
             k_max_att: paper.k_max_att.component_mul(&self.authority_ratio),
             k_max_pos: paper.k_max_pos * self.climb_ratio,
         }
     }
+}
+
+/// Each rate of `paper` clipped at `limit`.
+fn clip<T: Real>(paper: &Vector3<T>, limit: T) -> Vector3<T> {
+    paper.map(|r| select::min(r, limit))
 }

@@ -116,7 +116,10 @@ pub(super) struct RawController {
     pub(super) name: Option<String>,
     pub(super) mode: Option<String>,
     pub(super) gain_rule: Option<String>,
+    /// The former rule's one time scale: refused, naming its successors.
     pub(super) sigma: Option<f64>,
+    pub(super) sigma_att: Option<f64>,
+    pub(super) sigma_pos: Option<f64>,
     pub(super) filter_omega: Option<f64>,
     pub(super) desaturate: Option<bool>,
     pub(super) pc: Option<Overrides<PcGains<f64>>>,

@@ -323,27 +323,43 @@ impl RawController {
             }
         };
         let paper_options = CascadeOptions::for_params(&vehicle.params);
-        let (rule, rule_options) = match (gain_rule, self.sigma) {
-            (GainRule::Paper, None) => (Tuning::paper(), paper_options),
-            (GainRule::Paper, Some(sigma)) => {
-                return Err(invalid(
-                    "controller.sigma",
-                    sigma,
-                    "needs gain_rule = \"scaled\"",
-                ))
+        if let Some(sigma) = self.sigma {
+            return Err(invalid(
+                "controller.sigma",
+                sigma,
+                "the rule has one time scale per loop since issue 31: give controller.sigma_att and controller.sigma_pos",
+            ));
+        }
+        let (rule, rule_options) = match gain_rule {
+            GainRule::Paper => {
+                for (field, value) in [
+                    ("controller.sigma_att", self.sigma_att),
+                    ("controller.sigma_pos", self.sigma_pos),
+                ] {
+                    if let Some(v) = value {
+                        return Err(invalid(field, v, "needs gain_rule = \"scaled\""));
+                    }
+                }
+                (Tuning::paper(), paper_options)
             }
-            (GainRule::Scaled, sigma) => {
+            GainRule::Scaled => {
                 let mut scaling = Scaling::new(
                     vehicle,
                     rates.control_rate / rates.position_every as f64,
                     rates.control_rate / rates.attitude_every as f64,
                 )
                 .map_err(|e| config_error(e, None))?;
-                if let Some(sigma) = sigma {
-                    if !(sigma > 0.0 && sigma <= 1.0) {
-                        return Err(invalid("controller.sigma", sigma, "must be in (0, 1]"));
+                let b = &mut scaling.bandwidths;
+                for (field, value, sigma) in [
+                    ("controller.sigma_att", self.sigma_att, &mut b.attitude),
+                    ("controller.sigma_pos", self.sigma_pos, &mut b.position),
+                ] {
+                    if let Some(v) = value {
+                        if !(v > 0.0 && v <= 1.0) {
+                            return Err(invalid(field, v, "must be in (0, 1]"));
+                        }
+                        *sigma = v;
                     }
-                    scaling.sigma = sigma;
                 }
                 (Tuning::scaled(&scaling), scaling.options(&paper_options))
             }
