@@ -79,6 +79,19 @@ def test_paper_params_are_table_3():
     assert (p["mass"], p["arm_length"], p["ix"], p["iy"], p["iz"], p["k_x"]) == (2.0, 0.2, 1.25, 1.25, 2.5, 0.012)
 
 
+def test_preset_params_are_the_presets_and_a_bad_name_is_named():
+    paper = quadsmc.preset_params("paper")
+    assert paper == {"params": quadsmc.paper_params(), "frame": "plus", "tau_up": None, "tau_down": None}
+    x500 = quadsmc.preset_params("x500")
+    # PX4's Gazebo x500: 2 kg, rotors 0.174 m off both axes, 12.5/25 ms motors.
+    assert (x500["frame"], x500["tau_up"], x500["tau_down"]) == ("x", 0.0125, 0.025)
+    assert x500["params"]["mass"] == 2.0
+    assert abs(x500["params"]["arm_length"] - 0.174 * math.sqrt(2.0)) < 1e-15
+    assert quadsmc.preset_params("crazyflie")["tau_up"] == 0.072
+    with pytest.raises(quadsmc.InputError, match='preset: "x5000": must be one of paper, crazyflie, x500'):
+        quadsmc.preset_params("x5000")
+
+
 def test_plant_derivative_hand_computed_case():
     p = quadsmc.paper_params()
     state = np.array([0, 0, 0, 0.1, 0.2, 0.3, 1.0, -2.0, 0.5, 0.4, -0.5, 0.6])

@@ -29,6 +29,7 @@ fn _quadsmc(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sim::metrics, m)?)?;
     m.add_function(wrap_pyfunction!(sim::controllers, m)?)?;
     m.add_function(wrap_pyfunction!(plant::paper_params, m)?)?;
+    m.add_function(wrap_pyfunction!(plant::preset_params, m)?)?;
     m.add_function(wrap_pyfunction!(plant::plant_derivative, m)?)?;
     m.add_function(wrap_pyfunction!(plant::rigid_body_derivative, m)?)?;
     m.add_function(wrap_pyfunction!(step::reference, m)?)?;

@@ -1,7 +1,7 @@
 //! The plants' equations for Python's own integrators: the paper's Euler
 //! model ([`plant_derivative`]), the rigid body with its motors
-//! ([`rigid_body_derivative`]), and the vehicle they fly
-//! ([`paper_params`]).
+//! ([`rigid_body_derivative`]), and the vehicles they fly
+//! ([`paper_params`], [`preset_params`]).
 
 use nalgebra::{Vector3, Vector4};
 use numpy::PyArray1;
@@ -9,6 +9,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use quadsmc_core::frame::Frame;
 use quadsmc_core::model::rigid_body::{MotorLag, RigidBody, RigidBodyState};
+use quadsmc_core::model::vehicle::Vehicle;
 use quadsmc_core::{Lumped, Params, Plant, State};
 
 use crate::convert::{
@@ -20,6 +21,33 @@ use crate::convert::{
 #[pyfunction]
 pub(crate) fn paper_params(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
     params_to_dict(py, &Params::paper())
+}
+
+/// A vehicle preset (`"paper"`, `"crazyflie"`, `"x500"`, the scenario's
+/// `[vehicle] preset`): its parameters as [`paper_params`] gives them, its
+/// frame (`"plus"` or `"x"`) and its motors' time constants (`tau_up`,
+/// `tau_down` in s, `None` for ideal rotors).
+#[pyfunction]
+pub(crate) fn preset_params<'py>(py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyDict>> {
+    let vehicle = Vehicle::<f64>::preset(name).ok_or_else(|| {
+        let names: Vec<&str> = Vehicle::<f64>::PRESETS.iter().map(|(n, _)| *n).collect();
+        input_error(
+            py,
+            format!("preset: {name:?}: must be one of {}", names.join(", ")),
+        )
+    })?;
+    let d = PyDict::new(py);
+    d.set_item("params", params_to_dict(py, &vehicle.params)?)?;
+    d.set_item(
+        "frame",
+        match vehicle.frame {
+            Frame::Plus => "plus",
+            Frame::X => "x",
+        },
+    )?;
+    d.set_item("tau_up", vehicle.motors.map(|m| m.tau_up))?;
+    d.set_item("tau_down", vehicle.motors.map(|m| m.tau_down))?;
+    Ok(d)
 }
 
 /// The plant's state derivative (12,) for a state (12,), inputs (4,), the

@@ -20,13 +20,15 @@ from . import _quadsmc
 from .errors import InputError, InputTypeError, Interrupted, QuadsmcError, ScenarioError
 
 __all__ = [
-    "Result", "Batch", "simulate", "compare", "montecarlo", "paper_params", "plant_derivative",
+    "Result", "Batch", "simulate", "compare", "montecarlo", "paper_params", "preset_params",
+    "plant_derivative",
     "rigid_body_derivative", "euler_state", "reference", "Setpoint",
     "scenarios", "metrics", "controllers", "ProposedController", "Sbc", "Bsmc", "Asmc", "Se3", "Px4",
     "QuadsmcError", "ScenarioError", "InputError", "InputTypeError", "Interrupted",
 ]
 
 paper_params = _quadsmc.paper_params
+preset_params = _quadsmc.preset_params
 plant_derivative = _quadsmc.plant_derivative
 rigid_body_derivative = _quadsmc.rigid_body_derivative
 euler_state = _quadsmc.euler_state

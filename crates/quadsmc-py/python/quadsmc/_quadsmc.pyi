@@ -7,13 +7,13 @@ import numpy as np
 import numpy.typing as npt
 from typing_extensions import disjoint_base, final
 
-from .types import Gains, Params, Reference
+from .types import Gains, Params, Preset, Reference
 
 __all__ = [
     "_simulate", "_rust_run_seconds", "_compare", "_montecarlo", "_csv_rows", "_summary_table", "_builtin_scenario",
     "_trajectory_samples",
     "_max_threads", "scenarios", "metrics", "controllers",
-    "paper_params", "plant_derivative", "rigid_body_derivative", "reference", "euler_state",
+    "paper_params", "preset_params", "plant_derivative", "rigid_body_derivative", "reference", "euler_state",
     "StepController", "Setpoint", "BatchStatistics", "MAX_ROWS_IN_MEMORY",
 ]
 
@@ -42,6 +42,7 @@ def scenarios() -> list[str]: ...
 def metrics() -> list[dict[str, Any]]: ...
 def controllers() -> list[dict[str, str]]: ...
 def paper_params() -> Params: ...
+def preset_params(name: str) -> Preset: ...
 def plant_derivative(
     state: npt.ArrayLike,
     inputs: npt.ArrayLike,

@@ -28,7 +28,7 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from . import _scenario_table, euler_state, reference
+from . import _scenario_table, euler_state, preset_params, reference
 from .errors import InputError, ScenarioError
 
 __all__ = ["RotorPyRun", "fly", "crazyflie_params", "x500_params"]
@@ -52,24 +52,25 @@ def crazyflie_params() -> dict[str, Any]:
     return params
 
 
-def x500_params(tau_m: float = 0.0125, rotor_speed_max: float = 1000.0) -> dict[str, Any]:
-    """The ``x500`` preset as a RotorPy vehicle: PX4's x500 (2 kg, X frame,
-    0.174 m rotor offsets, thrust 8.54858e-6 N/(rad/s)², yaw moment 0.016 m
-    of it, rotors 0 to 1000 rad/s: PX4's Gazebo model, the preset's source,
-    ``quadsmc_core::model::vehicle::Vehicle::x500``), on RotorPy's
-    Crazyflie layout and spin directions, drag and rotor aerodynamics off.
-    RotorPy's motors have one time constant ``tau_m`` both ways (default
-    the preset's spin-up, 12.5 ms; its spin-down is 25 ms);
-    ``rotor_speed_max`` is where RotorPy's mixer clips each rotor."""
-    d = 0.174 * math.sqrt(2.0)
+def x500_params(tau_m: float = 0.0125, rotor_speed_max: float | None = None) -> dict[str, Any]:
+    """The ``x500`` preset (``quadsmc.preset_params("x500")``: PX4's x500,
+    2 kg, X frame) as a RotorPy vehicle, on RotorPy's Crazyflie layout and
+    spin directions with the preset's rotor offsets, drag and rotor
+    aerodynamics off. RotorPy's motors have one time constant ``tau_m``
+    both ways (default the preset's spin-up, 12.5 ms; its spin-down is
+    25 ms); ``rotor_speed_max`` is where RotorPy's mixer clips each rotor
+    (default the preset's, 1 000 rad/s)."""
+    preset = preset_params("x500")
+    p = preset["params"]
     params = crazyflie_params()
-    k_eta = 8.54858e-6
+    d = p["arm_length"]
     layout = {name: d * pos / np.linalg.norm(pos) for name, pos in params["rotor_pos"].items()}
     params.update({
-        "mass": 2.0, "Ixx": 0.02166666666666667, "Iyy": 0.02166666666666667, "Izz": 0.04,
-        "rotor_pos": layout, "k_eta": k_eta, "k_m": 0.016 * k_eta,
+        "mass": p["mass"], "Ixx": p["ix"], "Iyy": p["iy"], "Izz": p["iz"],
+        "rotor_pos": layout, "k_eta": p["thrust_factor"], "k_m": p["drag_factor"],
         "k_d": 0.0, "k_z": 0.0, "k_h": 0.0, "k_flap": 0.0,
-        "tau_m": float(tau_m), "rotor_speed_min": 0.0, "rotor_speed_max": float(rotor_speed_max),
+        "tau_m": float(tau_m), "rotor_speed_min": p["omega_min"],
+        "rotor_speed_max": float(p["omega_max"] if rotor_speed_max is None else rotor_speed_max),
     })
     return params
 

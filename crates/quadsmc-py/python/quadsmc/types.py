@@ -32,6 +32,17 @@ class Params(TypedDict, total=False):
     omega_max: float
 
 
+class Preset(TypedDict):
+    """A vehicle preset (``quadsmc.preset_params``): its parameters, its
+    frame (``"plus"`` or ``"x"``) and its motors' time constants (s;
+    ``None`` for ideal rotors)."""
+
+    params: Params
+    frame: str
+    tau_up: float | None
+    tau_down: float | None
+
+
 class Gains(TypedDict, total=False):
     """A controller's tuning, in the core's names: PC's gains (the
     scenario's ``[controller.pc]``), its estimate boxes
