@@ -46,15 +46,39 @@ fn bench_controller<T: Real, C: Controller<T>, E>(
     });
 }
 
+/// PC and the field's two controllers (SE3, PX4) on `inputs`, named
+/// `{group}/{pc,se3,px4}/{suffix}`.
+fn pc_and_the_fields<T: Real>(
+    c: &mut Criterion,
+    group: &str,
+    suffix: &str,
+    p: &Params<T>,
+    inputs: &[StepInput<T>],
+) {
+    bench_controller(
+        c,
+        &format!("{group}/pc/{suffix}"),
+        ProposedController::paper(p, Mode::Robust),
+        inputs,
+    );
+    bench_controller(
+        c,
+        &format!("{group}/se3/{suffix}"),
+        Se3::new(p, Se3Gains::rotorpy(), CascadeOptions::for_params(p)),
+        inputs,
+    );
+    bench_controller(
+        c,
+        &format!("{group}/px4/{suffix}"),
+        Px4::new(p, Px4Gains::default(), CascadeOptions::for_params(p)),
+        inputs,
+    );
+}
+
 fn in_precision<T: Real>(c: &mut Criterion, suffix: &str) {
     let inputs = paper_inputs::<T>(1024);
     let p = Params::<T>::paper();
-    bench_controller(
-        c,
-        &format!("control_step/pc/{suffix}"),
-        ProposedController::paper(&p, Mode::Robust),
-        &inputs,
-    );
+    pc_and_the_fields(c, "control_step", suffix, &p, &inputs);
     bench_controller(
         c,
         &format!("control_step/sbc/{suffix}"),
@@ -73,39 +97,10 @@ fn in_precision<T: Real>(c: &mut Criterion, suffix: &str) {
         Asmc::paper(&p),
         &inputs,
     );
-    bench_controller(
-        c,
-        &format!("control_step/se3/{suffix}"),
-        Se3::new(&p, Se3Gains::rotorpy(), CascadeOptions::for_params(&p)),
-        &inputs,
-    );
-    bench_controller(
-        c,
-        &format!("control_step/px4/{suffix}"),
-        Px4::new(&p, Px4Gains::default(), CascadeOptions::for_params(&p)),
-        &inputs,
-    );
     // The same states measured with the quaternion too, as firmware has
     // them: the geometric and PX4 controllers then skip the conversion.
     let measured = with_quaternion(&inputs);
-    bench_controller(
-        c,
-        &format!("control_step/quaternion/pc/{suffix}"),
-        ProposedController::paper(&p, Mode::Robust),
-        &measured,
-    );
-    bench_controller(
-        c,
-        &format!("control_step/quaternion/se3/{suffix}"),
-        Se3::new(&p, Se3Gains::rotorpy(), CascadeOptions::for_params(&p)),
-        &measured,
-    );
-    bench_controller(
-        c,
-        &format!("control_step/quaternion/px4/{suffix}"),
-        Px4::new(&p, Px4Gains::default(), CascadeOptions::for_params(&p)),
-        &measured,
-    );
+    pc_and_the_fields(c, "control_step/quaternion", suffix, &p, &measured);
 }
 
 fn control_step(c: &mut Criterion) {

@@ -850,6 +850,16 @@ impl RawFault {
     }
 }
 
+/// A check of the mismatched plant that failed, named by the key that made
+/// it and the plant's field: `KEY (plant FIELD) = VALUE: PROBLEM`.
+fn plant_error(key: &str, e: &ConfigError<f64>) -> ScenarioError {
+    invalid(
+        &format!("{key} (plant {})", e.path()),
+        e.value,
+        &e.problem.to_string(),
+    )
+}
+
 /// What the plant flies of `[model_mismatch]`.
 struct PlantMismatch {
     params: Params<f64>,
@@ -880,13 +890,8 @@ impl RawMismatch {
                     tau_up: lag.tau_up * f,
                     tau_down: lag.tau_down * f,
                 };
-                lag.validate().map_err(|e| {
-                    invalid(
-                        &format!("model_mismatch.motor_lag (plant {})", e.path()),
-                        e.value,
-                        &e.problem.to_string(),
-                    )
-                })?;
+                lag.validate()
+                    .map_err(|e| plant_error("model_mismatch.motor_lag", &e))?;
                 Some(lag)
             }
         };
@@ -908,13 +913,8 @@ impl RawMismatch {
         ] {
             *k *= drag;
         }
-        p.validate().map_err(|e| {
-            invalid(
-                &format!("model_mismatch (plant {})", e.path()),
-                e.value,
-                &e.problem.to_string(),
-            )
-        })?;
+        p.validate()
+            .map_err(|e| plant_error("model_mismatch", &e))?;
         Ok(PlantMismatch {
             params: p,
             motors: plant_motors,
