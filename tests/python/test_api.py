@@ -371,3 +371,26 @@ def test_a_scenario_as_a_dict_flies_as_its_file_bit_for_bit():
         b = quadsmc.simulate(table, duration=0.2)
         assert np.array_equal(a.state, b.state), name
         assert np.array_equal(a.inputs, b.inputs), name
+
+
+def test_a_gain_file_flies_its_controller_from_python(tmp_path):
+    """``[controller.gains]`` from Python: a dict scenario names a gain file
+    (read from the current directory, here an absolute path); PC flies the
+    file's gains, SBC the scenario's; a file for another vehicle is refused
+    with its field named."""
+    gains = tmp_path / "pc.toml"
+    gains.write_text('controller = "pc"\nvehicle = "x500"\n[pc]\nc_att = [8.0, 8.0, 8.0]\n')
+    import tomllib
+
+    root = Path(__file__).resolve().parents[2] / "scenarios"
+    table = tomllib.loads((root / "x500-helix.toml").read_text())
+    tuned = dict(table, controller=dict(table["controller"], gains={"pc": str(gains)}))
+    a = quadsmc.simulate(tuned, "pc", duration=0.5)
+    b = quadsmc.simulate(table, "pc", duration=0.5)
+    assert not np.array_equal(a.inputs, b.inputs)
+    c = quadsmc.simulate(tuned, "sbc", duration=0.5)
+    d = quadsmc.simulate(table, "sbc", duration=0.5)
+    assert np.array_equal(c.inputs, d.inputs)
+    gains.write_text('controller = "pc"\nvehicle = "crazyflie"\n')
+    with pytest.raises(quadsmc.ScenarioError, match=r'controller.gains.pc \(".*pc.toml"\) vehicle'):
+        quadsmc.simulate(tuned, "pc", duration=0.5)

@@ -8,6 +8,7 @@
 //! parts of a scenario) and this file (the built-in scenarios, the limits,
 //! the errors, [`Scenario`] and its loading).
 
+mod gain_files;
 mod overrides;
 mod schema;
 pub mod spec;
@@ -23,6 +24,7 @@ use quadsmc_core::{CascadeOptions, ConfigError, Faults, Params, State};
 
 use crate::controllers::{AnyController, ControllerKind, GainRule, Tuning};
 
+pub use gain_files::OwnGains;
 use schema::RawScenario;
 pub use spec::*;
 use validate::{check_reference, check_steps};
@@ -305,8 +307,11 @@ pub struct Scenario {
     pub controller: ControllerKind,
     /// Which rule gave the gains (before the file's own values).
     pub gain_rule: GainRule,
-    /// The gains every controller is built from.
+    /// The gains every controller is built from, unless it has its own.
     pub tuning: Tuning,
+    /// The controllers with their own gain file (`[controller.gains]`),
+    /// in the order of their names.
+    pub own_gains: Vec<OwnGains>,
     /// The options every controller shares: limits, command filter,
     /// adaptation, PC's mode, the rotor frame of Ω (the vehicle's on the
     /// rigid body, the plus frame on the paper's plant).
@@ -378,9 +383,19 @@ impl Scenario {
     }
 
     /// The controller `kind` with this scenario's vehicle (as the
-    /// controller's model), gains and options.
+    /// controller's model), gains (its own gain file's when it has one)
+    /// and options.
     pub fn controller_for(&self, kind: ControllerKind) -> Result<AnyController, ConfigError<f64>> {
-        AnyController::new(kind, &self.vehicle.params, &self.tuning, self.options)
+        match self.own_gains.iter().find(|g| g.controller == kind) {
+            Some(own) => {
+                let options = CascadeOptions {
+                    filter_omega: own.filter_omega,
+                    ..self.options
+                };
+                AnyController::new(kind, &self.vehicle.params, &own.tuning, options)
+            }
+            None => AnyController::new(kind, &self.vehicle.params, &self.tuning, self.options),
+        }
     }
 
     /// The parameters of the flown vehicle (plant, actuator and hover

@@ -128,6 +128,8 @@ pub(super) struct RawController {
     pub(super) bsmc: Option<Overrides<SwitchingGains<f64>>>,
     pub(super) se3: Option<Overrides<Se3Gains<f64>>>,
     pub(super) px4: Option<Overrides<Px4Gains<f64>>>,
+    /// Gain files by controller name ([`super::gain_files`]).
+    pub(super) gains: Option<std::collections::BTreeMap<String, String>>,
 }
 
 #[derive(Debug, Default, Deserialize)]

@@ -13,9 +13,10 @@ use quadsmc_core::model::rigid_body::MotorLag;
 use quadsmc_core::model::vehicle::Vehicle;
 use quadsmc_core::tuning::scaling::Scaling;
 
-use crate::controllers::{AnyController, ControllerKind, GainRule, Tuning};
+use crate::controllers::{ControllerKind, GainRule, Tuning};
 use quadsmc_core::registry::KindNames;
 
+use super::gain_files::{self, OwnGains};
 use super::schema::*;
 use super::*;
 
@@ -88,7 +89,7 @@ impl RawVehicle {
 impl RawController {
     /// The gains of the rule with the given ones in place of its values;
     /// the core's constructors check them (see [`RawScenario::validate`]).
-    fn tuning(&self, rule: Tuning) -> Tuning {
+    pub(super) fn tuning(&self, rule: Tuning) -> Tuning {
         Tuning {
             pc: self.pc.as_ref().map_or(rule.pc, |o| o.apply(rule.pc)),
             bounds: self
@@ -285,12 +286,20 @@ struct Chosen {
     kind: ControllerKind,
     gain_rule: GainRule,
     tuning: Tuning,
+    own_gains: Vec<OwnGains>,
     options: CascadeOptions<f64>,
 }
 
 impl RawController {
-    /// The `[controller]` table checked for `vehicle` flown at `rates`.
-    fn validate(&self, vehicle: &Vehicle<f64>, rates: &Rates) -> Result<Chosen, ScenarioError> {
+    /// The `[controller]` table checked for `vehicle` (the preset `preset`)
+    /// flown at `rates`, its gain files read from `base`.
+    fn validate(
+        &self,
+        vehicle: &Vehicle<f64>,
+        preset: &str,
+        rates: &Rates,
+        base: Option<&Path>,
+    ) -> Result<Chosen, ScenarioError> {
         let kind = match self.name.as_deref() {
             None => ControllerKind::Pc,
             Some(name) => name.parse().map_err(|_| {
@@ -364,10 +373,23 @@ impl RawController {
                 (Tuning::scaled(&scaling), scaling.options(&paper_options))
             }
         };
+        let mut own_gains = Vec::new();
+        for (key, path) in self.gains.iter().flatten() {
+            own_gains.push(gain_files::read(
+                key,
+                path,
+                base,
+                preset,
+                rule,
+                rule_options.filter_omega,
+                self,
+            )?);
+        }
         Ok(Chosen {
             kind,
             gain_rule,
             tuning: self.tuning(rule),
+            own_gains,
             options: self.options(rule_options, mode),
         })
     }
@@ -609,17 +631,23 @@ impl RawScenario {
         let rates = self.rates()?;
         let control_rate = rates.control_rate;
         check_steps(duration, control_rate)?;
-        let vehicle = self.vehicle.unwrap_or_default().validate()?;
+        let raw_vehicle = self.vehicle.unwrap_or_default();
+        let preset = raw_vehicle
+            .preset
+            .clone()
+            .unwrap_or_else(|| "paper".to_string());
+        let vehicle = raw_vehicle.validate()?;
         let params = vehicle.params;
         let Chosen {
             kind,
             gain_rule,
             tuning,
+            own_gains,
             mut options,
         } = self
             .controller
             .unwrap_or_default()
-            .validate(&vehicle, &rates)?;
+            .validate(&vehicle, &preset, &rates, base)?;
         let trajectory = match self.trajectory {
             None => TrajectorySpec::Helix(Helix::paper()),
             Some(raw) => raw.validate(base)?,
@@ -628,12 +656,6 @@ impl RawScenario {
         let initial = self.initial.unwrap_or_default().validate()?;
         let raw_limits = self.limits.unwrap_or_default();
         raw_limits.apply(&mut options.limits);
-        // Every controller built once to check the numbers (the frame,
-        // which only places the rotors of Ω, changes no check).
-        for kind in ControllerKind::ALL {
-            AnyController::new(kind, &params, &tuning, options)
-                .map_err(|e| config_error(e, raw_limits.tilt_max_deg))?;
-        }
         let metrics = self
             .metrics
             .unwrap_or_default()
@@ -682,7 +704,7 @@ impl RawScenario {
             PlantModel::RigidBody => vehicle.frame,
         };
         check_reference(&trajectory, duration)?;
-        Ok(Scenario {
+        let scenario = Scenario {
             name: self.name.unwrap_or_else(|| "unnamed".to_string()),
             description: self.description.unwrap_or_default(),
             duration,
@@ -698,6 +720,7 @@ impl RawScenario {
             controller: kind,
             gain_rule,
             tuning,
+            own_gains,
             options,
             trajectory,
             disturbance,
@@ -709,7 +732,20 @@ impl RawScenario {
             faults,
             sensors,
             plant,
-        })
+        };
+        // Every controller built once, each from its own gains, to check
+        // the numbers.
+        for kind in ControllerKind::ALL {
+            scenario.controller_for(kind).map_err(|e| {
+                let mut err = config_error(e, raw_limits.tilt_max_deg);
+                let own = scenario.own_gains.iter().find(|g| g.controller == kind);
+                if let (Some(own), ScenarioError::Invalid { field, .. }) = (own, &mut err) {
+                    field.push_str(&format!(" (controller.gains.{kind} \"{}\")", own.path));
+                }
+                err
+            })?;
+        }
+        Ok(scenario)
     }
 }
 
