@@ -7,7 +7,7 @@ TARGET_MCU := thumbv7em-none-eabihf
 VENV := .venv
 PY := $(VENV)/bin/python
 
-.PHONY: robustness paper test setup-rust python lint unit nostd doc pytest bench bench-report firmware ffi
+.PHONY: tune robustness paper test setup-rust python lint unit nostd doc pytest bench bench-report firmware ffi
 
 ## Build, fly the paper's scenario with all four controllers, print the
 ## measured Table 4, write CSV traces and PNG figures to out/paper/.
@@ -27,7 +27,7 @@ setup-rust:
 
 ## A venv with the Python package built by maturin (release, editable).
 ## uv installs the packages (about 4 s against pip's 1 to 4 min here).
-PY_PACKAGES := maturin numpy matplotlib pytest nbclient nbformat ipykernel mpmath rotorpy "dask[distributed]" pyarrow pandas polars tqdm mypy
+PY_PACKAGES := maturin numpy matplotlib pytest nbclient nbformat ipykernel mpmath rotorpy "dask[distributed]" pyarrow pandas polars tqdm mypy optuna cmaes
 python:
 	test -x $(PY) || python3 -m venv $(VENV)
 	test -x $(VENV)/bin/uv || $(PY) -m pip install -q uv
@@ -113,6 +113,16 @@ firmware:
 	examples/firmware-cortex-m4/check.sh
 	command -v arm-none-eabi-gcc >/dev/null || (apt-get update && apt-get install -y gcc-arm-none-eabi libnewlib-arm-none-eabi)
 	examples/firmware-c-cortex-m4/check.sh
+
+## Tune every controller on both presets with the same optimizer and
+## budget (quadsmc.tune, docs/tuning.md): gains/<vehicle>/<controller>.toml
+## from fresh studies (their Optuna SQLite files beside them, not in git).
+TUNE_CONTROLLERS := pc sbc bsmc asmc se3 px4
+tune: python
+	for v in crazyflie x500; do for c in $(TUNE_CONTROLLERS); do \
+	  rm -f gains/$$v/$$c.db; \
+	  $(PY) -m quadsmc.tune $$c $$v --seed 1 --out gains/$$v/$$c.toml --force || exit 1; \
+	done; done
 
 ## The four controllers on the robustness scenarios (wind, motor fault,
 ## model mismatch, sensor noise and delay, gust): the markdown table of

@@ -658,3 +658,15 @@ def test_cli_flies_the_scenarios_controller(asmc_toml):
     done = _cli("--local", "1", os.fspath(asmc_toml), "--runs", "2", "--duration", "0.2", "--json")
     assert done.returncode == 0, done.stderr
     assert json.loads(done.stdout)["controller"] == "asmc"
+
+
+def test_a_tuning_study_on_dask_is_the_local_study(inproc):
+    """Issue 32: a study's trials, objective values and best gains do not
+    depend on whether its Monte Carlo batches ran on Dask."""
+    pytest.importorskip("optuna")
+    from quadsmc.tune import tune
+
+    tiny = dict(trials=3, seed=5, runs=2, duration=6.0, scenarios=("x500-step",))
+    here = tune("asmc", "x500", threads=1, **tiny)
+    there = tune("asmc", "x500", client=inproc, **tiny)
+    assert there.gains == here.gains and there.best == here.best and there.rule == here.rule

@@ -17,6 +17,7 @@ use pyo3::prelude::*;
 #[pymodule]
 fn _quadsmc(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sim::_simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(sim::_scenario_gains, m)?)?;
     m.add_function(wrap_pyfunction!(sim::_rust_run_seconds, m)?)?;
     m.add_function(wrap_pyfunction!(sim::_compare, m)?)?;
     m.add_function(wrap_pyfunction!(sim::_montecarlo, m)?)?;

@@ -9,7 +9,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use quadsmc_core::Trajectory;
+use quadsmc_core::{Fields, Trajectory};
 use quadsmc_sim::compare::{comparison, run_all};
 use quadsmc_sim::controllers::ControllerKind;
 use quadsmc_sim::montecarlo::{parse_list, table, Cell, MonteCarlo, MonteCarloError, Statistics};
@@ -62,6 +62,47 @@ pub(crate) fn _simulate<'py>(
             "the run was stopped",
         )),
     }
+}
+
+/// The gains the scenario builds `controller` from (its gain file's when it
+/// has one, else the rule's with the scenario's tables), by the scenario's
+/// table names: `{"pc": {...}, "bounds": {...}, "bsmc": {...}, "se3":
+/// {...}, "px4": {...}, "filter_omega": ω}`, each field a list (a vector)
+/// or a float (a scalar), the keys the controllers' `gains=` takes.
+#[pyfunction]
+#[pyo3(signature = (source, is_json, controller=None))]
+pub(crate) fn _scenario_gains<'py>(
+    py: Python<'py>,
+    source: &str,
+    is_json: bool,
+    controller: Option<&str>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let scenario = load(py, source, is_json, None)?;
+    let kind = kind(py, controller, scenario.controller)?;
+    let (mut t, options) = scenario.gains_for(kind);
+    let d = PyDict::new(py);
+    d.set_item("pc", gains_table(py, &mut t.pc)?)?;
+    d.set_item("bounds", gains_table(py, &mut t.bounds)?)?;
+    d.set_item("bsmc", gains_table(py, &mut t.switching)?)?;
+    d.set_item("se3", gains_table(py, &mut t.se3)?)?;
+    d.set_item("px4", gains_table(py, &mut t.px4)?)?;
+    d.set_item("filter_omega", options.filter_omega)?;
+    Ok(d)
+}
+
+/// One gains struct as a dict: a list per vector field, a float per scalar.
+fn gains_table<'py, G: Fields<f64>>(py: Python<'py>, g: &mut G) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    let mut given = Vec::new();
+    g.visit(&mut |f| given.push((f.name, f.numbers.to_vec(), f.vector)));
+    for (name, numbers, vector) in given {
+        match (vector, numbers.first()) {
+            (true, _) => d.set_item(name, numbers)?,
+            (false, Some(x)) => d.set_item(name, *x)?,
+            (false, None) => {}
+        }
+    }
+    Ok(d)
 }
 
 /// For `benches/scripts/python_overhead.py`: the seconds the same work as

@@ -542,11 +542,13 @@ pub const METRICS: [&Metric; 14] = [
 
 /// The metrics of a Monte Carlo batch, in its columns' order: each row's
 /// and each of the distribution's.
-pub const BATCH_METRICS: [&Metric; 11] = [
+pub const BATCH_METRICS: [&Metric; 13] = [
     &SETTLING_TIME,
     &SETTLING_TIME_BAND,
     &RMS_POSITION_ERROR,
     &MAX_POSITION_ERROR,
+    &MAX_TILT,
+    &ROTOR_LIMIT_SHARE,
     &ATTITUDE_OVERSHOOT,
     &ATTITUDE_ERROR_PEAK,
     &CHATTERING_INDEX,

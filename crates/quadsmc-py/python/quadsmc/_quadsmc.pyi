@@ -10,7 +10,7 @@ from typing_extensions import disjoint_base, final
 from .types import Gains, Params, Preset, Reference
 
 __all__ = [
-    "_simulate", "_rust_run_seconds", "_compare", "_montecarlo", "_csv_rows", "_summary_table", "_builtin_scenario",
+    "_simulate", "_scenario_gains", "_rust_run_seconds", "_compare", "_montecarlo", "_csv_rows", "_summary_table", "_builtin_scenario",
     "_trajectory_samples",
     "_max_threads", "scenarios", "metrics", "controllers",
     "paper_params", "preset_params", "plant_derivative", "rigid_body_derivative", "reference", "euler_state",
@@ -20,6 +20,7 @@ __all__ = [
 MAX_ROWS_IN_MEMORY: int
 
 def _simulate(source: str, is_json: bool, controller: str | None = ..., duration: float | None = ...) -> dict[str, Any]: ...
+def _scenario_gains(source: str, is_json: bool, controller: str | None = ...) -> dict[str, Any]: ...
 def _rust_run_seconds(source: str, is_json: bool, controller: str | None = ...) -> float: ...
 def _compare(source: str, is_json: bool) -> str: ...
 def _montecarlo(

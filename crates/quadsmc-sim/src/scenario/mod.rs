@@ -382,20 +382,26 @@ impl Scenario {
         Ok(rows as usize)
     }
 
-    /// The controller `kind` with this scenario's vehicle (as the
-    /// controller's model), gains (its own gain file's when it has one)
-    /// and options.
-    pub fn controller_for(&self, kind: ControllerKind) -> Result<AnyController, ConfigError<f64>> {
+    /// The gains and options the controller `kind` is built from: its
+    /// own gain file's when it has one, else the scenario's.
+    pub fn gains_for(&self, kind: ControllerKind) -> (Tuning, CascadeOptions<f64>) {
         match self.own_gains.iter().find(|g| g.controller == kind) {
-            Some(own) => {
-                let options = CascadeOptions {
+            Some(own) => (
+                own.tuning,
+                CascadeOptions {
                     filter_omega: own.filter_omega,
                     ..self.options
-                };
-                AnyController::new(kind, &self.vehicle.params, &own.tuning, options)
-            }
-            None => AnyController::new(kind, &self.vehicle.params, &self.tuning, self.options),
+                },
+            ),
+            None => (self.tuning, self.options),
         }
+    }
+
+    /// The controller `kind` with this scenario's vehicle (as the
+    /// controller's model), gains and options ([`Scenario::gains_for`]).
+    pub fn controller_for(&self, kind: ControllerKind) -> Result<AnyController, ConfigError<f64>> {
+        let (tuning, options) = self.gains_for(kind);
+        AnyController::new(kind, &self.vehicle.params, &tuning, options)
     }
 
     /// The parameters of the flown vehicle (plant, actuator and hover
