@@ -299,6 +299,26 @@ fn with_no_variation_every_run_is_the_plain_simulation() {
     }
 }
 
+/// A scenario whose plant differs from the model (`[model_mismatch]`, the
+/// heavier plant of paper-heavy) keeps it in a batch: every run without a
+/// parameter drawn is that plain simulation, and a drawn parameter is
+/// drawn about the plant's value, not the model's (it was the model's
+/// before issue 32: a batch of x500-heavy flew a nominal vehicle).
+#[test]
+fn a_batch_keeps_the_scenarios_plant_mismatch() {
+    let mut s = Scenario::load("paper-heavy").unwrap();
+    s.set_duration(1.0).unwrap();
+    let plant_mass = s.plant().mass;
+    assert!(plant_mass > s.vehicle.params.mass);
+    let plain = simulate(&s, ControllerKind::Pc).unwrap().summary;
+    let b = MonteCarlo::new(&s, ControllerKind::Pc, Vec::new(), 1, 0).unwrap();
+    assert_eq!(b.fly(0).summary, plain);
+    let vary = quadsmc_sim::montecarlo::parse_list("ix=±10%").unwrap();
+    let drawn = MonteCarlo::new(&s, ControllerKind::Pc, vary, 1, 0).unwrap().draw(0).1;
+    assert_eq!(drawn.plant().mass, plant_mass);
+    assert!((drawn.plant().ix / s.plant().ix - 1.0).abs() <= 0.1);
+}
+
 #[test]
 fn the_plant_flies_the_drawn_vehicle_and_the_controller_the_nominal_one() {
     let s = paper(1.0);

@@ -276,12 +276,13 @@ impl MonteCarlo {
 
     /// Run `index`'s drawn values and the scenario it flies: the drawn
     /// vehicle as the plant's (the controller's model stays nominal), the
-    /// disturbance scaled, the initial position offset.
+    /// disturbance scaled, the initial position offset. A parameter is
+    /// drawn about the scenario's plant, its `[model_mismatch]` included.
     pub fn draw(&self, index: usize) -> (Vec<f64>, Scenario) {
         let mut rng = ChaCha8Rng::seed_from_u64(self.seed);
         rng.set_stream(index as u64);
         let mut scenario = self.scenario.clone();
-        let mut plant = scenario.vehicle.params;
+        let mut plant = *scenario.plant();
         let mut drawn = Vec::new();
         for v in &self.variations {
             match v.target {
