@@ -7,7 +7,7 @@ TARGET_MCU := thumbv7em-none-eabihf
 VENV := .venv
 PY := $(VENV)/bin/python
 
-.PHONY: tune robustness paper test setup-rust python lint unit nostd doc pytest bench bench-report firmware ffi
+.PHONY: tune benchmark robustness paper test setup-rust python lint unit nostd doc pytest bench bench-report firmware ffi
 
 ## Build, fly the paper's scenario with all four controllers, print the
 ## measured Table 4, write CSV traces and PNG figures to out/paper/.
@@ -123,6 +123,13 @@ tune: python
 	  rm -f gains/$$v/$$c.db; \
 	  $(PY) -m quadsmc.tune $$c $$v --seed 1 --out gains/$$v/$$c.toml --force || exit 1; \
 	done; done
+
+## The held-out benchmark (quadsmc.benchmark, docs/benchmark.md): every
+## controller with the rule's and its tuned gains (gains/, make tune) on
+## flights none was tuned on, 32 seeds each; table and figures in out/benchmark/.
+benchmark: python
+	mkdir -p out/benchmark
+	$(PY) -m quadsmc.benchmark --markdown --figures out/benchmark | tee out/benchmark/benchmark.md
 
 ## The four controllers on the robustness scenarios (wind, motor fault,
 ## model mismatch, sensor noise and delay, gust): the markdown table of

@@ -75,3 +75,31 @@ def test_bad_input_is_refused_before_any_flight(tmp_path):
         with pytest.raises(quadsmc.InputError, match=message):
             tune(**args)
     assert set(TRAINING["x500"]).isdisjoint(HELD_OUT)
+
+
+def test_the_benchmark_flies_one_cell_with_rule_and_tuned_gains(tmp_path):
+    """The held-out benchmark on one cell: the rule's and a gain file's
+    gains over the same seeds; a missing gain file is refused before any
+    flight."""
+    from quadsmc.benchmark import benchmark, cell, figure, flights, markdown
+
+    x500 = flights("x500")
+    assert set(x500).isdisjoint(TRAINING["x500"]) and "x500-waypoints" in HELD_OUT
+    gains = tmp_path / "x500" / "pc.toml"
+    gains.parent.mkdir()
+    gains.write_text('controller = "pc"\nvehicle = "x500"\n[pc]\nc_pos = [5.0, 5.0, 5.0]\n')
+    table = x500["waypoints"]
+    rule = cell(table, "pc", None, runs=3)
+    tuned = cell(table, "pc", gains, runs=3)
+    assert rule.completed == tuned.completed == 1.0
+    assert rule.rms_median != tuned.rms_median and rule.rms_p90 >= rule.rms_median
+    text = markdown({("x500", "waypoints", "pc", "rule"): rule,
+                     ("x500", "waypoints", "pc", "tuned"): tuned}, "x500")
+    assert text.count("\n") == 2 and "| waypoints | pc | 100 / 100 % |" in text
+    assert tuned.rms.shape == (3,)
+    png = tmp_path / "fig" / "benchmark_x500.png"
+    figure({("x500", "waypoints", "pc", "rule"): rule, ("x500", "waypoints", "pc", "tuned"): tuned},
+           "x500", png)
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    with pytest.raises(quadsmc.InputError, match="sbc.toml' does not exist; make tune writes it"):
+        benchmark(runs=2, gains_root=tmp_path, vehicles=("x500",), controllers=("pc", "sbc"))

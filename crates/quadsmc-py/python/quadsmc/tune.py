@@ -329,9 +329,15 @@ def _toml_value(v: Any) -> str:
 
 def _write_gain_file(path: Path, controller: str, vehicle: str, gains: Mapping[str, Any],
                      bounds: Mapping[str, Any], study: Mapping[str, Any]) -> None:
-    """The searched tables of ``gains`` as a gain file, written to a
-    temporary file and renamed over ``path`` (whole or not at all)."""
-    searched = {name.partition("[")[0].rpartition(".")[0] for name in bounds}
+    """The searched fields of ``gains`` (each whole, a vector with all its
+    components) as a gain file, written to a temporary file and renamed
+    over ``path`` (whole or not at all). What was not searched is left to
+    the rule of the scenario that loads the file."""
+    searched: dict[str, list[str]] = {}
+    for name in bounds:
+        table, _, field = name.partition("[")[0].rpartition(".")
+        if field not in searched.setdefault(table, []):
+            searched[table].append(field)
     lines = ["# quadsmc gain file, written by quadsmc.tune (docs/tuning.md)",
              f"controller = {_toml_value(controller)}", f"vehicle = {_toml_value(vehicle)}"]
     if "" in searched:
@@ -339,7 +345,7 @@ def _write_gain_file(path: Path, controller: str, vehicle: str, gains: Mapping[s
     lines += ["", "[study]"] + [f"{k} = {_toml_value(v)}" for k, v in study.items()]
     for table in ("pc", "bounds", "bsmc", "se3", "px4"):
         if table in searched:
-            lines += ["", f"[{table}]"] + [f"{k} = {_toml_value(v)}" for k, v in gains[table].items()]
+            lines += ["", f"[{table}]"] + [f"{k} = {_toml_value(gains[table][k])}" for k in searched[table]]
     text = "\n".join(lines) + "\n"
     tomllib.loads(text)  # what is written reads back
     path.parent.mkdir(parents=True, exist_ok=True)
