@@ -128,6 +128,10 @@ fn every_mistake_in_a_gain_file_is_named() {
             "field `controller.gains.pc` = \"missing.toml\": cannot be read:",
         ),
         (
+            "[controller.gains]\npc = \"/dev/zero\"",
+            "field `controller.gains.pc` = \"/dev/zero\": cannot be read: longer than 1048576 bytes",
+        ),
+        (
             "[controller.gains]\npc = \"other_vehicle.toml\"",
             "field `controller.gains.pc (\"other_vehicle.toml\") vehicle` = \"crazyflie\": must be \"x500\", the scenario's vehicle preset",
         ),

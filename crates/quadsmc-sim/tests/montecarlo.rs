@@ -314,7 +314,10 @@ fn a_batch_keeps_the_scenarios_plant_mismatch() {
     let b = MonteCarlo::new(&s, ControllerKind::Pc, Vec::new(), 1, 0).unwrap();
     assert_eq!(b.fly(0).summary, plain);
     let vary = quadsmc_sim::montecarlo::parse_list("ix=±10%").unwrap();
-    let drawn = MonteCarlo::new(&s, ControllerKind::Pc, vary, 1, 0).unwrap().draw(0).1;
+    let drawn = MonteCarlo::new(&s, ControllerKind::Pc, vary, 1, 0)
+        .unwrap()
+        .draw(0)
+        .1;
     assert_eq!(drawn.plant().mass, plant_mass);
     assert!((drawn.plant().ix / s.plant().ix - 1.0).abs() <= 0.1);
 }

@@ -34,11 +34,12 @@
 //! paper's vehicle at 1 kHz each loop adds at most 1.3° and nothing is
 //! clipped.
 //!
-//! 30° is the lag a first-order actuator costs at its corner's 0.58 (the
-//! gain rule's former margin, 27° at the command filter's ω_f, alike):
-//! what is left of the loops' margins is the paper's less 30°.
+//! 30° is what a first-order lag costs at 0.58 of its corner frequency
+//! (the former rule held the command filter's ω_f to half the motor
+//! bandwidth, 27°): what is left of each loop's margin is the paper's less
+//! 30°.
 
-use nalgebra::{Complex, Vector3};
+use nalgebra::Complex;
 
 use crate::control::surface::SurfaceGains;
 use crate::real::{lit, Real};
@@ -95,20 +96,23 @@ impl<T: Real> Bandwidths<T> {
 
     /// The attitude loop's clip level ω_att = 18·σ_att (1/s).
     pub fn attitude_limit(&self) -> T {
-        let p = SurfaceGains::paper();
-        self.attitude * fastest(&p.c_att, &p.lambda_att)
+        attitude_level(&SurfaceGains::paper(), self.attitude)
     }
 
     /// The position loop's clip level ω_pos = 40·σ_pos (1/s).
     pub fn position_limit(&self) -> T {
-        let p = SurfaceGains::paper();
-        self.position * fastest(&p.c_pos, &p.lambda_pos)
+        position_level(&SurfaceGains::paper(), self.position)
     }
 }
 
-/// A loop's fastest rate.
-fn fastest<T: Real>(c: &Vector3<T>, lambda: &Vector3<T>) -> T {
-    select::max(c.max(), lambda.max())
+/// The attitude loop's clip level at σ: σ × its fastest paper rate.
+fn attitude_level<T: Real>(paper: &SurfaceGains<T>, sigma: T) -> T {
+    sigma * select::max(paper.c_att.max(), paper.lambda_att.max())
+}
+
+/// The position loop's clip level at σ: σ × its fastest paper rate.
+fn position_level<T: Real>(paper: &SurfaceGains<T>, sigma: T) -> T {
+    sigma * select::max(paper.c_pos.max(), paper.lambda_pos.max())
 }
 
 /// The largest σ ∈ (0, 1] for which `fits` holds, assuming it holds below
@@ -158,15 +162,10 @@ impl<T: Real> Lags<T> {
         (omega * self.tau).el_atan()
     }
 
-    /// The attitude loop's clip level at σ_att.
-    fn attitude_limit(&self, sigma: T) -> T {
-        sigma * fastest(&self.paper.c_att, &self.paper.lambda_att)
-    }
-
     /// The worst axis' added attitude lag with the attitude rates clipped
     /// at 18·σ.
     fn attitude_lag(&self, sigma: T) -> T {
-        let limit = self.attitude_limit(sigma);
+        let limit = attitude_level(&self.paper, sigma);
         let p = &self.paper;
         p.c_att
             .iter()
@@ -183,8 +182,8 @@ impl<T: Real> Lags<T> {
     /// 50·σ_att (x flies by pitch, y by roll, z by the thrust).
     fn position_lag(&self, sigma_att: T, sigma: T) -> T {
         let p = &self.paper;
-        let limit = sigma * fastest(&p.c_pos, &p.lambda_pos);
-        let att_limit = self.attitude_limit(sigma_att);
+        let limit = position_level(p, sigma);
+        let att_limit = attitude_level(p, sigma_att);
         let filter = sigma_att * lit(FILTER_PAPER);
         let crossover_at = |c: T, lambda: T| {
             let (k1, k0) = clipped(c, lambda, limit);

@@ -36,6 +36,7 @@ import math
 import os
 import signal
 import subprocess
+import threading
 import tomllib
 from dataclasses import dataclass
 from pathlib import Path
@@ -218,12 +219,17 @@ def tune(controller: str, vehicle: str, trials: int = 300, seed: int = 0, factor
 
     left = trials - len(finished)
     if left > 0:
-        previous = signal.getsignal(signal.SIGTERM)
-        signal.signal(signal.SIGTERM, _raise_interrupt)
+        # SIGTERM stops the study as Ctrl-C does (a handler can only be set
+        # from the main thread; elsewhere the caller's stays).
+        main = threading.current_thread() is threading.main_thread()
+        previous = signal.getsignal(signal.SIGTERM) if main else None
+        if main:
+            signal.signal(signal.SIGTERM, _raise_interrupt)
         try:
             study.optimize(evaluate, n_trials=left, catch=())
         finally:
-            signal.signal(signal.SIGTERM, previous)
+            if main:
+                signal.signal(signal.SIGTERM, previous)
     complete = [t for t in study.trials if t.state == optuna.trial.TrialState.COMPLETE]
     best = min(complete, key=lambda t: t.value)
     gains = _apply(rule, best.params)

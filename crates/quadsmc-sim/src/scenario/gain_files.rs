@@ -32,6 +32,23 @@ use super::schema::RawController;
 use super::{invalid, positive, ScenarioError};
 use crate::controllers::{ControllerKind, Tuning};
 
+/// The largest gain file read (a tuned set is a few kB): a path to a
+/// device or a huge file is refused, not read to its end.
+const MAX_BYTES: u64 = 1 << 20;
+
+/// The text of `file` when it has at most `max` bytes.
+fn read_at_most(file: &Path, max: u64) -> std::io::Result<String> {
+    use std::io::Read;
+    let mut text = String::new();
+    std::fs::File::open(file)?
+        .take(max + 1)
+        .read_to_string(&mut text)?;
+    if text.len() as u64 > max {
+        return Err(std::io::Error::other(format!("longer than {max} bytes")));
+    }
+    Ok(text)
+}
+
 /// A gain file as written.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -89,32 +106,33 @@ pub(super) fn read(
         Some(dir) if Path::new(path).is_relative() => dir.join(path),
         _ => Path::new(path).to_path_buf(),
     };
-    let text = std::fs::read_to_string(&file).map_err(|e| {
+    let text = read_at_most(&file, MAX_BYTES).map_err(|e| {
         invalid(
             &field,
             format!("\"{path}\""),
             &format!("cannot be read: {e}"),
         )
     })?;
+    let in_file = format!("{field} (\"{path}\")");
     let de = toml::Deserializer::parse(&text).map_err(|e| ScenarioError::Parse {
-        field: format!("{field} (\"{path}\")"),
+        field: in_file.clone(),
         message: e.message().to_string(),
     })?;
     let raw: RawGainFile =
         serde_path_to_error::deserialize(de).map_err(|e| ScenarioError::Parse {
-            field: format!("{field} (\"{path}\") {}", e.path()),
+            field: format!("{in_file} {}", e.path()),
             message: e.into_inner().message().to_string(),
         })?;
     if raw.controller != key {
         return Err(invalid(
-            &format!("{field} (\"{path}\") controller"),
+            &format!("{in_file} controller"),
             format!("\"{}\"", raw.controller),
             &format!("must be \"{key}\", the controller the scenario gives the file to"),
         ));
     }
     if raw.vehicle != vehicle {
         return Err(invalid(
-            &format!("{field} (\"{path}\") vehicle"),
+            &format!("{in_file} vehicle"),
             format!("\"{}\"", raw.vehicle),
             &format!("must be \"{vehicle}\", the scenario's vehicle preset"),
         ));
@@ -129,7 +147,7 @@ pub(super) fn read(
     };
     let from_file = raw
         .filter_omega
-        .map(|w| positive(&format!("{field} (\"{path}\") filter_omega"), w))
+        .map(|w| positive(&format!("{in_file} filter_omega"), w))
         .transpose()?;
     let filter_omega = own.filter_omega.or(from_file).unwrap_or(rule_filter);
     Ok(OwnGains {
