@@ -28,9 +28,9 @@ from .tune import SEARCH, TRAINING
 
 CONTROLLERS = tuple(SEARCH)
 RUNS = 32
-#: The seeds' spread: the start ±0.2 m per axis (and the wind's and the
-#: sensors' own draws, seeded per run). The vehicle is left as each flight
-#: states it: a drawn mass would replace a flight's heavier plant.
+#: The seeds' spread: the start ±0.2 m per axis (the wind's turbulence and
+#: the sensors' noise are each flight's own seeded realization, the same in
+#: every run). The vehicle is left as each flight states it.
 VARY = "initial_position=±0.2"
 #: Seeds of the benchmark, apart from the tuner's (0, 1, ...).
 SEED = 1000
