@@ -44,7 +44,7 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from . import _quadsmc, _scenario_table, montecarlo
+from . import _quadsmc, _scenario_table, _source, montecarlo
 from .errors import InputError
 
 #: Every gain the optimizer moves, per controller, by the scenario tables'
@@ -132,7 +132,7 @@ def rule_gains(scenario: str | Mapping[str, Any], controller: str) -> dict[str, 
     """The gains ``scenario`` builds ``controller`` from (its gain rule and
     tables), by table: ``{"pc": {...}, "bounds": {...}, "bsmc": {...},
     "se3": {...}, "px4": {...}, "filter_omega": ω}``."""
-    source, is_json = _source(scenario)
+    source, is_json = _source(scenario, {})
     return _quadsmc._scenario_gains(source, is_json, controller)
 
 
@@ -259,12 +259,6 @@ def _optuna():
         raise ImportError('quadsmc.tune needs Optuna: pip install "quadsmc[tune]"') from e
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     return optuna
-
-
-def _source(scenario: str | Mapping[str, Any]) -> tuple[str, bool]:
-    from . import _source as source
-
-    return source(scenario, {})
 
 
 def _field(spec: str) -> tuple[str, int | None]:
